@@ -1,0 +1,24 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// The render kernel: one invocation per pixel (workgroup size = WORKGROUP in src/layout.rs).
+layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
+
+#include "types.glsl"
+#include "bindings.glsl"
+#include "shapes.glsl"
+#include "scene_hit.glsl"
+#include "shading.glsl"
+#include "trace.glsl"
+
+void main() {
+    uint x = gl_GlobalInvocationID.x;
+    uint y = gl_GlobalInvocationID.y + push.row_offset;
+    if (x >= push.width || y >= push.height) return;
+    Ray ray = camera_ray(vec3r(globals.eye), vec3r(globals.forward), vec3r(globals.right),
+                         vec3r(globals.up), x, y, push.width, push.height);
+    uint primary;
+    vec3r color = trace_ray(ray, primary);
+    uint index = y * push.width + x;
+    out_color[index] = vec4(vec3(color), 1.0);
+    out_object[index] = primary;
+}

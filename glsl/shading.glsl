@@ -1,0 +1,63 @@
+// Local shading (scene-format.md §2 "Light model") and the bounce directions; mirrored in
+// src/reference/shading.rs.
+
+// Written out rather than GLSL's reflect()/refract() so the reference can follow it exactly.
+vec3r reflect_dir(vec3r d, vec3r n) {
+    return d - real(2.0) * dot(n, d) * n;
+}
+
+// Snell's law in vector form with eta = n_i / n_t and n facing the incoming ray.
+// Returns false past the critical angle (total internal reflection).
+bool refract_dir(vec3r d, vec3r n, real eta, out vec3r refracted) {
+    refracted = vec3r(0.0);
+    real cos_i = -dot(n, d);
+    real k = real(1.0) - eta * eta * (real(1.0) - cos_i * cos_i);
+    if (k < real(0.0)) return false;
+    refracted = normalize(eta * d + (eta * cos_i - sqrt(k)) * n);
+    return true;
+}
+
+// The surface colour at p; textures (checkerboard, Perlin) hook in here.
+vec3r material_color(Material m, vec3r p) {
+    return vec3r(m.color);
+}
+
+// 1 when nothing lies strictly between p (beyond eps) and the light, else 0.
+real light_visibility(vec3r p, vec3r l, real dist, real eps) {
+    Hit h = intersect_scene(Ray(p, l), eps, dist);
+    return h.object == NO_OBJECT ? real(1.0) : real(0.0);
+}
+
+vec3r light_contribution(Material m, Light light, vec3r base_color, vec3r n, vec3r l, real dist,
+                         vec3r view, bool phong_only) {
+    if (m.kind == KIND_BASIC) return base_color;
+    real attenuation = real(light.attenuate) * dist;
+    vec3r radiance = real(light.intensity) * vec3r(light.color) / attenuation;
+    vec3r c = vec3r(0.0);
+    if (!phong_only) c += base_color * max(dot(n, l), real(0.0)) * radiance;
+    if (m.kind == KIND_PHONG) {
+        vec3r r = reflect_dir(-l, n);
+        float rv = float(max(dot(r, view), real(0.0)));
+        // pow has no double overload in GLSL: the highlight is evaluated in float.
+        real highlight = rv > 0.0 ? real(pow(rv, m.shininess)) : real(0.0);
+        c += vec3r(m.specular) * highlight * radiance;
+    }
+    return c;
+}
+
+// Sum over all lights; mirror and glass surfaces only get the specular term.
+vec3r shade_local(Material m, vec3r p, vec3r n, vec3r view, real eps) {
+    vec3r base_color = material_color(m, p);
+    bool phong_only = m.reflect_type != REFLECT_NONE;
+    vec3r color = vec3r(0.0);
+    for (uint i = 0u; i < globals.num_lights; i++) {
+        Light light = lights[i];
+        vec3r to_light = vec3r(light.pos) - p;
+        real dist = length(to_light);
+        vec3r l = to_light / dist;
+        real visibility = light_visibility(p, l, dist, eps);
+        if (visibility == real(0.0)) continue;
+        color += visibility * light_contribution(m, light, base_color, n, l, dist, view, phong_only);
+    }
+    return color;
+}

@@ -1,0 +1,45 @@
+// Camera rays and the Whitted bounce loop; mirrored in src/reference/trace.rs.
+
+// Pixel centre (px, py) of a width x height image through the camera basis; `right` and `up`
+// already carry the field-of-view and aspect scale.
+Ray camera_ray(vec3r eye, vec3r forward, vec3r right, vec3r up, uint px, uint py,
+               uint width, uint height) {
+    real u = (real(px) + real(0.5)) / real(width) * real(2.0) - real(1.0);
+    real v = real(1.0) - (real(py) + real(0.5)) / real(height) * real(2.0);
+    return Ray(eye, normalize(forward + u * right + v * up));
+}
+
+// Up to max_depth segments; each adds weight * local colour, mirrors and glass continue.
+vec3r trace_ray(Ray ray, out uint primary_object) {
+    real eps = real(globals.eps);
+    vec3r color = vec3r(0.0);
+    real weight = real(1.0);
+    primary_object = NO_OBJECT;
+    for (uint depth = 0u; depth < globals.max_depth; depth++) {
+        Hit hit = intersect_scene(ray, eps, INF);
+        if (depth == 0u) primary_object = hit.object;
+        if (hit.object == NO_OBJECT) break;
+        vec3r p = ray.origin + hit.t * ray.dir;
+        vec3r n = hit.normal;
+        // A normal that had to be turned towards the ray means the ray was inside.
+        bool inside = dot(n, ray.dir) > real(0.0);
+        if (inside) n = -n;
+        Material m = materials[hit.material];
+        color += weight * shade_local(m, p, n, -ray.dir, eps);
+        if (m.reflect_type == REFLECT_NONE || real(m.reflectivity) < eps) break;
+        vec3r next;
+        if (m.reflect_type == REFLECT_MIRROR) {
+            next = reflect_dir(ray.dir, n);
+        } else {
+            real ratio = real(m.refraction_ratio);
+            real eta = inside ? real(1.0) / ratio : ratio;
+            if (!refract_dir(ray.dir, n, eta, next)) {
+                if (globals.tir_reflect == 0u) break;
+                next = reflect_dir(ray.dir, n);
+            }
+        }
+        weight *= real(m.reflectivity);
+        ray = Ray(p, next);
+    }
+    return color;
+}
