@@ -1,0 +1,94 @@
+//! Storage buffers and their memory, released on drop. Works with lavapipe's single
+//! host-visible device-local memory type (mapped directly) and with GPUs whose device-local memory
+//! is not host-visible (staging copies, recorded by the caller's command buffer).
+
+use super::context::Context;
+use anyhow::{anyhow, Context as _, Result};
+use ash::vk;
+use std::sync::Arc;
+
+pub struct Buffer {
+    ctx: Arc<Context>,
+    pub buffer: vk::Buffer,
+    memory: vk::DeviceMemory,
+    pub size: u64,
+    /// Host pointer when the memory is host-visible (kept mapped for the buffer's life).
+    mapped: Option<*mut u8>,
+}
+
+// The mapped pointer is only used through &mut self / &self accessors below.
+unsafe impl Send for Buffer {}
+
+/// Set VKRAY_FORCE_STAGING=1 to take the discrete-GPU path (device buffer + staging copies) even
+/// where device-local memory is host-visible, so that path is tested on lavapipe too.
+pub fn force_staging() -> bool {
+    std::env::var("VKRAY_FORCE_STAGING").is_ok_and(|v| v == "1")
+}
+
+impl Buffer {
+    /// A buffer of `size` bytes (at least 16: Vulkan has no empty buffers). With `host` the memory
+    /// must be host-visible and coherent; otherwise device-local is preferred and mapping is used
+    /// only when that memory happens to be host-visible and staging is not forced.
+    pub fn new(ctx: &Arc<Context>, size: u64, usage: vk::BufferUsageFlags, host: bool) -> Result<Buffer> {
+        let size = size.max(16);
+        let device = &ctx.device;
+        let info = vk::BufferCreateInfo::default().size(size).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
+        let buffer = unsafe { device.create_buffer(&info, None) }.context("vkCreateBuffer")?;
+        let req = unsafe { device.get_buffer_memory_requirements(buffer) };
+        let hv = vk::MemoryPropertyFlags::HOST_VISIBLE | vk::MemoryPropertyFlags::HOST_COHERENT;
+        let (required, preferred) = if host {
+            (hv, vk::MemoryPropertyFlags::HOST_CACHED)
+        } else {
+            (vk::MemoryPropertyFlags::empty(), vk::MemoryPropertyFlags::DEVICE_LOCAL)
+        };
+        let Some(type_index) = ctx.memory_type(req.memory_type_bits, required, preferred) else {
+            unsafe { device.destroy_buffer(buffer, None) };
+            return Err(anyhow!("no memory type for a {size}-byte buffer ({required:?})"));
+        };
+        let alloc = vk::MemoryAllocateInfo::default().allocation_size(req.size).memory_type_index(type_index);
+        let memory = match unsafe { device.allocate_memory(&alloc, None) } {
+            Ok(m) => m,
+            Err(e) => {
+                unsafe { device.destroy_buffer(buffer, None) };
+                return Err(anyhow!(e).context(format!("vkAllocateMemory ({size} bytes)")));
+            }
+        };
+        let mut this = Buffer { ctx: ctx.clone(), buffer, memory, size, mapped: None };
+        unsafe { device.bind_buffer_memory(buffer, memory, 0) }.context("vkBindBufferMemory")?;
+        let flags = ctx.memory.memory_types[type_index as usize].property_flags;
+        if flags.contains(hv) && (host || !force_staging()) {
+            let ptr = unsafe { device.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty()) }
+                .context("vkMapMemory")?;
+            this.mapped = Some(ptr as *mut u8);
+        }
+        Ok(this)
+    }
+
+    pub fn is_mapped(&self) -> bool {
+        self.mapped.is_some()
+    }
+
+    pub fn write(&mut self, bytes: &[u8]) {
+        let ptr = self.mapped.expect("write to a mapped buffer");
+        assert!(bytes.len() as u64 <= self.size);
+        unsafe { std::ptr::copy_nonoverlapping(bytes.as_ptr(), ptr, bytes.len()) };
+    }
+
+    pub fn read(&self, len: usize) -> Vec<u8> {
+        let ptr = self.mapped.expect("read from a mapped buffer");
+        assert!(len as u64 <= self.size);
+        unsafe { std::slice::from_raw_parts(ptr, len) }.to_vec()
+    }
+}
+
+impl Drop for Buffer {
+    fn drop(&mut self) {
+        unsafe {
+            if self.mapped.is_some() {
+                self.ctx.device.unmap_memory(self.memory);
+            }
+            self.ctx.device.destroy_buffer(self.buffer, None);
+            self.ctx.device.free_memory(self.memory, None);
+        }
+    }
+}

@@ -1,0 +1,300 @@
+//! The Vulkan device context: loader, instance, optional validation messenger, one compute queue.
+//! It owns its handles and destroys them in `Drop`; buffers and pipelines hold an `Arc` to it so
+//! they are always released first.
+
+use anyhow::{anyhow, bail, Context as _, Result};
+use ash::vk;
+use std::ffi::{c_void, CStr};
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::Arc;
+
+const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+/// Why no GPU could be used; the CLI falls back to the CPU backend on these.
+#[derive(Debug, thiserror::Error)]
+pub enum NoDevice {
+    #[error("no Vulkan loader (libvulkan.so.1) found: {0}; install `libvulkan1`, and `mesa-vulkan-drivers` for the CPU Vulkan driver lavapipe")]
+    NoLoader(String),
+    #[error("no Vulkan device with a compute queue found; install `mesa-vulkan-drivers` for lavapipe, a CPU Vulkan driver")]
+    NoDevice,
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct ContextOptions {
+    /// Enable VK_LAYER_KHRONOS_validation and count its errors (also on with VKRAY_VALIDATION=1).
+    pub validation: bool,
+    /// Device index from `vkray info`, or a case-insensitive part of its name.
+    pub device: Option<String>,
+}
+
+/// What `vkray info` prints about one device.
+#[derive(Debug, Clone)]
+pub struct DeviceInfo {
+    pub index: usize,
+    pub name: String,
+    pub kind: vk::PhysicalDeviceType,
+    pub api: String,
+    pub driver: String,
+    pub float64: bool,
+    pub subgroup_size: u32,
+    pub max_storage_buffer_range: u32,
+    pub max_push_constants: u32,
+    pub max_workgroup_invocations: u32,
+    pub max_workgroup_count: [u32; 3],
+    pub host_visible_device_local: bool,
+}
+
+pub struct Context {
+    _entry: ash::Entry,
+    pub instance: ash::Instance,
+    debug: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
+    /// Validation errors reported so far (boxed: the callback holds its address).
+    errors: Box<AtomicU32>,
+    pub physical: vk::PhysicalDevice,
+    pub info: DeviceInfo,
+    pub memory: vk::PhysicalDeviceMemoryProperties,
+    pub device: ash::Device,
+    pub queue: vk::Queue,
+    pub queue_family: u32,
+    pub command_pool: vk::CommandPool,
+}
+
+unsafe extern "system" fn on_message(
+    severity: vk::DebugUtilsMessageSeverityFlagsEXT,
+    _types: vk::DebugUtilsMessageTypeFlagsEXT,
+    data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
+    user: *mut c_void,
+) -> vk::Bool32 {
+    if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
+        let counter = unsafe { &*(user as *const AtomicU32) };
+        counter.fetch_add(1, Ordering::SeqCst);
+        let msg = unsafe { data.as_ref() }
+            .and_then(|d| unsafe { d.message_as_c_str() })
+            .map(|m| m.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        eprintln!("vulkan validation error: {msg}");
+    }
+    vk::FALSE
+}
+
+fn validation_from_env() -> bool {
+    std::env::var("VKRAY_VALIDATION").is_ok_and(|v| v == "1")
+}
+
+fn load_entry() -> Result<ash::Entry, NoDevice> {
+    unsafe { ash::Entry::load() }.map_err(|e| NoDevice::NoLoader(e.to_string()))
+}
+
+fn create_instance(entry: &ash::Entry, validation: bool) -> Result<ash::Instance> {
+    let app = vk::ApplicationInfo::default()
+        .application_name(c"vkray")
+        .engine_name(c"vkray")
+        .api_version(vk::API_VERSION_1_1);
+    let mut layers = vec![];
+    let mut extensions = vec![];
+    if validation {
+        let available = unsafe { entry.enumerate_instance_layer_properties() }.context("vkEnumerateInstanceLayerProperties")?;
+        if !available.iter().any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER)) {
+            bail!("validation requested but VK_LAYER_KHRONOS_validation is not installed (apt-get install vulkan-validationlayers)");
+        }
+        layers.push(VALIDATION_LAYER.as_ptr());
+        extensions.push(ash::ext::debug_utils::NAME.as_ptr());
+    }
+    let info = vk::InstanceCreateInfo::default()
+        .application_info(&app)
+        .enabled_layer_names(&layers)
+        .enabled_extension_names(&extensions);
+    unsafe { entry.create_instance(&info, None) }.context("vkCreateInstance")
+}
+
+fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> DeviceInfo {
+    let mut subgroup = vk::PhysicalDeviceSubgroupProperties::default();
+    let mut driver = vk::PhysicalDeviceDriverProperties::default();
+    let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroup).push_next(&mut driver);
+    unsafe { instance.get_physical_device_properties2(pd, &mut props2) };
+    let p = props2.properties;
+    let features = unsafe { instance.get_physical_device_features(pd) };
+    let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
+    let both = vk::MemoryPropertyFlags::DEVICE_LOCAL | vk::MemoryPropertyFlags::HOST_VISIBLE;
+    let host_visible_device_local =
+        mem.memory_types[..mem.memory_type_count as usize].iter().any(|t| t.property_flags.contains(both));
+    let api = format!(
+        "{}.{}.{}",
+        vk::api_version_major(p.api_version),
+        vk::api_version_minor(p.api_version),
+        vk::api_version_patch(p.api_version)
+    );
+    let driver_name = driver.driver_info_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    DeviceInfo {
+        index,
+        name: p.device_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+        kind: p.device_type,
+        api,
+        driver: driver_name,
+        float64: features.shader_float64 == vk::TRUE,
+        subgroup_size: subgroup.subgroup_size,
+        max_storage_buffer_range: p.limits.max_storage_buffer_range,
+        max_push_constants: p.limits.max_push_constants_size,
+        max_workgroup_invocations: p.limits.max_compute_work_group_invocations,
+        max_workgroup_count: p.limits.max_compute_work_group_count,
+        host_visible_device_local,
+    }
+}
+
+fn compute_family(instance: &ash::Instance, pd: vk::PhysicalDevice) -> Option<u32> {
+    let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
+    families.iter().position(|f| f.queue_flags.contains(vk::QueueFlags::COMPUTE)).map(|i| i as u32)
+}
+
+/// Discrete, then integrated, then virtual GPUs, then CPU drivers such as lavapipe.
+fn preference(kind: vk::PhysicalDeviceType) -> u32 {
+    match kind {
+        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+        vk::PhysicalDeviceType::CPU => 3,
+        _ => 4,
+    }
+}
+
+/// Lists the devices the loader sees, without creating a logical device.
+pub fn list_devices() -> Result<Vec<DeviceInfo>> {
+    let entry = load_entry()?;
+    let instance = create_instance(&entry, false)?;
+    let result = unsafe { instance.enumerate_physical_devices() }
+        .context("vkEnumeratePhysicalDevices")
+        .map(|pds| pds.iter().enumerate().map(|(i, pd)| describe(&instance, i, *pd)).collect());
+    unsafe { instance.destroy_instance(None) };
+    result
+}
+
+impl Context {
+    pub fn new(options: &ContextOptions) -> Result<Arc<Context>> {
+        let validation = options.validation || validation_from_env();
+        let entry = load_entry()?;
+        let instance = create_instance(&entry, validation)?;
+        // From here on, `Partial` destroys what exists if a later step fails.
+        let mut partial = Partial { instance: Some(instance.clone()), debug: None };
+        let errors = Box::new(AtomicU32::new(0));
+        if validation {
+            let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
+            let info = vk::DebugUtilsMessengerCreateInfoEXT::default()
+                .message_severity(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR | vk::DebugUtilsMessageSeverityFlagsEXT::WARNING)
+                .message_type(
+                    vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
+                        | vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
+                        | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE,
+                )
+                .pfn_user_callback(Some(on_message))
+                .user_data(&*errors as *const AtomicU32 as *mut c_void);
+            let messenger = unsafe { loader.create_debug_utils_messenger(&info, None) }.context("vkCreateDebugUtilsMessengerEXT")?;
+            partial.debug = Some((loader, messenger));
+        }
+        let pds = unsafe { instance.enumerate_physical_devices() }.context("vkEnumeratePhysicalDevices")?;
+        let mut candidates: Vec<(DeviceInfo, vk::PhysicalDevice, u32)> = pds
+            .iter()
+            .enumerate()
+            .filter_map(|(i, pd)| compute_family(&instance, *pd).map(|q| (describe(&instance, i, *pd), *pd, q)))
+            .collect();
+        if let Some(want) = &options.device {
+            let all: Vec<String> = candidates.iter().map(|c| format!("{}: {}", c.0.index, c.0.name)).collect();
+            candidates.retain(|(info, _, _)| {
+                want.parse::<usize>().map(|i| i == info.index).unwrap_or(false)
+                    || info.name.to_lowercase().contains(&want.to_lowercase())
+            });
+            if candidates.is_empty() {
+                bail!("no Vulkan device matches --device {want:?}; devices: [{}]", all.join(", "));
+            }
+        }
+        candidates.sort_by_key(|c| (preference(c.0.kind), c.0.index));
+        let (info, physical, queue_family) = candidates.into_iter().next().ok_or(NoDevice::NoDevice)?;
+
+        let priorities = [1.0f32];
+        let queues = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
+        // shaderFloat64 must be enabled to be legal in an f64 kernel; enable it wherever offered.
+        let features = vk::PhysicalDeviceFeatures::default().shader_float64(info.float64);
+        let device_info = vk::DeviceCreateInfo::default().queue_create_infos(&queues).enabled_features(&features);
+        let device = unsafe { instance.create_device(physical, &device_info, None) }.context("vkCreateDevice")?;
+        let queue = unsafe { device.get_device_queue(queue_family, 0) };
+        let pool_info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(queue_family)
+            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        let command_pool = match unsafe { device.create_command_pool(&pool_info, None) } {
+            Ok(p) => p,
+            Err(e) => {
+                unsafe { device.destroy_device(None) };
+                return Err(anyhow!(e).context("vkCreateCommandPool"));
+            }
+        };
+        let memory = unsafe { instance.get_physical_device_memory_properties(physical) };
+        let (instance, debug) = partial.release();
+        Ok(Arc::new(Context {
+            _entry: entry,
+            instance,
+            debug,
+            errors,
+            physical,
+            info,
+            memory,
+            device,
+            queue,
+            queue_family,
+            command_pool,
+        }))
+    }
+
+    /// Validation errors reported since the context was created (0 without validation).
+    pub fn validation_errors(&self) -> u32 {
+        self.errors.load(Ordering::SeqCst)
+    }
+
+    pub fn validation_enabled(&self) -> bool {
+        self.debug.is_some()
+    }
+
+    /// A memory type allowed by `bits` with all `required` flags, preferring ones with `preferred`.
+    pub fn memory_type(&self, bits: u32, required: vk::MemoryPropertyFlags, preferred: vk::MemoryPropertyFlags) -> Option<u32> {
+        let types = &self.memory.memory_types[..self.memory.memory_type_count as usize];
+        let ok = |i: usize, f: vk::MemoryPropertyFlags| bits & (1 << i) != 0 && types[i].property_flags.contains(f);
+        (0..types.len()).find(|&i| ok(i, required | preferred)).or_else(|| (0..types.len()).find(|&i| ok(i, required))).map(|i| i as u32)
+    }
+}
+
+/// The instance and messenger while `Context::new` is still failing-prone.
+struct Partial {
+    instance: Option<ash::Instance>,
+    debug: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
+}
+
+impl Partial {
+    fn release(&mut self) -> (ash::Instance, Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>) {
+        (self.instance.take().expect("instance present"), self.debug.take())
+    }
+}
+
+impl Drop for Partial {
+    fn drop(&mut self) {
+        unsafe {
+            if let Some((loader, m)) = self.debug.take() {
+                loader.destroy_debug_utils_messenger(m, None);
+            }
+            if let Some(i) = self.instance.take() {
+                i.destroy_instance(None);
+            }
+        }
+    }
+}
+
+impl Drop for Context {
+    fn drop(&mut self) {
+        unsafe {
+            let _ = self.device.device_wait_idle();
+            self.device.destroy_command_pool(self.command_pool, None);
+            self.device.destroy_device(None);
+            if let Some((loader, m)) = self.debug.take() {
+                loader.destroy_debug_utils_messenger(m, None);
+            }
+            self.instance.destroy_instance(None);
+        }
+    }
+}

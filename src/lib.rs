@@ -1,0 +1,12 @@
+//! vkray: a Whitted-style ray tracer for COS 426 scenes. The renderer is a Vulkan compute kernel
+//! (glsl/, driven through `ash` in `gpu`); `reference` is a scalar Rust twin used to check it.
+
+pub mod backend;
+pub mod cli;
+pub mod compare;
+pub mod gpu;
+pub mod image_out;
+pub mod layout;
+pub mod real;
+pub mod reference;
+pub mod scene;

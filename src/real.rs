@@ -1,0 +1,145 @@
+//! The working precision of the reference renderer: one source generic over f32 and f64.
+//! glam's `Vec3` and `DVec3` share method names but no trait, so this small trait pair names the
+//! operations the reference uses, each implemented the way the GLSL evaluates it.
+
+use glam::{DVec3, Vec3};
+use std::fmt::Debug;
+use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub};
+
+pub trait Real:
+    Copy
+    + Send
+    + Sync
+    + Debug
+    + PartialOrd
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + MulAssign
+    + 'static
+{
+    type V: Vector<Self>;
+    const ZERO: Self;
+    const ONE: Self;
+    const TWO: Self;
+    const HALF: Self;
+    /// The kernel's INF (types.glsl): large but finite, so it survives arithmetic.
+    const INF: Self;
+    const NAME: &'static str;
+    fn from_f64(x: f64) -> Self;
+    fn from_u32(x: u32) -> Self;
+    fn to_f64(self) -> f64;
+    fn sqrt(self) -> Self;
+    fn max(self, other: Self) -> Self;
+    fn min(self, other: Self) -> Self;
+    fn abs(self) -> Self;
+    /// GLSL `pow` has no double overload, so both precisions evaluate it in f32 as the kernel does.
+    fn pow_f32(self, exponent: f32) -> Self {
+        Self::from_f64((self.to_f64() as f32).powf(exponent) as f64)
+    }
+}
+
+pub trait Vector<R>:
+    Copy
+    + Send
+    + Sync
+    + Debug
+    + PartialEq
+    + Add<Output = Self>
+    + AddAssign
+    + Sub<Output = Self>
+    + Neg<Output = Self>
+    + Mul<R, Output = Self>
+    + Mul<Self, Output = Self>
+    + Div<R, Output = Self>
+{
+    fn new(x: R, y: R, z: R) -> Self;
+    fn splat(x: R) -> Self;
+    fn get(self, axis: usize) -> R;
+    fn set(&mut self, axis: usize, value: R);
+    fn dot(self, other: Self) -> R;
+    fn cross(self, other: Self) -> Self;
+    /// GLSL `length`: sqrt(dot(v, v)).
+    fn length(self) -> R;
+    /// GLSL `normalize`: v * inversesqrt(dot(v, v)) (inversesqrt is 1/sqrt on lavapipe, exactly).
+    fn normalize(self) -> Self;
+    fn from_dvec3(v: DVec3) -> Self;
+    fn to_dvec3(self) -> DVec3;
+}
+
+macro_rules! impl_real {
+    ($r:ty, $v:ty, $name:literal) => {
+        impl Real for $r {
+            type V = $v;
+            const ZERO: Self = 0.0;
+            const ONE: Self = 1.0;
+            const TWO: Self = 2.0;
+            const HALF: Self = 0.5;
+            const INF: Self = 1.0e30;
+            const NAME: &'static str = $name;
+            fn from_f64(x: f64) -> Self {
+                x as $r
+            }
+            fn from_u32(x: u32) -> Self {
+                x as $r
+            }
+            fn to_f64(self) -> f64 {
+                self as f64
+            }
+            fn sqrt(self) -> Self {
+                <$r>::sqrt(self)
+            }
+            fn max(self, other: Self) -> Self {
+                <$r>::max(self, other)
+            }
+            fn min(self, other: Self) -> Self {
+                <$r>::min(self, other)
+            }
+            fn abs(self) -> Self {
+                <$r>::abs(self)
+            }
+        }
+
+        impl Vector<$r> for $v {
+            fn new(x: $r, y: $r, z: $r) -> Self {
+                <$v>::new(x, y, z)
+            }
+            fn splat(x: $r) -> Self {
+                <$v>::splat(x)
+            }
+            fn get(self, axis: usize) -> $r {
+                self[axis]
+            }
+            fn set(&mut self, axis: usize, value: $r) {
+                self[axis] = value;
+            }
+            fn dot(self, o: Self) -> $r {
+                self.x * o.x + self.y * o.y + self.z * o.z
+            }
+            fn cross(self, o: Self) -> Self {
+                <$v>::new(
+                    self.y * o.z - self.z * o.y,
+                    self.z * o.x - self.x * o.z,
+                    self.x * o.y - self.y * o.x,
+                )
+            }
+            fn length(self) -> $r {
+                Vector::dot(self, self).sqrt()
+            }
+            fn normalize(self) -> Self {
+                self * (1.0 / Vector::dot(self, self).sqrt())
+            }
+            fn from_dvec3(v: DVec3) -> Self {
+                <$v>::new(v.x as $r, v.y as $r, v.z as $r)
+            }
+            fn to_dvec3(self) -> DVec3 {
+                DVec3::new(self.x as f64, self.y as f64, self.z as f64)
+            }
+        }
+    };
+}
+
+impl_real!(f32, Vec3, "f32");
+impl_real!(f64, DVec3, "f64");

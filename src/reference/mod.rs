@@ -1,0 +1,40 @@
+//! The scalar reference renderer: plain Rust, generic over f32 and f64, mirroring the GLSL kernel
+//! function for function (same names, same order of operations) so a difference between the two
+//! can be traced to one function.
+
+pub mod scene_data;
+pub mod scene_hit;
+pub mod shading;
+pub mod shapes;
+pub mod trace;
+
+use crate::image_out::Frame;
+use crate::real::{Real, Vector};
+use rayon::prelude::*;
+pub use scene_data::SceneData;
+
+/// Renders every pixel (rows in parallel on the current rayon pool).
+pub fn render<R: Real>(scene: &SceneData<R>) -> Frame {
+    let (w, h) = (scene.width, scene.height);
+    let rows: Vec<(Vec<[f32; 4]>, Vec<u32>)> = (0..h)
+        .into_par_iter()
+        .map(|y| {
+            let mut colors = Vec::with_capacity(w as usize);
+            let mut objects = Vec::with_capacity(w as usize);
+            for x in 0..w {
+                let ray = trace::camera_ray(scene.eye, scene.forward, scene.right, scene.up, x, y, w, h);
+                let (c, obj) = trace::trace_ray(scene, ray);
+                let c = c.to_dvec3();
+                colors.push([c.x as f32, c.y as f32, c.z as f32, 1.0]);
+                objects.push(obj);
+            }
+            (colors, objects)
+        })
+        .collect();
+    let mut frame = Frame { width: w, height: h, color: Vec::new(), object: Vec::new() };
+    for (c, o) in rows {
+        frame.color.extend(c);
+        frame.object.extend(o);
+    }
+    frame
+}

@@ -1,0 +1,160 @@
+//! The scene flattened for rendering, in precision R: one list per primitive kind (meshes
+//! expanded into triangles that remember their mesh's object index), materials, lights, camera.
+//! The GPU upload (src/gpu/upload.rs) is built from `SceneData<f32>`, so both backends read the
+//! very same numbers.
+
+use crate::real::{Real, Vector};
+use crate::scene::{MaterialKind, ReflectType, Scene, Shape, Special, TirMode, TriangleTest};
+
+#[derive(Debug, Clone, Copy)]
+pub struct Material<R: Real> {
+    pub kind: MaterialKind,
+    pub color: R::V,
+    pub specular: R::V,
+    pub shininess: f32,
+    pub reflect_type: ReflectType,
+    pub reflectivity: R,
+    pub refraction_ratio: R,
+    pub special: Special,
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct Light<R: Real> {
+    pub pos: R::V,
+    pub color: R::V,
+    pub intensity: R,
+    pub attenuate: R,
+}
+
+/// A primitive with the object it belongs to (its index in the file's `objects`) and its material.
+#[derive(Debug, Clone, Copy)]
+pub struct Prim<G> {
+    pub geom: G,
+    pub object: u32,
+    pub material: u32,
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct Plane<R: Real> {
+    pub normal: R::V,
+    pub dist: R,
+}
+#[derive(Debug, Clone, Copy)]
+pub struct Sphere<R: Real> {
+    pub center: R::V,
+    pub radius: R,
+}
+#[derive(Debug, Clone, Copy)]
+pub struct Triangle<R: Real> {
+    pub v0: R::V,
+    pub v1: R::V,
+    pub v2: R::V,
+}
+#[derive(Debug, Clone, Copy)]
+pub struct Aabb<R: Real> {
+    pub min: R::V,
+    pub max: R::V,
+}
+/// A cylinder (bottom, top) or a cone (base as `bottom`, apex as `top`).
+#[derive(Debug, Clone, Copy)]
+pub struct Capped<R: Real> {
+    pub bottom: R::V,
+    pub top: R::V,
+    pub radius: R,
+}
+
+#[derive(Debug, Clone)]
+pub struct SceneData<R: Real> {
+    pub width: u32,
+    pub height: u32,
+    pub eye: R::V,
+    pub forward: R::V,
+    pub right: R::V,
+    pub up: R::V,
+    pub eps: R,
+    pub max_depth: u32,
+    pub triangle: TriangleTest,
+    pub tir: TirMode,
+    pub materials: Vec<Material<R>>,
+    pub lights: Vec<Light<R>>,
+    pub planes: Vec<Prim<Plane<R>>>,
+    pub spheres: Vec<Prim<Sphere<R>>>,
+    pub triangles: Vec<Prim<Triangle<R>>>,
+    pub boxes: Vec<Prim<Aabb<R>>>,
+    pub cylinders: Vec<Prim<Capped<R>>>,
+    pub cones: Vec<Prim<Capped<R>>>,
+}
+
+impl<R: Real> SceneData<R> {
+    /// Flattens `scene` for a width x height image (the scene's own settings give the rest).
+    pub fn new(scene: &Scene, width: u32, height: u32) -> Self {
+        let v = |d: glam::DVec3| R::V::from_dvec3(d);
+        let r = R::from_f64;
+        let cam = scene.camera.basis(width, height);
+        let s = &scene.settings;
+        let mut data = SceneData {
+            width,
+            height,
+            eye: v(cam.eye),
+            forward: v(cam.forward),
+            right: v(cam.right),
+            up: v(cam.up),
+            eps: r(s.eps),
+            max_depth: s.max_depth,
+            triangle: s.triangle,
+            tir: s.tir,
+            materials: vec![],
+            lights: scene
+                .lights
+                .iter()
+                .map(|l| Light { pos: v(l.pos), color: v(l.color), intensity: r(l.intensity), attenuate: r(l.attenuate) })
+                .collect(),
+            planes: vec![],
+            spheres: vec![],
+            triangles: vec![],
+            boxes: vec![],
+            cylinders: vec![],
+            cones: vec![],
+        };
+        for (index, obj) in scene.objects.iter().enumerate() {
+            let m = &obj.material;
+            let material = data.materials.len() as u32;
+            data.materials.push(Material {
+                kind: m.kind,
+                color: v(m.color),
+                specular: v(m.specular),
+                shininess: m.shininess as f32,
+                reflect_type: m.reflect_type,
+                reflectivity: r(m.reflectivity),
+                refraction_ratio: r(m.refraction_ratio),
+                special: m.special,
+            });
+            let object = index as u32;
+            let tri = |t: &[glam::DVec3; 3]| Prim { geom: Triangle { v0: v(t[0]), v1: v(t[1]), v2: v(t[2]) }, object, material };
+            match &obj.shape {
+                Shape::Plane { normal, dist } => {
+                    data.planes.push(Prim { geom: Plane { normal: v(*normal), dist: r(*dist) }, object, material })
+                }
+                Shape::Sphere { center, radius } => {
+                    data.spheres.push(Prim { geom: Sphere { center: v(*center), radius: r(*radius) }, object, material })
+                }
+                Shape::Triangle(t) => data.triangles.push(tri(t)),
+                Shape::Mesh { triangles, .. } => data.triangles.extend(triangles.iter().map(tri)),
+                Shape::Box { min, max } => {
+                    data.boxes.push(Prim { geom: Aabb { min: v(*min), max: v(*max) }, object, material })
+                }
+                Shape::Cylinder { bottom, top, radius } => data.cylinders.push(Prim {
+                    geom: Capped { bottom: v(*bottom), top: v(*top), radius: r(*radius) },
+                    object,
+                    material,
+                }),
+                Shape::Cone { base, apex, radius } => data.cones.push(Prim {
+                    geom: Capped { bottom: v(*base), top: v(*apex), radius: r(*radius) },
+                    object,
+                    material,
+                }),
+            }
+        }
+        data
+    }
+}

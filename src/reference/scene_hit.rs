@@ -1,0 +1,71 @@
+//! Closest hit over the whole scene, mirroring glsl/scene_hit.glsl.
+
+use super::scene_data::SceneData;
+use super::shapes::*;
+use crate::real::{Real, Vector};
+use crate::scene::TriangleTest;
+
+/// The object index of "no hit" (NO_OBJECT in the kernel).
+pub const NO_OBJECT: u32 = u32::MAX;
+
+#[derive(Debug, Clone, Copy)]
+pub struct Hit<R: Real> {
+    pub t: R,
+    /// Geometric outward normal, not yet turned towards the ray.
+    pub normal: R::V,
+    pub object: u32,
+    pub material: u32,
+}
+
+pub fn no_hit<R: Real>(t_max: R) -> Hit<R> {
+    Hit { t: t_max, normal: R::V::splat(R::ZERO), object: NO_OBJECT, material: 0 }
+}
+
+/// Keep the nearer hit; an exact tie goes to the object earlier in the file.
+pub fn consider_hit<R: Real>(best: &mut Hit<R>, t: R, normal: R::V, object: u32, material: u32) {
+    let nearer = t < best.t;
+    let tie_earlier = t == best.t && best.object != NO_OBJECT && object < best.object;
+    if nearer || tie_earlier {
+        *best = Hit { t, normal, object, material };
+    }
+}
+
+pub fn intersect_scene<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_max: R) -> Hit<R> {
+    let mut best = no_hit(t_max);
+    for p in &scene.planes {
+        if let Some((t, n)) = intersect_plane(ray, p.geom.normal, p.geom.dist, t_min) {
+            consider_hit(&mut best, t, n, p.object, p.material);
+        }
+    }
+    for s in &scene.spheres {
+        if let Some((t, n)) = intersect_sphere(ray, s.geom.center, s.geom.radius, t_min) {
+            consider_hit(&mut best, t, n, s.object, s.material);
+        }
+    }
+    for tri in &scene.triangles {
+        let g = &tri.geom;
+        let hit = match scene.triangle {
+            TriangleTest::Geometric => intersect_triangle_geometric(ray, g.v0, g.v1, g.v2, t_min),
+            TriangleTest::Algebraic => intersect_triangle_algebraic(ray, g.v0, g.v1, g.v2, t_min),
+        };
+        if let Some((t, n)) = hit {
+            consider_hit(&mut best, t, n, tri.object, tri.material);
+        }
+    }
+    for b in &scene.boxes {
+        if let Some((t, n)) = intersect_box(ray, b.geom.min, b.geom.max, t_min) {
+            consider_hit(&mut best, t, n, b.object, b.material);
+        }
+    }
+    for c in &scene.cylinders {
+        if let Some((t, n)) = intersect_cylinder(ray, c.geom.bottom, c.geom.top, c.geom.radius, t_min) {
+            consider_hit(&mut best, t, n, c.object, c.material);
+        }
+    }
+    for c in &scene.cones {
+        if let Some((t, n)) = intersect_cone(ray, c.geom.bottom, c.geom.top, c.geom.radius, t_min) {
+            consider_hit(&mut best, t, n, c.object, c.material);
+        }
+    }
+    best
+}

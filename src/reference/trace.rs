@@ -1,0 +1,58 @@
+//! Camera rays and the Whitted bounce loop, mirroring glsl/trace.glsl.
+
+use super::scene_data::SceneData;
+use super::scene_hit::{intersect_scene, NO_OBJECT};
+use super::shading::{reflect_dir, refract_dir, shade_local};
+use super::shapes::Ray;
+use crate::real::{Real, Vector};
+use crate::scene::{ReflectType, TirMode};
+
+/// Pixel centre (px, py) through the camera basis; `right` and `up` carry fov and aspect.
+#[allow(clippy::too_many_arguments)]
+pub fn camera_ray<R: Real>(eye: R::V, forward: R::V, right: R::V, up: R::V, px: u32, py: u32, width: u32, height: u32) -> Ray<R> {
+    let u = (R::from_u32(px) + R::HALF) / R::from_u32(width) * R::TWO - R::ONE;
+    let v = R::ONE - (R::from_u32(py) + R::HALF) / R::from_u32(height) * R::TWO;
+    Ray { origin: eye, dir: (forward + right * u + up * v).normalize() }
+}
+
+/// Up to max_depth segments; returns the colour and the primary ray's object (NO_OBJECT if none).
+pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>) -> (R::V, u32) {
+    let eps = scene.eps;
+    let mut color = R::V::splat(R::ZERO);
+    let mut weight = R::ONE;
+    let mut primary_object = NO_OBJECT;
+    for depth in 0..scene.max_depth {
+        let hit = intersect_scene(scene, &ray, eps, R::INF);
+        if depth == 0 {
+            primary_object = hit.object;
+        }
+        if hit.object == NO_OBJECT {
+            break;
+        }
+        let p = ray.origin + ray.dir * hit.t;
+        let mut n = hit.normal;
+        // A normal that had to be turned towards the ray means the ray was inside.
+        let inside = n.dot(ray.dir) > R::ZERO;
+        if inside {
+            n = -n;
+        }
+        let m = &scene.materials[hit.material as usize];
+        color += shade_local(scene, m, p, n, -ray.dir, eps) * weight;
+        if m.reflect_type == ReflectType::None || m.reflectivity < eps {
+            break;
+        }
+        let next = if m.reflect_type == ReflectType::Mirror {
+            reflect_dir::<R>(ray.dir, n)
+        } else {
+            let eta = if inside { R::ONE / m.refraction_ratio } else { m.refraction_ratio };
+            match refract_dir(ray.dir, n, eta) {
+                Some(d) => d,
+                None if scene.tir == TirMode::Black => break,
+                None => reflect_dir::<R>(ray.dir, n),
+            }
+        };
+        weight *= m.reflectivity;
+        ray = Ray { origin: p, dir: next };
+    }
+    (color, primary_object)
+}

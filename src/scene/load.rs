@@ -1,0 +1,351 @@
+//! Reads a COS 426 scene file (scene-format.md §1, both the 2018 and 2023 spellings) and its
+//! `vkray` block (§3) into a `Scene`. Syntax errors carry line and column; wrong types and
+//! impossible values carry the JSON path; unknown keys warn with the nearest known key.
+
+use super::error::SceneError;
+use super::json::{Node, Reader};
+use super::model::*;
+use super::obj::load_mesh;
+use glam::DVec3;
+use serde_json::Value;
+use std::path::Path;
+
+const TOP_KEYS: &[&str] = &["lights", "objects", "cameraAngle", "camera", "vkray"];
+const LIGHT_KEYS: &[&str] = &["pos", "color", "intensity", "attenuate"];
+const MATERIAL_KEYS: &[&str] =
+    &["type", "color", "shininess", "specular", "reflectType", "reflectivity", "refractionRatio", "special"];
+const VKRAY_KEYS: &[&str] = &[
+    "width", "height", "camera", "maxDepth", "eps", "triangle", "totalInternalReflection", "checkerSize",
+    "softShadows", "animation",
+];
+
+/// Largest accepted image side; beyond it the output buffers stop fitting one allocation.
+pub const MAX_SIDE: u64 = 16384;
+
+pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { file: path.to_path_buf(), source })?;
+    parse_scene(&text, path)
+}
+
+/// Parses scene text; `path` names the file in messages and anchors relative OBJ paths.
+pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
+    let value: Value = serde_json::from_str(text).map_err(|e| SceneError::Syntax {
+        file: path.to_path_buf(),
+        line: e.line(),
+        column: e.column(),
+        message: strip_position(&e.to_string()),
+    })?;
+    let mut r = Reader { file: path.to_path_buf(), warnings: vec![] };
+    let root = Node { value: &value, path: String::new() };
+    let top = r.object(&root, TOP_KEYS)?;
+
+    let settings_node = r.field(&root, top, "vkray");
+    let (settings, look_at) = match &settings_node {
+        Some(n) => read_settings(&mut r, n)?,
+        None => (Settings::default(), None),
+    };
+    let camera = match look_at {
+        Some(c) => c,
+        None => {
+            let angle = match r.field_any(&root, top, &["cameraAngle", "camera"])? {
+                Some(n) => r.vec3(&n)?,
+                None => DVec3::ZERO,
+            };
+            CameraSpec::Fixed { angle }
+        }
+    };
+
+    let lights_node = r.required(&root, top, "lights")?;
+    let mut lights = vec![];
+    for n in r.array(&lights_node)? {
+        lights.push(read_light(&mut r, &n)?);
+    }
+    let objects_node = r.required(&root, top, "objects")?;
+    let mut objects = vec![];
+    for n in r.array(&objects_node)? {
+        objects.push(read_object(&mut r, &n, path)?);
+    }
+    Ok(Scene { path: path.to_path_buf(), lights, objects, camera, settings, warnings: r.warnings })
+}
+
+/// serde_json appends " at line L column C"; the error already carries both.
+fn strip_position(msg: &str) -> String {
+    match msg.rfind(" at line ") {
+        Some(i) => msg[..i].to_string(),
+        None => msg.to_string(),
+    }
+}
+
+fn read_light(r: &mut Reader, n: &Node) -> Result<Light, SceneError> {
+    let m = r.object(n, LIGHT_KEYS)?;
+    let color = r.vec3(&r.required(n, m, "color")?)?;
+    if color.min_element() < 0.0 {
+        return Err(r.error(&format!("{}.color", n.path), "components must be >= 0"));
+    }
+    Ok(Light {
+        pos: r.vec3(&r.required(n, m, "pos")?)?,
+        color,
+        intensity: r.non_negative(&r.required(n, m, "intensity")?)?,
+        // The light model divides by attenuate·distance, so zero would mean infinite light.
+        attenuate: r.positive(&r.required(n, m, "attenuate")?)?,
+    })
+}
+
+fn read_material(r: &mut Reader, n: &Node) -> Result<Material, SceneError> {
+    let m = r.object(n, MATERIAL_KEYS)?;
+    let mut mat = Material::default();
+    if let Some(v) = r.field(n, m, "type") {
+        mat.kind = r.choice(
+            &v,
+            &[
+                ("LAMBERT_MATERIAL", MaterialKind::Lambert),
+                ("LAMBERTMATERIAL", MaterialKind::Lambert),
+                ("PHONG_MATERIAL", MaterialKind::Phong),
+                ("PHONGMATERIAL", MaterialKind::Phong),
+                ("BASIC_MATERIAL", MaterialKind::Basic),
+                ("BASICMATERIAL", MaterialKind::Basic),
+            ],
+        )?;
+    }
+    if let Some(v) = r.field(n, m, "color") {
+        mat.color = colour(r, &v)?;
+    }
+    if let Some(v) = r.field(n, m, "specular") {
+        mat.specular = colour(r, &v)?;
+    }
+    if let Some(v) = r.field(n, m, "shininess") {
+        mat.shininess = r.non_negative(&v)?;
+    }
+    if let Some(v) = r.field(n, m, "reflectType") {
+        mat.reflect_type = r.choice(
+            &v,
+            &[
+                ("NONE_REFLECT", ReflectType::None),
+                ("NONEREFLECT", ReflectType::None),
+                ("MIRROR_REFLECT", ReflectType::Mirror),
+                ("MIRRORREFLECT", ReflectType::Mirror),
+                ("GLASS_REFLECT", ReflectType::Glass),
+                ("GLASSREFLECT", ReflectType::Glass),
+            ],
+        )?;
+    }
+    if let Some(v) = r.field(n, m, "reflectivity") {
+        mat.reflectivity = r.non_negative(&v)?;
+    }
+    if let Some(v) = r.field(n, m, "refractionRatio") {
+        mat.refraction_ratio = r.positive(&v)?;
+    }
+    if let Some(v) = r.field(n, m, "special") {
+        mat.special = r.choice(
+            &v,
+            &[
+                ("NONE", Special::None),
+                ("CHECKERBOARD", Special::Checkerboard),
+                ("MY_SPECIAL", Special::Perlin),
+                ("MYSPECIAL", Special::Perlin),
+            ],
+        )?;
+    }
+    Ok(mat)
+}
+
+fn colour(r: &Reader, n: &Node) -> Result<DVec3, SceneError> {
+    let c = r.vec3(n)?;
+    if c.min_element() < 0.0 {
+        return Err(r.error(&n.path, format!("components must be >= 0, got {c}")));
+    }
+    Ok(c)
+}
+
+fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, SceneError> {
+    let pre = n.value.as_object().ok_or_else(|| r.error(&n.path, "expected an object"))?;
+    let ty_node = r.required(n, pre, "type")?;
+    let kinds = ["plane", "sphere", "triangle", "box", "cylinder", "cone", "mesh"];
+    let ty = r.choice(&ty_node, &kinds.map(|k| (k, k)))?;
+    let shape_keys: &[&str] = match ty {
+        "plane" => &["normal", "dist"],
+        "sphere" => &["center", "radius", "bounce"],
+        "triangle" => &["t1", "t2", "t3"],
+        "box" => &["minCorner", "maxCorner"],
+        "cylinder" | "cone" => &["bottomCenter", "topCenter", "radius"],
+        _ => &["objFile", "objfile", "scale", "offset"],
+    };
+    let known: Vec<&str> = ["type", "material"].iter().chain(shape_keys).copied().collect();
+    let m = r.object(n, &known)?;
+    let material = match r.field(n, m, "material") {
+        Some(mn) => read_material(r, &mn)?,
+        None => Material::default(),
+    };
+    let req_vec = |r: &Reader, key: &str| -> Result<DVec3, SceneError> { r.vec3(&r.required(n, m, key)?) };
+    let shape = match ty {
+        "plane" => {
+            let normal = r.nonzero_vec3(&r.required(n, m, "normal")?)?;
+            let dist = r.number(&r.required(n, m, "dist")?)?;
+            let len = normal.length();
+            Shape::Plane { normal: normal / len, dist: dist / len }
+        }
+        "sphere" => Shape::Sphere { center: req_vec(r, "center")?, radius: r.positive(&r.required(n, m, "radius")?)? },
+        "triangle" => Shape::Triangle([req_vec(r, "t1")?, req_vec(r, "t2")?, req_vec(r, "t3")?]),
+        "box" => {
+            let min = req_vec(r, "minCorner")?;
+            let max = req_vec(r, "maxCorner")?;
+            if min.cmpgt(max).any() {
+                return Err(r.error(&n.path, format!("minCorner {min} exceeds maxCorner {max} on some axis")));
+            }
+            Shape::Box { min, max }
+        }
+        "cylinder" | "cone" => {
+            let bottom = req_vec(r, "bottomCenter")?;
+            let top = req_vec(r, "topCenter")?;
+            let radius = r.positive(&r.required(n, m, "radius")?)?;
+            if bottom == top {
+                return Err(r.error(&n.path, "bottomCenter and topCenter coincide: the axis has no length"));
+            }
+            if ty == "cylinder" {
+                Shape::Cylinder { bottom, top, radius }
+            } else {
+                Shape::Cone { base: bottom, apex: top, radius }
+            }
+        }
+        _ => {
+            let file = r
+                .field_any(n, m, &["objFile", "objfile"])?
+                .ok_or_else(|| r.error(&n.path, "missing required key `objFile`"))?;
+            let scale = match r.field(n, m, "scale") {
+                Some(s) => {
+                    let x = r.number(&s)?;
+                    if x == 0.0 {
+                        return Err(r.error(&s.path, "must not be 0"));
+                    }
+                    x
+                }
+                None => 1.0,
+            };
+            let offset = match r.field(n, m, "offset") {
+                Some(o) => r.vec3(&o)?,
+                None => DVec3::ZERO,
+            };
+            let rel = r.string(&file)?;
+            let (triangles, source) = load_mesh(scene_path, rel, scale, offset).map_err(|e| r.error(&file.path, e))?;
+            Shape::Mesh { triangles, source }
+        }
+    };
+    let bounce = match r.field(n, m, "bounce") {
+        None => Bounce::Scene,
+        Some(b) if b.value == &Value::Bool(false) => Bounce::Off,
+        Some(b) if b.value == &Value::Bool(true) => Bounce::Scene,
+        Some(b) => {
+            let bm = r.object(&b, &["k1", "k2"])?;
+            Bounce::Custom {
+                k1: r.number(&r.required(&b, bm, "k1")?)?,
+                k2: r.positive(&r.required(&b, bm, "k2")?)?,
+            }
+        }
+    };
+    Ok(Object { shape, material, bounce })
+}
+
+fn read_settings(r: &mut Reader, n: &Node) -> Result<(Settings, Option<CameraSpec>), SceneError> {
+    let m = r.object(n, VKRAY_KEYS)?;
+    let mut s = Settings::default();
+    if let Some(v) = r.field(n, m, "width") {
+        s.width = r.integer(&v, 1, MAX_SIDE)?;
+    }
+    if let Some(v) = r.field(n, m, "height") {
+        s.height = r.integer(&v, 1, MAX_SIDE)?;
+    }
+    if let Some(v) = r.field(n, m, "maxDepth") {
+        s.max_depth = r.integer(&v, 1, 1000)?;
+    }
+    if let Some(v) = r.field(n, m, "eps") {
+        s.eps = r.positive(&v)?;
+    }
+    if let Some(v) = r.field(n, m, "triangle") {
+        s.triangle = r.choice(&v, &[("algebraic", Some(TriangleTest::Algebraic)), ("geometric", Some(TriangleTest::Geometric)), ("watertight", None)])?
+            .ok_or_else(|| r.error(&v.path, "\"watertight\" is not implemented yet; use \"algebraic\" or \"geometric\""))?;
+    }
+    if let Some(v) = r.field(n, m, "totalInternalReflection") {
+        s.tir = r.choice(&v, &[("black", TirMode::Black), ("reflect", TirMode::Reflect)])?;
+    }
+    if let Some(v) = r.field(n, m, "checkerSize") {
+        s.checker_size = r.positive(&v)?;
+    }
+    if let Some(v) = r.field(n, m, "softShadows") {
+        let sm = r.object(&v, &["samples", "radius", "pattern"])?;
+        let mut soft = SoftShadows { samples: 5, radius: 1.0, pattern: ShadowPattern::Jittered };
+        if let Some(x) = r.field(&v, sm, "samples") {
+            soft.samples = r.integer(&x, 1, 64)?;
+        }
+        if let Some(x) = r.field(&v, sm, "radius") {
+            soft.radius = r.non_negative(&x)?;
+        }
+        if let Some(x) = r.field(&v, sm, "pattern") {
+            soft.pattern = r.choice(
+                &x,
+                &[
+                    ("grid", ShadowPattern::Grid),
+                    ("jittered", ShadowPattern::Jittered),
+                    ("sphereAngles", ShadowPattern::SphereAngles),
+                    ("sphereSolidAngle", ShadowPattern::SphereSolidAngle),
+                ],
+            )?;
+        }
+        s.soft_shadows = Some(soft);
+    }
+    if let Some(v) = r.field(n, m, "animation") {
+        let am = r.object(&v, &["k1", "k2", "frames", "fps"])?;
+        let mut a = Animation { k1: 10.0, k2: 30.0, frames: 60, fps: 30.0 };
+        if let Some(x) = r.field(&v, am, "k1") {
+            a.k1 = r.number(&x)?;
+        }
+        if let Some(x) = r.field(&v, am, "k2") {
+            a.k2 = r.positive(&x)?;
+        }
+        if let Some(x) = r.field(&v, am, "frames") {
+            a.frames = r.integer(&x, 1, 1_000_000)?;
+        }
+        if let Some(x) = r.field(&v, am, "fps") {
+            a.fps = r.positive(&x)?;
+        }
+        s.animation = Some(a);
+    }
+    let camera = match r.field(n, m, "camera") {
+        Some(c) => Some(read_look_at(r, &c)?),
+        None => None,
+    };
+    Ok((s, camera))
+}
+
+fn read_look_at(r: &mut Reader, n: &Node) -> Result<CameraSpec, SceneError> {
+    let m = r.object(n, &["position", "lookAt", "up", "fovY"])?;
+    let position = match r.field(n, m, "position") {
+        Some(v) => r.vec3(&v)?,
+        None => DVec3::new(0.0, 0.0, -25.0),
+    };
+    let look_at = match r.field(n, m, "lookAt") {
+        Some(v) => r.vec3(&v)?,
+        None => DVec3::ZERO,
+    };
+    let up = match r.field(n, m, "up") {
+        Some(v) => r.nonzero_vec3(&v)?,
+        None => DVec3::Y,
+    };
+    let fov_y_deg = match r.field(n, m, "fovY") {
+        Some(v) => {
+            let f = r.number(&v)?;
+            if !(f > 0.0 && f < 180.0) {
+                return Err(r.error(&v.path, format!("must be in (0, 180) degrees, got {f}")));
+            }
+            f
+        }
+        None => 77.3196,
+    };
+    let forward = look_at - position;
+    if forward.length_squared() == 0.0 {
+        return Err(r.error(&n.path, "position and lookAt coincide"));
+    }
+    if up.cross(forward).length_squared() <= 1e-24 * up.length_squared() * forward.length_squared() {
+        return Err(r.error(&n.path, "up is parallel to the viewing direction"));
+    }
+    Ok(CameraSpec::LookAt { position, look_at, up, fov_y_deg })
+}

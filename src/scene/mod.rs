@@ -1,0 +1,14 @@
+//! Scene description: the model, its loader and the camera.
+
+pub mod camera;
+pub mod error;
+mod json;
+pub mod load;
+pub mod model;
+mod obj;
+mod suggest;
+
+pub use camera::CameraBasis;
+pub use error::SceneError;
+pub use load::{load_scene, parse_scene};
+pub use model::*;

@@ -1,0 +1,175 @@
+//! The loaded scene, in f64 and in the terms of scene-format.md. Everything downstream (the
+//! reference's `SceneData`, the GPU upload) is derived from this one description.
+
+use glam::DVec3;
+use std::path::PathBuf;
+
+#[derive(Debug, Clone)]
+pub struct Scene {
+    pub path: PathBuf,
+    pub lights: Vec<Light>,
+    pub objects: Vec<Object>,
+    pub camera: CameraSpec,
+    pub settings: Settings,
+    /// Unknown keys and other non-fatal findings, already phrased for the user.
+    pub warnings: Vec<String>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Light {
+    pub pos: DVec3,
+    pub color: DVec3,
+    pub intensity: f64,
+    pub attenuate: f64,
+}
+
+#[derive(Debug, Clone)]
+pub struct Object {
+    pub shape: Shape,
+    pub material: Material,
+    /// Per-object override of the scene's bounce animation (spheres only).
+    pub bounce: Bounce,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// Points x with normal·x = dist; `normal` is stored unit length (dist scaled to match).
+    Plane { normal: DVec3, dist: f64 },
+    Sphere { center: DVec3, radius: f64 },
+    Triangle([DVec3; 3]),
+    Box { min: DVec3, max: DVec3 },
+    Cylinder { bottom: DVec3, top: DVec3, radius: f64 },
+    /// `apex` is the file's `topCenter`, `base` its `bottomCenter`.
+    Cone { base: DVec3, apex: DVec3, radius: f64 },
+    /// Triangles already scaled and offset; `source` is the OBJ file that was read.
+    Mesh { triangles: Vec<[DVec3; 3]>, source: PathBuf },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MaterialKind {
+    Basic,
+    Lambert,
+    Phong,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReflectType {
+    None,
+    Mirror,
+    Glass,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Special {
+    None,
+    Checkerboard,
+    Perlin,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Material {
+    pub kind: MaterialKind,
+    pub color: DVec3,
+    pub shininess: f64,
+    pub specular: DVec3,
+    pub reflect_type: ReflectType,
+    pub reflectivity: f64,
+    pub refraction_ratio: f64,
+    pub special: Special,
+}
+
+impl Default for Material {
+    /// The defaults of scene-format.md §1, over which a scene's material is merged.
+    fn default() -> Self {
+        Material {
+            kind: MaterialKind::Lambert,
+            color: DVec3::splat(0.5),
+            shininess: 10000.0,
+            specular: DVec3::ZERO,
+            reflect_type: ReflectType::None,
+            reflectivity: 0.0,
+            refraction_ratio: 0.8,
+            special: Special::None,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bounce {
+    /// Follow the scene's `vkray.animation`.
+    Scene,
+    Off,
+    Custom { k1: f64, k2: f64 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CameraSpec {
+    /// The assignment's eye at (0, 0, -25), rotated by M = Rx(πx)·Ry(πy)·Rz(πz).
+    Fixed { angle: DVec3 },
+    LookAt { position: DVec3, look_at: DVec3, up: DVec3, fov_y_deg: f64 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TriangleTest {
+    Algebraic,
+    Geometric,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TirMode {
+    Black,
+    Reflect,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShadowPattern {
+    Grid,
+    Jittered,
+    SphereAngles,
+    SphereSolidAngle,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SoftShadows {
+    pub samples: u32,
+    pub radius: f64,
+    pub pattern: ShadowPattern,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Animation {
+    pub k1: f64,
+    pub k2: f64,
+    pub frames: u32,
+    pub fps: f64,
+}
+
+/// The `vkray` block, with the defaults of scene-format.md §3.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    pub width: u32,
+    pub height: u32,
+    pub max_depth: u32,
+    pub eps: f64,
+    pub triangle: TriangleTest,
+    pub tir: TirMode,
+    pub checker_size: f64,
+    pub soft_shadows: Option<SoftShadows>,
+    pub animation: Option<Animation>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            width: 800,
+            height: 600,
+            max_depth: 8,
+            eps: 1e-3,
+            triangle: TriangleTest::Algebraic,
+            tir: TirMode::Black,
+            checker_size: 8.0,
+            soft_shadows: None,
+            animation: None,
+        }
+    }
+}
