@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 
 use glslang::{
     include::{IncludeHandler, IncludeResult, IncludeType},
-    Compiler, CompilerOptions, ShaderInput,
-    ShaderSource, ShaderStage, SpirvVersion, Target, VulkanVersion,
+    Compiler, CompilerOptions, ShaderInput, ShaderSource, ShaderStage, SpirvVersion, Target,
+    VulkanVersion,
 };
 use naga::{AddressSpace, ArraySize, TypeInner};
 
@@ -40,11 +40,17 @@ struct Includer {
 impl IncludeHandler for Includer {
     fn include(&mut self, _: IncludeType, name: &str, _: &str, _: usize) -> Option<IncludeResult> {
         if name == "codes.glsl" {
-            return Some(IncludeResult { name: "codes.glsl (generated from src/layout.rs)".into(), data: codes_glsl() });
+            return Some(IncludeResult {
+                name: "codes.glsl (generated from src/layout.rs)".into(),
+                data: codes_glsl(),
+            });
         }
         let path = self.dir.join(name);
         let data = std::fs::read_to_string(&path).ok()?;
-        Some(IncludeResult { name: path.display().to_string(), data })
+        Some(IncludeResult {
+            name: path.display().to_string(),
+            data,
+        })
     }
 }
 
@@ -74,7 +80,9 @@ fn compile(dir: &Path, kernel: &Kernel) -> Vec<u32> {
         },
         ..Default::default()
     };
-    let mut includer = Includer { dir: dir.to_path_buf() };
+    let mut includer = Includer {
+        dir: dir.to_path_buf(),
+    };
     let input = ShaderInput::new(
         &source,
         ShaderStage::Compute,
@@ -126,9 +134,16 @@ fn check_struct(kernel: &str, module: &naga::Module, ty: naga::Handle<naga::Type
     let rust = layout::STRUCT_LAYOUTS
         .iter()
         .find(|l| l.glsl == name)
-        .unwrap_or_else(|| fail(format!("{kernel}: GLSL struct {name} has no Rust twin in src/layout.rs")));
+        .unwrap_or_else(|| {
+            fail(format!(
+                "{kernel}: GLSL struct {name} has no Rust twin in src/layout.rs"
+            ))
+        });
     if *span as usize != rust.size {
-        fail(format!("{kernel}: struct {name} is {span} bytes in std430 but {} is {} bytes", rust.rust, rust.size));
+        fail(format!(
+            "{kernel}: struct {name} is {span} bytes in std430 but {} is {} bytes",
+            rust.rust, rust.size
+        ));
     }
     let mut rust_fields: HashMap<&str, usize> = rust.members.iter().copied().collect();
     for m in members {
@@ -139,19 +154,31 @@ fn check_struct(kernel: &str, module: &naga::Module, ty: naga::Handle<naga::Type
                 "{kernel}: {name}.{mname} is at offset {} in GLSL but {off} in {}",
                 m.offset, rust.rust
             )),
-            None => fail(format!("{kernel}: {name}.{mname} is missing from {}", rust.rust)),
+            None => fail(format!(
+                "{kernel}: {name}.{mname} is missing from {}",
+                rust.rust
+            )),
         }
     }
     if let Some((f, _)) = rust_fields.iter().find(|(f, _)| !f.starts_with("_pad")) {
-        fail(format!("{kernel}: {}.{f} does not exist in GLSL struct {name}", rust.rust));
+        fail(format!(
+            "{kernel}: {}.{f} does not exist in GLSL struct {name}",
+            rust.rust
+        ));
     }
 }
 
 fn check_reflection(kernel: &str, module: &naga::Module) {
-    let ep = module.entry_points.first().unwrap_or_else(|| fail(format!("{kernel}: no entry point")));
+    let ep = module
+        .entry_points
+        .first()
+        .unwrap_or_else(|| fail(format!("{kernel}: no entry point")));
     let (wx, wy) = layout::WORKGROUP;
     if ep.workgroup_size != [wx, wy, 1] {
-        fail(format!("{kernel}: workgroup size {:?} but src/layout.rs says {wx}x{wy}", ep.workgroup_size));
+        fail(format!(
+            "{kernel}: workgroup size {:?} but src/layout.rs says {wx}x{wy}",
+            ep.workgroup_size
+        ));
     }
     let mut seen = vec![];
     let mut push_seen = false;
@@ -161,21 +188,41 @@ fn check_reflection(kernel: &str, module: &naga::Module) {
             push_seen = true;
             continue;
         }
-        let Some(binding) = &var.binding else { continue };
+        let Some(binding) = &var.binding else {
+            continue;
+        };
         if binding.group != 0 {
-            fail(format!("{kernel}: binding in set {} (only set 0 is used)", binding.group));
+            fail(format!(
+                "{kernel}: binding in set {} (only set 0 is used)",
+                binding.group
+            ));
         }
         let expected = layout::RENDER_BINDINGS
             .iter()
             .find(|(b, _)| *b == binding.binding)
             .map(|(_, k)| k)
-            .unwrap_or_else(|| fail(format!("{kernel}: binding {} is not in RENDER_BINDINGS", binding.binding)));
+            .unwrap_or_else(|| {
+                fail(format!(
+                    "{kernel}: binding {} is not in RENDER_BINDINGS",
+                    binding.binding
+                ))
+            });
         let TypeInner::Struct { members, .. } = &module.types[var.ty].inner else {
-            fail(format!("{kernel}: binding {} is not a buffer block", binding.binding));
+            fail(format!(
+                "{kernel}: binding {} is not a buffer block",
+                binding.binding
+            ));
         };
         let inner = members[0].ty;
         match (&module.types[inner].inner, expected) {
-            (TypeInner::Array { base, size: ArraySize::Dynamic, stride }, layout::BindingKind::Array(elem, size)) => {
+            (
+                TypeInner::Array {
+                    base,
+                    size: ArraySize::Dynamic,
+                    stride,
+                },
+                layout::BindingKind::Array(elem, size),
+            ) => {
                 let got = type_name(module, *base);
                 if got != *elem || *stride as usize != *size {
                     fail(format!(
@@ -188,11 +235,17 @@ fn check_reflection(kernel: &str, module: &naga::Module) {
             (TypeInner::Struct { .. }, layout::BindingKind::Single(elem)) => {
                 let got = type_name(module, inner);
                 if got != *elem {
-                    fail(format!("{kernel}: binding {} holds {got}, Rust expects {elem}", binding.binding));
+                    fail(format!(
+                        "{kernel}: binding {} holds {got}, Rust expects {elem}",
+                        binding.binding
+                    ));
                 }
                 check_struct(kernel, module, inner);
             }
-            (other, _) => fail(format!("{kernel}: binding {} holds {other:?}, Rust expects {expected:?}", binding.binding)),
+            (other, _) => fail(format!(
+                "{kernel}: binding {} holds {other:?}, Rust expects {expected:?}",
+                binding.binding
+            )),
         }
         seen.push(binding.binding);
     }
@@ -201,14 +254,21 @@ fn check_reflection(kernel: &str, module: &naga::Module) {
     }
     for (b, _) in layout::RENDER_BINDINGS {
         if !seen.contains(b) {
-            fail(format!("{kernel}: binding {b} of RENDER_BINDINGS is not used by the kernel"));
+            fail(format!(
+                "{kernel}: binding {b} of RENDER_BINDINGS is not used by the kernel"
+            ));
         }
     }
     for (_, o) in module.overrides.iter() {
         let id = o.id.map(u32::from);
         let name = o.name.clone().unwrap_or_default();
-        if !layout::SPEC_CONSTANTS.iter().any(|(i, n)| Some(*i) == id && *n == name) {
-            fail(format!("{kernel}: specialisation constant {name} (id {id:?}) is not in SPEC_CONSTANTS"));
+        if !layout::SPEC_CONSTANTS
+            .iter()
+            .any(|(i, n)| Some(*i) == id && *n == name)
+        {
+            fail(format!(
+                "{kernel}: specialisation constant {name} (id {id:?}) is not in SPEC_CONSTANTS"
+            ));
         }
     }
 }

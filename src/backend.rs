@@ -45,7 +45,10 @@ pub fn render_cpu(scene: &Scene, precision: Precision, threads: Option<usize>) -
         Precision::F64 => reference::render(&SceneData::<f64>::new(scene, w, h)),
     };
     Ok(match threads {
-        Some(n) => rayon::ThreadPoolBuilder::new().num_threads(n).build()?.install(run),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()?
+            .install(run),
         None => run(),
     })
 }
@@ -56,10 +59,20 @@ pub fn render_with_context(ctx: &Arc<Context>, scene: &Scene, frame: u32) -> Res
 }
 
 pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
-    let cpu_name = |p: Precision| format!("cpu reference ({}, {} threads)", if p == Precision::F32 { "f32" } else { "f64" }, opts.threads.unwrap_or_else(rayon::current_num_threads));
+    let cpu_name = |p: Precision| {
+        format!(
+            "cpu reference ({}, {} threads)",
+            if p == Precision::F32 { "f32" } else { "f64" },
+            opts.threads.unwrap_or_else(rayon::current_num_threads)
+        )
+    };
     if opts.backend == BackendChoice::Cpu {
         let frame = render_cpu(scene, opts.precision, opts.threads)?;
-        return Ok(Rendered { frame, device: cpu_name(opts.precision), fallback: None });
+        return Ok(Rendered {
+            frame,
+            device: cpu_name(opts.precision),
+            fallback: None,
+        });
     }
     if opts.precision == Precision::F64 {
         bail!("--precision f64 is not available on the GPU backend yet; use --backend cpu");
@@ -67,11 +80,19 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
     match Context::new(&opts.gpu) {
         Ok(ctx) => {
             let frame = render_with_context(&ctx, scene, opts.frame)?;
-            Ok(Rendered { frame, device: format!("{} (gpu f32)", ctx.info.name), fallback: None })
+            Ok(Rendered {
+                frame,
+                device: format!("{} (gpu f32)", ctx.info.name),
+                fallback: None,
+            })
         }
         Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<NoDevice>().is_some() => {
             let frame = render_cpu(scene, Precision::F32, opts.threads)?;
-            Ok(Rendered { frame, device: cpu_name(Precision::F32), fallback: Some(e.to_string()) })
+            Ok(Rendered {
+                frame,
+                device: cpu_name(Precision::F32),
+                fallback: Some(e.to_string()),
+            })
         }
         Err(e) => Err(e),
     }

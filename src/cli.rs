@@ -11,7 +11,11 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 #[derive(Parser)]
-#[command(name = "vkray", version, about = "Whitted-style ray tracer for COS 426 scenes: Vulkan compute kernel with a scalar Rust reference")]
+#[command(
+    name = "vkray",
+    version,
+    about = "Whitted-style ray tracer for COS 426 scenes: Vulkan compute kernel with a scalar Rust reference"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -72,7 +76,18 @@ pub fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Info => info(),
-        Command::Render { scene, output, width, height, backend, precision, frame, threads, device, triangle } => {
+        Command::Render {
+            scene,
+            output,
+            width,
+            height,
+            backend,
+            precision,
+            frame,
+            threads,
+            device,
+            triangle,
+        } => {
             let mut s = load_scene(&scene)?;
             for w in &s.warnings {
                 eprintln!("vkray: warning: {w}");
@@ -80,7 +95,10 @@ fn run(cli: Cli) -> Result<()> {
             let max = crate::scene::load::MAX_SIDE as u32;
             for (name, v) in [("--width", width), ("--height", height)] {
                 if let Some(v) = v {
-                    anyhow::ensure!((1..=max).contains(&v), "{name} must be in 1..={max}, got {v}");
+                    anyhow::ensure!(
+                        (1..=max).contains(&v),
+                        "{name} must be in 1..={max}, got {v}"
+                    );
                 }
             }
             if threads == Some(0) {
@@ -94,7 +112,16 @@ fn run(cli: Cli) -> Result<()> {
                     TriangleFlag::Geometric => TriangleTest::Geometric,
                 };
             }
-            let opts = RenderOptions { backend, precision, frame, threads, gpu: ContextOptions { validation: false, device } };
+            let opts = RenderOptions {
+                backend,
+                precision,
+                frame,
+                threads,
+                gpu: ContextOptions {
+                    device,
+                    ..Default::default()
+                },
+            };
             let start = Instant::now();
             let rendered = backend::render(&s, &opts)?;
             let elapsed = start.elapsed();
@@ -102,7 +129,8 @@ fn run(cli: Cli) -> Result<()> {
                 eprintln!("vkray: {why}");
                 eprintln!("vkray: falling back to the CPU backend");
             }
-            write_png_atomic(&rendered.frame.to_rgba8(), &output).with_context(|| format!("writing {}", output.display()))?;
+            write_png_atomic(&rendered.frame.to_rgba8(), &output)
+                .with_context(|| format!("writing {}", output.display()))?;
             println!(
                 "{}: {}x{} on {} in {:.3} s -> {}",
                 scene.display(),
@@ -123,7 +151,10 @@ fn info() -> Result<()> {
         println!("no Vulkan devices (install mesa-vulkan-drivers for lavapipe)");
     }
     for d in devices {
-        println!("{}: {} ({:?}), Vulkan {}, driver {}", d.index, d.name, d.kind, d.api, d.driver);
+        println!(
+            "{}: {} ({:?}), Vulkan {}, driver {}",
+            d.index, d.name, d.kind, d.api, d.driver
+        );
         println!(
             "   shaderFloat64 {}, subgroup {}, maxStorageBufferRange {} MiB, push constants {} B, workgroup invocations {}, workgroup count {:?}, host-visible device-local memory {}",
             d.float64,

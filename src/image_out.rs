@@ -26,7 +26,8 @@ impl Frame {
         for c in &self.color {
             bytes.extend([quantize(c[0]), quantize(c[1]), quantize(c[2]), 255]);
         }
-        image::RgbaImage::from_raw(self.width, self.height, bytes).expect("frame size matches its pixels")
+        image::RgbaImage::from_raw(self.width, self.height, bytes)
+            .expect("frame size matches its pixels")
     }
 }
 
@@ -44,11 +45,20 @@ pub fn write_png_atomic(img: &image::RgbaImage, path: &Path) -> Result<()> {
     {
         let mut buf = std::io::BufWriter::new(tmp.as_file_mut());
         let encoder = image::codecs::png::PngEncoder::new(&mut buf);
-        image::ImageEncoder::write_image(encoder, img.as_raw(), img.width(), img.height(), image::ExtendedColorType::Rgba8)
-            .with_context(|| format!("cannot encode PNG for {}", path.display()))?;
-        buf.flush().with_context(|| format!("cannot write {}", path.display()))?;
+        image::ImageEncoder::write_image(
+            encoder,
+            img.as_raw(),
+            img.width(),
+            img.height(),
+            image::ExtendedColorType::Rgba8,
+        )
+        .with_context(|| format!("cannot encode PNG for {}", path.display()))?;
+        buf.flush()
+            .with_context(|| format!("cannot write {}", path.display()))?;
     }
     tmp.as_file().sync_all().ok();
-    tmp.persist(path).map_err(|e| e.error).with_context(|| format!("cannot write {}", path.display()))?;
+    tmp.persist(path)
+        .map_err(|e| e.error)
+        .with_context(|| format!("cannot write {}", path.display()))?;
     Ok(())
 }

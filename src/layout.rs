@@ -92,14 +92,35 @@ pub enum BindingKind {
 /// The descriptor set 0 bindings of the render kernel, in binding order.
 pub const RENDER_BINDINGS: &[(u32, BindingKind)] = &[
     (0, BindingKind::Single("Globals")),
-    (1, BindingKind::Array("Material", std::mem::size_of::<GpuMaterial>())),
-    (2, BindingKind::Array("Light", std::mem::size_of::<GpuLight>())),
-    (3, BindingKind::Array("Plane", std::mem::size_of::<GpuPlane>())),
-    (4, BindingKind::Array("Sphere", std::mem::size_of::<GpuSphere>())),
-    (5, BindingKind::Array("Triangle", std::mem::size_of::<GpuTriangle>())),
+    (
+        1,
+        BindingKind::Array("Material", std::mem::size_of::<GpuMaterial>()),
+    ),
+    (
+        2,
+        BindingKind::Array("Light", std::mem::size_of::<GpuLight>()),
+    ),
+    (
+        3,
+        BindingKind::Array("Plane", std::mem::size_of::<GpuPlane>()),
+    ),
+    (
+        4,
+        BindingKind::Array("Sphere", std::mem::size_of::<GpuSphere>()),
+    ),
+    (
+        5,
+        BindingKind::Array("Triangle", std::mem::size_of::<GpuTriangle>()),
+    ),
     (6, BindingKind::Array("Box", std::mem::size_of::<GpuBox>())),
-    (7, BindingKind::Array("Capped", std::mem::size_of::<GpuCapped>())),
-    (8, BindingKind::Array("Capped", std::mem::size_of::<GpuCapped>())),
+    (
+        7,
+        BindingKind::Array("Capped", std::mem::size_of::<GpuCapped>()),
+    ),
+    (
+        8,
+        BindingKind::Array("Capped", std::mem::size_of::<GpuCapped>()),
+    ),
     // Output: linear RGBA per pixel, then the primary object index per pixel (debug output).
     (9, BindingKind::Array("vec4", 16)),
     (10, BindingKind::Array("uint", 4)),

@@ -25,7 +25,10 @@ pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>, frame: u32) -> Res
     let color_bytes = pixels * 16;
     for (i, bytes) in data.iter().enumerate() {
         if bytes.len() as u64 > limit {
-            bail!("scene buffer {i} is {} bytes, over this device's maxStorageBufferRange of {limit}", bytes.len());
+            bail!(
+                "scene buffer {i} is {} bytes, over this device's maxStorageBufferRange of {limit}",
+                bytes.len()
+            );
         }
     }
     if color_bytes > limit {
@@ -37,11 +40,21 @@ pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>, frame: u32) -> Res
     let mut inputs = vec![];
     let mut staging = vec![];
     for bytes in data.drain(..) {
-        let mut buf = Buffer::new(ctx, bytes.len() as u64, storage | vk::BufferUsageFlags::TRANSFER_DST, false)?;
+        let mut buf = Buffer::new(
+            ctx,
+            bytes.len() as u64,
+            storage | vk::BufferUsageFlags::TRANSFER_DST,
+            false,
+        )?;
         if buf.is_mapped() {
             buf.write(&bytes);
         } else {
-            let mut st = Buffer::new(ctx, bytes.len() as u64, vk::BufferUsageFlags::TRANSFER_SRC, true)?;
+            let mut st = Buffer::new(
+                ctx,
+                bytes.len() as u64,
+                vk::BufferUsageFlags::TRANSFER_SRC,
+                true,
+            )?;
             st.write(&bytes);
             staging.push((st, buf.buffer, bytes.len() as u64));
         }
@@ -54,10 +67,14 @@ pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>, frame: u32) -> Res
         None
     } else {
         let dst = vk::BufferUsageFlags::TRANSFER_DST;
-        Some((Buffer::new(ctx, color_bytes, dst, true)?, Buffer::new(ctx, pixels * 4, dst, true)?))
+        Some((
+            Buffer::new(ctx, color_bytes, dst, true)?,
+            Buffer::new(ctx, pixels * 4, dst, true)?,
+        ))
     };
 
-    let spirv = ash::util::read_spv(&mut std::io::Cursor::new(RENDER_SPV)).context("embedded SPIR-V")?;
+    let spirv =
+        ash::util::read_spv(&mut std::io::Cursor::new(RENDER_SPV)).context("embedded SPIR-V")?;
     let pipeline = ComputePipeline::new(
         ctx,
         &spirv,
@@ -74,43 +91,115 @@ pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>, frame: u32) -> Res
         .command_pool(ctx.command_pool)
         .level(vk::CommandBufferLevel::PRIMARY)
         .command_buffer_count(1);
-    let cmd = unsafe { device.allocate_command_buffers(&cmd_info) }.context("vkAllocateCommandBuffers")?[0];
+    let cmd = unsafe { device.allocate_command_buffers(&cmd_info) }
+        .context("vkAllocateCommandBuffers")?[0];
     let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) };
     let result = (|| -> Result<()> {
         let fence = fence.context("vkCreateFence")?;
         unsafe {
             device
-                .begin_command_buffer(cmd, &vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT))
+                .begin_command_buffer(
+                    cmd,
+                    &vk::CommandBufferBeginInfo::default()
+                        .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
+                )
                 .context("vkBeginCommandBuffer")?;
             for (st, dst, size) in &staging {
-                device.cmd_copy_buffer(cmd, st.buffer, *dst, &[vk::BufferCopy::default().size(*size)]);
+                device.cmd_copy_buffer(
+                    cmd,
+                    st.buffer,
+                    *dst,
+                    &[vk::BufferCopy::default().size(*size)],
+                );
             }
             if !staging.is_empty() {
-                barrier(device, cmd, vk::AccessFlags::TRANSFER_WRITE, vk::AccessFlags::SHADER_READ, vk::PipelineStageFlags::TRANSFER, vk::PipelineStageFlags::COMPUTE_SHADER);
+                barrier(
+                    device,
+                    cmd,
+                    vk::AccessFlags::TRANSFER_WRITE,
+                    vk::AccessFlags::SHADER_READ,
+                    vk::PipelineStageFlags::TRANSFER,
+                    vk::PipelineStageFlags::COMPUTE_SHADER,
+                );
             }
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.pipeline);
-            device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.layout, 0, &[pipeline.set], &[]);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                pipeline.layout,
+                0,
+                &[pipeline.set],
+                &[],
+            );
             let mut row = 0;
             while row < h {
                 let rows = BAND_ROWS.min(h - row);
-                let push = GpuPush { frame, width: w, height: h, row_offset: row };
-                device.cmd_push_constants(cmd, pipeline.layout, vk::ShaderStageFlags::COMPUTE, 0, bytemuck::bytes_of(&push));
+                let push = GpuPush {
+                    frame,
+                    width: w,
+                    height: h,
+                    row_offset: row,
+                };
+                device.cmd_push_constants(
+                    cmd,
+                    pipeline.layout,
+                    vk::ShaderStageFlags::COMPUTE,
+                    0,
+                    bytemuck::bytes_of(&push),
+                );
                 device.cmd_dispatch(cmd, w.div_ceil(WORKGROUP.0), rows.div_ceil(WORKGROUP.1), 1);
                 row += rows;
             }
             if let Some((rc, ro)) = &readback {
-                barrier(device, cmd, vk::AccessFlags::SHADER_WRITE, vk::AccessFlags::TRANSFER_READ, vk::PipelineStageFlags::COMPUTE_SHADER, vk::PipelineStageFlags::TRANSFER);
-                device.cmd_copy_buffer(cmd, out_color.buffer, rc.buffer, &[vk::BufferCopy::default().size(color_bytes)]);
-                device.cmd_copy_buffer(cmd, out_object.buffer, ro.buffer, &[vk::BufferCopy::default().size(pixels * 4)]);
-                barrier(device, cmd, vk::AccessFlags::TRANSFER_WRITE, vk::AccessFlags::HOST_READ, vk::PipelineStageFlags::TRANSFER, vk::PipelineStageFlags::HOST);
+                barrier(
+                    device,
+                    cmd,
+                    vk::AccessFlags::SHADER_WRITE,
+                    vk::AccessFlags::TRANSFER_READ,
+                    vk::PipelineStageFlags::COMPUTE_SHADER,
+                    vk::PipelineStageFlags::TRANSFER,
+                );
+                device.cmd_copy_buffer(
+                    cmd,
+                    out_color.buffer,
+                    rc.buffer,
+                    &[vk::BufferCopy::default().size(color_bytes)],
+                );
+                device.cmd_copy_buffer(
+                    cmd,
+                    out_object.buffer,
+                    ro.buffer,
+                    &[vk::BufferCopy::default().size(pixels * 4)],
+                );
+                barrier(
+                    device,
+                    cmd,
+                    vk::AccessFlags::TRANSFER_WRITE,
+                    vk::AccessFlags::HOST_READ,
+                    vk::PipelineStageFlags::TRANSFER,
+                    vk::PipelineStageFlags::HOST,
+                );
             } else {
-                barrier(device, cmd, vk::AccessFlags::SHADER_WRITE, vk::AccessFlags::HOST_READ, vk::PipelineStageFlags::COMPUTE_SHADER, vk::PipelineStageFlags::HOST);
+                barrier(
+                    device,
+                    cmd,
+                    vk::AccessFlags::SHADER_WRITE,
+                    vk::AccessFlags::HOST_READ,
+                    vk::PipelineStageFlags::COMPUTE_SHADER,
+                    vk::PipelineStageFlags::HOST,
+                );
             }
-            device.end_command_buffer(cmd).context("vkEndCommandBuffer")?;
+            device
+                .end_command_buffer(cmd)
+                .context("vkEndCommandBuffer")?;
             let cmds = [cmd];
             let submit = vk::SubmitInfo::default().command_buffers(&cmds);
-            device.queue_submit(ctx.queue, &[submit], fence).context("vkQueueSubmit")?;
-            device.wait_for_fences(&[fence], true, u64::MAX).context("vkWaitForFences")?;
+            device
+                .queue_submit(ctx.queue, &[submit], fence)
+                .context("vkQueueSubmit")?;
+            device
+                .wait_for_fences(&[fence], true, u64::MAX)
+                .context("vkWaitForFences")?;
         }
         Ok(())
     })();
@@ -124,7 +213,10 @@ pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>, frame: u32) -> Res
 
     let (colors, objects) = match &readback {
         Some((rc, ro)) => (rc.read(color_bytes as usize), ro.read(pixels as usize * 4)),
-        None => (out_color.read(color_bytes as usize), out_object.read(pixels as usize * 4)),
+        None => (
+            out_color.read(color_bytes as usize),
+            out_object.read(pixels as usize * 4),
+        ),
     };
     let errors = ctx.validation_errors();
     if errors > 0 {
@@ -146,6 +238,18 @@ fn barrier(
     src_stage: vk::PipelineStageFlags,
     dst_stage: vk::PipelineStageFlags,
 ) {
-    let mb = [vk::MemoryBarrier::default().src_access_mask(src).dst_access_mask(dst)];
-    unsafe { device.cmd_pipeline_barrier(cmd, src_stage, dst_stage, vk::DependencyFlags::empty(), &mb, &[], &[]) };
+    let mb = [vk::MemoryBarrier::default()
+        .src_access_mask(src)
+        .dst_access_mask(dst)];
+    unsafe {
+        device.cmd_pipeline_barrier(
+            cmd,
+            src_stage,
+            dst_stage,
+            vk::DependencyFlags::empty(),
+            &mb,
+            &[],
+            &[],
+        )
+    };
 }

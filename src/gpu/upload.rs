@@ -10,7 +10,11 @@ fn a(v: Vec3) -> [f32; 3] {
 }
 
 fn code(name: &str) -> u32 {
-    CODES.iter().find(|(n, _)| *n == name).map(|(_, v)| *v).expect("code defined in layout.rs")
+    CODES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, v)| *v)
+        .expect("code defined in layout.rs")
 }
 
 /// The bytes of bindings 0..=8, in binding order.
@@ -61,17 +65,34 @@ pub fn scene_buffers(s: &SceneData<f32>) -> Vec<Vec<u8>> {
     let lights: Vec<GpuLight> = s
         .lights
         .iter()
-        .map(|l| GpuLight { pos: a(l.pos), intensity: l.intensity, color: a(l.color), attenuate: l.attenuate })
+        .map(|l| GpuLight {
+            pos: a(l.pos),
+            intensity: l.intensity,
+            color: a(l.color),
+            attenuate: l.attenuate,
+        })
         .collect();
     let planes: Vec<GpuPlane> = s
         .planes
         .iter()
-        .map(|p| GpuPlane { normal: a(p.geom.normal), dist: p.geom.dist, material: p.material, object: p.object, ..Default::default() })
+        .map(|p| GpuPlane {
+            normal: a(p.geom.normal),
+            dist: p.geom.dist,
+            material: p.material,
+            object: p.object,
+            ..Default::default()
+        })
         .collect();
     let spheres: Vec<GpuSphere> = s
         .spheres
         .iter()
-        .map(|p| GpuSphere { center: a(p.geom.center), radius: p.geom.radius, material: p.material, object: p.object, ..Default::default() })
+        .map(|p| GpuSphere {
+            center: a(p.geom.center),
+            radius: p.geom.radius,
+            material: p.material,
+            object: p.object,
+            ..Default::default()
+        })
         .collect();
     let triangles: Vec<GpuTriangle> = s
         .triangles
@@ -88,9 +109,17 @@ pub fn scene_buffers(s: &SceneData<f32>) -> Vec<Vec<u8>> {
     let boxes: Vec<GpuBox> = s
         .boxes
         .iter()
-        .map(|p| GpuBox { min_corner: a(p.geom.min), material: p.material, max_corner: a(p.geom.max), object: p.object })
+        .map(|p| GpuBox {
+            min_corner: a(p.geom.min),
+            material: p.material,
+            max_corner: a(p.geom.max),
+            object: p.object,
+        })
         .collect();
-    let capped = |list: &Vec<crate::reference::scene_data::Prim<crate::reference::scene_data::Capped<f32>>>| -> Vec<GpuCapped> {
+    let capped = |list: &Vec<
+        crate::reference::scene_data::Prim<crate::reference::scene_data::Capped<f32>>,
+    >|
+     -> Vec<GpuCapped> {
         list.iter()
             .map(|p| GpuCapped {
                 bottom: a(p.geom.bottom),

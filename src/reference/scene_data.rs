@@ -107,7 +107,12 @@ impl<R: Real> SceneData<R> {
             lights: scene
                 .lights
                 .iter()
-                .map(|l| Light { pos: v(l.pos), color: v(l.color), intensity: r(l.intensity), attenuate: r(l.attenuate) })
+                .map(|l| Light {
+                    pos: v(l.pos),
+                    color: v(l.color),
+                    intensity: r(l.intensity),
+                    attenuate: r(l.attenuate),
+                })
                 .collect(),
             planes: vec![],
             spheres: vec![],
@@ -130,26 +135,61 @@ impl<R: Real> SceneData<R> {
                 special: m.special,
             });
             let object = index as u32;
-            let tri = |t: &[glam::DVec3; 3]| Prim { geom: Triangle { v0: v(t[0]), v1: v(t[1]), v2: v(t[2]) }, object, material };
+            let tri = |t: &[glam::DVec3; 3]| Prim {
+                geom: Triangle {
+                    v0: v(t[0]),
+                    v1: v(t[1]),
+                    v2: v(t[2]),
+                },
+                object,
+                material,
+            };
             match &obj.shape {
-                Shape::Plane { normal, dist } => {
-                    data.planes.push(Prim { geom: Plane { normal: v(*normal), dist: r(*dist) }, object, material })
-                }
-                Shape::Sphere { center, radius } => {
-                    data.spheres.push(Prim { geom: Sphere { center: v(*center), radius: r(*radius) }, object, material })
-                }
+                Shape::Plane { normal, dist } => data.planes.push(Prim {
+                    geom: Plane {
+                        normal: v(*normal),
+                        dist: r(*dist),
+                    },
+                    object,
+                    material,
+                }),
+                Shape::Sphere { center, radius } => data.spheres.push(Prim {
+                    geom: Sphere {
+                        center: v(*center),
+                        radius: r(*radius),
+                    },
+                    object,
+                    material,
+                }),
                 Shape::Triangle(t) => data.triangles.push(tri(t)),
                 Shape::Mesh { triangles, .. } => data.triangles.extend(triangles.iter().map(tri)),
-                Shape::Box { min, max } => {
-                    data.boxes.push(Prim { geom: Aabb { min: v(*min), max: v(*max) }, object, material })
-                }
-                Shape::Cylinder { bottom, top, radius } => data.cylinders.push(Prim {
-                    geom: Capped { bottom: v(*bottom), top: v(*top), radius: r(*radius) },
+                Shape::Box { min, max } => data.boxes.push(Prim {
+                    geom: Aabb {
+                        min: v(*min),
+                        max: v(*max),
+                    },
+                    object,
+                    material,
+                }),
+                Shape::Cylinder {
+                    bottom,
+                    top,
+                    radius,
+                } => data.cylinders.push(Prim {
+                    geom: Capped {
+                        bottom: v(*bottom),
+                        top: v(*top),
+                        radius: r(*radius),
+                    },
                     object,
                     material,
                 }),
                 Shape::Cone { base, apex, radius } => data.cones.push(Prim {
-                    geom: Capped { bottom: v(*base), top: v(*apex), radius: r(*radius) },
+                    geom: Capped {
+                        bottom: v(*base),
+                        top: v(*apex),
+                        radius: r(*radius),
+                    },
                     object,
                     material,
                 }),

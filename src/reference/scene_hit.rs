@@ -18,7 +18,12 @@ pub struct Hit<R: Real> {
 }
 
 pub fn no_hit<R: Real>(t_max: R) -> Hit<R> {
-    Hit { t: t_max, normal: R::V::splat(R::ZERO), object: NO_OBJECT, material: 0 }
+    Hit {
+        t: t_max,
+        normal: R::V::splat(R::ZERO),
+        object: NO_OBJECT,
+        material: 0,
+    }
 }
 
 /// Keep the nearer hit; an exact tie goes to the object earlier in the file.
@@ -26,7 +31,12 @@ pub fn consider_hit<R: Real>(best: &mut Hit<R>, t: R, normal: R::V, object: u32,
     let nearer = t < best.t;
     let tie_earlier = t == best.t && best.object != NO_OBJECT && object < best.object;
     if nearer || tie_earlier {
-        *best = Hit { t, normal, object, material };
+        *best = Hit {
+            t,
+            normal,
+            object,
+            material,
+        };
     }
 }
 
@@ -58,7 +68,9 @@ pub fn intersect_scene<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_
         }
     }
     for c in &scene.cylinders {
-        if let Some((t, n)) = intersect_cylinder(ray, c.geom.bottom, c.geom.top, c.geom.radius, t_min) {
+        if let Some((t, n)) =
+            intersect_cylinder(ray, c.geom.bottom, c.geom.top, c.geom.radius, t_min)
+        {
             consider_hit(&mut best, t, n, c.object, c.material);
         }
     }

@@ -60,14 +60,25 @@ pub fn light_contribution<R: Real>(
         let r = reflect_dir::<R>(-l, n);
         let rv = r.dot(view).max(R::ZERO);
         // pow has no double overload in GLSL: the highlight is evaluated in f32 on both sides.
-        let highlight = if (rv.to_f64() as f32) > 0.0 { rv.pow_f32(m.shininess) } else { R::ZERO };
+        let highlight = if (rv.to_f64() as f32) > 0.0 {
+            rv.pow_f32(m.shininess)
+        } else {
+            R::ZERO
+        };
         c += m.specular * highlight * radiance;
     }
     c
 }
 
 /// Sum over all lights; mirror and glass surfaces only get the specular term.
-pub fn shade_local<R: Real>(scene: &SceneData<R>, m: &Material<R>, p: R::V, n: R::V, view: R::V, eps: R) -> R::V {
+pub fn shade_local<R: Real>(
+    scene: &SceneData<R>,
+    m: &Material<R>,
+    p: R::V,
+    n: R::V,
+    view: R::V,
+    eps: R,
+) -> R::V {
     let base_color = material_color(m, p);
     let phong_only = m.reflect_type != ReflectType::None;
     let mut color = R::V::splat(R::ZERO);
@@ -79,7 +90,8 @@ pub fn shade_local<R: Real>(scene: &SceneData<R>, m: &Material<R>, p: R::V, n: R
         if visibility == R::ZERO {
             continue;
         }
-        color += light_contribution(m, light, base_color, n, l, dist, view, phong_only) * visibility;
+        color +=
+            light_contribution(m, light, base_color, n, l, dist, view, phong_only) * visibility;
     }
     color
 }

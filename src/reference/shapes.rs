@@ -1,5 +1,7 @@
 //! Ray-primitive intersectors, mirroring glsl/shapes.glsl function for function and operation for
 //! operation. Each returns the nearest valid hit with t > t_min as (t, outward geometric normal).
+//! `!(t > t_min)` is deliberate where it appears: it rejects NaN, as the GLSL does.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::real::{Real, Vector};
 
@@ -9,7 +11,12 @@ pub struct Ray<R: Real> {
     pub dir: R::V,
 }
 
-pub fn intersect_plane<R: Real>(ray: &Ray<R>, plane_normal: R::V, dist: R, t_min: R) -> Option<(R, R::V)> {
+pub fn intersect_plane<R: Real>(
+    ray: &Ray<R>,
+    plane_normal: R::V,
+    dist: R,
+    t_min: R,
+) -> Option<(R, R::V)> {
     let denom = plane_normal.dot(ray.dir);
     if denom == R::ZERO {
         return None;
@@ -18,7 +25,12 @@ pub fn intersect_plane<R: Real>(ray: &Ray<R>, plane_normal: R::V, dist: R, t_min
     (t > t_min).then_some((t, plane_normal))
 }
 
-pub fn intersect_sphere<R: Real>(ray: &Ray<R>, center: R::V, radius: R, t_min: R) -> Option<(R, R::V)> {
+pub fn intersect_sphere<R: Real>(
+    ray: &Ray<R>,
+    center: R::V,
+    radius: R,
+    t_min: R,
+) -> Option<(R, R::V)> {
     let f = ray.origin - center;
     let a = ray.dir.dot(ray.dir);
     let b = f.dot(ray.dir);
@@ -41,7 +53,13 @@ pub fn intersect_sphere<R: Real>(ray: &Ray<R>, center: R::V, radius: R, t_min: R
 }
 
 /// Möller–Trumbore: t, u, v by Cramer's rule.
-pub fn intersect_triangle_algebraic<R: Real>(ray: &Ray<R>, v0: R::V, v1: R::V, v2: R::V, t_min: R) -> Option<(R, R::V)> {
+pub fn intersect_triangle_algebraic<R: Real>(
+    ray: &Ray<R>,
+    v0: R::V,
+    v1: R::V,
+    v2: R::V,
+    t_min: R,
+) -> Option<(R, R::V)> {
     let e1 = v1 - v0;
     let e2 = v2 - v0;
     let normal = e1.cross(e2).normalize();
@@ -66,7 +84,13 @@ pub fn intersect_triangle_algebraic<R: Real>(ray: &Ray<R>, v0: R::V, v1: R::V, v
 }
 
 /// Plane first, then the inside test by the signs of the three signed areas.
-pub fn intersect_triangle_geometric<R: Real>(ray: &Ray<R>, v0: R::V, v1: R::V, v2: R::V, t_min: R) -> Option<(R, R::V)> {
+pub fn intersect_triangle_geometric<R: Real>(
+    ray: &Ray<R>,
+    v0: R::V,
+    v1: R::V,
+    v2: R::V,
+    t_min: R,
+) -> Option<(R, R::V)> {
     let n = (v1 - v0).cross(v2 - v0);
     let normal = n.normalize();
     let denom = n.dot(ray.dir);
@@ -125,10 +149,24 @@ pub fn intersect_box<R: Real>(ray: &Ray<R>, lo: R::V, hi: R::V, t_min: R) -> Opt
     // Entering through the near face its normal opposes the ray; leaving, it follows the ray.
     let mut normal = R::V::splat(R::ZERO);
     let t = if t_near > t_min {
-        normal.set(near_axis, if ray.dir.get(near_axis) > R::ZERO { -R::ONE } else { R::ONE });
+        normal.set(
+            near_axis,
+            if ray.dir.get(near_axis) > R::ZERO {
+                -R::ONE
+            } else {
+                R::ONE
+            },
+        );
         t_near
     } else if t_far > t_min {
-        normal.set(far_axis, if ray.dir.get(far_axis) > R::ZERO { R::ONE } else { -R::ONE });
+        normal.set(
+            far_axis,
+            if ray.dir.get(far_axis) > R::ZERO {
+                R::ONE
+            } else {
+                -R::ONE
+            },
+        );
         t_far
     } else {
         return None;
@@ -137,7 +175,13 @@ pub fn intersect_box<R: Real>(ray: &Ray<R>, lo: R::V, hi: R::V, t_min: R) -> Opt
 }
 
 /// A disc (a cap) of the given centre, normal and radius.
-pub fn intersect_disc<R: Real>(ray: &Ray<R>, center: R::V, disc_normal: R::V, radius: R, t_min: R) -> Option<R> {
+pub fn intersect_disc<R: Real>(
+    ray: &Ray<R>,
+    center: R::V,
+    disc_normal: R::V,
+    radius: R,
+    t_min: R,
+) -> Option<R> {
     let denom = disc_normal.dot(ray.dir);
     if denom == R::ZERO {
         return None;
@@ -151,7 +195,13 @@ pub fn intersect_disc<R: Real>(ray: &Ray<R>, center: R::V, disc_normal: R::V, ra
 }
 
 /// Capped cylinder: the open side between the two cap planes, plus both caps.
-pub fn intersect_cylinder<R: Real>(ray: &Ray<R>, bottom: R::V, top: R::V, radius: R, t_min: R) -> Option<(R, R::V)> {
+pub fn intersect_cylinder<R: Real>(
+    ray: &Ray<R>,
+    bottom: R::V,
+    top: R::V,
+    radius: R,
+    t_min: R,
+) -> Option<(R, R::V)> {
     let mut best: Option<(R, R::V)> = None;
     let mut t = R::INF;
     let axis_v = top - bottom;
@@ -201,7 +251,13 @@ pub fn cone_normal<R: Real>(e: R::V, axis: R::V, cos_alpha: R) -> R::V {
 }
 
 /// Capped cone: the open side from apex to base (one nappe), plus the base cap.
-pub fn intersect_cone<R: Real>(ray: &Ray<R>, base: R::V, apex: R::V, radius: R, t_min: R) -> Option<(R, R::V)> {
+pub fn intersect_cone<R: Real>(
+    ray: &Ray<R>,
+    base: R::V,
+    apex: R::V,
+    radius: R,
+    t_min: R,
+) -> Option<(R, R::V)> {
     let mut best: Option<(R, R::V)> = None;
     let mut t = R::INF;
     let axis_v = base - apex;
@@ -242,3 +298,7 @@ pub fn intersect_cone<R: Real>(ray: &Ray<R>, base: R::V, apex: R::V, radius: R, 
     }
     best
 }
+
+#[cfg(test)]
+#[path = "shapes_tests.rs"]
+mod tests;

@@ -9,10 +9,22 @@ use crate::scene::{ReflectType, TirMode};
 
 /// Pixel centre (px, py) through the camera basis; `right` and `up` carry fov and aspect.
 #[allow(clippy::too_many_arguments)]
-pub fn camera_ray<R: Real>(eye: R::V, forward: R::V, right: R::V, up: R::V, px: u32, py: u32, width: u32, height: u32) -> Ray<R> {
+pub fn camera_ray<R: Real>(
+    eye: R::V,
+    forward: R::V,
+    right: R::V,
+    up: R::V,
+    px: u32,
+    py: u32,
+    width: u32,
+    height: u32,
+) -> Ray<R> {
     let u = (R::from_u32(px) + R::HALF) / R::from_u32(width) * R::TWO - R::ONE;
     let v = R::ONE - (R::from_u32(py) + R::HALF) / R::from_u32(height) * R::TWO;
-    Ray { origin: eye, dir: (forward + right * u + up * v).normalize() }
+    Ray {
+        origin: eye,
+        dir: (forward + right * u + up * v).normalize(),
+    }
 }
 
 /// Up to max_depth segments; returns the colour and the primary ray's object (NO_OBJECT if none).
@@ -44,7 +56,11 @@ pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>) -> (R::V, u32) 
         let next = if m.reflect_type == ReflectType::Mirror {
             reflect_dir::<R>(ray.dir, n)
         } else {
-            let eta = if inside { R::ONE / m.refraction_ratio } else { m.refraction_ratio };
+            let eta = if inside {
+                R::ONE / m.refraction_ratio
+            } else {
+                m.refraction_ratio
+            };
             match refract_dir(ray.dir, n, eta) {
                 Some(d) => d,
                 None if scene.tir == TirMode::Black => break,
@@ -52,7 +68,10 @@ pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>) -> (R::V, u32) 
             }
         };
         weight *= m.reflectivity;
-        ray = Ray { origin: p, dir: next };
+        ray = Ray {
+            origin: p,
+            dir: next,
+        };
     }
     (color, primary_object)
 }

@@ -12,18 +12,37 @@ use std::path::Path;
 
 const TOP_KEYS: &[&str] = &["lights", "objects", "cameraAngle", "camera", "vkray"];
 const LIGHT_KEYS: &[&str] = &["pos", "color", "intensity", "attenuate"];
-const MATERIAL_KEYS: &[&str] =
-    &["type", "color", "shininess", "specular", "reflectType", "reflectivity", "refractionRatio", "special"];
+const MATERIAL_KEYS: &[&str] = &[
+    "type",
+    "color",
+    "shininess",
+    "specular",
+    "reflectType",
+    "reflectivity",
+    "refractionRatio",
+    "special",
+];
 const VKRAY_KEYS: &[&str] = &[
-    "width", "height", "camera", "maxDepth", "eps", "triangle", "totalInternalReflection", "checkerSize",
-    "softShadows", "animation",
+    "width",
+    "height",
+    "camera",
+    "maxDepth",
+    "eps",
+    "triangle",
+    "totalInternalReflection",
+    "checkerSize",
+    "softShadows",
+    "animation",
 ];
 
 /// Largest accepted image side; beyond it the output buffers stop fitting one allocation.
 pub const MAX_SIDE: u64 = 16384;
 
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { file: path.to_path_buf(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+        file: path.to_path_buf(),
+        source,
+    })?;
     parse_scene(&text, path)
 }
 
@@ -35,8 +54,14 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
         column: e.column(),
         message: strip_position(&e.to_string()),
     })?;
-    let mut r = Reader { file: path.to_path_buf(), warnings: vec![] };
-    let root = Node { value: &value, path: String::new() };
+    let mut r = Reader {
+        file: path.to_path_buf(),
+        warnings: vec![],
+    };
+    let root = Node {
+        value: &value,
+        path: String::new(),
+    };
     let top = r.object(&root, TOP_KEYS)?;
 
     let settings_node = r.field(&root, top, "vkray");
@@ -65,7 +90,14 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     for n in r.array(&objects_node)? {
         objects.push(read_object(&mut r, &n, path)?);
     }
-    Ok(Scene { path: path.to_path_buf(), lights, objects, camera, settings, warnings: r.warnings })
+    Ok(Scene {
+        path: path.to_path_buf(),
+        lights,
+        objects,
+        camera,
+        settings,
+        warnings: r.warnings,
+    })
 }
 
 /// serde_json appends " at line L column C"; the error already carries both.
@@ -158,9 +190,14 @@ fn colour(r: &Reader, n: &Node) -> Result<DVec3, SceneError> {
 }
 
 fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, SceneError> {
-    let pre = n.value.as_object().ok_or_else(|| r.error(&n.path, "expected an object"))?;
+    let pre = n
+        .value
+        .as_object()
+        .ok_or_else(|| r.error(&n.path, "expected an object"))?;
     let ty_node = r.required(n, pre, "type")?;
-    let kinds = ["plane", "sphere", "triangle", "box", "cylinder", "cone", "mesh"];
+    let kinds = [
+        "plane", "sphere", "triangle", "box", "cylinder", "cone", "mesh",
+    ];
     let ty = r.choice(&ty_node, &kinds.map(|k| (k, k)))?;
     let shape_keys: &[&str] = match ty {
         "plane" => &["normal", "dist"],
@@ -170,27 +207,41 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
         "cylinder" | "cone" => &["bottomCenter", "topCenter", "radius"],
         _ => &["objFile", "objfile", "scale", "offset"],
     };
-    let known: Vec<&str> = ["type", "material"].iter().chain(shape_keys).copied().collect();
+    let known: Vec<&str> = ["type", "material"]
+        .iter()
+        .chain(shape_keys)
+        .copied()
+        .collect();
     let m = r.object(n, &known)?;
     let material = match r.field(n, m, "material") {
         Some(mn) => read_material(r, &mn)?,
         None => Material::default(),
     };
-    let req_vec = |r: &Reader, key: &str| -> Result<DVec3, SceneError> { r.vec3(&r.required(n, m, key)?) };
+    let req_vec =
+        |r: &Reader, key: &str| -> Result<DVec3, SceneError> { r.vec3(&r.required(n, m, key)?) };
     let shape = match ty {
         "plane" => {
             let normal = r.nonzero_vec3(&r.required(n, m, "normal")?)?;
             let dist = r.number(&r.required(n, m, "dist")?)?;
             let len = normal.length();
-            Shape::Plane { normal: normal / len, dist: dist / len }
+            Shape::Plane {
+                normal: normal / len,
+                dist: dist / len,
+            }
         }
-        "sphere" => Shape::Sphere { center: req_vec(r, "center")?, radius: r.positive(&r.required(n, m, "radius")?)? },
+        "sphere" => Shape::Sphere {
+            center: req_vec(r, "center")?,
+            radius: r.positive(&r.required(n, m, "radius")?)?,
+        },
         "triangle" => Shape::Triangle([req_vec(r, "t1")?, req_vec(r, "t2")?, req_vec(r, "t3")?]),
         "box" => {
             let min = req_vec(r, "minCorner")?;
             let max = req_vec(r, "maxCorner")?;
             if min.cmpgt(max).any() {
-                return Err(r.error(&n.path, format!("minCorner {min} exceeds maxCorner {max} on some axis")));
+                return Err(r.error(
+                    &n.path,
+                    format!("minCorner {min} exceeds maxCorner {max} on some axis"),
+                ));
             }
             Shape::Box { min, max }
         }
@@ -199,12 +250,23 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
             let top = req_vec(r, "topCenter")?;
             let radius = r.positive(&r.required(n, m, "radius")?)?;
             if bottom == top {
-                return Err(r.error(&n.path, "bottomCenter and topCenter coincide: the axis has no length"));
+                return Err(r.error(
+                    &n.path,
+                    "bottomCenter and topCenter coincide: the axis has no length",
+                ));
             }
             if ty == "cylinder" {
-                Shape::Cylinder { bottom, top, radius }
+                Shape::Cylinder {
+                    bottom,
+                    top,
+                    radius,
+                }
             } else {
-                Shape::Cone { base: bottom, apex: top, radius }
+                Shape::Cone {
+                    base: bottom,
+                    apex: top,
+                    radius,
+                }
             }
         }
         _ => {
@@ -226,7 +288,8 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
                 None => DVec3::ZERO,
             };
             let rel = r.string(&file)?;
-            let (triangles, source) = load_mesh(scene_path, rel, scale, offset).map_err(|e| r.error(&file.path, e))?;
+            let (triangles, source) =
+                load_mesh(scene_path, rel, scale, offset).map_err(|e| r.error(&file.path, e))?;
             Shape::Mesh { triangles, source }
         }
     };
@@ -242,7 +305,11 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
             }
         }
     };
-    Ok(Object { shape, material, bounce })
+    Ok(Object {
+        shape,
+        material,
+        bounce,
+    })
 }
 
 fn read_settings(r: &mut Reader, n: &Node) -> Result<(Settings, Option<CameraSpec>), SceneError> {
@@ -261,18 +328,38 @@ fn read_settings(r: &mut Reader, n: &Node) -> Result<(Settings, Option<CameraSpe
         s.eps = r.positive(&v)?;
     }
     if let Some(v) = r.field(n, m, "triangle") {
-        s.triangle = r.choice(&v, &[("algebraic", Some(TriangleTest::Algebraic)), ("geometric", Some(TriangleTest::Geometric)), ("watertight", None)])?
-            .ok_or_else(|| r.error(&v.path, "\"watertight\" is not implemented yet; use \"algebraic\" or \"geometric\""))?;
+        s.triangle = r
+            .choice(
+                &v,
+                &[
+                    ("algebraic", Some(TriangleTest::Algebraic)),
+                    ("geometric", Some(TriangleTest::Geometric)),
+                    ("watertight", None),
+                ],
+            )?
+            .ok_or_else(|| {
+                r.error(
+                    &v.path,
+                    "\"watertight\" is not implemented yet; use \"algebraic\" or \"geometric\"",
+                )
+            })?;
     }
     if let Some(v) = r.field(n, m, "totalInternalReflection") {
-        s.tir = r.choice(&v, &[("black", TirMode::Black), ("reflect", TirMode::Reflect)])?;
+        s.tir = r.choice(
+            &v,
+            &[("black", TirMode::Black), ("reflect", TirMode::Reflect)],
+        )?;
     }
     if let Some(v) = r.field(n, m, "checkerSize") {
         s.checker_size = r.positive(&v)?;
     }
     if let Some(v) = r.field(n, m, "softShadows") {
         let sm = r.object(&v, &["samples", "radius", "pattern"])?;
-        let mut soft = SoftShadows { samples: 5, radius: 1.0, pattern: ShadowPattern::Jittered };
+        let mut soft = SoftShadows {
+            samples: 5,
+            radius: 1.0,
+            pattern: ShadowPattern::Jittered,
+        };
         if let Some(x) = r.field(&v, sm, "samples") {
             soft.samples = r.integer(&x, 1, 64)?;
         }
@@ -294,7 +381,12 @@ fn read_settings(r: &mut Reader, n: &Node) -> Result<(Settings, Option<CameraSpe
     }
     if let Some(v) = r.field(n, m, "animation") {
         let am = r.object(&v, &["k1", "k2", "frames", "fps"])?;
-        let mut a = Animation { k1: 10.0, k2: 30.0, frames: 60, fps: 30.0 };
+        let mut a = Animation {
+            k1: 10.0,
+            k2: 30.0,
+            frames: 60,
+            fps: 30.0,
+        };
         if let Some(x) = r.field(&v, am, "k1") {
             a.k1 = r.number(&x)?;
         }
@@ -344,8 +436,14 @@ fn read_look_at(r: &mut Reader, n: &Node) -> Result<CameraSpec, SceneError> {
     if forward.length_squared() == 0.0 {
         return Err(r.error(&n.path, "position and lookAt coincide"));
     }
-    if up.cross(forward).length_squared() <= 1e-24 * up.length_squared() * forward.length_squared() {
+    if up.cross(forward).length_squared() <= 1e-24 * up.length_squared() * forward.length_squared()
+    {
         return Err(r.error(&n.path, "up is parallel to the viewing direction"));
     }
-    Ok(CameraSpec::LookAt { position, look_at, up, fov_y_deg })
+    Ok(CameraSpec::LookAt {
+        position,
+        look_at,
+        up,
+        fov_y_deg,
+    })
 }

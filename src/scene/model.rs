@@ -34,15 +34,35 @@ pub struct Object {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
     /// Points x with normal·x = dist; `normal` is stored unit length (dist scaled to match).
-    Plane { normal: DVec3, dist: f64 },
-    Sphere { center: DVec3, radius: f64 },
+    Plane {
+        normal: DVec3,
+        dist: f64,
+    },
+    Sphere {
+        center: DVec3,
+        radius: f64,
+    },
     Triangle([DVec3; 3]),
-    Box { min: DVec3, max: DVec3 },
-    Cylinder { bottom: DVec3, top: DVec3, radius: f64 },
+    Box {
+        min: DVec3,
+        max: DVec3,
+    },
+    Cylinder {
+        bottom: DVec3,
+        top: DVec3,
+        radius: f64,
+    },
     /// `apex` is the file's `topCenter`, `base` its `bottomCenter`.
-    Cone { base: DVec3, apex: DVec3, radius: f64 },
+    Cone {
+        base: DVec3,
+        apex: DVec3,
+        radius: f64,
+    },
     /// Triangles already scaled and offset; `source` is the OBJ file that was read.
-    Mesh { triangles: Vec<[DVec3; 3]>, source: PathBuf },
+    Mesh {
+        triangles: Vec<[DVec3; 3]>,
+        source: PathBuf,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -99,14 +119,22 @@ pub enum Bounce {
     /// Follow the scene's `vkray.animation`.
     Scene,
     Off,
-    Custom { k1: f64, k2: f64 },
+    Custom {
+        k1: f64,
+        k2: f64,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CameraSpec {
     /// The assignment's eye at (0, 0, -25), rotated by M = Rx(πx)·Ry(πy)·Rz(πz).
     Fixed { angle: DVec3 },
-    LookAt { position: DVec3, look_at: DVec3, up: DVec3, fov_y_deg: f64 },
+    LookAt {
+        position: DVec3,
+        look_at: DVec3,
+        up: DVec3,
+        fov_y_deg: f64,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

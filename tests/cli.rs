@@ -1,0 +1,208 @@
+//! The `vkray` binary: renders, summary line, atomic output, clear errors, GPU fallback.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn vkray(args: &[&str], envs: &[(&str, &str)]) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_vkray"));
+    c.args(args).current_dir(common::project());
+    for (k, v) in envs {
+        c.env(k, v);
+    }
+    c.output().expect("run vkray")
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+fn leftovers(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp"))
+        .collect()
+}
+
+#[test]
+fn cpu_render_writes_a_png_of_the_requested_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("a.png");
+    let o = vkray(
+        &[
+            "render",
+            "scenes/default.json",
+            "-o",
+            out.to_str().unwrap(),
+            "--backend",
+            "cpu",
+            "--width",
+            "40",
+            "--height",
+            "30",
+            "--threads",
+            "1",
+            "--precision",
+            "f64",
+        ],
+        &[],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    let img = image::open(&out).unwrap();
+    assert_eq!((img.width(), img.height()), (40, 30));
+    let line = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        line.contains("40x30 on cpu reference (f64, 1 threads)"),
+        "{line}"
+    );
+    assert!(leftovers(dir.path()).is_empty());
+}
+
+#[test]
+fn gpu_render_names_the_device() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("g.png");
+    let o = vkray(
+        &[
+            "render",
+            "scenes/primitives.json",
+            "-o",
+            out.to_str().unwrap(),
+            "--backend",
+            "gpu",
+            "--width",
+            "32",
+            "--height",
+            "24",
+        ],
+        &[("VKRAY_VALIDATION", "1")],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("(gpu f32)"),
+        "{}",
+        text(&o)
+    );
+    assert!(!text(&o).contains("validation error"), "{}", text(&o));
+}
+
+#[test]
+fn errors_leave_an_existing_output_untouched() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("keep.png");
+    std::fs::write(&out, b"old contents").unwrap();
+    let bad = dir.path().join("bad.json");
+    std::fs::write(
+        &bad,
+        r#"{"lights": [], "objects": [{"type": "sphere", "center": [0,0,0], "radius": -2}]}"#,
+    )
+    .unwrap();
+    let o = vkray(
+        &[
+            "render",
+            bad.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--backend",
+            "cpu",
+        ],
+        &[],
+    );
+    assert!(!o.status.success());
+    let msg = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        msg.contains("bad.json: objects[0].radius: must be > 0, got -2"),
+        "{msg}"
+    );
+    assert_eq!(std::fs::read(&out).unwrap(), b"old contents");
+    assert!(leftovers(dir.path()).is_empty());
+}
+
+#[test]
+fn unwritable_output_is_a_clear_error() {
+    let o = vkray(
+        &[
+            "render",
+            "scenes/default.json",
+            "-o",
+            "/nonexistent-dir/x.png",
+            "--backend",
+            "cpu",
+            "--width",
+            "8",
+            "--height",
+            "8",
+        ],
+        &[],
+    );
+    assert!(!o.status.success());
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("/nonexistent-dir"),
+        "{}",
+        text(&o)
+    );
+}
+
+#[test]
+fn missing_scene_file_is_named() {
+    let o = vkray(&["render", "no/such/scene.json", "-o", "/tmp/x.png"], &[]);
+    assert!(!o.status.success());
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("no/such/scene.json: cannot read scene"),
+        "{}",
+        text(&o)
+    );
+}
+
+#[test]
+fn no_vulkan_driver_falls_back_to_cpu_or_fails_when_gpu_is_demanded() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("f.png");
+    // An ICD list naming no driver: the loader finds no device at all.
+    let no_driver = [
+        ("VK_DRIVER_FILES", "/nonexistent.json"),
+        ("VK_ICD_FILENAMES", "/nonexistent.json"),
+    ];
+    let o = vkray(
+        &[
+            "render",
+            "scenes/default.json",
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "16",
+            "--height",
+            "12",
+        ],
+        &no_driver,
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    let all = text(&o);
+    assert!(
+        all.contains("mesa-vulkan-drivers") && all.contains("falling back to the CPU backend"),
+        "{all}"
+    );
+    assert!(out.is_file());
+    let o = vkray(
+        &[
+            "render",
+            "scenes/default.json",
+            "-o",
+            dir.path().join("g.png").to_str().unwrap(),
+            "--backend",
+            "gpu",
+        ],
+        &no_driver,
+    );
+    assert!(!o.status.success());
+    assert!(!dir.path().join("g.png").exists());
+}

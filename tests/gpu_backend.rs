@@ -1,0 +1,74 @@
+//! The Vulkan backend itself: both memory paths give the same image, validation stays silent,
+//! and the kernel's debug output (primary object per pixel) is right where it can be known.
+
+mod common;
+
+use vkray::backend::{render_cpu, render_with_context, Precision};
+use vkray::reference::scene_hit::NO_OBJECT;
+use vkray::scene::parse_scene;
+
+fn small(name: &str) -> vkray::scene::Scene {
+    let mut s = vkray::scene::load_scene(&common::project().join("scenes").join(name)).unwrap();
+    s.settings.width = 96;
+    s.settings.height = 64;
+    s
+}
+
+#[test]
+fn staging_path_matches_mapped_path() {
+    let (Some(direct), Some(staged)) = (common::gpu_with(false), common::gpu_with(true)) else {
+        return;
+    };
+    let scene = small("default.json");
+    let a = render_with_context(&direct, &scene, 0).unwrap();
+    let b = render_with_context(&staged, &scene, 0).unwrap();
+    // Same kernel, same inputs: bit-identical whichever way the bytes travelled.
+    assert_eq!(a, b);
+    assert_eq!(direct.validation_errors() + staged.validation_errors(), 0);
+}
+
+#[test]
+fn validation_layer_is_active() {
+    let Some(ctx) = common::gpu() else { return };
+    assert!(
+        ctx.validation_enabled(),
+        "tests must run under VK_LAYER_KHRONOS_validation"
+    );
+}
+
+#[test]
+fn primary_object_output_is_exact_on_a_known_layout() {
+    let Some(ctx) = common::gpu() else { return };
+    // A sphere filling the image centre in front of a back plane; top-left corner sees nothing.
+    let text = r#"{"lights": [{"pos": [0, 10, -20], "color": [1,1,1], "intensity": 10, "attenuate": 1}],
+        "objects": [
+          {"type": "plane", "normal": [0, 0, -1], "dist": -30, "material": {"color": [1,1,1]}},
+          {"type": "sphere", "center": [0, 0, 0], "radius": 5},
+          {"type": "plane", "normal": [0, 1, 0], "dist": -100}
+        ], "vkray": {"width": 64, "height": 48}}"#;
+    let scene = parse_scene(text, std::path::Path::new("inline.json")).unwrap();
+    let gpu = render_with_context(&ctx, &scene, 0).unwrap();
+    let cpu = render_cpu(&scene, Precision::F64, None).unwrap();
+    let centre = (24 * 64 + 32) as usize;
+    assert_eq!(gpu.object[centre], 1, "centre pixel sees the sphere");
+    assert_eq!(gpu.object[0], 0, "top-left sees the back plane");
+    assert_eq!(gpu.object, cpu.object);
+    assert!(!gpu.object.contains(&NO_OBJECT));
+}
+
+#[test]
+fn empty_scene_is_black_and_hits_nothing() {
+    let Some(ctx) = common::gpu() else { return };
+    let mut scene = parse_scene(
+        r#"{"lights": [], "objects": []}"#,
+        std::path::Path::new("empty.json"),
+    )
+    .unwrap();
+    scene.settings.width = 17; // not a multiple of the 8x8 workgroup
+    scene.settings.height = 9;
+    let f = render_with_context(&ctx, &scene, 0).unwrap();
+    assert_eq!(f.color.len(), 17 * 9);
+    assert!(f.object.iter().all(|&o| o == NO_OBJECT));
+    assert!(f.color.iter().all(|c| c[..3] == [0.0, 0.0, 0.0]));
+    assert_eq!(ctx.validation_errors(), 0);
+}

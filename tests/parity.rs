@@ -1,0 +1,106 @@
+//! GPU f32 kernel against the CPU f64 reference on every scene in `scenes/` and under
+//! `../shared/cos426/`, at 256x192, with the validation layer on.
+//!
+//! Threshold (the spine issue's): at most 0.5 % of pixels may differ by more than 2/255 in some
+//! channel. f32 against f64 differs by ulps almost everywhere, which quantisation hides; what
+//! remains are pixels where a ulp flips a discrete decision (a shadow edge, a silhouette, a
+//! grazing mirror bounce), and those are a thin set of edge pixels, well under 0.5 %.
+//! The primary object per pixel is compared too, under the same 0.5 % bound, and the first
+//! disagreeing pixels are printed with both object indices so a failure is located.
+
+mod common;
+
+use std::path::Path;
+use vkray::backend::{render_cpu, render_with_context, Precision};
+use vkray::compare::{compare_frames, diff_image};
+use vkray::image_out::write_png_atomic;
+use vkray::scene::load_scene;
+
+const W: u32 = 256;
+const H: u32 = 192;
+const MAX_SHARE: f64 = 0.005;
+
+fn check_scene(ctx: &std::sync::Arc<vkray::gpu::Context>, path: &Path) -> Result<String, String> {
+    let mut scene = load_scene(path).map_err(|e| e.to_string())?;
+    scene.settings.width = W;
+    scene.settings.height = H;
+    let gpu = render_with_context(ctx, &scene, 0).map_err(|e| format!("{e:#}"))?;
+    let cpu = render_cpu(&scene, Precision::F64, None).map_err(|e| format!("{e:#}"))?;
+    let stats = compare_frames(&gpu, &cpu);
+    let mut report = format!("{}: {stats}", path.display());
+    let mismatches: Vec<String> = (0..gpu.object.len())
+        .filter(|&i| gpu.object[i] != cpu.object[i])
+        .take(5)
+        .map(|i| {
+            format!(
+                "({}, {}) gpu {} cpu {}",
+                i as u32 % W,
+                i as u32 / W,
+                gpu.object[i] as i64,
+                cpu.object[i] as i64
+            )
+        })
+        .collect();
+    if !mismatches.is_empty() {
+        report += &format!(
+            "\n    primary-object disagreements (first 5; -1 would be u32::MAX): {}",
+            mismatches.join("; ")
+        );
+    }
+    let object_share = stats.object_mismatch as f64 / stats.pixels as f64;
+    let failed = stats.share_over_2() > MAX_SHARE || object_share > MAX_SHARE;
+    // VKRAY_PARITY_IMAGES=1 writes the images for passing scenes too, to inspect the residue.
+    if failed || std::env::var("VKRAY_PARITY_IMAGES").is_ok_and(|v| v == "1") {
+        let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        let parent = path
+            .parent()
+            .and_then(|p| p.parent())
+            .and_then(|p| p.file_name())
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_default();
+        let dir = common::out_dir(&format!("parity/{parent}-{name}"));
+        write_png_atomic(&gpu.to_rgba8(), &dir.join("gpu.png")).unwrap();
+        write_png_atomic(&cpu.to_rgba8(), &dir.join("cpu.png")).unwrap();
+        write_png_atomic(&diff_image(&gpu, &cpu), &dir.join("diff.png")).unwrap();
+        report += &format!("\n    images written to {}", dir.display());
+    }
+    if failed {
+        return Err(report);
+    }
+    Ok(report)
+}
+
+fn check_all(scenes: Vec<std::path::PathBuf>) {
+    let Some(ctx) = common::gpu() else { return };
+    assert!(!scenes.is_empty(), "no scenes found");
+    let mut failures = vec![];
+    for path in scenes {
+        match check_scene(&ctx, &path) {
+            Ok(report) => println!("{report}"),
+            Err(report) => {
+                println!("FAIL {report}");
+                failures.push(report);
+            }
+        }
+    }
+    assert_eq!(ctx.validation_errors(), 0, "Vulkan validation errors");
+    assert!(
+        failures.is_empty(),
+        "{} scene(s) failed parity:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn parity_project_scenes() {
+    check_all(common::scenes_under(&common::project().join("scenes")));
+}
+
+#[test]
+fn parity_cos426_scenes() {
+    let Some(dir) = common::cos426_dir() else {
+        return;
+    };
+    check_all(common::scenes_under(&dir));
+}
