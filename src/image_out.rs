@@ -57,6 +57,13 @@ pub fn write_png_atomic(img: &image::RgbaImage, path: &Path) -> Result<()> {
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     tmp.as_file().sync_all().ok();
+    // tempfile creates 0600 files; an image should get the usual permissions (or keep the old file's).
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = std::fs::metadata(path).map(|m| m.permissions().mode() & 0o777).unwrap_or(0o644);
+        tmp.as_file().set_permissions(std::fs::Permissions::from_mode(mode)).ok();
+    }
     tmp.persist(path)
         .map_err(|e| e.error)
         .with_context(|| format!("cannot write {}", path.display()))?;
