@@ -13,6 +13,7 @@ layout(std430, set = 0, binding = 8) readonly buffer ConeBuffer { Capped cones[]
 // Not `writeonly`: naga 31 rejects that qualifier on storage buffers.
 layout(std430, set = 0, binding = 9) buffer ColorBuffer { vec4 out_color[]; };
 layout(std430, set = 0, binding = 10) buffer ObjectBuffer { uint out_object[]; };
+layout(std430, set = 0, binding = 11) readonly buffer PermBuffer { uint perm_table[]; };
 
 layout(push_constant) uniform Push {
     uint frame;

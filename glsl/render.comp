@@ -5,8 +5,12 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 #include "types.glsl"
 #include "bindings.glsl"
+#include "random.glsl"
+#include "animation.glsl"
 #include "shapes.glsl"
 #include "scene_hit.glsl"
+#include "textures.glsl"
+#include "shadows.glsl"
 #include "shading.glsl"
 #include "trace.glsl"
 
@@ -16,9 +20,9 @@ void main() {
     if (x >= push.width || y >= push.height) return;
     Ray ray = camera_ray(vec3r(globals.eye), vec3r(globals.forward), vec3r(globals.right),
                          vec3r(globals.up), x, y, push.width, push.height);
-    uint primary;
-    vec3r color = trace_ray(ray, primary);
     uint index = y * push.width + x;
+    uint primary;
+    vec3r color = trace_ray(ray, index, primary);
     out_color[index] = vec4(vec3(color), 1.0);
     out_object[index] = primary;
 }

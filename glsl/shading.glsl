@@ -17,15 +17,15 @@ bool refract_dir(vec3r d, vec3r n, real eta, out vec3r refracted) {
     return true;
 }
 
-// The surface colour at p; textures (checkerboard, Perlin) hook in here.
-vec3r material_color(Material m, vec3r p) {
-    return vec3r(m.color);
-}
-
-// 1 when nothing lies strictly between p (beyond eps) and the light, else 0.
-real light_visibility(vec3r p, vec3r l, real dist, real eps) {
-    Hit h = intersect_scene(Ray(p, l), eps, dist);
-    return h.object == NO_OBJECT ? real(1.0) : real(0.0);
+// The surface colour at p, with its texture. `n` is the geometric (unflipped) normal, so both
+// sides of a plane show the same checker.
+vec3r material_color(Material m, vec3r p, vec3r n, uint shape) {
+    vec3r c = vec3r(m.color);
+    if (m.special == SPECIAL_CHECKERBOARD)
+        return c * checker_factor(p, n, shape == SHAPE_PLANE, real(m.checker_size));
+    if (m.special == SPECIAL_PERLIN)
+        return c * perlin_factor(p, real(m.noise_frequency), m.noise_octaves);
+    return c;
 }
 
 vec3r light_contribution(Material m, Light light, vec3r base_color, vec3r n, vec3r l, real dist,
@@ -45,9 +45,11 @@ vec3r light_contribution(Material m, Light light, vec3r base_color, vec3r n, vec
     return c;
 }
 
-// Sum over all lights; mirror and glass surfaces only get the specular term.
-vec3r shade_local(Material m, vec3r p, vec3r n, vec3r view, real eps) {
-    vec3r base_color = material_color(m, p);
+// Sum over all lights; mirror and glass surfaces only get the specular term. N·L and the
+// attenuation use the light's centre; soft shadows change only its visibility.
+vec3r shade_local(Material m, vec3r p, vec3r n, vec3r geometric_n, uint shape, vec3r view, real eps,
+                  uint pixel, uint depth) {
+    vec3r base_color = material_color(m, p, geometric_n, shape);
     bool phong_only = m.reflect_type != REFLECT_NONE;
     vec3r color = vec3r(0.0);
     for (uint i = 0u; i < globals.num_lights; i++) {
@@ -55,7 +57,7 @@ vec3r shade_local(Material m, vec3r p, vec3r n, vec3r view, real eps) {
         vec3r to_light = vec3r(light.pos) - p;
         real dist = length(to_light);
         vec3r l = to_light / dist;
-        real visibility = light_visibility(p, l, dist, eps);
+        real visibility = light_visibility(p, vec3r(light.pos), l, dist, eps, pixel, i | (depth << 16u));
         if (visibility == real(0.0)) continue;
         color += visibility * light_contribution(m, light, base_color, n, l, dist, view, phong_only);
     }

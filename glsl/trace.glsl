@@ -10,7 +10,8 @@ Ray camera_ray(vec3r eye, vec3r forward, vec3r right, vec3r up, uint px, uint py
 }
 
 // Up to max_depth segments; each adds weight * local colour, mirrors and glass continue.
-vec3r trace_ray(Ray ray, out uint primary_object) {
+// `pixel` keys the random numbers of soft shadows.
+vec3r trace_ray(Ray ray, uint pixel, out uint primary_object) {
     real eps = real(globals.eps);
     vec3r color = vec3r(0.0);
     real weight = real(1.0);
@@ -25,7 +26,7 @@ vec3r trace_ray(Ray ray, out uint primary_object) {
         bool inside = dot(n, ray.dir) > real(0.0);
         if (inside) n = -n;
         Material m = materials[hit.material];
-        color += weight * shade_local(m, p, n, -ray.dir, eps);
+        color += weight * shade_local(m, p, n, hit.normal, hit.shape, -ray.dir, eps, pixel, depth);
         if (m.reflect_type == REFLECT_NONE || real(m.reflectivity) < eps) break;
         vec3r next;
         if (m.reflect_type == REFLECT_MIRROR) {

@@ -19,13 +19,15 @@ struct Globals {
     vec3 right; uint num_lights;
     vec3 up; uint tir_reflect;
     uint num_planes; uint num_spheres; uint num_triangles; uint num_boxes;
-    uint num_cylinders; uint num_cones;
+    uint num_cylinders; uint num_cones; uint shadow_samples; uint shadow_pattern;
+    float shadow_radius;
 };
 
 struct Material {
     vec3 color; uint kind;
     vec3 specular; float shininess;
     uint reflect_type; float reflectivity; float refraction_ratio; uint special;
+    float checker_size; float noise_frequency; uint noise_octaves;
 };
 
 struct Light {
@@ -34,7 +36,7 @@ struct Light {
 };
 
 struct Plane { vec3 normal; float dist; uint material; uint object; };
-struct Sphere { vec3 center; float radius; uint material; uint object; };
+struct Sphere { vec3 center; float radius; uint material; uint object; float bounce_k1; float bounce_k2; };
 struct Triangle { vec3 v0; uint material; vec3 v1; uint object; vec3 v2; };
 struct Box { vec3 min_corner; uint material; vec3 max_corner; uint object; };
 // A capped cylinder, or a cone whose `top` is its apex.
@@ -48,6 +50,7 @@ struct Hit {
     vec3r normal;
     uint object;
     uint material;
+    uint shape;
 };
 
 Hit no_hit(real t_max) {
@@ -56,5 +59,6 @@ Hit no_hit(real t_max) {
     h.normal = vec3r(0.0);
     h.object = NO_OBJECT;
     h.material = 0u;
+    h.shape = SHAPE_PLANE;
     return h;
 }

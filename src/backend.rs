@@ -38,11 +38,22 @@ pub struct Rendered {
     pub fallback: Option<String>,
 }
 
-pub fn render_cpu(scene: &Scene, precision: Precision, threads: Option<usize>) -> Result<Frame> {
-    let (w, h) = (scene.settings.width, scene.settings.height);
+/// Scene data for one frame of an image of the scene's size.
+pub fn scene_data<R: crate::real::Real>(scene: &Scene, frame: u32) -> SceneData<R> {
+    let mut data = SceneData::<R>::new(scene, scene.settings.width, scene.settings.height);
+    data.frame = frame;
+    data
+}
+
+pub fn render_cpu(
+    scene: &Scene,
+    precision: Precision,
+    threads: Option<usize>,
+    frame: u32,
+) -> Result<Frame> {
     let run = || match precision {
-        Precision::F32 => reference::render(&SceneData::<f32>::new(scene, w, h)),
-        Precision::F64 => reference::render(&SceneData::<f64>::new(scene, w, h)),
+        Precision::F32 => reference::render(&scene_data::<f32>(scene, frame)),
+        Precision::F64 => reference::render(&scene_data::<f64>(scene, frame)),
     };
     Ok(match threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
@@ -54,8 +65,7 @@ pub fn render_cpu(scene: &Scene, precision: Precision, threads: Option<usize>) -
 }
 
 pub fn render_with_context(ctx: &Arc<Context>, scene: &Scene, frame: u32) -> Result<Frame> {
-    let (w, h) = (scene.settings.width, scene.settings.height);
-    gpu::render_gpu(ctx, &SceneData::<f32>::new(scene, w, h), frame)
+    gpu::render_gpu(ctx, &scene_data::<f32>(scene, frame))
 }
 
 pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
@@ -67,7 +77,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
         )
     };
     if opts.backend == BackendChoice::Cpu {
-        let frame = render_cpu(scene, opts.precision, opts.threads)?;
+        let frame = render_cpu(scene, opts.precision, opts.threads, opts.frame)?;
         return Ok(Rendered {
             frame,
             device: cpu_name(opts.precision),
@@ -87,7 +97,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
             })
         }
         Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<NoDevice>().is_some() => {
-            let frame = render_cpu(scene, Precision::F32, opts.threads)?;
+            let frame = render_cpu(scene, Precision::F32, opts.threads, opts.frame)?;
             Ok(Rendered {
                 frame,
                 device: cpu_name(Precision::F32),

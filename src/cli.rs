@@ -3,7 +3,7 @@
 use crate::backend::{self, BackendChoice, Precision, RenderOptions};
 use crate::gpu::{list_devices, ContextOptions};
 use crate::image_out::write_png_atomic;
-use crate::scene::{load_scene, TriangleTest};
+use crate::scene::{load_scene, ShadowPattern, SoftShadows, TriangleTest};
 use anyhow::{Context as _, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -58,6 +58,10 @@ enum Command {
         /// Triangle test (overrides the scene's vkray.triangle).
         #[arg(long, value_enum)]
         triangle: Option<TriangleFlag>,
+        /// Soft shadows: K x K shadow rays per light, optionally with a pattern
+        /// (grid, jittered, sphereAngles, sphereSolidAngle), e.g. `5:jittered`; 0 for hard shadows.
+        #[arg(long, value_name = "K[:PATTERN]", value_parser = parse_soft_shadows)]
+        soft_shadows: Option<(u32, Option<ShadowPattern>)>,
     },
     /// List Vulkan devices and their limits.
     Info,
@@ -87,6 +91,7 @@ fn run(cli: Cli) -> Result<()> {
             threads,
             device,
             triangle,
+            soft_shadows,
         } => {
             let mut s = load_scene(&scene)?;
             for w in &s.warnings {
@@ -111,6 +116,20 @@ fn run(cli: Cli) -> Result<()> {
                     TriangleFlag::Algebraic => TriangleTest::Algebraic,
                     TriangleFlag::Geometric => TriangleTest::Geometric,
                 };
+            }
+            if let Some((k, pattern)) = soft_shadows {
+                s.settings.soft_shadows = (k > 0).then(|| {
+                    let base = s.settings.soft_shadows.unwrap_or(SoftShadows {
+                        samples: k,
+                        radius: 1.0,
+                        pattern: ShadowPattern::Jittered,
+                    });
+                    SoftShadows {
+                        samples: k,
+                        pattern: pattern.unwrap_or(base.pattern),
+                        ..base
+                    }
+                });
             }
             let opts = RenderOptions {
                 backend,
@@ -143,6 +162,33 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
     }
+}
+
+fn parse_soft_shadows(arg: &str) -> Result<(u32, Option<ShadowPattern>), String> {
+    let (k, pattern) = match arg.split_once(':') {
+        Some((k, p)) => (k, Some(p)),
+        None => (arg, None),
+    };
+    let k: u32 = k
+        .parse()
+        .map_err(|_| format!("K must be a whole number, got {k:?}"))?;
+    if k > 64 {
+        return Err(format!(
+            "K must be at most 64 (K x K rays per light), got {k}"
+        ));
+    }
+    let pattern =
+        match pattern {
+            None => None,
+            Some("grid") => Some(ShadowPattern::Grid),
+            Some("jittered") => Some(ShadowPattern::Jittered),
+            Some("sphereAngles") => Some(ShadowPattern::SphereAngles),
+            Some("sphereSolidAngle") => Some(ShadowPattern::SphereSolidAngle),
+            Some(p) => return Err(format!(
+                "unknown pattern {p:?}; expected grid, jittered, sphereAngles or sphereSolidAngle"
+            )),
+        };
+    Ok((k, pattern))
 }
 
 fn info() -> Result<()> {

@@ -43,12 +43,14 @@ gpu_structs! {
         right: [f32; 3], num_lights: u32,
         up: [f32; 3], tir_reflect: u32,
         num_planes: u32, num_spheres: u32, num_triangles: u32, num_boxes: u32,
-        num_cylinders: u32, num_cones: u32, _pad0: u32, _pad1: u32,
+        num_cylinders: u32, num_cones: u32, shadow_samples: u32, shadow_pattern: u32,
+        shadow_radius: f32, _pad0: u32, _pad1: u32, _pad2: u32,
     }
     struct GpuMaterial as "Material" {
         color: [f32; 3], kind: u32,
         specular: [f32; 3], shininess: f32,
         reflect_type: u32, reflectivity: f32, refraction_ratio: f32, special: u32,
+        checker_size: f32, noise_frequency: f32, noise_octaves: u32, _pad0: u32,
     }
     struct GpuLight as "Light" {
         pos: [f32; 3], intensity: f32,
@@ -58,9 +60,10 @@ gpu_structs! {
         normal: [f32; 3], dist: f32,
         material: u32, object: u32, _pad0: u32, _pad1: u32,
     }
+    /// `bounce_k1`, `bounce_k2`: the animation's triangle wave (k1 = 0: the sphere stays put).
     struct GpuSphere as "Sphere" {
         center: [f32; 3], radius: f32,
-        material: u32, object: u32, _pad0: u32, _pad1: u32,
+        material: u32, object: u32, bounce_k1: f32, bounce_k2: f32,
     }
     struct GpuTriangle as "Triangle" {
         v0: [f32; 3], material: u32,
@@ -124,6 +127,8 @@ pub const RENDER_BINDINGS: &[(u32, BindingKind)] = &[
     // Output: linear RGBA per pixel, then the primary object index per pixel (debug output).
     (9, BindingKind::Array("vec4", 16)),
     (10, BindingKind::Array("uint", 4)),
+    // Perlin's permutation table (256 entries).
+    (11, BindingKind::Array("uint", 4)),
 ];
 
 /// Specialisation constants of the render kernel: (id, GLSL name).
@@ -153,4 +158,14 @@ pub const CODES: &[(&str, u32)] = &[
     ("SPECIAL_CHECKERBOARD", 1),
     ("SPECIAL_PERLIN", 2),
     ("NO_OBJECT", u32::MAX),
+    ("SHAPE_PLANE", 0),
+    ("SHAPE_SPHERE", 1),
+    ("SHAPE_TRIANGLE", 2),
+    ("SHAPE_BOX", 3),
+    ("SHAPE_CYLINDER", 4),
+    ("SHAPE_CONE", 5),
+    ("PATTERN_GRID", 0),
+    ("PATTERN_JITTERED", 1),
+    ("PATTERN_SPHERE_ANGLES", 2),
+    ("PATTERN_SPHERE_SOLID_ANGLE", 3),
 ];

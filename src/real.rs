@@ -35,6 +35,16 @@ pub trait Real:
     fn max(self, other: Self) -> Self;
     fn min(self, other: Self) -> Self;
     fn abs(self) -> Self;
+    fn floor(self) -> Self;
+    /// GLSL roundEven.
+    fn round_ties_even(self) -> Self;
+    /// GLSL has no double sin/cos, so every kernel evaluates trigonometry in f32; so does this.
+    fn sin_f32(self) -> Self {
+        Self::from_f64((self.to_f64() as f32).sin() as f64)
+    }
+    fn cos_f32(self) -> Self {
+        Self::from_f64((self.to_f64() as f32).cos() as f64)
+    }
     /// GLSL `pow` has no double overload, so both precisions evaluate it in f32 as the kernel does.
     fn pow_f32(self, exponent: f32) -> Self {
         Self::from_f64((self.to_f64() as f32).powf(exponent) as f64)
@@ -99,6 +109,12 @@ macro_rules! impl_real {
             }
             fn abs(self) -> Self {
                 <$r>::abs(self)
+            }
+            fn floor(self) -> Self {
+                <$r>::floor(self)
+            }
+            fn round_ties_even(self) -> Self {
+                <$r>::round_ties_even(self)
             }
         }
 

@@ -19,11 +19,14 @@ fn staging_path_matches_mapped_path() {
     let (Some(direct), Some(staged)) = (common::gpu_with(false), common::gpu_with(true)) else {
         return;
     };
-    let scene = small("default.json");
-    let a = render_with_context(&direct, &scene, 0).unwrap();
-    let b = render_with_context(&staged, &scene, 0).unwrap();
-    // Same kernel, same inputs: bit-identical whichever way the bytes travelled.
-    assert_eq!(a, b);
+    // default.json uses every primitive kind; meshes.json leaves most lists empty.
+    for name in ["default.json", "meshes.json"] {
+        let scene = small(name);
+        let a = render_with_context(&direct, &scene, 0).unwrap();
+        let b = render_with_context(&staged, &scene, 0).unwrap();
+        // Same kernel, same inputs: bit-identical whichever way the bytes travelled.
+        assert_eq!(a, b, "{name}");
+    }
     assert_eq!(direct.validation_errors() + staged.validation_errors(), 0);
 }
 
@@ -48,7 +51,7 @@ fn primary_object_output_is_exact_on_a_known_layout() {
         ], "vkray": {"width": 64, "height": 48}}"#;
     let scene = parse_scene(text, std::path::Path::new("inline.json")).unwrap();
     let gpu = render_with_context(&ctx, &scene, 0).unwrap();
-    let cpu = render_cpu(&scene, Precision::F64, None).unwrap();
+    let cpu = render_cpu(&scene, Precision::F64, None, 0).unwrap();
     let centre = (24 * 64 + 32) as usize;
     assert_eq!(gpu.object[centre], 1, "centre pixel sees the sphere");
     assert_eq!(gpu.object[0], 0, "top-left sees the back plane");

@@ -25,7 +25,7 @@ fn check_scene(ctx: &std::sync::Arc<vkray::gpu::Context>, path: &Path) -> Result
     scene.settings.width = W;
     scene.settings.height = H;
     let gpu = render_with_context(ctx, &scene, 0).map_err(|e| format!("{e:#}"))?;
-    let cpu = render_cpu(&scene, Precision::F64, None).map_err(|e| format!("{e:#}"))?;
+    let cpu = render_cpu(&scene, Precision::F64, None, 0).map_err(|e| format!("{e:#}"))?;
     let stats = compare_frames(&gpu, &cpu);
     let mut report = format!("{}: {stats}", path.display());
     let mismatches: Vec<String> = (0..gpu.object.len())

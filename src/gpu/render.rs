@@ -7,6 +7,7 @@ use super::pipeline::ComputePipeline;
 use super::upload::{scene_buffers, spec_constants};
 use crate::image_out::Frame;
 use crate::layout::{GpuPush, RENDER_BINDINGS, WORKGROUP};
+use crate::reference::textures::PERM;
 use crate::reference::SceneData;
 use anyhow::{bail, Context as _, Result};
 use ash::vk;
@@ -17,7 +18,9 @@ static RENDER_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/render.spv"
 /// Rows per dispatch: keeps each dispatch short on GPUs that have a watchdog.
 const BAND_ROWS: u32 = 256;
 
-pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>, frame: u32) -> Result<Frame> {
+/// Renders animation frame `scene.frame`.
+pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>) -> Result<Frame> {
+    let frame = scene.frame;
     let (w, h) = (scene.width, scene.height);
     let pixels = w as u64 * h as u64;
     let limit = ctx.info.max_storage_buffer_range as u64;
@@ -37,29 +40,11 @@ pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>, frame: u32) -> Res
 
     let device = &ctx.device;
     let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-    let mut inputs = vec![];
     let mut staging = vec![];
-    for bytes in data.drain(..) {
-        let mut buf = Buffer::new(
-            ctx,
-            bytes.len() as u64,
-            storage | vk::BufferUsageFlags::TRANSFER_DST,
-            false,
-        )?;
-        if buf.is_mapped() {
-            buf.write(&bytes);
-        } else {
-            let mut st = Buffer::new(
-                ctx,
-                bytes.len() as u64,
-                vk::BufferUsageFlags::TRANSFER_SRC,
-                true,
-            )?;
-            st.write(&bytes);
-            staging.push((st, buf.buffer, bytes.len() as u64));
-        }
-        inputs.push(buf);
-    }
+    let inputs = data
+        .drain(..)
+        .map(|bytes| upload(ctx, &bytes, &mut staging))
+        .collect::<Result<Vec<_>>>()?;
     let out_usage = storage | vk::BufferUsageFlags::TRANSFER_SRC;
     let out_color = Buffer::new(ctx, color_bytes, out_usage, false)?;
     let out_object = Buffer::new(ctx, pixels * 4, out_usage, false)?;
@@ -73,6 +58,8 @@ pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>, frame: u32) -> Res
         ))
     };
 
+    let perm_words: Vec<u32> = PERM.iter().map(|&p| p as u32).collect();
+    let perm = upload(ctx, bytemuck::cast_slice(&perm_words), &mut staging)?;
     let spirv =
         ash::util::read_spv(&mut std::io::Cursor::new(RENDER_SPV)).context("embedded SPIR-V")?;
     let pipeline = ComputePipeline::new(
@@ -85,6 +72,7 @@ pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>, frame: u32) -> Res
     let mut all: Vec<&Buffer> = inputs.iter().collect();
     all.push(&out_color);
     all.push(&out_object);
+    all.push(&perm);
     pipeline.bind(&all);
 
     let cmd_info = vk::CommandBufferAllocateInfo::default()
@@ -228,6 +216,30 @@ pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>, frame: u32) -> Res
         color: bytemuck::pod_collect_to_vec(&colors),
         object: bytemuck::pod_collect_to_vec(&objects),
     })
+}
+
+/// A storage buffer holding `bytes`: written in place where its memory is host-visible, else
+/// through a staging buffer whose copy is recorded later (kept in `staging` until then).
+fn upload(
+    ctx: &Arc<Context>,
+    bytes: &[u8],
+    staging: &mut Vec<(Buffer, vk::Buffer, u64)>,
+) -> Result<Buffer> {
+    let size = bytes.len() as u64;
+    let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
+    let mut buf = Buffer::new(ctx, size, usage, false)?;
+    if size == 0 {
+        // An empty list still needs a (16-byte) buffer to bind; Vulkan forbids empty copies.
+        return Ok(buf);
+    }
+    if buf.is_mapped() {
+        buf.write(bytes);
+    } else {
+        let mut st = Buffer::new(ctx, size, vk::BufferUsageFlags::TRANSFER_SRC, true)?;
+        st.write(bytes);
+        staging.push((st, buf.buffer, size));
+    }
+    Ok(buf)
 }
 
 fn barrier(

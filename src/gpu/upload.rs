@@ -2,7 +2,7 @@
 
 use crate::layout::*;
 use crate::reference::SceneData;
-use crate::scene::{MaterialKind, ReflectType, Special, TirMode, TriangleTest};
+use crate::scene::{MaterialKind, ReflectType, ShadowPattern, Special, TirMode, TriangleTest};
 use glam::Vec3;
 
 fn a(v: Vec3) -> [f32; 3] {
@@ -34,6 +34,14 @@ pub fn scene_buffers(s: &SceneData<f32>) -> Vec<Vec<u8>> {
         num_boxes: s.boxes.len() as u32,
         num_cylinders: s.cylinders.len() as u32,
         num_cones: s.cones.len() as u32,
+        shadow_samples: s.shadow_samples,
+        shadow_pattern: code(match s.shadow_pattern {
+            ShadowPattern::Grid => "PATTERN_GRID",
+            ShadowPattern::Jittered => "PATTERN_JITTERED",
+            ShadowPattern::SphereAngles => "PATTERN_SPHERE_ANGLES",
+            ShadowPattern::SphereSolidAngle => "PATTERN_SPHERE_SOLID_ANGLE",
+        }),
+        shadow_radius: s.shadow_radius,
         ..Default::default()
     };
     let materials: Vec<GpuMaterial> = s
@@ -60,6 +68,10 @@ pub fn scene_buffers(s: &SceneData<f32>) -> Vec<Vec<u8>> {
                 Special::Checkerboard => "SPECIAL_CHECKERBOARD",
                 Special::Perlin => "SPECIAL_PERLIN",
             }),
+            checker_size: m.checker_size,
+            noise_frequency: m.noise_frequency,
+            noise_octaves: m.noise_octaves,
+            ..Default::default()
         })
         .collect();
     let lights: Vec<GpuLight> = s
@@ -91,7 +103,8 @@ pub fn scene_buffers(s: &SceneData<f32>) -> Vec<Vec<u8>> {
             radius: p.geom.radius,
             material: p.material,
             object: p.object,
-            ..Default::default()
+            bounce_k1: p.geom.bounce_k1,
+            bounce_k2: p.geom.bounce_k2,
         })
         .collect();
     let triangles: Vec<GpuTriangle> = s

@@ -2,10 +2,14 @@
 //! function for function (same names, same order of operations) so a difference between the two
 //! can be traced to one function.
 
+pub mod animation;
+pub mod random;
 pub mod scene_data;
 pub mod scene_hit;
 pub mod shading;
+pub mod shadows;
 pub mod shapes;
+pub mod textures;
 pub mod trace;
 
 use crate::image_out::Frame;
@@ -24,7 +28,7 @@ pub fn render<R: Real>(scene: &SceneData<R>) -> Frame {
             for x in 0..w {
                 let ray =
                     trace::camera_ray(scene.eye, scene.forward, scene.right, scene.up, x, y, w, h);
-                let (c, obj) = trace::trace_ray(scene, ray);
+                let (c, obj) = trace::trace_ray(scene, ray, y * w + x);
                 let c = c.to_dvec3();
                 colors.push([c.x as f32, c.y as f32, c.z as f32, 1.0]);
                 objects.push(obj);

@@ -4,7 +4,9 @@
 //! very same numbers.
 
 use crate::real::{Real, Vector};
-use crate::scene::{MaterialKind, ReflectType, Scene, Shape, Special, TirMode, TriangleTest};
+use crate::scene::{
+    Bounce, MaterialKind, ReflectType, Scene, ShadowPattern, Shape, Special, TirMode, TriangleTest,
+};
 
 #[derive(Debug, Clone, Copy)]
 pub struct Material<R: Real> {
@@ -16,6 +18,9 @@ pub struct Material<R: Real> {
     pub reflectivity: R,
     pub refraction_ratio: R,
     pub special: Special,
+    pub checker_size: R,
+    pub noise_frequency: R,
+    pub noise_octaves: u32,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -43,6 +48,9 @@ pub struct Plane<R: Real> {
 pub struct Sphere<R: Real> {
     pub center: R::V,
     pub radius: R,
+    /// The bounce animation's k1, k2 (k1 = 0: static).
+    pub bounce_k1: R,
+    pub bounce_k2: R,
 }
 #[derive(Debug, Clone, Copy)]
 pub struct Triangle<R: Real> {
@@ -75,6 +83,12 @@ pub struct SceneData<R: Real> {
     pub max_depth: u32,
     pub triangle: TriangleTest,
     pub tir: TirMode,
+    /// Animation frame (the kernel's push constant).
+    pub frame: u32,
+    /// Soft shadows: k (0 = hard), sample radius, pattern.
+    pub shadow_samples: u32,
+    pub shadow_radius: R,
+    pub shadow_pattern: ShadowPattern,
     pub materials: Vec<Material<R>>,
     pub lights: Vec<Light<R>>,
     pub planes: Vec<Prim<Plane<R>>>,
@@ -86,7 +100,8 @@ pub struct SceneData<R: Real> {
 }
 
 impl<R: Real> SceneData<R> {
-    /// Flattens `scene` for a width x height image (the scene's own settings give the rest).
+    /// Flattens `scene` for a width x height image at animation frame 0 (the scene's own settings
+    /// give the rest).
     pub fn new(scene: &Scene, width: u32, height: u32) -> Self {
         let v = |d: glam::DVec3| R::V::from_dvec3(d);
         let r = R::from_f64;
@@ -103,6 +118,10 @@ impl<R: Real> SceneData<R> {
             max_depth: s.max_depth,
             triangle: s.triangle,
             tir: s.tir,
+            frame: 0,
+            shadow_samples: s.soft_shadows.map_or(0, |k| k.samples),
+            shadow_radius: r(s.soft_shadows.map_or(0.0, |k| k.radius)),
+            shadow_pattern: s.soft_shadows.map_or(ShadowPattern::Grid, |k| k.pattern),
             materials: vec![],
             lights: scene
                 .lights
@@ -133,6 +152,9 @@ impl<R: Real> SceneData<R> {
                 reflectivity: r(m.reflectivity),
                 refraction_ratio: r(m.refraction_ratio),
                 special: m.special,
+                checker_size: r(m.checker_size.unwrap_or(s.checker_size)),
+                noise_frequency: r(m.noise_frequency),
+                noise_octaves: m.noise_octaves,
             });
             let object = index as u32;
             let tri = |t: &[glam::DVec3; 3]| Prim {
@@ -153,14 +175,24 @@ impl<R: Real> SceneData<R> {
                     object,
                     material,
                 }),
-                Shape::Sphere { center, radius } => data.spheres.push(Prim {
-                    geom: Sphere {
+                Shape::Sphere { center, radius } => {
+                    let (k1, k2) = match (obj.bounce, s.animation) {
+                        (Bounce::Custom { k1, k2 }, _) => (k1, k2),
+                        (Bounce::Scene, Some(a)) => (a.k1, a.k2),
+                        _ => (0.0, 1.0),
+                    };
+                    let geom = Sphere {
                         center: v(*center),
                         radius: r(*radius),
-                    },
-                    object,
-                    material,
-                }),
+                        bounce_k1: r(k1),
+                        bounce_k2: r(k2),
+                    };
+                    data.spheres.push(Prim {
+                        geom,
+                        object,
+                        material,
+                    })
+                }
                 Shape::Triangle(t) => data.triangles.push(tri(t)),
                 Shape::Mesh { triangles, .. } => data.triangles.extend(triangles.iter().map(tri)),
                 Shape::Box { min, max } => data.boxes.push(Prim {

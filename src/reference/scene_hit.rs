@@ -1,5 +1,6 @@
 //! Closest hit over the whole scene, mirroring glsl/scene_hit.glsl.
 
+use super::animation::animated_center;
 use super::scene_data::SceneData;
 use super::shapes::*;
 use crate::real::{Real, Vector};
@@ -15,6 +16,18 @@ pub struct Hit<R: Real> {
     pub normal: R::V,
     pub object: u32,
     pub material: u32,
+    pub shape: Shape,
+}
+
+/// Which kind of primitive was hit (the kernel's SHAPE_* codes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    Plane,
+    Sphere,
+    Triangle,
+    Box,
+    Cylinder,
+    Cone,
 }
 
 pub fn no_hit<R: Real>(t_max: R) -> Hit<R> {
@@ -23,11 +36,19 @@ pub fn no_hit<R: Real>(t_max: R) -> Hit<R> {
         normal: R::V::splat(R::ZERO),
         object: NO_OBJECT,
         material: 0,
+        shape: Shape::Plane,
     }
 }
 
 /// Keep the nearer hit; an exact tie goes to the object earlier in the file.
-pub fn consider_hit<R: Real>(best: &mut Hit<R>, t: R, normal: R::V, object: u32, material: u32) {
+pub fn consider_hit<R: Real>(
+    best: &mut Hit<R>,
+    t: R,
+    normal: R::V,
+    object: u32,
+    material: u32,
+    shape: Shape,
+) {
     let nearer = t < best.t;
     let tie_earlier = t == best.t && best.object != NO_OBJECT && object < best.object;
     if nearer || tie_earlier {
@@ -36,6 +57,7 @@ pub fn consider_hit<R: Real>(best: &mut Hit<R>, t: R, normal: R::V, object: u32,
             normal,
             object,
             material,
+            shape,
         };
     }
 }
@@ -44,12 +66,18 @@ pub fn intersect_scene<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_
     let mut best = no_hit(t_max);
     for p in &scene.planes {
         if let Some((t, n)) = intersect_plane(ray, p.geom.normal, p.geom.dist, t_min) {
-            consider_hit(&mut best, t, n, p.object, p.material);
+            consider_hit(&mut best, t, n, p.object, p.material, Shape::Plane);
         }
     }
     for s in &scene.spheres {
-        if let Some((t, n)) = intersect_sphere(ray, s.geom.center, s.geom.radius, t_min) {
-            consider_hit(&mut best, t, n, s.object, s.material);
+        let center = animated_center(
+            s.geom.center,
+            s.geom.bounce_k1,
+            s.geom.bounce_k2,
+            scene.frame,
+        );
+        if let Some((t, n)) = intersect_sphere(ray, center, s.geom.radius, t_min) {
+            consider_hit(&mut best, t, n, s.object, s.material, Shape::Sphere);
         }
     }
     for tri in &scene.triangles {
@@ -59,24 +87,24 @@ pub fn intersect_scene<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_
             TriangleTest::Algebraic => intersect_triangle_algebraic(ray, g.v0, g.v1, g.v2, t_min),
         };
         if let Some((t, n)) = hit {
-            consider_hit(&mut best, t, n, tri.object, tri.material);
+            consider_hit(&mut best, t, n, tri.object, tri.material, Shape::Triangle);
         }
     }
     for b in &scene.boxes {
         if let Some((t, n)) = intersect_box(ray, b.geom.min, b.geom.max, t_min) {
-            consider_hit(&mut best, t, n, b.object, b.material);
+            consider_hit(&mut best, t, n, b.object, b.material, Shape::Box);
         }
     }
     for c in &scene.cylinders {
         if let Some((t, n)) =
             intersect_cylinder(ray, c.geom.bottom, c.geom.top, c.geom.radius, t_min)
         {
-            consider_hit(&mut best, t, n, c.object, c.material);
+            consider_hit(&mut best, t, n, c.object, c.material, Shape::Cylinder);
         }
     }
     for c in &scene.cones {
         if let Some((t, n)) = intersect_cone(ray, c.geom.bottom, c.geom.top, c.geom.radius, t_min) {
-            consider_hit(&mut best, t, n, c.object, c.material);
+            consider_hit(&mut best, t, n, c.object, c.material, Shape::Cone);
         }
     }
     best

@@ -1,10 +1,11 @@
 //! Local shading and bounce directions, mirroring glsl/shading.glsl.
 
 use super::scene_data::{Light, Material, SceneData};
-use super::scene_hit::{intersect_scene, NO_OBJECT};
-use super::shapes::Ray;
+use super::scene_hit::Shape;
+use super::shadows::light_visibility;
+use super::textures::{checker_factor, perlin_factor};
 use crate::real::{Real, Vector};
-use crate::scene::{MaterialKind, ReflectType};
+use crate::scene::{MaterialKind, ReflectType, Special};
 
 pub fn reflect_dir<R: Real>(d: R::V, n: R::V) -> R::V {
     d - n * (R::TWO * n.dot(d))
@@ -21,18 +22,14 @@ pub fn refract_dir<R: Real>(d: R::V, n: R::V, eta: R) -> Option<R::V> {
     Some((d * eta + n * (eta * cos_i - k.sqrt())).normalize())
 }
 
-/// The surface colour at p; textures (checkerboard, Perlin) hook in here.
-pub fn material_color<R: Real>(m: &Material<R>, _p: R::V) -> R::V {
-    m.color
-}
-
-/// 1 when nothing lies strictly between p (beyond eps) and the light, else 0.
-pub fn light_visibility<R: Real>(scene: &SceneData<R>, p: R::V, l: R::V, dist: R, eps: R) -> R {
-    let h = intersect_scene(scene, &Ray { origin: p, dir: l }, eps, dist);
-    if h.object == NO_OBJECT {
-        R::ONE
-    } else {
-        R::ZERO
+/// The surface colour at p, with its texture; `n` is the geometric (unflipped) normal.
+pub fn material_color<R: Real>(m: &Material<R>, p: R::V, n: R::V, shape: Shape) -> R::V {
+    match m.special {
+        Special::Checkerboard => {
+            m.color * checker_factor(p, n, shape == Shape::Plane, m.checker_size)
+        }
+        Special::Perlin => m.color * perlin_factor::<R>(p, m.noise_frequency, m.noise_octaves),
+        Special::None => m.color,
     }
 }
 
@@ -70,23 +67,38 @@ pub fn light_contribution<R: Real>(
     c
 }
 
-/// Sum over all lights; mirror and glass surfaces only get the specular term.
+/// Sum over all lights; mirror and glass surfaces only get the specular term. N·L and the
+/// attenuation use the light's centre; soft shadows change only its visibility.
+#[allow(clippy::too_many_arguments)]
 pub fn shade_local<R: Real>(
     scene: &SceneData<R>,
     m: &Material<R>,
     p: R::V,
     n: R::V,
+    geometric_n: R::V,
+    shape: Shape,
     view: R::V,
     eps: R,
+    pixel: u32,
+    depth: u32,
 ) -> R::V {
-    let base_color = material_color(m, p);
+    let base_color = material_color(m, p, geometric_n, shape);
     let phong_only = m.reflect_type != ReflectType::None;
     let mut color = R::V::splat(R::ZERO);
-    for light in &scene.lights {
+    for (i, light) in scene.lights.iter().enumerate() {
         let to_light = light.pos - p;
         let dist = to_light.length();
         let l = to_light / dist;
-        let visibility = light_visibility(scene, p, l, dist, eps);
+        let visibility = light_visibility(
+            scene,
+            p,
+            light.pos,
+            l,
+            dist,
+            eps,
+            pixel,
+            i as u32 | (depth << 16),
+        );
         if visibility == R::ZERO {
             continue;
         }

@@ -28,7 +28,8 @@ pub fn camera_ray<R: Real>(
 }
 
 /// Up to max_depth segments; returns the colour and the primary ray's object (NO_OBJECT if none).
-pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>) -> (R::V, u32) {
+/// `pixel` keys the random numbers of soft shadows.
+pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> (R::V, u32) {
     let eps = scene.eps;
     let mut color = R::V::splat(R::ZERO);
     let mut weight = R::ONE;
@@ -49,7 +50,9 @@ pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>) -> (R::V, u32) 
             n = -n;
         }
         let m = &scene.materials[hit.material as usize];
-        color += shade_local(scene, m, p, n, -ray.dir, eps) * weight;
+        color += shade_local(
+            scene, m, p, n, hit.normal, hit.shape, -ray.dir, eps, pixel, depth,
+        ) * weight;
         if m.reflect_type == ReflectType::None || m.reflectivity < eps {
             break;
         }

@@ -178,6 +178,15 @@ fn read_material(r: &mut Reader, n: &Node) -> Result<Material, SceneError> {
             ],
         )?;
     }
+    if let Some(v) = r.field(n, m, "checkerSize") {
+        mat.checker_size = Some(r.positive(&v)?);
+    }
+    if let Some(v) = r.field(n, m, "frequency") {
+        mat.noise_frequency = r.positive(&v)?;
+    }
+    if let Some(v) = r.field(n, m, "octaves") {
+        mat.noise_octaves = r.integer(&v, 1, 16)?;
+    }
     Ok(mat)
 }
 

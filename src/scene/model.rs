@@ -96,6 +96,11 @@ pub struct Material {
     pub reflectivity: f64,
     pub refraction_ratio: f64,
     pub special: Special,
+    /// Checker tile size; None takes the scene's `vkray.checkerSize`.
+    pub checker_size: Option<f64>,
+    /// Perlin texture: frequency (noise cells per unit) and fractal octaves.
+    pub noise_frequency: f64,
+    pub noise_octaves: u32,
 }
 
 impl Default for Material {
@@ -110,6 +115,9 @@ impl Default for Material {
             reflectivity: 0.0,
             refraction_ratio: 0.8,
             special: Special::None,
+            checker_size: None,
+            noise_frequency: 0.2,
+            noise_octaves: 4,
         }
     }
 }

@@ -1,0 +1,108 @@
+//! Hard and soft shadows, mirroring glsl/shadows.glsl.
+
+use super::random::random01;
+use super::scene_data::SceneData;
+use super::scene_hit::{intersect_scene, NO_OBJECT};
+use super::shapes::Ray;
+use super::textures::plane_axis;
+use crate::real::{Real, Vector};
+use crate::scene::ShadowPattern;
+
+/// Shadow sample s (of k x k) around a light centred at `center`, seen along `axis`.
+#[allow(clippy::too_many_arguments)]
+pub fn light_sample_point<R: Real>(
+    center: R::V,
+    axis: R::V,
+    radius: R,
+    pattern: ShadowPattern,
+    k: u32,
+    s: u32,
+    pixel: u32,
+    frame: u32,
+    light_key: u32,
+) -> R::V {
+    let (i, j) = (s % k, s / k);
+    let kf = R::from_u32(k);
+    let r1: R = random01(pixel, frame, light_key, 2 * s);
+    let r2: R = random01(pixel, frame, light_key, 2 * s + 1);
+    if matches!(pattern, ShadowPattern::Grid | ShadowPattern::Jittered) {
+        let (a, b) = if pattern == ShadowPattern::Grid {
+            (R::HALF, R::HALF)
+        } else {
+            (r1, r2)
+        };
+        let u = ((R::from_u32(i) + a) / kf * R::TWO - R::ONE) * radius;
+        let v = ((R::from_u32(j) + b) / kf * R::TWO - R::ONE) * radius;
+        let ax = plane_axis::<R>(axis);
+        let ay = axis.cross(ax);
+        return center + ax * u + ay * v;
+    }
+    let pi = R::from_f64(std::f64::consts::PI);
+    let theta = R::TWO * pi * (R::from_u32(i) + r1) / kf;
+    let (ct, st) = (theta.cos_f32(), theta.sin_f32());
+    let offset = if pattern == ShadowPattern::SphereAngles {
+        let phi = pi * (R::from_u32(j) + r2) / kf;
+        let sp = phi.sin_f32();
+        R::V::new(sp * ct, sp * st, phi.cos_f32())
+    } else {
+        let u = (R::from_u32(j) + r2) / kf * R::TWO - R::ONE;
+        let rho = (R::ONE - u * u).max(R::ZERO).sqrt();
+        R::V::new(rho * ct, rho * st, u)
+    };
+    center + offset * radius
+}
+
+/// The unblocked fraction of the light.
+#[allow(clippy::too_many_arguments)]
+pub fn light_visibility<R: Real>(
+    scene: &SceneData<R>,
+    p: R::V,
+    light_pos: R::V,
+    l: R::V,
+    dist: R,
+    eps: R,
+    pixel: u32,
+    light_key: u32,
+) -> R {
+    let k = scene.shadow_samples;
+    if k == 0 {
+        let h = intersect_scene(scene, &Ray { origin: p, dir: l }, eps, dist);
+        return if h.object == NO_OBJECT {
+            R::ONE
+        } else {
+            R::ZERO
+        };
+    }
+    let mut unblocked = 0u32;
+    for s in 0..k * k {
+        let q = light_sample_point(
+            light_pos,
+            l,
+            scene.shadow_radius,
+            scene.shadow_pattern,
+            k,
+            s,
+            pixel,
+            scene.frame,
+            light_key,
+        );
+        let to_sample = q - p;
+        let d = to_sample.length();
+        if d == R::ZERO
+            || intersect_scene(
+                scene,
+                &Ray {
+                    origin: p,
+                    dir: to_sample / d,
+                },
+                eps,
+                d,
+            )
+            .object
+                == NO_OBJECT
+        {
+            unblocked += 1;
+        }
+    }
+    R::from_u32(unblocked) / R::from_u32(k * k)
+}
