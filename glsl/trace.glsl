@@ -9,6 +9,29 @@ Ray camera_ray(vec3r eye, vec3r forward, vec3r right, vec3r up, uint px, uint py
     return Ray(eye, normalize(forward + u * right + v * up));
 }
 
+// The ray that continues from a mirror or glass surface at p (n facing the incoming ray,
+// `inside` when it had to be turned): reflected, or refracted with eta = ratio entering and
+// 1/ratio leaving. False when the path ends (not mirror or glass, reflectivity below eps, or
+// total internal reflection in `black` mode).
+bool continue_ray(Ray ray, vec3r p, vec3r n, bool inside, Material m, real eps, bool tir_reflect,
+                  out Ray next) {
+    next = ray;
+    if (m.reflect_type == REFLECT_NONE || real(m.reflectivity) < eps) return false;
+    vec3r dir;
+    if (m.reflect_type == REFLECT_MIRROR) {
+        dir = reflect_dir(ray.dir, n);
+    } else {
+        real ratio = real(m.refraction_ratio);
+        real eta = inside ? real(1.0) / ratio : ratio;
+        if (!refract_dir(ray.dir, n, eta, dir)) {
+            if (!tir_reflect) return false;
+            dir = reflect_dir(ray.dir, n);
+        }
+    }
+    next = Ray(p, dir);
+    return true;
+}
+
 // Up to max_depth segments; each adds weight * local colour, mirrors and glass continue.
 // `pixel` keys the random numbers of soft shadows.
 vec3r trace_ray(Ray ray, uint pixel, out uint primary_object) {
@@ -27,20 +50,10 @@ vec3r trace_ray(Ray ray, uint pixel, out uint primary_object) {
         if (inside) n = -n;
         Material m = materials[hit.material];
         color += weight * shade_local(m, p, n, hit.normal, hit.shape, -ray.dir, eps, pixel, depth);
-        if (m.reflect_type == REFLECT_NONE || real(m.reflectivity) < eps) break;
-        vec3r next;
-        if (m.reflect_type == REFLECT_MIRROR) {
-            next = reflect_dir(ray.dir, n);
-        } else {
-            real ratio = real(m.refraction_ratio);
-            real eta = inside ? real(1.0) / ratio : ratio;
-            if (!refract_dir(ray.dir, n, eta, next)) {
-                if (globals.tir_reflect == 0u) break;
-                next = reflect_dir(ray.dir, n);
-            }
-        }
+        Ray next;
+        if (!continue_ray(ray, p, n, inside, m, eps, globals.tir_reflect != 0u, next)) break;
         weight *= real(m.reflectivity);
-        ray = Ray(p, next);
+        ray = next;
     }
     return color;
 }

@@ -177,17 +177,18 @@ fn parse_soft_shadows(arg: &str) -> Result<(u32, Option<ShadowPattern>), String>
             "K must be at most 64 (K x K rays per light), got {k}"
         ));
     }
-    let pattern =
-        match pattern {
-            None => None,
-            Some("grid") => Some(ShadowPattern::Grid),
-            Some("jittered") => Some(ShadowPattern::Jittered),
-            Some("sphereAngles") => Some(ShadowPattern::SphereAngles),
-            Some("sphereSolidAngle") => Some(ShadowPattern::SphereSolidAngle),
-            Some(p) => return Err(format!(
+    let pattern = match pattern {
+        None => None,
+        Some("grid") => Some(ShadowPattern::Grid),
+        Some("jittered") => Some(ShadowPattern::Jittered),
+        Some("sphereAngles") => Some(ShadowPattern::SphereAngles),
+        Some("sphereSolidAngle") => Some(ShadowPattern::SphereSolidAngle),
+        Some(p) => {
+            return Err(format!(
                 "unknown pattern {p:?}; expected grid, jittered, sphereAngles or sphereSolidAngle"
-            )),
-        };
+            ))
+        }
+    };
     Ok((k, pattern))
 }
 

@@ -1,6 +1,6 @@
 //! Camera rays and the Whitted bounce loop, mirroring glsl/trace.glsl.
 
-use super::scene_data::SceneData;
+use super::scene_data::{Material, SceneData};
 use super::scene_hit::{intersect_scene, NO_OBJECT};
 use super::shading::{reflect_dir, refract_dir, shade_local};
 use super::shapes::Ray;
@@ -25,6 +25,35 @@ pub fn camera_ray<R: Real>(
         origin: eye,
         dir: (forward + right * u + up * v).normalize(),
     }
+}
+
+/// The ray that continues from a mirror or glass surface at p (n facing the incoming ray,
+/// `inside` when it had to be turned); None when the path ends.
+#[allow(clippy::too_many_arguments)]
+pub fn continue_ray<R: Real>(
+    ray: &Ray<R>,
+    p: R::V,
+    n: R::V,
+    inside: bool,
+    m: &Material<R>,
+    eps: R,
+    tir_reflect: bool,
+) -> Option<Ray<R>> {
+    if m.reflect_type == ReflectType::None || m.reflectivity < eps {
+        return None;
+    }
+    let dir = if m.reflect_type == ReflectType::Mirror {
+        reflect_dir::<R>(ray.dir, n)
+    } else {
+        let ratio = m.refraction_ratio;
+        let eta = if inside { R::ONE / ratio } else { ratio };
+        match refract_dir(ray.dir, n, eta) {
+            Some(d) => d,
+            None if !tir_reflect => return None,
+            None => reflect_dir::<R>(ray.dir, n),
+        }
+    };
+    Some(Ray { origin: p, dir })
 }
 
 /// Up to max_depth segments; returns the colour and the primary ray's object (NO_OBJECT if none).
@@ -53,28 +82,12 @@ pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> 
         color += shade_local(
             scene, m, p, n, hit.normal, hit.shape, -ray.dir, eps, pixel, depth,
         ) * weight;
-        if m.reflect_type == ReflectType::None || m.reflectivity < eps {
+        let Some(next) = continue_ray(&ray, p, n, inside, m, eps, scene.tir == TirMode::Reflect)
+        else {
             break;
-        }
-        let next = if m.reflect_type == ReflectType::Mirror {
-            reflect_dir::<R>(ray.dir, n)
-        } else {
-            let eta = if inside {
-                R::ONE / m.refraction_ratio
-            } else {
-                m.refraction_ratio
-            };
-            match refract_dir(ray.dir, n, eta) {
-                Some(d) => d,
-                None if scene.tir == TirMode::Black => break,
-                None => reflect_dir::<R>(ray.dir, n),
-            }
         };
         weight *= m.reflectivity;
-        ray = Ray {
-            origin: p,
-            dir: next,
-        };
+        ray = next;
     }
     (color, primary_object)
 }
