@@ -17,20 +17,35 @@ mod layout {
     include!("src/layout.rs");
 }
 
-/// One compiled kernel: the source, its output name, and the preprocessor defines.
+/// One compiled kernel: the source, its output name, the preprocessor defines, and the layout
+/// (bindings, workgroup size) that src/layout.rs promises for it.
 struct Kernel {
     source: &'static str,
     output: &'static str,
     defines: &'static [(&'static str, Option<&'static str>)],
     float64: bool,
+    bindings: &'static [(u32, layout::BindingKind)],
+    workgroup: [u32; 3],
 }
 
-const KERNELS: &[Kernel] = &[Kernel {
-    source: "render.comp",
-    output: "render.spv",
-    defines: &[],
-    float64: false,
-}];
+const KERNELS: &[Kernel] = &[
+    Kernel {
+        source: "render.comp",
+        output: "render.spv",
+        defines: &[],
+        float64: false,
+        bindings: layout::RENDER_BINDINGS,
+        workgroup: [layout::WORKGROUP.0, layout::WORKGROUP.1, 1],
+    },
+    Kernel {
+        source: "texture_probe.comp",
+        output: "texture_probe.spv",
+        defines: &[],
+        float64: false,
+        bindings: layout::TEXTURE_PROBE_BINDINGS,
+        workgroup: [layout::PROBE_WORKGROUP, 1, 1],
+    },
+];
 
 /// Serves `#include "x.glsl"` from `glsl/`, plus the generated `codes.glsl`.
 struct Includer {
@@ -168,16 +183,16 @@ fn check_struct(kernel: &str, module: &naga::Module, ty: naga::Handle<naga::Type
     }
 }
 
-fn check_reflection(kernel: &str, module: &naga::Module) {
+fn check_reflection(k: &Kernel, module: &naga::Module) {
+    let kernel = k.source;
     let ep = module
         .entry_points
         .first()
         .unwrap_or_else(|| fail(format!("{kernel}: no entry point")));
-    let (wx, wy) = layout::WORKGROUP;
-    if ep.workgroup_size != [wx, wy, 1] {
+    if ep.workgroup_size != k.workgroup {
         fail(format!(
-            "{kernel}: workgroup size {:?} but src/layout.rs says {wx}x{wy}",
-            ep.workgroup_size
+            "{kernel}: workgroup size {:?} but src/layout.rs says {:?}",
+            ep.workgroup_size, k.workgroup
         ));
     }
     let mut seen = vec![];
@@ -197,13 +212,14 @@ fn check_reflection(kernel: &str, module: &naga::Module) {
                 binding.group
             ));
         }
-        let expected = layout::RENDER_BINDINGS
+        let expected = k
+            .bindings
             .iter()
             .find(|(b, _)| *b == binding.binding)
             .map(|(_, k)| k)
             .unwrap_or_else(|| {
                 fail(format!(
-                    "{kernel}: binding {} is not in RENDER_BINDINGS",
+                    "{kernel}: binding {} is not in its binding table in src/layout.rs",
                     binding.binding
                 ))
             });
@@ -252,10 +268,10 @@ fn check_reflection(kernel: &str, module: &naga::Module) {
     if !push_seen {
         fail(format!("{kernel}: no push-constant block"));
     }
-    for (b, _) in layout::RENDER_BINDINGS {
+    for (b, _) in k.bindings {
         if !seen.contains(b) {
             fail(format!(
-                "{kernel}: binding {b} of RENDER_BINDINGS is not used by the kernel"
+                "{kernel}: binding {b} of its table in src/layout.rs is not used by the kernel"
             ));
         }
     }
@@ -285,7 +301,7 @@ fn main() {
     for kernel in KERNELS {
         let words = compile(&glsl, kernel);
         let module = validate(kernel.output, &words, kernel.float64);
-        check_reflection(kernel.source, &module);
+        check_reflection(kernel, &module);
         let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
         std::fs::write(out.join(kernel.output), bytes).expect("write SPIR-V");
     }

@@ -83,6 +83,9 @@ gpu_structs! {
     struct GpuPush as "Push" {
         frame: u32, width: u32, height: u32, row_offset: u32,
     }
+    struct GpuProbePush as "ProbePush" {
+        count: u32,
+    }
 }
 
 /// What a descriptor binding holds: one struct, or a runtime array with this element size.
@@ -130,6 +133,17 @@ pub const RENDER_BINDINGS: &[(u32, BindingKind)] = &[
     // Perlin's permutation table (256 entries).
     (11, BindingKind::Array("uint", 4)),
 ];
+
+/// Bindings of the texture probe kernel (glsl/texture_probe.comp): points in, values out, and
+/// Perlin's permutation table.
+pub const TEXTURE_PROBE_BINDINGS: &[(u32, BindingKind)] = &[
+    (0, BindingKind::Array("vec4", 16)),
+    (1, BindingKind::Array("vec4", 16)),
+    (2, BindingKind::Array("uint", 4)),
+];
+
+/// Workgroup size of the probe kernels (one invocation per query).
+pub const PROBE_WORKGROUP: u32 = 64;
 
 /// Specialisation constants of the render kernel: (id, GLSL name).
 pub const SPEC_CONSTANTS: &[(u32, &str)] = &[

@@ -1,8 +1,11 @@
-//! The Vulkan backend: a small device context, buffers, a compute pipeline and the render pass.
+//! The Vulkan backend: a small device context, buffers, compute pipelines and jobs, the render
+//! kernel and the texture probe.
 
 pub mod buffer;
 pub mod context;
+pub mod job;
 pub mod pipeline;
+pub mod probe;
 pub mod render;
 pub mod upload;
 

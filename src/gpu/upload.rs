@@ -169,3 +169,11 @@ pub fn spec_constants(s: &SceneData<f32>) -> Vec<u32> {
         u32::from(!s.cones.is_empty()),
     ]
 }
+
+/// Perlin's permutation table as the kernel's `uint perm_table[256]`.
+pub fn perm_table() -> Vec<u32> {
+    crate::reference::textures::PERM
+        .iter()
+        .map(|&p| p as u32)
+        .collect()
+}
