@@ -167,6 +167,16 @@ fn cos426_scenes_load_without_warnings() {
 }
 
 #[test]
+fn project_scenes_load_without_warnings() {
+    let scenes = common::scenes_under(&common::project().join("scenes"));
+    assert!(scenes.len() >= 10);
+    for p in scenes {
+        let s = vkray::scene::load_scene(&p).unwrap_or_else(|e| panic!("{e}"));
+        assert!(s.warnings.is_empty(), "{}: {:?}", p.display(), s.warnings);
+    }
+}
+
+#[test]
 fn polygon_faces_are_fans() {
     let s = vkray::scene::load_scene(&common::project().join("scenes/meshes.json")).unwrap();
     let Shape::Mesh { triangles, .. } = &s.objects[1].shape else {

@@ -21,6 +21,9 @@ const MATERIAL_KEYS: &[&str] = &[
     "reflectivity",
     "refractionRatio",
     "special",
+    "checkerSize",
+    "frequency",
+    "octaves",
 ];
 const VKRAY_KEYS: &[&str] = &[
     "width",
