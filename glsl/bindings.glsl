@@ -31,3 +31,9 @@ layout(constant_id = 3) const bool HAS_TRIANGLES = true;
 layout(constant_id = 4) const bool HAS_BOXES = true;
 layout(constant_id = 5) const bool HAS_CYLINDERS = true;
 layout(constant_id = 6) const bool HAS_CONES = true;
+// Numerics (numerics.md): each robust method beside the naive one it replaced, so both can be
+// measured. Defaults are the robust choices.
+layout(constant_id = 7) const bool TRIANGLE_WATERTIGHT = false;
+layout(constant_id = 8) const bool SPHERE_STABLE = true;
+layout(constant_id = 9) const bool QUADRIC_SHIFT = true;
+layout(constant_id = 10) const bool SPAWN_OFFSET = true;

@@ -57,7 +57,7 @@ vec3r shade_local(Material m, vec3r p, vec3r n, vec3r geometric_n, uint shape, v
         vec3r to_light = vec3r(light.pos) - p;
         real dist = length(to_light);
         vec3r l = to_light / dist;
-        real visibility = light_visibility(p, vec3r(light.pos), l, dist, eps, pixel, i | (depth << 16u));
+        real visibility = light_visibility(p, n, vec3r(light.pos), eps, pixel, i | (depth << 16u));
         if (visibility == real(0.0)) continue;
         color += visibility * light_contribution(m, light, base_color, n, l, dist, view, phong_only);
     }

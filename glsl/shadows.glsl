@@ -40,21 +40,29 @@ vec3r light_sample_point(vec3r center, vec3r axis, real radius, uint pattern, ui
     return center + radius * offset;
 }
 
-// The unblocked fraction of the light: one ray to its centre for hard shadows, k x k rays to its
-// samples for soft ones. A ray is blocked by any hit with eps < t < distance.
-real light_visibility(vec3r p, vec3r light_pos, vec3r l, real dist, real eps, uint pixel,
-                      uint light_key) {
+// The unblocked fraction of the light seen from the surface point p with normal n (facing the
+// viewer): one ray to its centre for hard shadows, k x k rays to its samples for soft ones. A ray
+// is blocked by any hit between its start and the light.
+real light_visibility(vec3r p, vec3r n, vec3r light_pos, real eps, uint pixel, uint light_key) {
     uint k = globals.shadow_samples;
+    vec3r side = dot(n, light_pos - p) >= real(0.0) ? n : -n;
+    vec3r origin = spawn_origin(p, side);
+    real t_min = spawn_t_min(eps);
     if (k == 0u) {
-        return intersect_scene(Ray(p, l), eps, dist).object == NO_OBJECT ? real(1.0) : real(0.0);
+        vec3r to_light = light_pos - origin;
+        real dist = length(to_light);
+        if (dist == real(0.0)) return real(1.0);
+        return intersect_scene(Ray(origin, to_light / dist), t_min, dist).object == NO_OBJECT
+            ? real(1.0) : real(0.0);
     }
+    vec3r axis = normalize(light_pos - p);
     uint unblocked = 0u;
     for (uint s = 0u; s < k * k; s++) {
-        vec3r q = light_sample_point(light_pos, l, real(globals.shadow_radius), globals.shadow_pattern,
+        vec3r q = light_sample_point(light_pos, axis, real(globals.shadow_radius), globals.shadow_pattern,
                                      k, s, pixel, push.frame, light_key);
-        vec3r to_sample = q - p;
+        vec3r to_sample = q - origin;
         real d = length(to_sample);
-        if (d == real(0.0) || intersect_scene(Ray(p, to_sample / d), eps, d).object == NO_OBJECT)
+        if (d == real(0.0) || intersect_scene(Ray(origin, to_sample / d), t_min, d).object == NO_OBJECT)
             unblocked++;
     }
     return real(unblocked) / real(k * k);

@@ -11,24 +11,27 @@ Ray camera_ray(vec3r eye, vec3r forward, vec3r right, vec3r up, uint px, uint py
 
 // The ray that continues from a mirror or glass surface at p (n facing the incoming ray,
 // `inside` when it had to be turned): reflected, or refracted with eta = ratio entering and
-// 1/ratio leaving. False when the path ends (not mirror or glass, reflectivity below eps, or
-// total internal reflection in `black` mode).
+// 1/ratio leaving, started on the side it leaves to. False when the path ends (not mirror or
+// glass, reflectivity below eps, or total internal reflection in `black` mode).
 bool continue_ray(Ray ray, vec3r p, vec3r n, bool inside, Material m, real eps, bool tir_reflect,
                   out Ray next) {
     next = ray;
     if (m.reflect_type == REFLECT_NONE || real(m.reflectivity) < eps) return false;
     vec3r dir;
+    vec3r side = n;
     if (m.reflect_type == REFLECT_MIRROR) {
         dir = reflect_dir(ray.dir, n);
     } else {
         real ratio = real(m.refraction_ratio);
         real eta = inside ? real(1.0) / ratio : ratio;
+        side = -n;
         if (!refract_dir(ray.dir, n, eta, dir)) {
             if (!tir_reflect) return false;
             dir = reflect_dir(ray.dir, n);
+            side = n;
         }
     }
-    next = Ray(p, dir);
+    next = Ray(spawn_origin(p, side), dir);
     return true;
 }
 
@@ -40,10 +43,11 @@ vec3r trace_ray(Ray ray, uint pixel, out uint primary_object) {
     real weight = real(1.0);
     primary_object = NO_OBJECT;
     for (uint depth = 0u; depth < globals.max_depth; depth++) {
-        Hit hit = intersect_scene(ray, eps, INF);
+        // Primary rays reject t <= eps (the assignment's rule); spawned rays as spawn_origin says.
+        Hit hit = intersect_scene(ray, depth == 0u ? eps : spawn_t_min(eps), INF);
         if (depth == 0u) primary_object = hit.object;
         if (hit.object == NO_OBJECT) break;
-        vec3r p = ray.origin + hit.t * ray.dir;
+        vec3r p = SPAWN_OFFSET ? hit.point : ray.origin + hit.t * ray.dir;
         vec3r n = hit.normal;
         // A normal that had to be turned towards the ray means the ray was inside.
         bool inside = dot(n, ray.dir) > real(0.0);

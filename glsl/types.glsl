@@ -44,10 +44,12 @@ struct Capped { vec3 bottom; float radius; vec3 top; uint material; uint object;
 
 struct Ray { vec3r origin; vec3r dir; };
 
-// The closest hit so far. `normal` is the geometric outward normal (not yet turned to the ray).
+// The closest hit so far. `normal` is the geometric outward normal (not yet turned to the ray);
+// `point` the hit point recomputed from the surface.
 struct Hit {
     real t;
     vec3r normal;
+    vec3r point;
     uint object;
     uint material;
     uint shape;
@@ -57,6 +59,7 @@ Hit no_hit(real t_max) {
     Hit h;
     h.t = t_max;
     h.normal = vec3r(0.0);
+    h.point = vec3r(0.0);
     h.object = NO_OBJECT;
     h.material = 0u;
     h.shape = SHAPE_PLANE;

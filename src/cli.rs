@@ -25,6 +25,7 @@ struct Cli {
 enum TriangleFlag {
     Algebraic,
     Geometric,
+    Watertight,
 }
 
 #[derive(Subcommand)]
@@ -115,6 +116,7 @@ fn run(cli: Cli) -> Result<()> {
                 s.settings.triangle = match t {
                     TriangleFlag::Algebraic => TriangleTest::Algebraic,
                     TriangleFlag::Geometric => TriangleTest::Geometric,
+                    TriangleFlag::Watertight => TriangleTest::Watertight,
                 };
             }
             if let Some((k, pattern)) = soft_shadows {

@@ -154,6 +154,10 @@ pub const SPEC_CONSTANTS: &[(u32, &str)] = &[
     (4, "HAS_BOXES"),
     (5, "HAS_CYLINDERS"),
     (6, "HAS_CONES"),
+    (7, "TRIANGLE_WATERTIGHT"),
+    (8, "SPHERE_STABLE"),
+    (9, "QUADRIC_SHIFT"),
+    (10, "SPAWN_OFFSET"),
 ];
 
 /// Workgroup size of the render kernel (naga mis-reads `local_size_x_id`, so it is fixed).

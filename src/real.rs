@@ -36,6 +36,8 @@ pub trait Real:
     fn min(self, other: Self) -> Self;
     fn abs(self) -> Self;
     fn floor(self) -> Self;
+    /// The float whose bit pattern is this one's plus `of` (GLSL intBitsToFloat(floatBitsToInt)).
+    fn add_ulps(self, of: i32) -> Self;
     /// GLSL roundEven.
     fn round_ties_even(self) -> Self;
     /// GLSL has no double sin/cos, so every kernel evaluates trigonometry in f32; so does this.
@@ -80,7 +82,7 @@ pub trait Vector<R>:
 }
 
 macro_rules! impl_real {
-    ($r:ty, $v:ty, $name:literal) => {
+    ($r:ty, $v:ty, $name:literal, $bits:ty, $ibits:ty) => {
         impl Real for $r {
             type V = $v;
             const ZERO: Self = 0.0;
@@ -112,6 +114,9 @@ macro_rules! impl_real {
             }
             fn floor(self) -> Self {
                 <$r>::floor(self)
+            }
+            fn add_ulps(self, of: i32) -> Self {
+                <$r>::from_bits((self.to_bits() as $ibits).wrapping_add(of as $ibits) as $bits)
             }
             fn round_ties_even(self) -> Self {
                 <$r>::round_ties_even(self)
@@ -157,5 +162,5 @@ macro_rules! impl_real {
     };
 }
 
-impl_real!(f32, Vec3, "f32");
-impl_real!(f64, DVec3, "f64");
+impl_real!(f32, Vec3, "f32", u32, i32);
+impl_real!(f64, DVec3, "f64", u64, i64);

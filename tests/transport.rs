@@ -132,12 +132,14 @@ fn slab_exit<R: Real>(ratio: f64, dir: [f64; 3]) -> (R::V, R::V) {
     };
     let mut dirs = vec![];
     for _ in 0..2 {
-        let hit = intersect_scene(&d, &ray, d.eps, R::INF);
+        let t_min = if dirs.is_empty() { d.eps } else { R::ZERO };
+        let hit = intersect_scene(&d, &ray, t_min, R::INF);
         assert_eq!(hit.object, 0, "the slab must be hit");
-        let p = ray.origin + ray.dir * hit.t;
+        let p = hit.point;
         let inside = hit.normal.dot(ray.dir) > R::ZERO;
         let n = if inside { -hit.normal } else { hit.normal };
-        ray = continue_ray(&ray, p, n, inside, m, d.eps, false).expect("no TIR through a slab");
+        ray = continue_ray(&ray, p, n, inside, m, d.eps, false, d.numerics.spawn_offset)
+            .expect("no TIR through a slab");
         dirs.push(ray.dir);
     }
     (dirs[0], dirs[1])

@@ -167,6 +167,10 @@ pub fn spec_constants(s: &SceneData<f32>) -> Vec<u32> {
         u32::from(!s.boxes.is_empty()),
         u32::from(!s.cylinders.is_empty()),
         u32::from(!s.cones.is_empty()),
+        u32::from(s.triangle == TriangleTest::Watertight),
+        u32::from(s.numerics.sphere_stable),
+        u32::from(s.numerics.quadric_shift),
+        u32::from(s.numerics.spawn_offset),
     ]
 }
 

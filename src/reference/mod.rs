@@ -9,6 +9,7 @@ pub mod scene_hit;
 pub mod shading;
 pub mod shadows;
 pub mod shapes;
+pub mod spawn;
 pub mod textures;
 pub mod trace;
 

@@ -5,7 +5,8 @@
 
 use crate::real::{Real, Vector};
 use crate::scene::{
-    Bounce, MaterialKind, ReflectType, Scene, ShadowPattern, Shape, Special, TirMode, TriangleTest,
+    Bounce, MaterialKind, Numerics, ReflectType, Scene, ShadowPattern, Shape, Special, TirMode,
+    TriangleTest,
 };
 
 #[derive(Debug, Clone, Copy)]
@@ -82,6 +83,7 @@ pub struct SceneData<R: Real> {
     pub eps: R,
     pub max_depth: u32,
     pub triangle: TriangleTest,
+    pub numerics: Numerics,
     pub tir: TirMode,
     /// Animation frame (the kernel's push constant).
     pub frame: u32,
@@ -117,6 +119,7 @@ impl<R: Real> SceneData<R> {
             eps: r(s.eps),
             max_depth: s.max_depth,
             triangle: s.triangle,
+            numerics: s.numerics,
             tir: s.tir,
             frame: 0,
             shadow_samples: s.soft_shadows.map_or(0, |k| k.samples),

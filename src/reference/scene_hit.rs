@@ -14,6 +14,8 @@ pub struct Hit<R: Real> {
     pub t: R,
     /// Geometric outward normal, not yet turned towards the ray.
     pub normal: R::V,
+    /// The hit point recomputed from the surface.
+    pub point: R::V,
     pub object: u32,
     pub material: u32,
     pub shape: Shape,
@@ -34,6 +36,7 @@ pub fn no_hit<R: Real>(t_max: R) -> Hit<R> {
     Hit {
         t: t_max,
         normal: R::V::splat(R::ZERO),
+        point: R::V::splat(R::ZERO),
         object: NO_OBJECT,
         material: 0,
         shape: Shape::Plane,
@@ -43,18 +46,19 @@ pub fn no_hit<R: Real>(t_max: R) -> Hit<R> {
 /// Keep the nearer hit; an exact tie goes to the object earlier in the file.
 pub fn consider_hit<R: Real>(
     best: &mut Hit<R>,
-    t: R,
-    normal: R::V,
+    h: SurfaceHit<R>,
     object: u32,
     material: u32,
     shape: Shape,
 ) {
+    let SurfaceHit { t, normal, point } = h;
     let nearer = t < best.t;
     let tie_earlier = t == best.t && best.object != NO_OBJECT && object < best.object;
     if nearer || tie_earlier {
         *best = Hit {
             t,
             normal,
+            point,
             object,
             material,
             shape,
@@ -63,10 +67,11 @@ pub fn consider_hit<R: Real>(
 }
 
 pub fn intersect_scene<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_max: R) -> Hit<R> {
+    let num = &scene.numerics;
     let mut best = no_hit(t_max);
     for p in &scene.planes {
-        if let Some((t, n)) = intersect_plane(ray, p.geom.normal, p.geom.dist, t_min) {
-            consider_hit(&mut best, t, n, p.object, p.material, Shape::Plane);
+        if let Some(h) = intersect_plane(ray, p.geom.normal, p.geom.dist, t_min) {
+            consider_hit(&mut best, h, p.object, p.material, Shape::Plane);
         }
     }
     for s in &scene.spheres {
@@ -76,35 +81,51 @@ pub fn intersect_scene<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_
             s.geom.bounce_k2,
             scene.frame,
         );
-        if let Some((t, n)) = intersect_sphere(ray, center, s.geom.radius, t_min) {
-            consider_hit(&mut best, t, n, s.object, s.material, Shape::Sphere);
+        let hit = if num.sphere_stable {
+            intersect_sphere_stable(ray, center, s.geom.radius, t_min)
+        } else {
+            intersect_sphere_naive(ray, center, s.geom.radius, t_min)
+        };
+        if let Some(h) = hit {
+            consider_hit(&mut best, h, s.object, s.material, Shape::Sphere);
         }
     }
     for tri in &scene.triangles {
         let g = &tri.geom;
         let hit = match scene.triangle {
+            TriangleTest::Watertight => intersect_triangle_watertight(ray, g.v0, g.v1, g.v2, t_min),
             TriangleTest::Geometric => intersect_triangle_geometric(ray, g.v0, g.v1, g.v2, t_min),
             TriangleTest::Algebraic => intersect_triangle_algebraic(ray, g.v0, g.v1, g.v2, t_min),
         };
-        if let Some((t, n)) = hit {
-            consider_hit(&mut best, t, n, tri.object, tri.material, Shape::Triangle);
+        if let Some(h) = hit {
+            consider_hit(&mut best, h, tri.object, tri.material, Shape::Triangle);
         }
     }
     for b in &scene.boxes {
-        if let Some((t, n)) = intersect_box(ray, b.geom.min, b.geom.max, t_min) {
-            consider_hit(&mut best, t, n, b.object, b.material, Shape::Box);
+        if let Some(h) = intersect_box(ray, b.geom.min, b.geom.max, t_min) {
+            consider_hit(&mut best, h, b.object, b.material, Shape::Box);
         }
     }
     for c in &scene.cylinders {
-        if let Some((t, n)) =
-            intersect_cylinder(ray, c.geom.bottom, c.geom.top, c.geom.radius, t_min)
-        {
-            consider_hit(&mut best, t, n, c.object, c.material, Shape::Cylinder);
+        let g = &c.geom;
+        let hit = if num.quadric_shift {
+            intersect_cylinder_shifted(ray, g.bottom, g.top, g.radius, t_min)
+        } else {
+            intersect_cylinder(ray, g.bottom, g.top, g.radius, t_min)
+        };
+        if let Some(h) = hit {
+            consider_hit(&mut best, h, c.object, c.material, Shape::Cylinder);
         }
     }
     for c in &scene.cones {
-        if let Some((t, n)) = intersect_cone(ray, c.geom.bottom, c.geom.top, c.geom.radius, t_min) {
-            consider_hit(&mut best, t, n, c.object, c.material, Shape::Cone);
+        let g = &c.geom;
+        let hit = if num.quadric_shift {
+            intersect_cone_shifted(ray, g.bottom, g.top, g.radius, t_min)
+        } else {
+            intersect_cone(ray, g.bottom, g.top, g.radius, t_min)
+        };
+        if let Some(h) = hit {
+            consider_hit(&mut best, h, c.object, c.material, Shape::Cone);
         }
     }
     best

@@ -89,16 +89,8 @@ pub fn shade_local<R: Real>(
         let to_light = light.pos - p;
         let dist = to_light.length();
         let l = to_light / dist;
-        let visibility = light_visibility(
-            scene,
-            p,
-            light.pos,
-            l,
-            dist,
-            eps,
-            pixel,
-            i as u32 | (depth << 16),
-        );
+        let visibility =
+            light_visibility(scene, p, n, light.pos, eps, pixel, i as u32 | (depth << 16));
         if visibility == R::ZERO {
             continue;
         }

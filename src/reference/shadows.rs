@@ -4,6 +4,7 @@ use super::random::random01;
 use super::scene_data::SceneData;
 use super::scene_hit::{intersect_scene, NO_OBJECT};
 use super::shapes::Ray;
+use super::spawn::{spawn_origin, spawn_t_min};
 use super::textures::plane_axis;
 use crate::real::{Real, Vector};
 use crate::scene::ShadowPattern;
@@ -52,32 +53,52 @@ pub fn light_sample_point<R: Real>(
     center + offset * radius
 }
 
-/// The unblocked fraction of the light.
-#[allow(clippy::too_many_arguments)]
+/// The unblocked fraction of the light seen from the surface point p with normal n.
 pub fn light_visibility<R: Real>(
     scene: &SceneData<R>,
     p: R::V,
+    n: R::V,
     light_pos: R::V,
-    l: R::V,
-    dist: R,
     eps: R,
     pixel: u32,
     light_key: u32,
 ) -> R {
     let k = scene.shadow_samples;
+    let offset = scene.numerics.spawn_offset;
+    let side = if n.dot(light_pos - p) >= R::ZERO {
+        n
+    } else {
+        -n
+    };
+    let origin = spawn_origin::<R>(p, side, offset);
+    let t_min = spawn_t_min(eps, offset);
     if k == 0 {
-        let h = intersect_scene(scene, &Ray { origin: p, dir: l }, eps, dist);
+        let to_light = light_pos - origin;
+        let dist = to_light.length();
+        if dist == R::ZERO {
+            return R::ONE;
+        }
+        let h = intersect_scene(
+            scene,
+            &Ray {
+                origin,
+                dir: to_light / dist,
+            },
+            t_min,
+            dist,
+        );
         return if h.object == NO_OBJECT {
             R::ONE
         } else {
             R::ZERO
         };
     }
+    let axis = (light_pos - p).normalize();
     let mut unblocked = 0u32;
     for s in 0..k * k {
         let q = light_sample_point(
             light_pos,
-            l,
+            axis,
             scene.shadow_radius,
             scene.shadow_pattern,
             k,
@@ -86,16 +107,16 @@ pub fn light_visibility<R: Real>(
             scene.frame,
             light_key,
         );
-        let to_sample = q - p;
+        let to_sample = q - origin;
         let d = to_sample.length();
         if d == R::ZERO
             || intersect_scene(
                 scene,
                 &Ray {
-                    origin: p,
+                    origin,
                     dir: to_sample / d,
                 },
-                eps,
+                t_min,
                 d,
             )
             .object

@@ -1,5 +1,6 @@
 //! Ray-primitive intersectors, mirroring glsl/shapes.glsl function for function and operation for
-//! operation. Each returns the nearest valid hit with t > t_min as (t, outward geometric normal).
+//! operation. Each returns the nearest valid hit with t > t_min: its t, the outward geometric
+//! normal and the hit point recomputed from the surface.
 //! `!(t > t_min)` is deliberate where it appears: it rejects NaN, as the GLSL does.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
@@ -11,26 +12,67 @@ pub struct Ray<R: Real> {
     pub dir: R::V,
 }
 
+/// A primitive's hit: the kernel's (t, normal, point) out parameters.
+#[derive(Debug, Clone, Copy)]
+pub struct SurfaceHit<R: Real> {
+    pub t: R,
+    pub normal: R::V,
+    pub point: R::V,
+}
+
+fn sign<R: Real>(x: R) -> R {
+    if x >= R::ZERO {
+        R::ONE
+    } else {
+        -R::ONE
+    }
+}
+
+/// p moved onto the plane through `anchor` with unit normal n.
+pub fn project_to_plane<R: Real>(p: R::V, anchor: R::V, n: R::V) -> R::V {
+    let off = (p - anchor).dot(n);
+    p - n * off
+}
+
 pub fn intersect_plane<R: Real>(
     ray: &Ray<R>,
     plane_normal: R::V,
     dist: R,
     t_min: R,
-) -> Option<(R, R::V)> {
+) -> Option<SurfaceHit<R>> {
     let denom = plane_normal.dot(ray.dir);
     if denom == R::ZERO {
         return None;
     }
     let t = (dist - plane_normal.dot(ray.origin)) / denom;
-    (t > t_min).then_some((t, plane_normal))
+    if !(t > t_min) {
+        return None;
+    }
+    let point = project_to_plane::<R>(ray.origin + ray.dir * t, plane_normal * dist, plane_normal);
+    Some(SurfaceHit {
+        t,
+        normal: plane_normal,
+        point,
+    })
 }
 
-pub fn intersect_sphere<R: Real>(
+/// The sphere's hit normal and point from t: re-projected onto the sphere.
+pub fn sphere_surface<R: Real>(ray: &Ray<R>, center: R::V, radius: R, t: R) -> SurfaceHit<R> {
+    let normal = (ray.origin + ray.dir * t - center).normalize();
+    SurfaceHit {
+        t,
+        normal,
+        point: center + normal * radius,
+    }
+}
+
+/// Textbook quadratic: t = -b ± sqrt(b² - ac) with b = f·d.
+pub fn intersect_sphere_naive<R: Real>(
     ray: &Ray<R>,
     center: R::V,
     radius: R,
     t_min: R,
-) -> Option<(R, R::V)> {
+) -> Option<SurfaceHit<R>> {
     let f = ray.origin - center;
     let a = ray.dir.dot(ray.dir);
     let b = f.dot(ray.dir);
@@ -49,7 +91,40 @@ pub fn intersect_sphere<R: Real>(
     } else {
         return None;
     };
-    Some((t, (ray.origin + ray.dir * t - center) / radius))
+    Some(sphere_surface(ray, center, radius, t))
+}
+
+/// Haines et al., Ray Tracing Gems ch. 7: perpendicular-distance discriminant, q-form roots.
+pub fn intersect_sphere_stable<R: Real>(
+    ray: &Ray<R>,
+    center: R::V,
+    radius: R,
+    t_min: R,
+) -> Option<SurfaceHit<R>> {
+    let f = ray.origin - center;
+    let a = ray.dir.dot(ray.dir);
+    let b = -f.dot(ray.dir);
+    let perp = f + ray.dir * (b / a);
+    let delta = radius * radius - perp.dot(perp);
+    if delta < R::ZERO {
+        return None;
+    }
+    let c = f.dot(f) - radius * radius;
+    let q = b + sign(b) * (a * delta).sqrt();
+    let (t0, t1) = if q == R::ZERO {
+        (R::ZERO, R::ZERO)
+    } else {
+        (c / q, q / a)
+    };
+    let (t_near, t_far) = (t0.min(t1), t0.max(t1));
+    let t = if t_near > t_min {
+        t_near
+    } else if t_far > t_min {
+        t_far
+    } else {
+        return None;
+    };
+    Some(sphere_surface(ray, center, radius, t))
 }
 
 /// Möller–Trumbore: t, u, v by Cramer's rule.
@@ -59,7 +134,7 @@ pub fn intersect_triangle_algebraic<R: Real>(
     v1: R::V,
     v2: R::V,
     t_min: R,
-) -> Option<(R, R::V)> {
+) -> Option<SurfaceHit<R>> {
     let e1 = v1 - v0;
     let e2 = v2 - v0;
     let normal = e1.cross(e2).normalize();
@@ -80,7 +155,14 @@ pub fn intersect_triangle_algebraic<R: Real>(
         return None;
     }
     let t = e2.dot(q) * inv_det;
-    (t > t_min).then_some((t, normal))
+    if !(t > t_min) {
+        return None;
+    }
+    Some(SurfaceHit {
+        t,
+        normal,
+        point: project_to_plane::<R>(ray.origin + ray.dir * t, v0, normal),
+    })
 }
 
 /// Plane first, then the inside test by the signs of the three signed areas.
@@ -90,7 +172,7 @@ pub fn intersect_triangle_geometric<R: Real>(
     v1: R::V,
     v2: R::V,
     t_min: R,
-) -> Option<(R, R::V)> {
+) -> Option<SurfaceHit<R>> {
     let n = (v1 - v0).cross(v2 - v0);
     let normal = n.normalize();
     let denom = n.dot(ray.dir);
@@ -102,20 +184,83 @@ pub fn intersect_triangle_geometric<R: Real>(
         return None;
     }
     let p = ray.origin + ray.dir * t;
-    if (v1 - v0).cross(p - v0).dot(n) < R::ZERO {
+    if (v1 - v0).cross(p - v0).dot(n) < R::ZERO
+        || (v2 - v1).cross(p - v1).dot(n) < R::ZERO
+        || (v0 - v2).cross(p - v2).dot(n) < R::ZERO
+    {
         return None;
     }
-    if (v2 - v1).cross(p - v1).dot(n) < R::ZERO {
+    Some(SurfaceHit {
+        t,
+        normal,
+        point: project_to_plane::<R>(p, v0, normal),
+    })
+}
+
+/// Woop, Benthin and Wald's watertight test (see glsl/shapes.glsl).
+pub fn intersect_triangle_watertight<R: Real>(
+    ray: &Ray<R>,
+    v0: R::V,
+    v1: R::V,
+    v2: R::V,
+    t_min: R,
+) -> Option<SurfaceHit<R>> {
+    let normal = (v1 - v0).cross(v2 - v0).normalize();
+    let ad = R::V::new(
+        ray.dir.get(0).abs(),
+        ray.dir.get(1).abs(),
+        ray.dir.get(2).abs(),
+    );
+    let kz = if ad.get(0) > ad.get(1) {
+        if ad.get(0) > ad.get(2) {
+            0
+        } else {
+            2
+        }
+    } else if ad.get(1) > ad.get(2) {
+        1
+    } else {
+        2
+    };
+    let kx = if kz == 2 { 0 } else { kz + 1 };
+    let ky = if kx == 2 { 0 } else { kx + 1 };
+    let permute = |v: R::V| R::V::new(v.get(kx), v.get(ky), v.get(kz));
+    let d = permute(ray.dir);
+    let (mut p0, mut p1, mut p2) = (
+        permute(v0 - ray.origin),
+        permute(v1 - ray.origin),
+        permute(v2 - ray.origin),
+    );
+    let sx = -d.get(0) / d.get(2);
+    let sy = -d.get(1) / d.get(2);
+    let sz = R::ONE / d.get(2);
+    for p in [&mut p0, &mut p1, &mut p2] {
+        p.set(0, p.get(0) + sx * p.get(2));
+        p.set(1, p.get(1) + sy * p.get(2));
+    }
+    let e0 = p1.get(0) * p2.get(1) - p1.get(1) * p2.get(0);
+    let e1 = p2.get(0) * p0.get(1) - p2.get(1) * p0.get(0);
+    let e2 = p0.get(0) * p1.get(1) - p0.get(1) * p1.get(0);
+    let z = R::ZERO;
+    if (e0 < z || e1 < z || e2 < z) && (e0 > z || e1 > z || e2 > z) {
         return None;
     }
-    if (v0 - v2).cross(p - v2).dot(n) < R::ZERO {
+    let det = e0 + e1 + e2;
+    if det == z {
         return None;
     }
-    Some((t, normal))
+    let (z0, z1, z2) = (p0.get(2) * sz, p1.get(2) * sz, p2.get(2) * sz);
+    let t_scaled = e0 * z0 + e1 * z1 + e2 * z2;
+    let t = t_scaled / det;
+    if !(t > t_min) {
+        return None;
+    }
+    let point = (v0 * e0 + v1 * e1 + v2 * e2) / det;
+    Some(SurfaceHit { t, normal, point })
 }
 
 /// Slabs, one axis at a time; an axis the ray runs parallel to only tests the origin.
-pub fn intersect_box<R: Real>(ray: &Ray<R>, lo: R::V, hi: R::V, t_min: R) -> Option<(R, R::V)> {
+pub fn intersect_box<R: Real>(ray: &Ray<R>, lo: R::V, hi: R::V, t_min: R) -> Option<SurfaceHit<R>> {
     let mut t_near = -R::INF;
     let mut t_far = R::INF;
     let mut near_axis = 0;
@@ -148,7 +293,7 @@ pub fn intersect_box<R: Real>(ray: &Ray<R>, lo: R::V, hi: R::V, t_min: R) -> Opt
     }
     // Entering through the near face its normal opposes the ray; leaving, it follows the ray.
     let mut normal = R::V::splat(R::ZERO);
-    let t = if t_near > t_min {
+    let (t, axis) = if t_near > t_min {
         normal.set(
             near_axis,
             if ray.dir.get(near_axis) > R::ZERO {
@@ -157,7 +302,7 @@ pub fn intersect_box<R: Real>(ray: &Ray<R>, lo: R::V, hi: R::V, t_min: R) -> Opt
                 R::ONE
             },
         );
-        t_near
+        (t_near, near_axis)
     } else if t_far > t_min {
         normal.set(
             far_axis,
@@ -167,21 +312,31 @@ pub fn intersect_box<R: Real>(ray: &Ray<R>, lo: R::V, hi: R::V, t_min: R) -> Opt
                 -R::ONE
             },
         );
-        t_far
+        (t_far, far_axis)
     } else {
         return None;
     };
-    Some((t, normal))
+    // On the face, the face's coordinate exactly.
+    let mut point = ray.origin + ray.dir * t;
+    point.set(
+        axis,
+        if normal.get(axis) > R::ZERO {
+            hi.get(axis)
+        } else {
+            lo.get(axis)
+        },
+    );
+    Some(SurfaceHit { t, normal, point })
 }
 
-/// A disc (a cap) of the given centre, normal and radius.
+/// A disc (a cap) of the given centre, normal and radius: (t, point).
 pub fn intersect_disc<R: Real>(
     ray: &Ray<R>,
     center: R::V,
     disc_normal: R::V,
     radius: R,
     t_min: R,
-) -> Option<R> {
+) -> Option<(R, R::V)> {
     let denom = disc_normal.dot(ray.dir);
     if denom == R::ZERO {
         return None;
@@ -190,8 +345,15 @@ pub fn intersect_disc<R: Real>(
     if !(t > t_min) {
         return None;
     }
-    let r = ray.origin + ray.dir * t - center;
-    (r.dot(r) <= radius * radius).then_some(t)
+    let point = project_to_plane::<R>(ray.origin + ray.dir * t, center, disc_normal);
+    let r = point - center;
+    (r.dot(r) <= radius * radius).then_some((t, point))
+}
+
+/// Roots of a t² + 2 b t + c = 0 in the q form (no cancellation in the smaller root).
+fn q_roots<R: Real>(a: R, b: R, disc: R, c: R) -> [R; 2] {
+    let q = -b - sign(b) * disc.sqrt();
+    [q / a, if q != R::ZERO { c / q } else { R::ZERO }]
 }
 
 /// Capped cylinder: the open side between the two cap planes, plus both caps.
@@ -201,8 +363,8 @@ pub fn intersect_cylinder<R: Real>(
     top: R::V,
     radius: R,
     t_min: R,
-) -> Option<(R, R::V)> {
-    let mut best: Option<(R, R::V)> = None;
+) -> Option<SurfaceHit<R>> {
+    let mut best: Option<SurfaceHit<R>> = None;
     let mut t = R::INF;
     let axis_v = top - bottom;
     let height = axis_v.length();
@@ -217,24 +379,37 @@ pub fn intersect_cylinder<R: Real>(
     let c = o_p.dot(o_p) - radius * radius;
     let disc = b * b - a * c;
     if a > R::ZERO && disc >= R::ZERO {
-        let s = disc.sqrt();
-        for tc in [(-b - s) / a, (-b + s) / a] {
+        for tc in q_roots(a, b, disc, c) {
             let h = o_a + tc * d_a;
             if tc > t_min && tc < t && h >= R::ZERO && h <= height {
                 t = tc;
-                best = Some((tc, (o_p + d_p * tc).normalize()));
+                let normal = (o_p + d_p * tc).normalize();
+                // On the side: at height h on the axis, exactly radius away from it.
+                best = Some(SurfaceHit {
+                    t: tc,
+                    normal,
+                    point: bottom + axis * h + normal * radius,
+                });
             }
         }
     }
-    if let Some(tc) = intersect_disc(ray, bottom, -axis, radius, t_min) {
+    if let Some((tc, point)) = intersect_disc(ray, bottom, -axis, radius, t_min) {
         if tc < t {
             t = tc;
-            best = Some((tc, -axis));
+            best = Some(SurfaceHit {
+                t: tc,
+                normal: -axis,
+                point,
+            });
         }
     }
-    if let Some(tc) = intersect_disc(ray, top, axis, radius, t_min) {
+    if let Some((tc, point)) = intersect_disc(ray, top, axis, radius, t_min) {
         if tc < t {
-            best = Some((tc, axis));
+            best = Some(SurfaceHit {
+                t: tc,
+                normal: axis,
+                point,
+            });
         }
     }
     best
@@ -257,8 +432,8 @@ pub fn intersect_cone<R: Real>(
     apex: R::V,
     radius: R,
     t_min: R,
-) -> Option<(R, R::V)> {
-    let mut best: Option<(R, R::V)> = None;
+) -> Option<SurfaceHit<R>> {
+    let mut best: Option<SurfaceHit<R>> = None;
     let mut t = R::INF;
     let axis_v = base - apex;
     let height = axis_v.length();
@@ -277,8 +452,7 @@ pub fn intersect_cone<R: Real>(
     if a != R::ZERO {
         let disc = b * b - a * c;
         if disc >= R::ZERO {
-            let s = disc.sqrt();
-            roots = [(-b - s) / a, (-b + s) / a];
+            roots = q_roots(a, b, disc, c);
         }
     } else if b != R::ZERO {
         // The ray runs parallel to a generator: the quadratic is linear.
@@ -288,15 +462,64 @@ pub fn intersect_cone<R: Real>(
         let h = o_a + tc * d_a;
         if tc > t_min && tc < t && h >= R::ZERO && h <= height {
             t = tc;
-            best = Some((tc, cone_normal(co + ray.dir * tc, axis, cos_alpha)));
+            let normal = cone_normal(co + ray.dir * tc, axis, cos_alpha);
+            best = Some(SurfaceHit {
+                t: tc,
+                normal,
+                point: ray.origin + ray.dir * tc,
+            });
         }
     }
-    if let Some(tc) = intersect_disc(ray, base, axis, radius, t_min) {
+    if let Some((tc, point)) = intersect_disc(ray, base, axis, radius, t_min) {
         if tc < t {
-            best = Some((tc, axis));
+            best = Some(SurfaceHit {
+                t: tc,
+                normal: axis,
+                point,
+            });
         }
     }
     best
+}
+
+/// The ray restarted at the point of its line nearest `center`; returns it and t_shift.
+pub fn shifted_ray<R: Real>(ray: &Ray<R>, center: R::V) -> (Ray<R>, R) {
+    let t_shift = (center - ray.origin).dot(ray.dir) / ray.dir.dot(ray.dir);
+    (
+        Ray {
+            origin: ray.origin + ray.dir * t_shift,
+            dir: ray.dir,
+        },
+        t_shift,
+    )
+}
+
+pub fn intersect_cylinder_shifted<R: Real>(
+    ray: &Ray<R>,
+    bottom: R::V,
+    top: R::V,
+    radius: R,
+    t_min: R,
+) -> Option<SurfaceHit<R>> {
+    let (near_ray, t_shift) = shifted_ray(ray, (bottom + top) * R::HALF);
+    intersect_cylinder(&near_ray, bottom, top, radius, t_min - t_shift).map(|h| SurfaceHit {
+        t: h.t + t_shift,
+        ..h
+    })
+}
+
+pub fn intersect_cone_shifted<R: Real>(
+    ray: &Ray<R>,
+    base: R::V,
+    apex: R::V,
+    radius: R,
+    t_min: R,
+) -> Option<SurfaceHit<R>> {
+    let (near_ray, t_shift) = shifted_ray(ray, (base + apex) * R::HALF);
+    intersect_cone(&near_ray, base, apex, radius, t_min - t_shift).map(|h| SurfaceHit {
+        t: h.t + t_shift,
+        ..h
+    })
 }
 
 #[cfg(test)]

@@ -2,8 +2,97 @@
 //! of order 10, so f32 results are good to a few ulps of 10 (~1e-5); 1e-4 leaves margin for the
 //! square root and the division of the quadratic roots. f64 is held to 1e-9.
 
-use super::*;
+use super::SurfaceHit;
+use super::{intersect_box as box_hit, intersect_plane as plane_hit, Ray};
 use crate::real::{Real, Vector};
+
+// The tests below speak in (t, normal); every variant of a shape must agree on them, so the
+// wrappers run each and compare (same tolerance as the checks).
+fn tn<R: Real>(h: Option<SurfaceHit<R>>) -> Option<(R, R::V)> {
+    h.map(|h| (h.t, h.normal))
+}
+
+fn agree<R: Real>(
+    a: Option<SurfaceHit<R>>,
+    b: Option<SurfaceHit<R>>,
+    what: &str,
+) -> Option<(R, R::V)> {
+    // A cone's apex is a double root, where the unshifted solve is only good to ~sqrt(ulp)
+    // (see the apex check below): the variants are compared at that scale there.
+    let tol = if what == "cone" {
+        tol::<R>().max(4.0 * sqrt_ulp::<R>())
+    } else {
+        tol::<R>()
+    };
+    match (a, b) {
+        (Some(x), Some(y)) => {
+            assert!(
+                (x.t.to_f64() - y.t.to_f64()).abs() <= tol * x.t.to_f64().abs().max(1.0),
+                "{what}: {x:?} vs {y:?}"
+            );
+            assert!(
+                (x.point - y.point).to_dvec3().length() <= tol * 10.0,
+                "{what}: {x:?} vs {y:?}"
+            );
+        }
+        (None, None) => {}
+        (x, y) => panic!("{what}: variants disagree: {x:?} vs {y:?}"),
+    }
+    tn(a)
+}
+
+fn intersect_plane<R: Real>(ray: &Ray<R>, n: R::V, d: R, t_min: R) -> Option<(R, R::V)> {
+    tn(plane_hit(ray, n, d, t_min))
+}
+
+fn intersect_box<R: Real>(ray: &Ray<R>, lo: R::V, hi: R::V, t_min: R) -> Option<(R, R::V)> {
+    tn(box_hit(ray, lo, hi, t_min))
+}
+
+fn intersect_sphere<R: Real>(ray: &Ray<R>, c: R::V, r: R, t_min: R) -> Option<(R, R::V)> {
+    agree(
+        super::intersect_sphere_stable(ray, c, r, t_min),
+        super::intersect_sphere_naive(ray, c, r, t_min),
+        "sphere",
+    )
+}
+
+fn intersect_cylinder<R: Real>(
+    ray: &Ray<R>,
+    b: R::V,
+    t: R::V,
+    r: R,
+    t_min: R,
+) -> Option<(R, R::V)> {
+    agree(
+        super::intersect_cylinder_shifted(ray, b, t, r, t_min),
+        super::intersect_cylinder(ray, b, t, r, t_min),
+        "cylinder",
+    )
+}
+
+fn intersect_cone<R: Real>(ray: &Ray<R>, b: R::V, t: R::V, r: R, t_min: R) -> Option<(R, R::V)> {
+    agree(
+        super::intersect_cone_shifted(ray, b, t, r, t_min),
+        super::intersect_cone(ray, b, t, r, t_min),
+        "cone",
+    )
+}
+
+fn intersect_disc<R: Real>(ray: &Ray<R>, c: R::V, n: R::V, r: R, t_min: R) -> Option<R> {
+    super::intersect_disc(ray, c, n, r, t_min).map(|(t, _)| t)
+}
+
+type TriangleTest<R> =
+    fn(&Ray<R>, <R as Real>::V, <R as Real>::V, <R as Real>::V, R) -> Option<SurfaceHit<R>>;
+
+fn triangle_tests<R: Real>() -> [TriangleTest<R>; 3] {
+    [
+        super::intersect_triangle_algebraic::<R>,
+        super::intersect_triangle_geometric::<R>,
+        super::intersect_triangle_watertight::<R>,
+    ]
+}
 
 fn v<R: Real>(x: f64, y: f64, z: f64) -> R::V {
     R::V::new(R::from_f64(x), R::from_f64(y), R::from_f64(z))
@@ -39,6 +128,14 @@ fn close_v<R: Real>(a: R::V, b: [f64; 3]) {
         "{} got {a:?}, want {b:?}",
         R::NAME
     );
+}
+
+fn sqrt_ulp<R: Real>() -> f64 {
+    if R::NAME == "f32" {
+        2.0f64.powi(-12)
+    } else {
+        2.0f64.powi(-26)
+    }
 }
 
 fn eps<R: Real>() -> R {
@@ -155,10 +252,8 @@ fn triangle_tests_agree<R: Real>() {
         v::<R>(1.0, -1.0, 5.0),
         v::<R>(0.0, 1.0, 5.0),
     );
-    for test in [
-        intersect_triangle_algebraic::<R>,
-        intersect_triangle_geometric::<R>,
-    ] {
+    for test in triangle_tests::<R>() {
+        let test = |r: &Ray<R>, a, b, c, t| tn(test(r, a, b, c, t));
         let (t, n) = test(&ray::<R>([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]), a, b, c, eps()).unwrap();
         close(t, 5.0);
         close_v::<R>(n, [0.0, 0.0, 1.0]);
@@ -185,10 +280,8 @@ fn triangle_degenerate<R: Real>() {
         v::<R>(0.0, 0.0, 5.0),
         v::<R>(1.0, 0.0, 5.0),
     );
-    for test in [
-        intersect_triangle_algebraic::<R>,
-        intersect_triangle_geometric::<R>,
-    ] {
+    for test in triangle_tests::<R>() {
+        let test = |r: &Ray<R>, a, b, c, t| tn(test(r, a, b, c, t));
         assert!(test(&ray::<R>([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]), a, b, c, eps()).is_none());
         assert!(test(&ray::<R>([0.5, 0.0, 0.0], [0.0, 0.0, 1.0]), a, a, a, eps()).is_none());
     }

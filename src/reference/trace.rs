@@ -4,6 +4,7 @@ use super::scene_data::{Material, SceneData};
 use super::scene_hit::{intersect_scene, NO_OBJECT};
 use super::shading::{reflect_dir, refract_dir, shade_local};
 use super::shapes::Ray;
+use super::spawn::{spawn_origin, spawn_t_min};
 use crate::real::{Real, Vector};
 use crate::scene::{ReflectType, TirMode};
 
@@ -38,22 +39,26 @@ pub fn continue_ray<R: Real>(
     m: &Material<R>,
     eps: R,
     tir_reflect: bool,
+    offset: bool,
 ) -> Option<Ray<R>> {
     if m.reflect_type == ReflectType::None || m.reflectivity < eps {
         return None;
     }
-    let dir = if m.reflect_type == ReflectType::Mirror {
-        reflect_dir::<R>(ray.dir, n)
+    let (dir, side) = if m.reflect_type == ReflectType::Mirror {
+        (reflect_dir::<R>(ray.dir, n), n)
     } else {
         let ratio = m.refraction_ratio;
         let eta = if inside { R::ONE / ratio } else { ratio };
         match refract_dir(ray.dir, n, eta) {
-            Some(d) => d,
+            Some(d) => (d, -n),
             None if !tir_reflect => return None,
-            None => reflect_dir::<R>(ray.dir, n),
+            None => (reflect_dir::<R>(ray.dir, n), n),
         }
     };
-    Some(Ray { origin: p, dir })
+    Some(Ray {
+        origin: spawn_origin::<R>(p, side, offset),
+        dir,
+    })
 }
 
 /// Up to max_depth segments; returns the colour and the primary ray's object (NO_OBJECT if none).
@@ -64,14 +69,25 @@ pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> 
     let mut weight = R::ONE;
     let mut primary_object = NO_OBJECT;
     for depth in 0..scene.max_depth {
-        let hit = intersect_scene(scene, &ray, eps, R::INF);
+        let offset = scene.numerics.spawn_offset;
+        // Primary rays reject t <= eps (the assignment's rule); spawned rays as spawn_origin says.
+        let t_min = if depth == 0 {
+            eps
+        } else {
+            spawn_t_min(eps, offset)
+        };
+        let hit = intersect_scene(scene, &ray, t_min, R::INF);
         if depth == 0 {
             primary_object = hit.object;
         }
         if hit.object == NO_OBJECT {
             break;
         }
-        let p = ray.origin + ray.dir * hit.t;
+        let p = if offset {
+            hit.point
+        } else {
+            ray.origin + ray.dir * hit.t
+        };
         let mut n = hit.normal;
         // A normal that had to be turned towards the ray means the ray was inside.
         let inside = n.dot(ray.dir) > R::ZERO;
@@ -82,8 +98,16 @@ pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> 
         color += shade_local(
             scene, m, p, n, hit.normal, hit.shape, -ray.dir, eps, pixel, depth,
         ) * weight;
-        let Some(next) = continue_ray(&ray, p, n, inside, m, eps, scene.tir == TirMode::Reflect)
-        else {
+        let Some(next) = continue_ray(
+            &ray,
+            p,
+            n,
+            inside,
+            m,
+            eps,
+            scene.tir == TirMode::Reflect,
+            offset,
+        ) else {
             break;
         };
         weight *= m.reflectivity;

@@ -36,6 +36,7 @@ const VKRAY_KEYS: &[&str] = &[
     "checkerSize",
     "softShadows",
     "animation",
+    "numerics",
 ];
 
 /// Largest accepted image side; beyond it the output buffers stop fitting one allocation.
@@ -340,21 +341,26 @@ fn read_settings(r: &mut Reader, n: &Node) -> Result<(Settings, Option<CameraSpe
         s.eps = r.positive(&v)?;
     }
     if let Some(v) = r.field(n, m, "triangle") {
-        s.triangle = r
-            .choice(
-                &v,
-                &[
-                    ("algebraic", Some(TriangleTest::Algebraic)),
-                    ("geometric", Some(TriangleTest::Geometric)),
-                    ("watertight", None),
-                ],
-            )?
-            .ok_or_else(|| {
-                r.error(
-                    &v.path,
-                    "\"watertight\" is not implemented yet; use \"algebraic\" or \"geometric\"",
-                )
-            })?;
+        s.triangle = r.choice(
+            &v,
+            &[
+                ("algebraic", TriangleTest::Algebraic),
+                ("geometric", TriangleTest::Geometric),
+                ("watertight", TriangleTest::Watertight),
+            ],
+        )?;
+    }
+    if let Some(v) = r.field(n, m, "numerics") {
+        let nm = r.object(&v, &["sphere", "quadrics", "spawn"])?;
+        if let Some(x) = r.field(&v, nm, "sphere") {
+            s.numerics.sphere_stable = r.choice(&x, &[("stable", true), ("naive", false)])?;
+        }
+        if let Some(x) = r.field(&v, nm, "quadrics") {
+            s.numerics.quadric_shift = r.choice(&x, &[("shifted", true), ("naive", false)])?;
+        }
+        if let Some(x) = r.field(&v, nm, "spawn") {
+            s.numerics.spawn_offset = r.choice(&x, &[("offset", true), ("eps", false)])?;
+        }
     }
     if let Some(v) = r.field(n, m, "totalInternalReflection") {
         s.tir = r.choice(

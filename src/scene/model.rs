@@ -149,6 +149,28 @@ pub enum CameraSpec {
 pub enum TriangleTest {
     Algebraic,
     Geometric,
+    Watertight,
+}
+
+/// Each robust method beside the naive one it replaced (numerics.md), so both can be measured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Numerics {
+    /// Perpendicular-distance discriminant and q-form roots (else the textbook quadratic).
+    pub sphere_stable: bool,
+    /// Cylinders and cones solved from the ray point nearest their centre.
+    pub quadric_shift: bool,
+    /// Secondary rays from the recomputed hit point offset by ulps, t > 0 (else o + t·d, t > eps).
+    pub spawn_offset: bool,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            sphere_stable: true,
+            quadric_shift: true,
+            spawn_offset: true,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -188,6 +210,7 @@ pub struct Settings {
     pub max_depth: u32,
     pub eps: f64,
     pub triangle: TriangleTest,
+    pub numerics: Numerics,
     pub tir: TirMode,
     pub checker_size: f64,
     pub soft_shadows: Option<SoftShadows>,
@@ -202,6 +225,7 @@ impl Default for Settings {
             max_depth: 8,
             eps: 1e-3,
             triangle: TriangleTest::Algebraic,
+            numerics: Numerics::default(),
             tir: TirMode::Black,
             checker_size: 8.0,
             soft_shadows: None,
