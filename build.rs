@@ -7,8 +7,7 @@ use std::path::{Path, PathBuf};
 
 use glslang::{
     include::{IncludeHandler, IncludeResult, IncludeType},
-    Compiler, CompilerOptions, ShaderInput, ShaderSource, ShaderStage, SpirvVersion, Target,
-    VulkanVersion,
+    Compiler, CompilerOptions, ShaderInput, ShaderSource, ShaderStage, SpirvVersion, Target, VulkanVersion,
 };
 use naga::{AddressSpace, ArraySize, TypeInner};
 
@@ -38,6 +37,14 @@ const KERNELS: &[Kernel] = &[
         workgroup: [layout::WORKGROUP.0, layout::WORKGROUP.1, 1],
     },
     Kernel {
+        source: "render.comp",
+        output: "render_f64.spv",
+        defines: &[("VKRAY_F64", None)],
+        float64: true,
+        bindings: layout::RENDER_BINDINGS,
+        workgroup: [layout::WORKGROUP.0, layout::WORKGROUP.1, 1],
+    },
+    Kernel {
         source: "texture_probe.comp",
         output: "texture_probe.spv",
         defines: &[],
@@ -62,10 +69,7 @@ impl IncludeHandler for Includer {
         }
         let path = self.dir.join(name);
         let data = std::fs::read_to_string(&path).ok()?;
-        Some(IncludeResult {
-            name: path.display().to_string(),
-            data,
-        })
+        Some(IncludeResult { name: path.display().to_string(), data })
     }
 }
 
@@ -84,28 +88,16 @@ fn fail(msg: String) -> ! {
 
 fn compile(dir: &Path, kernel: &Kernel) -> Vec<u32> {
     let path = dir.join(kernel.source);
-    let text = std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| fail(format!("cannot read {}: {e}", path.display())));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| fail(format!("cannot read {}: {e}", path.display())));
     let compiler = Compiler::acquire().unwrap_or_else(|| fail("glslang unavailable".into()));
     let source = ShaderSource::from(text);
     let options = CompilerOptions {
-        target: Target::Vulkan {
-            version: VulkanVersion::Vulkan1_1,
-            spirv_version: SpirvVersion::SPIRV1_3,
-        },
+        target: Target::Vulkan { version: VulkanVersion::Vulkan1_1, spirv_version: SpirvVersion::SPIRV1_3 },
         ..Default::default()
     };
-    let mut includer = Includer {
-        dir: dir.to_path_buf(),
-    };
-    let input = ShaderInput::new(
-        &source,
-        ShaderStage::Compute,
-        &options,
-        Some(kernel.defines),
-        Some(&mut includer),
-    )
-    .unwrap_or_else(|e| fail(format!("{}: {e}", path.display())));
+    let mut includer = Includer { dir: dir.to_path_buf() };
+    let input = ShaderInput::new(&source, ShaderStage::Compute, &options, Some(kernel.defines), Some(&mut includer))
+        .unwrap_or_else(|e| fail(format!("{}: {e}", path.display())));
     // glslang's log names the file (the included one where the error is) and the line.
     compiler
         .create_shader(input)
@@ -149,51 +141,31 @@ fn check_struct(kernel: &str, module: &naga::Module, ty: naga::Handle<naga::Type
     let rust = layout::STRUCT_LAYOUTS
         .iter()
         .find(|l| l.glsl == name)
-        .unwrap_or_else(|| {
-            fail(format!(
-                "{kernel}: GLSL struct {name} has no Rust twin in src/layout.rs"
-            ))
-        });
+        .unwrap_or_else(|| fail(format!("{kernel}: GLSL struct {name} has no Rust twin in src/layout.rs")));
     if *span as usize != rust.size {
-        fail(format!(
-            "{kernel}: struct {name} is {span} bytes in std430 but {} is {} bytes",
-            rust.rust, rust.size
-        ));
+        fail(format!("{kernel}: struct {name} is {span} bytes in std430 but {} is {} bytes", rust.rust, rust.size));
     }
     let mut rust_fields: HashMap<&str, usize> = rust.members.iter().copied().collect();
     for m in members {
         let mname = m.name.clone().unwrap_or_default();
         match rust_fields.remove(mname.as_str()) {
             Some(off) if off == m.offset as usize => {}
-            Some(off) => fail(format!(
-                "{kernel}: {name}.{mname} is at offset {} in GLSL but {off} in {}",
-                m.offset, rust.rust
-            )),
-            None => fail(format!(
-                "{kernel}: {name}.{mname} is missing from {}",
-                rust.rust
-            )),
+            Some(off) => {
+                fail(format!("{kernel}: {name}.{mname} is at offset {} in GLSL but {off} in {}", m.offset, rust.rust))
+            }
+            None => fail(format!("{kernel}: {name}.{mname} is missing from {}", rust.rust)),
         }
     }
     if let Some((f, _)) = rust_fields.iter().find(|(f, _)| !f.starts_with("_pad")) {
-        fail(format!(
-            "{kernel}: {}.{f} does not exist in GLSL struct {name}",
-            rust.rust
-        ));
+        fail(format!("{kernel}: {}.{f} does not exist in GLSL struct {name}", rust.rust));
     }
 }
 
 fn check_reflection(k: &Kernel, module: &naga::Module) {
     let kernel = k.source;
-    let ep = module
-        .entry_points
-        .first()
-        .unwrap_or_else(|| fail(format!("{kernel}: no entry point")));
+    let ep = module.entry_points.first().unwrap_or_else(|| fail(format!("{kernel}: no entry point")));
     if ep.workgroup_size != k.workgroup {
-        fail(format!(
-            "{kernel}: workgroup size {:?} but src/layout.rs says {:?}",
-            ep.workgroup_size, k.workgroup
-        ));
+        fail(format!("{kernel}: workgroup size {:?} but src/layout.rs says {:?}", ep.workgroup_size, k.workgroup));
     }
     let mut seen = vec![];
     let mut push_seen = false;
@@ -207,38 +179,17 @@ fn check_reflection(k: &Kernel, module: &naga::Module) {
             continue;
         };
         if binding.group != 0 {
-            fail(format!(
-                "{kernel}: binding in set {} (only set 0 is used)",
-                binding.group
-            ));
+            fail(format!("{kernel}: binding in set {} (only set 0 is used)", binding.group));
         }
-        let expected = k
-            .bindings
-            .iter()
-            .find(|(b, _)| *b == binding.binding)
-            .map(|(_, k)| k)
-            .unwrap_or_else(|| {
-                fail(format!(
-                    "{kernel}: binding {} is not in its binding table in src/layout.rs",
-                    binding.binding
-                ))
-            });
+        let expected = k.bindings.iter().find(|(b, _)| *b == binding.binding).map(|(_, k)| k).unwrap_or_else(|| {
+            fail(format!("{kernel}: binding {} is not in its binding table in src/layout.rs", binding.binding))
+        });
         let TypeInner::Struct { members, .. } = &module.types[var.ty].inner else {
-            fail(format!(
-                "{kernel}: binding {} is not a buffer block",
-                binding.binding
-            ));
+            fail(format!("{kernel}: binding {} is not a buffer block", binding.binding));
         };
         let inner = members[0].ty;
         match (&module.types[inner].inner, expected) {
-            (
-                TypeInner::Array {
-                    base,
-                    size: ArraySize::Dynamic,
-                    stride,
-                },
-                layout::BindingKind::Array(elem, size),
-            ) => {
+            (TypeInner::Array { base, size: ArraySize::Dynamic, stride }, layout::BindingKind::Array(elem, size)) => {
                 let got = type_name(module, *base);
                 if got != *elem || *stride as usize != *size {
                     fail(format!(
@@ -251,17 +202,13 @@ fn check_reflection(k: &Kernel, module: &naga::Module) {
             (TypeInner::Struct { .. }, layout::BindingKind::Single(elem)) => {
                 let got = type_name(module, inner);
                 if got != *elem {
-                    fail(format!(
-                        "{kernel}: binding {} holds {got}, Rust expects {elem}",
-                        binding.binding
-                    ));
+                    fail(format!("{kernel}: binding {} holds {got}, Rust expects {elem}", binding.binding));
                 }
                 check_struct(kernel, module, inner);
             }
-            (other, _) => fail(format!(
-                "{kernel}: binding {} holds {other:?}, Rust expects {expected:?}",
-                binding.binding
-            )),
+            (other, _) => {
+                fail(format!("{kernel}: binding {} holds {other:?}, Rust expects {expected:?}", binding.binding))
+            }
         }
         seen.push(binding.binding);
     }
@@ -270,21 +217,14 @@ fn check_reflection(k: &Kernel, module: &naga::Module) {
     }
     for (b, _) in k.bindings {
         if !seen.contains(b) {
-            fail(format!(
-                "{kernel}: binding {b} of its table in src/layout.rs is not used by the kernel"
-            ));
+            fail(format!("{kernel}: binding {b} of its table in src/layout.rs is not used by the kernel"));
         }
     }
     for (_, o) in module.overrides.iter() {
         let id = o.id.map(u32::from);
         let name = o.name.clone().unwrap_or_default();
-        if !layout::SPEC_CONSTANTS
-            .iter()
-            .any(|(i, n)| Some(*i) == id && *n == name)
-        {
-            fail(format!(
-                "{kernel}: specialisation constant {name} (id {id:?}) is not in SPEC_CONSTANTS"
-            ));
+        if !layout::SPEC_CONSTANTS.iter().any(|(i, n)| Some(*i) == id && *n == name) {
+            fail(format!("{kernel}: specialisation constant {name} (id {id:?}) is not in SPEC_CONSTANTS"));
         }
     }
 }

@@ -12,10 +12,7 @@ use vkray::scene::{load_scene, ShadowPattern, SoftShadows};
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();
-    let path = args
-        .get(1)
-        .map(String::as_str)
-        .unwrap_or("scenes/soft_jittered.json");
+    let path = args.get(1).map(String::as_str).unwrap_or("scenes/soft_jittered.json");
     let (w, h) = match (args.get(2), args.get(3)) {
         (Some(w), Some(h)) => (w.parse()?, h.parse()?),
         _ => (320, 240),
@@ -37,24 +34,13 @@ fn main() -> anyhow::Result<()> {
         ctx.info.driver,
         std::env::var("LP_NUM_THREADS").unwrap_or_else(|_| "default".into())
     );
-    for pattern in [
-        ShadowPattern::Grid,
-        ShadowPattern::Jittered,
-        ShadowPattern::SphereAngles,
-        ShadowPattern::SphereSolidAngle,
-    ] {
-        scene.settings.soft_shadows = Some(SoftShadows {
-            samples: 32,
-            radius,
-            pattern,
-        });
+    for pattern in
+        [ShadowPattern::Grid, ShadowPattern::Jittered, ShadowPattern::SphereAngles, ShadowPattern::SphereSolidAngle]
+    {
+        scene.settings.soft_shadows = Some(SoftShadows { samples: 32, radius, pattern });
         let reference = render_cpu(&scene, Precision::F64, None, 0)?;
         for k in [1, 2, 4, 8, 16] {
-            scene.settings.soft_shadows = Some(SoftShadows {
-                samples: k,
-                radius,
-                pattern,
-            });
+            scene.settings.soft_shadows = Some(SoftShadows { samples: k, radius, pattern });
             render_with_context(&ctx, &scene, 0)?;
             let mut times = vec![];
             let mut frame = None;
@@ -66,10 +52,7 @@ fn main() -> anyhow::Result<()> {
             times.sort_by(f64::total_cmp);
             let s = compare_frames(&frame.unwrap(), &reference);
             let (o1, o2) = (s.over_1 as f64 / s.pixels as f64, s.share_over_2());
-            csv += &format!(
-                "{pattern:?},{k},{:.1},{:.3},{},{o1:.5},{o2:.5}\n",
-                times[2], s.rmse, s.max_abs
-            );
+            csv += &format!("{pattern:?},{k},{:.1},{:.3},{},{o1:.5},{o2:.5}\n", times[2], s.rmse, s.max_abs);
             md += &format!(
                 "| {pattern:?} | {k} | {:.1} | {:.2} | {} | {:.2}% | {:.2}% |\n",
                 times[2],
@@ -78,10 +61,7 @@ fn main() -> anyhow::Result<()> {
                 100.0 * o1,
                 100.0 * o2
             );
-            println!(
-                "{pattern:?} k={k}: {:.1} ms, RMSE {:.2}/255",
-                times[2], s.rmse
-            );
+            println!("{pattern:?} k={k}: {:.1} ms, RMSE {:.2}/255", times[2], s.rmse);
         }
     }
     std::fs::create_dir_all("docs")?;

@@ -11,19 +11,9 @@ const real SPAWN_INT_SCALE = real(256.0);
 // p moved by `of` units in the last place, away from zero for of > 0.
 real add_ulps(real p, int of) {
 #ifdef VKRAY_F64
-    // The 64-bit pattern as two 32-bit words (no int64 needed): add with carry, or subtract with
-    // borrow, on the low word.
-    uvec2 w = unpackDouble2x32(p);
-    uint mag = uint(abs(of));
-    if (of >= 0) {
-        uint lo = w.x + mag;
-        w.y += lo < w.x ? 1u : 0u;
-        w.x = lo;
-    } else {
-        w.y -= w.x < mag ? 1u : 0u;
-        w.x -= mag;
-    }
-    return packDouble2x32(w);
+    // naga 31 cannot read unpackDouble2x32, so doubles move by of·|p|·2^-52 instead: between
+    // one half and one ulp per unit, the same scale.
+    return p + real(of) * abs(p) * real(2.220446049250313e-16);
 #else
     return intBitsToFloat(floatBitsToInt(p) + of);
 #endif

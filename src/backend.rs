@@ -4,7 +4,7 @@ use crate::gpu::{self, Context, ContextOptions, NoDevice};
 use crate::image_out::Frame;
 use crate::reference::{self, SceneData};
 use crate::scene::Scene;
-use anyhow::{bail, Result};
+use anyhow::Result;
 use std::sync::Arc;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -45,27 +45,24 @@ pub fn scene_data<R: crate::real::Real>(scene: &Scene, frame: u32) -> SceneData<
     data
 }
 
-pub fn render_cpu(
-    scene: &Scene,
-    precision: Precision,
-    threads: Option<usize>,
-    frame: u32,
-) -> Result<Frame> {
+pub fn render_cpu(scene: &Scene, precision: Precision, threads: Option<usize>, frame: u32) -> Result<Frame> {
     let run = || match precision {
         Precision::F32 => reference::render(&scene_data::<f32>(scene, frame)),
         Precision::F64 => reference::render(&scene_data::<f64>(scene, frame)),
     };
     Ok(match threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()?
-            .install(run),
+        Some(n) => rayon::ThreadPoolBuilder::new().num_threads(n).build()?.install(run),
         None => run(),
     })
 }
 
 pub fn render_with_context(ctx: &Arc<Context>, scene: &Scene, frame: u32) -> Result<Frame> {
-    gpu::render_gpu(ctx, &scene_data::<f32>(scene, frame))
+    gpu::render_gpu(ctx, &scene_data::<f32>(scene, frame), false)
+}
+
+/// The GPU kernel in the given precision (f64: the double build of the same kernel).
+pub fn render_gpu_precision(ctx: &Arc<Context>, scene: &Scene, frame: u32, precision: Precision) -> Result<Frame> {
+    gpu::render_gpu(ctx, &scene_data::<f32>(scene, frame), precision == Precision::F64)
 }
 
 pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
@@ -78,31 +75,17 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
     };
     if opts.backend == BackendChoice::Cpu {
         let frame = render_cpu(scene, opts.precision, opts.threads, opts.frame)?;
-        return Ok(Rendered {
-            frame,
-            device: cpu_name(opts.precision),
-            fallback: None,
-        });
-    }
-    if opts.precision == Precision::F64 {
-        bail!("--precision f64 is not available on the GPU backend yet; use --backend cpu");
+        return Ok(Rendered { frame, device: cpu_name(opts.precision), fallback: None });
     }
     match Context::new(&opts.gpu) {
         Ok(ctx) => {
-            let frame = render_with_context(&ctx, scene, opts.frame)?;
-            Ok(Rendered {
-                frame,
-                device: format!("{} (gpu f32)", ctx.info.name),
-                fallback: None,
-            })
+            let frame = render_gpu_precision(&ctx, scene, opts.frame, opts.precision)?;
+            let p = if opts.precision == Precision::F64 { "f64" } else { "f32" };
+            Ok(Rendered { frame, device: format!("{} (gpu {p})", ctx.info.name), fallback: None })
         }
         Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<NoDevice>().is_some() => {
-            let frame = render_cpu(scene, Precision::F32, opts.threads, opts.frame)?;
-            Ok(Rendered {
-                frame,
-                device: cpu_name(Precision::F32),
-                fallback: Some(e.to_string()),
-            })
+            let frame = render_cpu(scene, opts.precision, opts.threads, opts.frame)?;
+            Ok(Rendered { frame, device: cpu_name(opts.precision), fallback: Some(e.to_string()) })
         }
         Err(e) => Err(e),
     }

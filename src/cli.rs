@@ -44,7 +44,7 @@ enum Command {
         /// auto: the GPU kernel, or the CPU reference when no Vulkan device exists.
         #[arg(long, value_enum, default_value = "auto")]
         backend: BackendChoice,
-        /// Working precision of the CPU reference.
+        /// Working precision: the CPU reference, or the GPU kernel's double build (shaderFloat64).
         #[arg(long, value_enum, default_value = "f32")]
         precision: Precision,
         /// Animation frame number.
@@ -101,10 +101,7 @@ fn run(cli: Cli) -> Result<()> {
             let max = crate::scene::load::MAX_SIDE as u32;
             for (name, v) in [("--width", width), ("--height", height)] {
                 if let Some(v) = v {
-                    anyhow::ensure!(
-                        (1..=max).contains(&v),
-                        "{name} must be in 1..={max}, got {v}"
-                    );
+                    anyhow::ensure!((1..=max).contains(&v), "{name} must be in 1..={max}, got {v}");
                 }
             }
             if threads == Some(0) {
@@ -126,11 +123,7 @@ fn run(cli: Cli) -> Result<()> {
                         radius: 1.0,
                         pattern: ShadowPattern::Jittered,
                     });
-                    SoftShadows {
-                        samples: k,
-                        pattern: pattern.unwrap_or(base.pattern),
-                        ..base
-                    }
+                    SoftShadows { samples: k, pattern: pattern.unwrap_or(base.pattern), ..base }
                 });
             }
             let opts = RenderOptions {
@@ -138,10 +131,7 @@ fn run(cli: Cli) -> Result<()> {
                 precision,
                 frame,
                 threads,
-                gpu: ContextOptions {
-                    device,
-                    ..Default::default()
-                },
+                gpu: ContextOptions { device, ..Default::default() },
             };
             let start = Instant::now();
             let rendered = backend::render(&s, &opts)?;
@@ -171,13 +161,9 @@ fn parse_soft_shadows(arg: &str) -> Result<(u32, Option<ShadowPattern>), String>
         Some((k, p)) => (k, Some(p)),
         None => (arg, None),
     };
-    let k: u32 = k
-        .parse()
-        .map_err(|_| format!("K must be a whole number, got {k:?}"))?;
+    let k: u32 = k.parse().map_err(|_| format!("K must be a whole number, got {k:?}"))?;
     if k > 64 {
-        return Err(format!(
-            "K must be at most 64 (K x K rays per light), got {k}"
-        ));
+        return Err(format!("K must be at most 64 (K x K rays per light), got {k}"));
     }
     let pattern = match pattern {
         None => None,
@@ -186,9 +172,7 @@ fn parse_soft_shadows(arg: &str) -> Result<(u32, Option<ShadowPattern>), String>
         Some("sphereAngles") => Some(ShadowPattern::SphereAngles),
         Some("sphereSolidAngle") => Some(ShadowPattern::SphereSolidAngle),
         Some(p) => {
-            return Err(format!(
-                "unknown pattern {p:?}; expected grid, jittered, sphereAngles or sphereSolidAngle"
-            ))
+            return Err(format!("unknown pattern {p:?}; expected grid, jittered, sphereAngles or sphereSolidAngle"))
         }
     };
     Ok((k, pattern))
@@ -200,10 +184,7 @@ fn info() -> Result<()> {
         println!("no Vulkan devices (install mesa-vulkan-drivers for lavapipe)");
     }
     for d in devices {
-        println!(
-            "{}: {} ({:?}), Vulkan {}, driver {}",
-            d.index, d.name, d.kind, d.api, d.driver
-        );
+        println!("{}: {} ({:?}), Vulkan {}, driver {}", d.index, d.name, d.kind, d.api, d.driver);
         println!(
             "   shaderFloat64 {}, subgroup {}, maxStorageBufferRange {} MiB, push constants {} B, workgroup invocations {}, workgroup count {:?}, host-visible device-local memory {}",
             d.float64,

@@ -36,25 +36,11 @@ impl std::fmt::Display for Stats {
 }
 
 pub fn compare_frames(a: &Frame, b: &Frame) -> Stats {
-    assert_eq!(
-        (a.width, a.height),
-        (b.width, b.height),
-        "frames differ in size"
-    );
-    let mut s = Stats {
-        pixels: a.color.len(),
-        over_1: 0,
-        over_2: 0,
-        max_abs: 0,
-        rmse: 0.0,
-        object_mismatch: 0,
-    };
+    assert_eq!((a.width, a.height), (b.width, b.height), "frames differ in size");
+    let mut s = Stats { pixels: a.color.len(), over_1: 0, over_2: 0, max_abs: 0, rmse: 0.0, object_mismatch: 0 };
     let mut sq = 0.0;
     for (ca, cb) in a.color.iter().zip(&b.color) {
-        let d = (0..3)
-            .map(|i| quantize(ca[i]).abs_diff(quantize(cb[i])))
-            .max()
-            .unwrap_or(0);
+        let d = (0..3).map(|i| quantize(ca[i]).abs_diff(quantize(cb[i]))).max().unwrap_or(0);
         for i in 0..3 {
             let e = quantize(ca[i]) as f64 - quantize(cb[i]) as f64;
             sq += e * e;
@@ -64,12 +50,7 @@ pub fn compare_frames(a: &Frame, b: &Frame) -> Stats {
         s.over_2 += usize::from(d > 2);
     }
     s.rmse = (sq / (3.0 * s.pixels as f64)).sqrt();
-    s.object_mismatch = a
-        .object
-        .iter()
-        .zip(&b.object)
-        .filter(|(x, y)| x != y)
-        .count();
+    s.object_mismatch = a.object.iter().zip(&b.object).filter(|(x, y)| x != y).count();
     s
 }
 

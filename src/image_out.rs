@@ -26,8 +26,7 @@ impl Frame {
         for c in &self.color {
             bytes.extend([quantize(c[0]), quantize(c[1]), quantize(c[2]), 255]);
         }
-        image::RgbaImage::from_raw(self.width, self.height, bytes)
-            .expect("frame size matches its pixels")
+        image::RgbaImage::from_raw(self.width, self.height, bytes).expect("frame size matches its pixels")
     }
 }
 
@@ -53,23 +52,16 @@ pub fn write_png_atomic(img: &image::RgbaImage, path: &Path) -> Result<()> {
             image::ExtendedColorType::Rgba8,
         )
         .with_context(|| format!("cannot encode PNG for {}", path.display()))?;
-        buf.flush()
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        buf.flush().with_context(|| format!("cannot write {}", path.display()))?;
     }
     tmp.as_file().sync_all().ok();
     // tempfile creates 0600 files; an image should get the usual permissions (or keep the old file's).
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
-        let mode = std::fs::metadata(path)
-            .map(|m| m.permissions().mode() & 0o777)
-            .unwrap_or(0o644);
-        tmp.as_file()
-            .set_permissions(std::fs::Permissions::from_mode(mode))
-            .ok();
+        let mode = std::fs::metadata(path).map(|m| m.permissions().mode() & 0o777).unwrap_or(0o644);
+        tmp.as_file().set_permissions(std::fs::Permissions::from_mode(mode)).ok();
     }
-    tmp.persist(path)
-        .map_err(|e| e.error)
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    tmp.persist(path).map_err(|e| e.error).with_context(|| format!("cannot write {}", path.display()))?;
     Ok(())
 }

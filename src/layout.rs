@@ -98,35 +98,14 @@ pub enum BindingKind {
 /// The descriptor set 0 bindings of the render kernel, in binding order.
 pub const RENDER_BINDINGS: &[(u32, BindingKind)] = &[
     (0, BindingKind::Single("Globals")),
-    (
-        1,
-        BindingKind::Array("Material", std::mem::size_of::<GpuMaterial>()),
-    ),
-    (
-        2,
-        BindingKind::Array("Light", std::mem::size_of::<GpuLight>()),
-    ),
-    (
-        3,
-        BindingKind::Array("Plane", std::mem::size_of::<GpuPlane>()),
-    ),
-    (
-        4,
-        BindingKind::Array("Sphere", std::mem::size_of::<GpuSphere>()),
-    ),
-    (
-        5,
-        BindingKind::Array("Triangle", std::mem::size_of::<GpuTriangle>()),
-    ),
+    (1, BindingKind::Array("Material", std::mem::size_of::<GpuMaterial>())),
+    (2, BindingKind::Array("Light", std::mem::size_of::<GpuLight>())),
+    (3, BindingKind::Array("Plane", std::mem::size_of::<GpuPlane>())),
+    (4, BindingKind::Array("Sphere", std::mem::size_of::<GpuSphere>())),
+    (5, BindingKind::Array("Triangle", std::mem::size_of::<GpuTriangle>())),
     (6, BindingKind::Array("Box", std::mem::size_of::<GpuBox>())),
-    (
-        7,
-        BindingKind::Array("Capped", std::mem::size_of::<GpuCapped>()),
-    ),
-    (
-        8,
-        BindingKind::Array("Capped", std::mem::size_of::<GpuCapped>()),
-    ),
+    (7, BindingKind::Array("Capped", std::mem::size_of::<GpuCapped>())),
+    (8, BindingKind::Array("Capped", std::mem::size_of::<GpuCapped>())),
     // Output: linear RGBA per pixel, then the primary object index per pixel (debug output).
     (9, BindingKind::Array("vec4", 16)),
     (10, BindingKind::Array("uint", 4)),
@@ -136,11 +115,8 @@ pub const RENDER_BINDINGS: &[(u32, BindingKind)] = &[
 
 /// Bindings of the texture probe kernel (glsl/texture_probe.comp): points in, values out, and
 /// Perlin's permutation table.
-pub const TEXTURE_PROBE_BINDINGS: &[(u32, BindingKind)] = &[
-    (0, BindingKind::Array("vec4", 16)),
-    (1, BindingKind::Array("vec4", 16)),
-    (2, BindingKind::Array("uint", 4)),
-];
+pub const TEXTURE_PROBE_BINDINGS: &[(u32, BindingKind)] =
+    &[(0, BindingKind::Array("vec4", 16)), (1, BindingKind::Array("vec4", 16)), (2, BindingKind::Array("uint", 4))];
 
 /// Workgroup size of the probe kernels (one invocation per query).
 pub const PROBE_WORKGROUP: u32 = 64;

@@ -36,7 +36,7 @@ pub trait Real:
     fn min(self, other: Self) -> Self;
     fn abs(self) -> Self;
     fn floor(self) -> Self;
-    /// The float whose bit pattern is this one's plus `of` (GLSL intBitsToFloat(floatBitsToInt)).
+    /// This value moved by `of` units in the last place (see glsl/spawn.glsl `add_ulps`).
     fn add_ulps(self, of: i32) -> Self;
     /// GLSL roundEven.
     fn round_ties_even(self) -> Self;
@@ -82,7 +82,7 @@ pub trait Vector<R>:
 }
 
 macro_rules! impl_real {
-    ($r:ty, $v:ty, $name:literal, $bits:ty, $ibits:ty) => {
+    ($r:ty, $v:ty, $name:literal, $add_ulps:ident) => {
         impl Real for $r {
             type V = $v;
             const ZERO: Self = 0.0;
@@ -116,7 +116,7 @@ macro_rules! impl_real {
                 <$r>::floor(self)
             }
             fn add_ulps(self, of: i32) -> Self {
-                <$r>::from_bits((self.to_bits() as $ibits).wrapping_add(of as $ibits) as $bits)
+                $add_ulps(self, of)
             }
             fn round_ties_even(self) -> Self {
                 <$r>::round_ties_even(self)
@@ -140,11 +140,7 @@ macro_rules! impl_real {
                 self.x * o.x + self.y * o.y + self.z * o.z
             }
             fn cross(self, o: Self) -> Self {
-                <$v>::new(
-                    self.y * o.z - self.z * o.y,
-                    self.z * o.x - self.x * o.z,
-                    self.x * o.y - self.y * o.x,
-                )
+                <$v>::new(self.y * o.z - self.z * o.y, self.z * o.x - self.x * o.z, self.x * o.y - self.y * o.x)
             }
             fn length(self) -> $r {
                 Vector::dot(self, self).sqrt()
@@ -162,5 +158,15 @@ macro_rules! impl_real {
     };
 }
 
-impl_real!(f32, Vec3, "f32", u32, i32);
-impl_real!(f64, DVec3, "f64", u64, i64);
+impl_real!(f32, Vec3, "f32", add_ulps_f32);
+impl_real!(f64, DVec3, "f64", add_ulps_f64);
+
+/// f32: the float whose bit pattern is this one's plus `of` (GLSL intBitsToFloat(floatBitsToInt)).
+fn add_ulps_f32(x: f32, of: i32) -> f32 {
+    f32::from_bits((x.to_bits() as i32).wrapping_add(of) as u32)
+}
+
+/// f64: of·|x|·2^-52, as the double kernel does (naga cannot read its bit casts).
+fn add_ulps_f64(x: f64, of: i32) -> f64 {
+    x + of as f64 * x.abs() * f64::EPSILON
+}

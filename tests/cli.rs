@@ -15,11 +15,7 @@ fn vkray(args: &[&str], envs: &[(&str, &str)]) -> Output {
 }
 
 fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
 }
 
 fn leftovers(dir: &Path) -> Vec<String> {
@@ -57,10 +53,7 @@ fn cpu_render_writes_a_png_of_the_requested_size() {
     let img = image::open(&out).unwrap();
     assert_eq!((img.width(), img.height()), (40, 30));
     let line = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        line.contains("40x30 on cpu reference (f64, 1 threads)"),
-        "{line}"
-    );
+    assert!(line.contains("40x30 on cpu reference (f64, 1 threads)"), "{line}");
     assert!(leftovers(dir.path()).is_empty());
 }
 
@@ -87,11 +80,7 @@ fn gpu_render_names_the_device() {
         &[("VKRAY_VALIDATION", "1")],
     );
     assert!(o.status.success(), "{}", text(&o));
-    assert!(
-        String::from_utf8_lossy(&o.stdout).contains("(gpu f32)"),
-        "{}",
-        text(&o)
-    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("(gpu f32)"), "{}", text(&o));
     assert!(!text(&o).contains("validation error"), "{}", text(&o));
 }
 
@@ -101,28 +90,12 @@ fn errors_leave_an_existing_output_untouched() {
     let out = dir.path().join("keep.png");
     std::fs::write(&out, b"old contents").unwrap();
     let bad = dir.path().join("bad.json");
-    std::fs::write(
-        &bad,
-        r#"{"lights": [], "objects": [{"type": "sphere", "center": [0,0,0], "radius": -2}]}"#,
-    )
-    .unwrap();
-    let o = vkray(
-        &[
-            "render",
-            bad.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--backend",
-            "cpu",
-        ],
-        &[],
-    );
+    std::fs::write(&bad, r#"{"lights": [], "objects": [{"type": "sphere", "center": [0,0,0], "radius": -2}]}"#)
+        .unwrap();
+    let o = vkray(&["render", bad.to_str().unwrap(), "-o", out.to_str().unwrap(), "--backend", "cpu"], &[]);
     assert!(!o.status.success());
     let msg = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        msg.contains("bad.json: objects[0].radius: must be > 0, got -2"),
-        "{msg}"
-    );
+    assert!(msg.contains("bad.json: objects[0].radius: must be > 0, got -2"), "{msg}");
     assert_eq!(std::fs::read(&out).unwrap(), b"old contents");
     assert!(leftovers(dir.path()).is_empty());
 }
@@ -145,22 +118,14 @@ fn unwritable_output_is_a_clear_error() {
         &[],
     );
     assert!(!o.status.success());
-    assert!(
-        String::from_utf8_lossy(&o.stderr).contains("/nonexistent-dir"),
-        "{}",
-        text(&o)
-    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent-dir"), "{}", text(&o));
 }
 
 #[test]
 fn missing_scene_file_is_named() {
     let o = vkray(&["render", "no/such/scene.json", "-o", "/tmp/x.png"], &[]);
     assert!(!o.status.success());
-    assert!(
-        String::from_utf8_lossy(&o.stderr).contains("no/such/scene.json: cannot read scene"),
-        "{}",
-        text(&o)
-    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no/such/scene.json: cannot read scene"), "{}", text(&o));
 }
 
 #[test]
@@ -168,39 +133,17 @@ fn no_vulkan_driver_falls_back_to_cpu_or_fails_when_gpu_is_demanded() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("f.png");
     // An ICD list naming no driver: the loader finds no device at all.
-    let no_driver = [
-        ("VK_DRIVER_FILES", "/nonexistent.json"),
-        ("VK_ICD_FILENAMES", "/nonexistent.json"),
-    ];
+    let no_driver = [("VK_DRIVER_FILES", "/nonexistent.json"), ("VK_ICD_FILENAMES", "/nonexistent.json")];
     let o = vkray(
-        &[
-            "render",
-            "scenes/default.json",
-            "-o",
-            out.to_str().unwrap(),
-            "--width",
-            "16",
-            "--height",
-            "12",
-        ],
+        &["render", "scenes/default.json", "-o", out.to_str().unwrap(), "--width", "16", "--height", "12"],
         &no_driver,
     );
     assert!(o.status.success(), "{}", text(&o));
     let all = text(&o);
-    assert!(
-        all.contains("mesa-vulkan-drivers") && all.contains("falling back to the CPU backend"),
-        "{all}"
-    );
+    assert!(all.contains("mesa-vulkan-drivers") && all.contains("falling back to the CPU backend"), "{all}");
     assert!(out.is_file());
     let o = vkray(
-        &[
-            "render",
-            "scenes/default.json",
-            "-o",
-            dir.path().join("g.png").to_str().unwrap(),
-            "--backend",
-            "gpu",
-        ],
+        &["render", "scenes/default.json", "-o", dir.path().join("g.png").to_str().unwrap(), "--backend", "gpu"],
         &no_driver,
     );
     assert!(!o.status.success());

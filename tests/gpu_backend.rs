@@ -33,10 +33,7 @@ fn staging_path_matches_mapped_path() {
 #[test]
 fn validation_layer_is_active() {
     let Some(ctx) = common::gpu() else { return };
-    assert!(
-        ctx.validation_enabled(),
-        "tests must run under VK_LAYER_KHRONOS_validation"
-    );
+    assert!(ctx.validation_enabled(), "tests must run under VK_LAYER_KHRONOS_validation");
 }
 
 #[test]
@@ -62,11 +59,7 @@ fn primary_object_output_is_exact_on_a_known_layout() {
 #[test]
 fn empty_scene_is_black_and_hits_nothing() {
     let Some(ctx) = common::gpu() else { return };
-    let mut scene = parse_scene(
-        r#"{"lights": [], "objects": []}"#,
-        std::path::Path::new("empty.json"),
-    )
-    .unwrap();
+    let mut scene = parse_scene(r#"{"lights": [], "objects": []}"#, std::path::Path::new("empty.json")).unwrap();
     scene.settings.width = 17; // not a multiple of the 8x8 workgroup
     scene.settings.height = 9;
     let f = render_with_context(&ctx, &scene, 0).unwrap();

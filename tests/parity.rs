@@ -32,20 +32,12 @@ fn check_scene(ctx: &std::sync::Arc<vkray::gpu::Context>, path: &Path) -> Result
         .filter(|&i| gpu.object[i] != cpu.object[i])
         .take(5)
         .map(|i| {
-            format!(
-                "({}, {}) gpu {} cpu {}",
-                i as u32 % W,
-                i as u32 / W,
-                gpu.object[i] as i64,
-                cpu.object[i] as i64
-            )
+            format!("({}, {}) gpu {} cpu {}", i as u32 % W, i as u32 / W, gpu.object[i] as i64, cpu.object[i] as i64)
         })
         .collect();
     if !mismatches.is_empty() {
-        report += &format!(
-            "\n    primary-object disagreements (first 5; -1 would be u32::MAX): {}",
-            mismatches.join("; ")
-        );
+        report +=
+            &format!("\n    primary-object disagreements (first 5; -1 would be u32::MAX): {}", mismatches.join("; "));
     }
     let object_share = stats.object_mismatch as f64 / stats.pixels as f64;
     let failed = stats.share_over_2() > MAX_SHARE || object_share > MAX_SHARE;
@@ -84,12 +76,7 @@ fn check_all(scenes: Vec<std::path::PathBuf>) {
         }
     }
     assert_eq!(ctx.validation_errors(), 0, "Vulkan validation errors");
-    assert!(
-        failures.is_empty(),
-        "{} scene(s) failed parity:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
+    assert!(failures.is_empty(), "{} scene(s) failed parity:\n{}", failures.len(), failures.join("\n"));
 }
 
 #[test]

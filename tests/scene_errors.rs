@@ -7,15 +7,11 @@ use std::path::Path;
 use vkray::scene::{parse_scene, MaterialKind, ReflectType, Shape, Special};
 
 fn err(text: &str) -> String {
-    parse_scene(text, Path::new("bad.json"))
-        .expect_err("must be rejected")
-        .to_string()
+    parse_scene(text, Path::new("bad.json")).expect_err("must be rejected").to_string()
 }
 
 fn scene_with(object: &str) -> String {
-    format!(
-        r#"{{"lights": [], "objects": [{{"type": "plane", "normal": [0,1,0], "dist": 0}}, {object}]}}"#
-    )
+    format!(r#"{{"lights": [], "objects": [{{"type": "plane", "normal": [0,1,0], "dist": 0}}, {object}]}}"#)
 }
 
 #[test]
@@ -26,44 +22,20 @@ fn syntax_errors_have_line_and_column() {
 
 #[test]
 fn impossible_values_name_the_path() {
-    let e = err(&scene_with(
-        r#"{"type": "sphere", "center": [0,0,0], "radius": -2}"#,
-    ));
+    let e = err(&scene_with(r#"{"type": "sphere", "center": [0,0,0], "radius": -2}"#));
     assert_eq!(e, "bad.json: objects[1].radius: must be > 0, got -2");
-    let e = err(&scene_with(
-        r#"{"type": "sphere", "center": [0,"x",0], "radius": 1}"#,
-    ));
-    assert_eq!(
-        e,
-        "bad.json: objects[1].center[1]: expected a number, got the string \"x\""
-    );
-    let e = err(&scene_with(
-        r#"{"type": "box", "minCorner": [1,0,0], "maxCorner": [0,1,1]}"#,
-    ));
+    let e = err(&scene_with(r#"{"type": "sphere", "center": [0,"x",0], "radius": 1}"#));
+    assert_eq!(e, "bad.json: objects[1].center[1]: expected a number, got the string \"x\"");
+    let e = err(&scene_with(r#"{"type": "box", "minCorner": [1,0,0], "maxCorner": [0,1,1]}"#));
     assert!(e.contains("objects[1]: minCorner"), "{e}");
-    let e = err(&scene_with(
-        r#"{"type": "cylinder", "bottomCenter": [1,1,1], "topCenter": [1,1,1], "radius": 1}"#,
-    ));
-    assert!(
-        e.contains("objects[1]: bottomCenter and topCenter coincide"),
-        "{e}"
-    );
-    let e = err(&scene_with(
-        r#"{"type": "plane", "normal": [0,0,0], "dist": 1}"#,
-    ));
-    assert_eq!(
-        e,
-        "bad.json: objects[1].normal: must not be the zero vector"
-    );
-    let e = err(
-        r#"{"lights": [{"pos": [0,0,0], "color": [1,1,1], "intensity": 1, "attenuate": 0}], "objects": []}"#,
-    );
+    let e = err(&scene_with(r#"{"type": "cylinder", "bottomCenter": [1,1,1], "topCenter": [1,1,1], "radius": 1}"#));
+    assert!(e.contains("objects[1]: bottomCenter and topCenter coincide"), "{e}");
+    let e = err(&scene_with(r#"{"type": "plane", "normal": [0,0,0], "dist": 1}"#));
+    assert_eq!(e, "bad.json: objects[1].normal: must not be the zero vector");
+    let e = err(r#"{"lights": [{"pos": [0,0,0], "color": [1,1,1], "intensity": 1, "attenuate": 0}], "objects": []}"#);
     assert_eq!(e, "bad.json: lights[0].attenuate: must be > 0, got 0");
     let e = err(r#"{"lights": [], "objects": [], "vkray": {"width": 0}}"#);
-    assert_eq!(
-        e,
-        "bad.json: vkray.width: must be an integer in 1..=16384, got 0"
-    );
+    assert_eq!(e, "bad.json: vkray.width: must be an integer in 1..=16384, got 0");
     // JSON has no infinity; an overflowing literal is caught by the parser, with its position.
     let e = err(r#"{"lights": [], "objects": [], "vkray": {"eps": 1e999}}"#);
     assert_eq!(e, "bad.json:1:52: invalid JSON: number out of range");
@@ -71,41 +43,21 @@ fn impossible_values_name_the_path() {
 
 #[test]
 fn missing_keys_and_bad_enums() {
-    assert_eq!(
-        err(r#"{"objects": []}"#),
-        "bad.json: (top level): missing required key `lights`"
-    );
+    assert_eq!(err(r#"{"objects": []}"#), "bad.json: (top level): missing required key `lights`");
     let e = err(&scene_with(r#"{"type": "sphere", "center": [0,0,0]}"#));
     assert_eq!(e, "bad.json: objects[1]: missing required key `radius`");
-    let e = err(&scene_with(
-        r#"{"type": "spere", "center": [0,0,0], "radius": 1}"#,
-    ));
-    assert!(
-        e.starts_with(
-            "bad.json: objects[1].type: unknown value \"spere\" (did you mean \"sphere\"?)"
-        ),
-        "{e}"
-    );
-    let e = err(&scene_with(
-        r#"{"type": "sphere", "center": [0,0,0], "radius": 1, "material": {"type": "PHONG"}}"#,
-    ));
-    assert!(
-        e.contains("objects[1].material.type: unknown value \"PHONG\""),
-        "{e}"
-    );
+    let e = err(&scene_with(r#"{"type": "spere", "center": [0,0,0], "radius": 1}"#));
+    assert!(e.starts_with("bad.json: objects[1].type: unknown value \"spere\" (did you mean \"sphere\"?)"), "{e}");
+    let e = err(&scene_with(r#"{"type": "sphere", "center": [0,0,0], "radius": 1, "material": {"type": "PHONG"}}"#));
+    assert!(e.contains("objects[1].material.type: unknown value \"PHONG\""), "{e}");
     let e = err(r#"{"lights": [], "objects": [], "camera": [0,0,0], "cameraAngle": [0,0,0]}"#);
     assert!(e.contains("both `cameraAngle` and `camera` given"), "{e}");
 }
 
 #[test]
 fn missing_obj_file_is_reported() {
-    let e = err(&scene_with(
-        r#"{"type": "mesh", "objFile": "nowhere/none.obj"}"#,
-    ));
-    assert!(
-        e.starts_with("bad.json: objects[1].objFile: OBJ file \"nowhere/none.obj\" not found"),
-        "{e}"
-    );
+    let e = err(&scene_with(r#"{"type": "mesh", "objFile": "nowhere/none.obj"}"#));
+    assert!(e.starts_with("bad.json: objects[1].objFile: OBJ file \"nowhere/none.obj\" not found"), "{e}");
 }
 
 #[test]
@@ -114,18 +66,9 @@ fn unknown_keys_warn_with_the_nearest_key() {
         "material": {"colour": [1,0,0]}}], "vkray": {"maxdepth": 3}, "comment": "ok"}"#;
     let s = parse_scene(text, Path::new("w.json")).unwrap();
     let w = s.warnings.join("\n");
-    assert!(
-        w.contains("w.json: objects[0]: unknown key `radus` ignored (did you mean `radius`?)"),
-        "{w}"
-    );
-    assert!(
-        w.contains("objects[0].material: unknown key `colour` ignored (did you mean `color`?)"),
-        "{w}"
-    );
-    assert!(
-        w.contains("vkray: unknown key `maxdepth` ignored (did you mean `maxDepth`?)"),
-        "{w}"
-    );
+    assert!(w.contains("w.json: objects[0]: unknown key `radus` ignored (did you mean `radius`?)"), "{w}");
+    assert!(w.contains("objects[0].material: unknown key `colour` ignored (did you mean `color`?)"), "{w}");
+    assert!(w.contains("vkray: unknown key `maxdepth` ignored (did you mean `maxDepth`?)"), "{w}");
     assert_eq!(s.warnings.len(), 3, "comment keys are allowed: {w}");
 }
 
@@ -136,15 +79,8 @@ fn material_defaults_merge_and_both_spellings() {
         {"type": "sphere", "center": [0,0,0], "radius": 1}]}"#;
     let s = parse_scene(text, Path::new("m.json")).unwrap();
     let m = s.objects[0].material;
-    assert_eq!(
-        (m.kind, m.reflect_type, m.special),
-        (MaterialKind::Phong, ReflectType::Mirror, Special::Perlin)
-    );
-    assert_eq!(
-        (m.shininess, m.refraction_ratio, m.color.x),
-        (10000.0, 0.8, 0.5),
-        "defaults kept"
-    );
+    assert_eq!((m.kind, m.reflect_type, m.special), (MaterialKind::Phong, ReflectType::Mirror, Special::Perlin));
+    assert_eq!((m.shininess, m.refraction_ratio, m.color.x), (10000.0, 0.8, 0.5), "defaults kept");
     assert_eq!(s.objects[1].material, vkray::scene::Material::default());
 }
 
@@ -179,9 +115,7 @@ fn project_scenes_load_without_warnings() {
 #[test]
 fn polygon_faces_are_fans() {
     let s = vkray::scene::load_scene(&common::project().join("scenes/meshes.json")).unwrap();
-    let Shape::Mesh { triangles, .. } = &s.objects[1].shape else {
-        panic!("mesh expected")
-    };
+    let Shape::Mesh { triangles, .. } = &s.objects[1].shape else { panic!("mesh expected") };
     // Two pentagons (3 triangles each) and five quads (2 each).
     assert_eq!(triangles.len(), 2 * 3 + 5 * 2);
     // scale 6, offset (-9, -2, 8): the first vertex (1, -1, 0) lands at (-3, -8, 8).

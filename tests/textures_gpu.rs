@@ -14,11 +14,7 @@ fn perlin_reference_value_on_the_gpu() {
     let Some(ctx) = common::gpu() else { return };
     let out = probe_textures(&ctx, &[[3.14, 42.0, 7.0, 1.0]]).unwrap();
     // f32 input rounding (3.14 is off by ~1e-7) times an O(1) slope: 1e-6 is a few ulps.
-    assert!(
-        (out[0][0] as f64 - 0.13691995878400012).abs() < 1e-6,
-        "{}",
-        out[0][0]
-    );
+    assert!((out[0][0] as f64 - 0.13691995878400012).abs() < 1e-6, "{}", out[0][0]);
     assert_eq!(ctx.validation_errors(), 0);
 }
 
@@ -28,12 +24,7 @@ fn gpu_textures_match_the_f64_reference() {
     let mut points = vec![];
     // Lattice points (noise exactly 0), negative coordinates, and far from the origin where
     // f32 still holds quarter units exactly (up to 2^21).
-    for p in [
-        [0.0, 0.0, 0.0],
-        [3.0, -7.0, 12.0],
-        [-200.0, 17.0, 255.0],
-        [100000.0, -4096.0, 1.0],
-    ] {
+    for p in [[0.0, 0.0, 0.0], [3.0, -7.0, 12.0], [-200.0, 17.0, 255.0], [100000.0, -4096.0, 1.0]] {
         points.push([p[0], p[1], p[2], 0.25]);
     }
     for i in 0..400 {
@@ -58,11 +49,7 @@ fn gpu_textures_match_the_f64_reference() {
         // 0.5/1.875 normalisation. Bound: 1e-5 + 4·|p|·f·2^-24·2.
         let f = perlin_factor::<f64>(x, p[3] as f64, 4);
         let tol = 1e-5 + 8.0 * x.abs().max_element() * p[3] as f64 * 2f64.powi(-24);
-        assert!(
-            (f - o[1] as f64).abs() < tol,
-            "fractal at {x}: {f} vs {} (tol {tol})",
-            o[1]
-        );
+        assert!((f - o[1] as f64).abs() < tol, "fractal at {x}: {f} vs {} (tol {tol})", o[1]);
         let c = checker_factor::<f64>(x, DVec3::Y, false, 1.0);
         assert_eq!(c as f32, o[2], "checker at {x}");
     }

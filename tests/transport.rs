@@ -36,10 +36,7 @@ fn assert_periodic(render: &dyn Fn(u32) -> Frame, what: &str) {
     assert_eq!(f0, render(60), "{what}: frame 2·K2");
     let half = render(15);
     let moved = compare_frames(&f0, &half);
-    assert!(
-        moved.over_2 > 50,
-        "{what}: frame K2/2 must show the spheres raised by K1/2: {moved}"
-    );
+    assert!(moved.over_2 > 50, "{what}: frame K2/2 must show the spheres raised by K1/2: {moved}");
 }
 
 #[test]
@@ -62,8 +59,7 @@ fn per_object_bounce_overrides_the_scene() {
     let d = scene_data::<f64>(&s, 10);
     let y = |i: usize| {
         let g = d.spheres[i].geom;
-        vkray::reference::animation::animated_center::<f64>(g.center, g.bounce_k1, g.bounce_k2, 10)
-            .y
+        vkray::reference::animation::animated_center::<f64>(g.center, g.bounce_k1, g.bounce_k2, 10).y
     };
     // Scene animation k1 = 10, k2 = 30 at frame 10: 10·|0 − 1/3| = 10/3.
     assert!((y(0) - (-6.0 + 10.0 / 3.0)).abs() < 1e-12);
@@ -93,20 +89,12 @@ fn index_matched_glass_sphere_is_invisible() {
     let a = render_cpu(&without, Precision::F64, None, 0).unwrap();
     let b = render_cpu(&with, Precision::F64, None, 0).unwrap();
     let through: Vec<usize> = (0..b.object.len()).filter(|&i| b.object[i] == 1).collect();
-    assert!(
-        through.len() > 300,
-        "the sphere must cover part of the image"
-    );
+    assert!(through.len() > 300, "the sphere must cover part of the image");
     for &i in &through {
         for c in 0..3 {
             // f64 paths through the sphere land on the wall within ~1e-14: equal colours up to
             // the last bits, far below one quantisation step.
-            assert!(
-                (a.color[i][c] - b.color[i][c]).abs() < 1e-6,
-                "pixel {i}: {:?} vs {:?}",
-                a.color[i],
-                b.color[i]
-            );
+            assert!((a.color[i][c] - b.color[i][c]).abs() < 1e-6, "pixel {i}: {:?} vs {:?}", a.color[i], b.color[i]);
         }
     }
     if let Some(ctx) = common::gpu() {
@@ -126,10 +114,7 @@ fn slab_exit<R: Real>(ratio: f64, dir: [f64; 3]) -> (R::V, R::V) {
     let d = scene_data::<R>(&s, 0);
     let m = &d.materials[0];
     let d0 = R::V::from_dvec3(glam::DVec3::from_array(dir).normalize());
-    let mut ray = Ray::<R> {
-        origin: R::V::from_dvec3(glam::DVec3::new(0.3, -0.2, -5.0)),
-        dir: d0,
-    };
+    let mut ray = Ray::<R> { origin: R::V::from_dvec3(glam::DVec3::new(0.3, -0.2, -5.0)), dir: d0 };
     let mut dirs = vec![];
     for _ in 0..2 {
         let t_min = if dirs.is_empty() { d.eps } else { R::ZERO };
@@ -138,8 +123,8 @@ fn slab_exit<R: Real>(ratio: f64, dir: [f64; 3]) -> (R::V, R::V) {
         let p = hit.point;
         let inside = hit.normal.dot(ray.dir) > R::ZERO;
         let n = if inside { -hit.normal } else { hit.normal };
-        ray = continue_ray(&ray, p, n, inside, m, d.eps, false, d.numerics.spawn_offset)
-            .expect("no TIR through a slab");
+        ray =
+            continue_ray(&ray, p, n, inside, m, d.eps, false, d.numerics.spawn_offset).expect("no TIR through a slab");
         dirs.push(ray.dir);
     }
     (dirs[0], dirs[1])
@@ -147,25 +132,13 @@ fn slab_exit<R: Real>(ratio: f64, dir: [f64; 3]) -> (R::V, R::V) {
 
 fn check_slab<R: Real>(tol: f64) {
     for ratio in [0.6, 0.8, 0.95, 1.3] {
-        for dir in [
-            [0.0, 0.0, 1.0],
-            [0.3, 0.0, 1.0],
-            [0.5, -0.4, 1.0],
-            [-0.1, 0.2, 1.0],
-        ] {
+        for dir in [[0.0, 0.0, 1.0], [0.3, 0.0, 1.0], [0.5, -0.4, 1.0], [-0.1, 0.2, 1.0]] {
             let d0 = glam::DVec3::from_array(dir).normalize();
             let (inside, out) = slab_exit::<R>(ratio, dir);
             let out = out.to_dvec3();
-            assert!(
-                (out - d0).length() < tol,
-                "{} ratio {ratio} dir {dir:?}: exit {out} vs {d0}",
-                R::NAME
-            );
+            assert!((out - d0).length() < tol, "{} ratio {ratio} dir {dir:?}: exit {out} vs {d0}", R::NAME);
             if dir[0] != 0.0 || dir[1] != 0.0 {
-                assert!(
-                    (inside.to_dvec3() - d0).length() > 1e-3,
-                    "the ray must bend inside the slab"
-                );
+                assert!((inside.to_dvec3() - d0).length() > 1e-3, "the ray must bend inside the slab");
             }
         }
     }
@@ -180,55 +153,32 @@ fn glass_slab_returns_a_parallel_ray() {
 }
 
 fn soft_scene(k: u32, pattern: ShadowPattern) -> Scene {
-    let mut s =
-        vkray::scene::load_scene(&common::project().join("scenes/soft_jittered.json")).unwrap();
+    let mut s = vkray::scene::load_scene(&common::project().join("scenes/soft_jittered.json")).unwrap();
     s.settings.width = 48;
     s.settings.height = 36;
-    s.settings.soft_shadows = Some(SoftShadows {
-        samples: k,
-        radius: 3.0,
-        pattern,
-    });
+    s.settings.soft_shadows = Some(SoftShadows { samples: k, radius: 3.0, pattern });
     s
 }
 
 fn rmse(a: &Frame, b: &Frame) -> f64 {
-    let sum: f64 = a
-        .color
-        .iter()
-        .zip(&b.color)
-        .map(|(x, y)| (0..3).map(|c| ((x[c] - y[c]) as f64).powi(2)).sum::<f64>())
-        .sum();
+    let sum: f64 =
+        a.color.iter().zip(&b.color).map(|(x, y)| (0..3).map(|c| ((x[c] - y[c]) as f64).powi(2)).sum::<f64>()).sum();
     (sum / (3.0 * a.color.len() as f64)).sqrt()
 }
 
 #[test]
 fn soft_shadow_error_falls_as_k_grows() {
-    for pattern in [
-        ShadowPattern::Grid,
-        ShadowPattern::Jittered,
-        ShadowPattern::SphereAngles,
-        ShadowPattern::SphereSolidAngle,
-    ] {
+    for pattern in
+        [ShadowPattern::Grid, ShadowPattern::Jittered, ShadowPattern::SphereAngles, ShadowPattern::SphereSolidAngle]
+    {
         // Each pattern converges to its own sample density, so each is measured against itself at k = 32.
         let reference = render_cpu(&soft_scene(32, pattern), Precision::F64, None, 0).unwrap();
         let errors: Vec<f64> = [2, 4, 8, 16]
             .iter()
-            .map(|&k| {
-                rmse(
-                    &render_cpu(&soft_scene(k, pattern), Precision::F64, None, 0).unwrap(),
-                    &reference,
-                )
-            })
+            .map(|&k| rmse(&render_cpu(&soft_scene(k, pattern), Precision::F64, None, 0).unwrap(), &reference))
             .collect();
         println!("{pattern:?}: RMSE against k=32 for k = 2, 4, 8, 16: {errors:?}");
-        assert!(
-            errors.windows(2).all(|w| w[1] < w[0]),
-            "{pattern:?}: error must fall with k: {errors:?}"
-        );
-        assert!(
-            errors[0] > 1e-3,
-            "{pattern:?}: k = 2 must visibly differ (the test would be vacuous)"
-        );
+        assert!(errors.windows(2).all(|w| w[1] < w[0]), "{pattern:?}: error must fall with k: {errors:?}");
+        assert!(errors[0] > 1e-3, "{pattern:?}: k = 2 must visibly differ (the test would be vacuous)");
     }
 }

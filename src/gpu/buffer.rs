@@ -23,38 +23,23 @@ impl Buffer {
     /// A buffer of `size` bytes (at least 16: Vulkan has no empty buffers). With `host` the memory
     /// must be host-visible and coherent; otherwise device-local is preferred and mapping is used
     /// only when that memory happens to be host-visible and staging is not forced.
-    pub fn new(
-        ctx: &Arc<Context>,
-        size: u64,
-        usage: vk::BufferUsageFlags,
-        host: bool,
-    ) -> Result<Buffer> {
+    pub fn new(ctx: &Arc<Context>, size: u64, usage: vk::BufferUsageFlags, host: bool) -> Result<Buffer> {
         let size = size.max(16);
         let device = &ctx.device;
-        let info = vk::BufferCreateInfo::default()
-            .size(size)
-            .usage(usage)
-            .sharing_mode(vk::SharingMode::EXCLUSIVE);
+        let info = vk::BufferCreateInfo::default().size(size).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         let buffer = unsafe { device.create_buffer(&info, None) }.context("vkCreateBuffer")?;
         let req = unsafe { device.get_buffer_memory_requirements(buffer) };
         let hv = vk::MemoryPropertyFlags::HOST_VISIBLE | vk::MemoryPropertyFlags::HOST_COHERENT;
         let (required, preferred) = if host {
             (hv, vk::MemoryPropertyFlags::HOST_CACHED)
         } else {
-            (
-                vk::MemoryPropertyFlags::empty(),
-                vk::MemoryPropertyFlags::DEVICE_LOCAL,
-            )
+            (vk::MemoryPropertyFlags::empty(), vk::MemoryPropertyFlags::DEVICE_LOCAL)
         };
         let Some(type_index) = ctx.memory_type(req.memory_type_bits, required, preferred) else {
             unsafe { device.destroy_buffer(buffer, None) };
-            return Err(anyhow!(
-                "no memory type for a {size}-byte buffer ({required:?})"
-            ));
+            return Err(anyhow!("no memory type for a {size}-byte buffer ({required:?})"));
         };
-        let alloc = vk::MemoryAllocateInfo::default()
-            .allocation_size(req.size)
-            .memory_type_index(type_index);
+        let alloc = vk::MemoryAllocateInfo::default().allocation_size(req.size).memory_type_index(type_index);
         let memory = match unsafe { device.allocate_memory(&alloc, None) } {
             Ok(m) => m,
             Err(e) => {
@@ -62,20 +47,12 @@ impl Buffer {
                 return Err(anyhow!(e).context(format!("vkAllocateMemory ({size} bytes)")));
             }
         };
-        let mut this = Buffer {
-            ctx: ctx.clone(),
-            buffer,
-            memory,
-            size,
-            mapped: None,
-        };
+        let mut this = Buffer { ctx: ctx.clone(), buffer, memory, size, mapped: None };
         unsafe { device.bind_buffer_memory(buffer, memory, 0) }.context("vkBindBufferMemory")?;
         let flags = ctx.memory.memory_types[type_index as usize].property_flags;
         if flags.contains(hv) && (host || !ctx.force_staging) {
-            let ptr = unsafe {
-                device.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty())
-            }
-            .context("vkMapMemory")?;
+            let ptr = unsafe { device.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty()) }
+                .context("vkMapMemory")?;
             this.mapped = Some(ptr as *mut u8);
         }
         Ok(this)

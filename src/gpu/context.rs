@@ -15,7 +15,9 @@ const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 pub enum NoDevice {
     #[error("no Vulkan loader (libvulkan.so.1) found: {0}; install `libvulkan1`, and `mesa-vulkan-drivers` for the CPU Vulkan driver lavapipe")]
     NoLoader(String),
-    #[error("no Vulkan device with a compute queue found; install `mesa-vulkan-drivers` for lavapipe, a CPU Vulkan driver")]
+    #[error(
+        "no Vulkan device with a compute queue found; install `mesa-vulkan-drivers` for lavapipe, a CPU Vulkan driver"
+    )]
     NoDevice,
 }
 
@@ -98,12 +100,9 @@ fn create_instance(entry: &ash::Entry, validation: bool) -> Result<ash::Instance
     let mut layers = vec![];
     let mut extensions = vec![];
     if validation {
-        let available = unsafe { entry.enumerate_instance_layer_properties() }
-            .context("vkEnumerateInstanceLayerProperties")?;
-        if !available
-            .iter()
-            .any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER))
-        {
+        let available =
+            unsafe { entry.enumerate_instance_layer_properties() }.context("vkEnumerateInstanceLayerProperties")?;
+        if !available.iter().any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER)) {
             bail!("validation requested but VK_LAYER_KHRONOS_validation is not installed (apt-get install vulkan-validationlayers)");
         }
         layers.push(VALIDATION_LAYER.as_ptr());
@@ -123,33 +122,24 @@ fn create_instance(entry: &ash::Entry, validation: bool) -> Result<ash::Instance
 fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> DeviceInfo {
     let mut subgroup = vk::PhysicalDeviceSubgroupProperties::default();
     let mut driver = vk::PhysicalDeviceDriverProperties::default();
-    let mut props2 = vk::PhysicalDeviceProperties2::default()
-        .push_next(&mut subgroup)
-        .push_next(&mut driver);
+    let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroup).push_next(&mut driver);
     unsafe { instance.get_physical_device_properties2(pd, &mut props2) };
     let p = props2.properties;
     let features = unsafe { instance.get_physical_device_features(pd) };
     let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
     let both = vk::MemoryPropertyFlags::DEVICE_LOCAL | vk::MemoryPropertyFlags::HOST_VISIBLE;
-    let host_visible_device_local = mem.memory_types[..mem.memory_type_count as usize]
-        .iter()
-        .any(|t| t.property_flags.contains(both));
+    let host_visible_device_local =
+        mem.memory_types[..mem.memory_type_count as usize].iter().any(|t| t.property_flags.contains(both));
     let api = format!(
         "{}.{}.{}",
         vk::api_version_major(p.api_version),
         vk::api_version_minor(p.api_version),
         vk::api_version_patch(p.api_version)
     );
-    let driver_name = driver
-        .driver_info_as_c_str()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let driver_name = driver.driver_info_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     DeviceInfo {
         index,
-        name: p
-            .device_name_as_c_str()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default(),
+        name: p.device_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
         kind: p.device_type,
         api,
         driver: driver_name,
@@ -165,10 +155,7 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
 
 fn compute_family(instance: &ash::Instance, pd: vk::PhysicalDevice) -> Option<u32> {
     let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
-    families
-        .iter()
-        .position(|f| f.queue_flags.contains(vk::QueueFlags::COMPUTE))
-        .map(|i| i as u32)
+    families.iter().position(|f| f.queue_flags.contains(vk::QueueFlags::COMPUTE)).map(|i| i as u32)
 }
 
 /// Discrete, then integrated, then virtual GPUs, then CPU drivers such as lavapipe.
@@ -188,12 +175,7 @@ pub fn list_devices() -> Result<Vec<DeviceInfo>> {
     let instance = create_instance(&entry, false)?;
     let result = unsafe { instance.enumerate_physical_devices() }
         .context("vkEnumeratePhysicalDevices")
-        .map(|pds| {
-            pds.iter()
-                .enumerate()
-                .map(|(i, pd)| describe(&instance, i, *pd))
-                .collect()
-        });
+        .map(|pds| pds.iter().enumerate().map(|(i, pd)| describe(&instance, i, *pd)).collect());
     unsafe { instance.destroy_instance(None) };
     result
 }
@@ -204,17 +186,13 @@ impl Context {
         let entry = load_entry()?;
         let instance = create_instance(&entry, validation)?;
         // From here on, `Partial` destroys what exists if a later step fails.
-        let mut partial = Partial {
-            instance: Some(instance.clone()),
-            debug: None,
-        };
+        let mut partial = Partial { instance: Some(instance.clone()), debug: None };
         let errors = Box::new(AtomicU32::new(0));
         if validation {
             let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
             let info = vk::DebugUtilsMessengerCreateInfoEXT::default()
                 .message_severity(
-                    vk::DebugUtilsMessageSeverityFlagsEXT::ERROR
-                        | vk::DebugUtilsMessageSeverityFlagsEXT::WARNING,
+                    vk::DebugUtilsMessageSeverityFlagsEXT::ERROR | vk::DebugUtilsMessageSeverityFlagsEXT::WARNING,
                 )
                 .message_type(
                     vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
@@ -227,48 +205,32 @@ impl Context {
                 .context("vkCreateDebugUtilsMessengerEXT")?;
             partial.debug = Some((loader, messenger));
         }
-        let pds = unsafe { instance.enumerate_physical_devices() }
-            .context("vkEnumeratePhysicalDevices")?;
+        let pds = unsafe { instance.enumerate_physical_devices() }.context("vkEnumeratePhysicalDevices")?;
         let mut candidates: Vec<(DeviceInfo, vk::PhysicalDevice, u32)> = pds
             .iter()
             .enumerate()
-            .filter_map(|(i, pd)| {
-                compute_family(&instance, *pd).map(|q| (describe(&instance, i, *pd), *pd, q))
-            })
+            .filter_map(|(i, pd)| compute_family(&instance, *pd).map(|q| (describe(&instance, i, *pd), *pd, q)))
             .collect();
         if let Some(want) = &options.device {
-            let all: Vec<String> = candidates
-                .iter()
-                .map(|c| format!("{}: {}", c.0.index, c.0.name))
-                .collect();
+            let all: Vec<String> = candidates.iter().map(|c| format!("{}: {}", c.0.index, c.0.name)).collect();
             candidates.retain(|(info, _, _)| {
-                want.parse::<usize>()
-                    .map(|i| i == info.index)
-                    .unwrap_or(false)
+                want.parse::<usize>().map(|i| i == info.index).unwrap_or(false)
                     || info.name.to_lowercase().contains(&want.to_lowercase())
             });
             if candidates.is_empty() {
-                bail!(
-                    "no Vulkan device matches --device {want:?}; devices: [{}]",
-                    all.join(", ")
-                );
+                bail!("no Vulkan device matches --device {want:?}; devices: [{}]", all.join(", "));
             }
         }
         candidates.sort_by_key(|c| (preference(c.0.kind), c.0.index));
-        let (info, physical, queue_family) =
-            candidates.into_iter().next().ok_or(NoDevice::NoDevice)?;
+        let (info, physical, queue_family) = candidates.into_iter().next().ok_or(NoDevice::NoDevice)?;
 
         let priorities = [1.0f32];
-        let queues = [vk::DeviceQueueCreateInfo::default()
-            .queue_family_index(queue_family)
-            .queue_priorities(&priorities)];
+        let queues =
+            [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         // shaderFloat64 must be enabled to be legal in an f64 kernel; enable it wherever offered.
         let features = vk::PhysicalDeviceFeatures::default().shader_float64(info.float64);
-        let device_info = vk::DeviceCreateInfo::default()
-            .queue_create_infos(&queues)
-            .enabled_features(&features);
-        let device = unsafe { instance.create_device(physical, &device_info, None) }
-            .context("vkCreateDevice")?;
+        let device_info = vk::DeviceCreateInfo::default().queue_create_infos(&queues).enabled_features(&features);
+        let device = unsafe { instance.create_device(physical, &device_info, None) }.context("vkCreateDevice")?;
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
         let pool_info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(queue_family)
@@ -315,9 +277,7 @@ impl Context {
         preferred: vk::MemoryPropertyFlags,
     ) -> Option<u32> {
         let types = &self.memory.memory_types[..self.memory.memory_type_count as usize];
-        let ok = |i: usize, f: vk::MemoryPropertyFlags| {
-            bits & (1 << i) != 0 && types[i].property_flags.contains(f)
-        };
+        let ok = |i: usize, f: vk::MemoryPropertyFlags| bits & (1 << i) != 0 && types[i].property_flags.contains(f);
         (0..types.len())
             .find(|&i| ok(i, required | preferred))
             .or_else(|| (0..types.len()).find(|&i| ok(i, required)))
@@ -332,16 +292,8 @@ struct Partial {
 }
 
 impl Partial {
-    fn release(
-        &mut self,
-    ) -> (
-        ash::Instance,
-        Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
-    ) {
-        (
-            self.instance.take().expect("instance present"),
-            self.debug.take(),
-        )
+    fn release(&mut self) -> (ash::Instance, Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>) {
+        (self.instance.take().expect("instance present"), self.debug.take())
     }
 }
 

@@ -29,27 +29,15 @@ pub struct Recorder<'a> {
 impl Recorder<'_> {
     pub fn push_and_dispatch(&self, push: &[u8], groups: [u32; 3]) {
         unsafe {
-            self.device.cmd_push_constants(
-                self.cmd,
-                self.layout,
-                vk::ShaderStageFlags::COMPUTE,
-                0,
-                push,
-            );
-            self.device
-                .cmd_dispatch(self.cmd, groups[0], groups[1], groups[2]);
+            self.device.cmd_push_constants(self.cmd, self.layout, vk::ShaderStageFlags::COMPUTE, 0, push);
+            self.device.cmd_dispatch(self.cmd, groups[0], groups[1], groups[2]);
         }
     }
 }
 
 impl Job {
     pub fn new(ctx: &Arc<Context>) -> Job {
-        Job {
-            ctx: ctx.clone(),
-            buffers: vec![],
-            staging: vec![],
-            outputs: vec![],
-        }
+        Job { ctx: ctx.clone(), buffers: vec![], staging: vec![], outputs: vec![] }
     }
 
     fn check_size(&self, size: u64, what: &str) -> Result<()> {
@@ -71,8 +59,7 @@ impl Job {
             if buf.is_mapped() {
                 buf.write(bytes);
             } else {
-                let mut st =
-                    Buffer::new(&self.ctx, size, vk::BufferUsageFlags::TRANSFER_SRC, true)?;
+                let mut st = Buffer::new(&self.ctx, size, vk::BufferUsageFlags::TRANSFER_SRC, true)?;
                 st.write(bytes);
                 self.staging.push((st, self.buffers.len(), size));
             }
@@ -89,12 +76,7 @@ impl Job {
         let readback = if buf.is_mapped() {
             None
         } else {
-            Some(Buffer::new(
-                &self.ctx,
-                size,
-                vk::BufferUsageFlags::TRANSFER_DST,
-                true,
-            )?)
+            Some(Buffer::new(&self.ctx, size, vk::BufferUsageFlags::TRANSFER_DST, true)?)
         };
         self.outputs.push((self.buffers.len(), size, readback));
         self.buffers.push(buf);
@@ -103,11 +85,7 @@ impl Job {
 
     /// Binds everything to `pipeline`, records the copies, `dispatch`, and the readbacks, waits,
     /// and returns the outputs' bytes in the order they were added. Fails on validation errors.
-    pub fn run(
-        self,
-        pipeline: &ComputePipeline,
-        dispatch: impl FnOnce(&Recorder),
-    ) -> Result<Vec<Vec<u8>>> {
+    pub fn run(self, pipeline: &ComputePipeline, dispatch: impl FnOnce(&Recorder)) -> Result<Vec<Vec<u8>>> {
         let ctx = &self.ctx;
         let device = &ctx.device;
         pipeline.bind(&self.buffers.iter().collect::<Vec<_>>());
@@ -115,27 +93,16 @@ impl Job {
             .command_pool(ctx.command_pool)
             .level(vk::CommandBufferLevel::PRIMARY)
             .command_buffer_count(1);
-        let cmd = unsafe { device.allocate_command_buffers(&cmd_info) }
-            .context("vkAllocateCommandBuffers")?[0];
+        let cmd = unsafe { device.allocate_command_buffers(&cmd_info) }.context("vkAllocateCommandBuffers")?[0];
         let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) };
         let result = (|| -> Result<()> {
-            let fence = *fence
-                .as_ref()
-                .map_err(|e| anyhow::anyhow!("vkCreateFence: {e}"))?;
+            let fence = *fence.as_ref().map_err(|e| anyhow::anyhow!("vkCreateFence: {e}"))?;
             unsafe {
-                let begin = vk::CommandBufferBeginInfo::default()
-                    .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-                device
-                    .begin_command_buffer(cmd, &begin)
-                    .context("vkBeginCommandBuffer")?;
+                let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+                device.begin_command_buffer(cmd, &begin).context("vkBeginCommandBuffer")?;
                 for (st, binding, size) in &self.staging {
                     let dst = self.buffers[*binding].buffer;
-                    device.cmd_copy_buffer(
-                        cmd,
-                        st.buffer,
-                        dst,
-                        &[vk::BufferCopy::default().size(*size)],
-                    );
+                    device.cmd_copy_buffer(cmd, st.buffer, dst, &[vk::BufferCopy::default().size(*size)]);
                 }
                 if !self.staging.is_empty() {
                     barrier(device, cmd, Stage::Transfer, Stage::Shader);
@@ -149,42 +116,24 @@ impl Job {
                     &[pipeline.set],
                     &[],
                 );
-                dispatch(&Recorder {
-                    device,
-                    cmd,
-                    layout: pipeline.layout,
-                });
-                let copies: Vec<_> = self
-                    .outputs
-                    .iter()
-                    .filter_map(|(b, size, rb)| rb.as_ref().map(|rb| (*b, *size, rb)))
-                    .collect();
+                dispatch(&Recorder { device, cmd, layout: pipeline.layout });
+                let copies: Vec<_> =
+                    self.outputs.iter().filter_map(|(b, size, rb)| rb.as_ref().map(|rb| (*b, *size, rb))).collect();
                 if copies.is_empty() {
                     barrier(device, cmd, Stage::Shader, Stage::Host);
                 } else {
                     barrier(device, cmd, Stage::Shader, Stage::Transfer);
                     for (binding, size, rb) in copies {
                         let src = self.buffers[binding].buffer;
-                        device.cmd_copy_buffer(
-                            cmd,
-                            src,
-                            rb.buffer,
-                            &[vk::BufferCopy::default().size(size)],
-                        );
+                        device.cmd_copy_buffer(cmd, src, rb.buffer, &[vk::BufferCopy::default().size(size)]);
                     }
                     barrier(device, cmd, Stage::Transfer, Stage::Host);
                 }
-                device
-                    .end_command_buffer(cmd)
-                    .context("vkEndCommandBuffer")?;
+                device.end_command_buffer(cmd).context("vkEndCommandBuffer")?;
                 let cmds = [cmd];
                 let submit = vk::SubmitInfo::default().command_buffers(&cmds);
-                device
-                    .queue_submit(ctx.queue, &[submit], fence)
-                    .context("vkQueueSubmit")?;
-                device
-                    .wait_for_fences(&[fence], true, u64::MAX)
-                    .context("vkWaitForFences")?;
+                device.queue_submit(ctx.queue, &[submit], fence).context("vkQueueSubmit")?;
+                device.wait_for_fences(&[fence], true, u64::MAX).context("vkWaitForFences")?;
             }
             Ok(())
         })();
@@ -202,11 +151,7 @@ impl Job {
         Ok(self
             .outputs
             .iter()
-            .map(|(b, size, rb)| {
-                rb.as_ref()
-                    .unwrap_or(&self.buffers[*b])
-                    .read(*size as usize)
-            })
+            .map(|(b, size, rb)| rb.as_ref().unwrap_or(&self.buffers[*b]).read(*size as usize))
             .collect())
     }
 }
@@ -221,22 +166,10 @@ enum Stage {
 impl Stage {
     fn flags(self, write: bool) -> (vk::PipelineStageFlags, vk::AccessFlags) {
         match (self, write) {
-            (Stage::Transfer, true) => (
-                vk::PipelineStageFlags::TRANSFER,
-                vk::AccessFlags::TRANSFER_WRITE,
-            ),
-            (Stage::Transfer, false) => (
-                vk::PipelineStageFlags::TRANSFER,
-                vk::AccessFlags::TRANSFER_READ,
-            ),
-            (Stage::Shader, true) => (
-                vk::PipelineStageFlags::COMPUTE_SHADER,
-                vk::AccessFlags::SHADER_WRITE,
-            ),
-            (Stage::Shader, false) => (
-                vk::PipelineStageFlags::COMPUTE_SHADER,
-                vk::AccessFlags::SHADER_READ,
-            ),
+            (Stage::Transfer, true) => (vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_WRITE),
+            (Stage::Transfer, false) => (vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_READ),
+            (Stage::Shader, true) => (vk::PipelineStageFlags::COMPUTE_SHADER, vk::AccessFlags::SHADER_WRITE),
+            (Stage::Shader, false) => (vk::PipelineStageFlags::COMPUTE_SHADER, vk::AccessFlags::SHADER_READ),
             (Stage::Host, _) => (vk::PipelineStageFlags::HOST, vk::AccessFlags::HOST_READ),
         }
     }
@@ -246,18 +179,6 @@ impl Stage {
 fn barrier(device: &ash::Device, cmd: vk::CommandBuffer, from: Stage, to: Stage) {
     let (src_stage, src) = from.flags(true);
     let (dst_stage, dst) = to.flags(false);
-    let mb = [vk::MemoryBarrier::default()
-        .src_access_mask(src)
-        .dst_access_mask(dst)];
-    unsafe {
-        device.cmd_pipeline_barrier(
-            cmd,
-            src_stage,
-            dst_stage,
-            vk::DependencyFlags::empty(),
-            &mb,
-            &[],
-            &[],
-        )
-    };
+    let mb = [vk::MemoryBarrier::default().src_access_mask(src).dst_access_mask(dst)];
+    unsafe { device.cmd_pipeline_barrier(cmd, src_stage, dst_stage, vk::DependencyFlags::empty(), &mb, &[], &[]) };
 }

@@ -19,13 +19,7 @@ pub struct ComputePipeline {
 
 impl ComputePipeline {
     /// `spec` holds one 32-bit value per specialisation constant id 0, 1, 2, ...
-    pub fn new(
-        ctx: &Arc<Context>,
-        spirv: &[u32],
-        bindings: u32,
-        push_size: u32,
-        spec: &[u32],
-    ) -> Result<Self> {
+    pub fn new(ctx: &Arc<Context>, spirv: &[u32], bindings: u32, push_size: u32, spec: &[u32]) -> Result<Self> {
         let device = &ctx.device;
         // Created empty and filled step by step, so Drop releases whatever a failure left.
         let mut this = ComputePipeline {
@@ -37,10 +31,8 @@ impl ComputePipeline {
             pool: vk::DescriptorPool::null(),
             set: vk::DescriptorSet::null(),
         };
-        this.module = unsafe {
-            device.create_shader_module(&vk::ShaderModuleCreateInfo::default().code(spirv), None)
-        }
-        .context("vkCreateShaderModule")?;
+        this.module = unsafe { device.create_shader_module(&vk::ShaderModuleCreateInfo::default().code(spirv), None) }
+            .context("vkCreateShaderModule")?;
         let layout_bindings: Vec<_> = (0..bindings)
             .map(|b| {
                 vk::DescriptorSetLayoutBinding::default()
@@ -57,61 +49,39 @@ impl ComputePipeline {
             )
         }
         .context("vkCreateDescriptorSetLayout")?;
-        let ranges = [vk::PushConstantRange::default()
-            .stage_flags(vk::ShaderStageFlags::COMPUTE)
-            .offset(0)
-            .size(push_size)];
+        let ranges =
+            [vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).offset(0).size(push_size)];
         let set_layouts = [this.set_layout];
         this.layout = unsafe {
             device.create_pipeline_layout(
-                &vk::PipelineLayoutCreateInfo::default()
-                    .set_layouts(&set_layouts)
-                    .push_constant_ranges(&ranges),
+                &vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts).push_constant_ranges(&ranges),
                 None,
             )
         }
         .context("vkCreatePipelineLayout")?;
         let entries: Vec<_> = (0..spec.len() as u32)
-            .map(|i| {
-                vk::SpecializationMapEntry::default()
-                    .constant_id(i)
-                    .offset(i * 4)
-                    .size(4)
-            })
+            .map(|i| vk::SpecializationMapEntry::default().constant_id(i).offset(i * 4).size(4))
             .collect();
         let spec_bytes: &[u8] = bytemuck::cast_slice(spec);
-        let spec_info = vk::SpecializationInfo::default()
-            .map_entries(&entries)
-            .data(spec_bytes);
+        let spec_info = vk::SpecializationInfo::default().map_entries(&entries).data(spec_bytes);
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
             .module(this.module)
             .name(c"main")
             .specialization_info(&spec_info);
-        let info = vk::ComputePipelineCreateInfo::default()
-            .stage(stage)
-            .layout(this.layout);
-        this.pipeline =
-            unsafe { device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
-                .map_err(|(_, e)| e)
-                .context("vkCreateComputePipelines")?[0];
-        let sizes = [vk::DescriptorPoolSize::default()
-            .ty(vk::DescriptorType::STORAGE_BUFFER)
-            .descriptor_count(bindings)];
+        let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(this.layout);
+        this.pipeline = unsafe { device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
+            .map_err(|(_, e)| e)
+            .context("vkCreateComputePipelines")?[0];
+        let sizes =
+            [vk::DescriptorPoolSize::default().ty(vk::DescriptorType::STORAGE_BUFFER).descriptor_count(bindings)];
         this.pool = unsafe {
-            device.create_descriptor_pool(
-                &vk::DescriptorPoolCreateInfo::default()
-                    .max_sets(1)
-                    .pool_sizes(&sizes),
-                None,
-            )
+            device.create_descriptor_pool(&vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes), None)
         }
         .context("vkCreateDescriptorPool")?;
         this.set = unsafe {
             device.allocate_descriptor_sets(
-                &vk::DescriptorSetAllocateInfo::default()
-                    .descriptor_pool(this.pool)
-                    .set_layouts(&set_layouts),
+                &vk::DescriptorSetAllocateInfo::default().descriptor_pool(this.pool).set_layouts(&set_layouts),
             )
         }
         .context("vkAllocateDescriptorSets")?[0];
@@ -122,12 +92,7 @@ impl ComputePipeline {
     pub fn bind(&self, buffers: &[&Buffer]) {
         let infos: Vec<[vk::DescriptorBufferInfo; 1]> = buffers
             .iter()
-            .map(|b| {
-                [vk::DescriptorBufferInfo::default()
-                    .buffer(b.buffer)
-                    .offset(0)
-                    .range(vk::WHOLE_SIZE)]
-            })
+            .map(|b| [vk::DescriptorBufferInfo::default().buffer(b.buffer).offset(0).range(vk::WHOLE_SIZE)])
             .collect();
         let writes: Vec<_> = infos
             .iter()

@@ -17,23 +17,13 @@ pub fn probe_textures(ctx: &Arc<Context>, points: &[[f32; 4]]) -> Result<Vec<[f3
     job.input(bytemuck::cast_slice(points), "probe points")?;
     job.output(points.len() as u64 * 16, "probe results")?;
     job.input(bytemuck::cast_slice(&perm_table()), "the permutation table")?;
-    let spirv = ash::util::read_spv(&mut std::io::Cursor::new(TEXTURE_PROBE_SPV))
-        .context("embedded SPIR-V")?;
+    let spirv = ash::util::read_spv(&mut std::io::Cursor::new(TEXTURE_PROBE_SPV)).context("embedded SPIR-V")?;
     let push_size = std::mem::size_of::<GpuProbePush>() as u32;
-    let pipeline = ComputePipeline::new(
-        ctx,
-        &spirv,
-        TEXTURE_PROBE_BINDINGS.len() as u32,
-        push_size,
-        &[],
-    )?;
+    let pipeline = ComputePipeline::new(ctx, &spirv, TEXTURE_PROBE_BINDINGS.len() as u32, push_size, &[])?;
     let count = points.len() as u32;
     let out = job.run(&pipeline, |rec| {
         let push = GpuProbePush { count };
-        rec.push_and_dispatch(
-            bytemuck::bytes_of(&push),
-            [count.div_ceil(PROBE_WORKGROUP), 1, 1],
-        );
+        rec.push_and_dispatch(bytemuck::bytes_of(&push), [count.div_ceil(PROBE_WORKGROUP), 1, 1]);
     })?;
     Ok(bytemuck::pod_collect_to_vec(&out[0]))
 }

@@ -8,16 +8,24 @@ use super::upload::{perm_table, scene_buffers, spec_constants};
 use crate::image_out::Frame;
 use crate::layout::{GpuPush, RENDER_BINDINGS, WORKGROUP};
 use crate::reference::SceneData;
-use anyhow::{Context as _, Result};
+use anyhow::{bail, Context as _, Result};
 use std::sync::Arc;
 
 static RENDER_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/render.spv"));
+/// The same kernel source built with VKRAY_F64: double arithmetic over the same f32 buffers.
+static RENDER_F64_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/render_f64.spv"));
 
 /// Rows per dispatch: keeps each dispatch short on GPUs that have a watchdog.
 const BAND_ROWS: u32 = 256;
 
-/// Renders animation frame `scene.frame`.
-pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>) -> Result<Frame> {
+/// Renders animation frame `scene.frame`, in double precision with `f64` (needs shaderFloat64).
+pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>, f64: bool) -> Result<Frame> {
+    if f64 && !ctx.info.float64 {
+        bail!(
+            "{} has no shaderFloat64, so the f64 kernel cannot run on it; use --precision f32 or --backend cpu",
+            ctx.info.name
+        );
+    }
     let (w, h) = (scene.width, scene.height);
     let pixels = w as u64 * h as u64;
     let mut job = Job::new(ctx);
@@ -28,30 +36,16 @@ pub fn render_gpu(ctx: &Arc<Context>, scene: &SceneData<f32>) -> Result<Frame> {
     job.output(pixels * 4, &format!("a {w}x{h} object buffer"))?;
     job.input(bytemuck::cast_slice(&perm_table()), "the permutation table")?;
 
-    let spirv =
-        ash::util::read_spv(&mut std::io::Cursor::new(RENDER_SPV)).context("embedded SPIR-V")?;
+    let spirv = ash::util::read_spv(&mut std::io::Cursor::new(if f64 { RENDER_F64_SPV } else { RENDER_SPV }))
+        .context("embedded SPIR-V")?;
     let push_size = std::mem::size_of::<GpuPush>() as u32;
-    let pipeline = ComputePipeline::new(
-        ctx,
-        &spirv,
-        RENDER_BINDINGS.len() as u32,
-        push_size,
-        &spec_constants(scene),
-    )?;
+    let pipeline = ComputePipeline::new(ctx, &spirv, RENDER_BINDINGS.len() as u32, push_size, &spec_constants(scene))?;
     let outputs = job.run(&pipeline, |rec| {
         let mut row = 0;
         while row < h {
             let rows = BAND_ROWS.min(h - row);
-            let push = GpuPush {
-                frame: scene.frame,
-                width: w,
-                height: h,
-                row_offset: row,
-            };
-            rec.push_and_dispatch(
-                bytemuck::bytes_of(&push),
-                [w.div_ceil(WORKGROUP.0), rows.div_ceil(WORKGROUP.1), 1],
-            );
+            let push = GpuPush { frame: scene.frame, width: w, height: h, row_offset: row };
+            rec.push_and_dispatch(bytemuck::bytes_of(&push), [w.div_ceil(WORKGROUP.0), rows.div_ceil(WORKGROUP.1), 1]);
             row += rows;
         }
     })?;

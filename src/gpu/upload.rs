@@ -10,11 +10,7 @@ fn a(v: Vec3) -> [f32; 3] {
 }
 
 fn code(name: &str) -> u32 {
-    CODES
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, v)| *v)
-        .expect("code defined in layout.rs")
+    CODES.iter().find(|(n, _)| *n == name).map(|(_, v)| *v).expect("code defined in layout.rs")
 }
 
 /// The bytes of bindings 0..=8, in binding order.
@@ -77,12 +73,7 @@ pub fn scene_buffers(s: &SceneData<f32>) -> Vec<Vec<u8>> {
     let lights: Vec<GpuLight> = s
         .lights
         .iter()
-        .map(|l| GpuLight {
-            pos: a(l.pos),
-            intensity: l.intensity,
-            color: a(l.color),
-            attenuate: l.attenuate,
-        })
+        .map(|l| GpuLight { pos: a(l.pos), intensity: l.intensity, color: a(l.color), attenuate: l.attenuate })
         .collect();
     let planes: Vec<GpuPlane> = s
         .planes
@@ -129,21 +120,19 @@ pub fn scene_buffers(s: &SceneData<f32>) -> Vec<Vec<u8>> {
             object: p.object,
         })
         .collect();
-    let capped = |list: &Vec<
-        crate::reference::scene_data::Prim<crate::reference::scene_data::Capped<f32>>,
-    >|
-     -> Vec<GpuCapped> {
-        list.iter()
-            .map(|p| GpuCapped {
-                bottom: a(p.geom.bottom),
-                radius: p.geom.radius,
-                top: a(p.geom.top),
-                material: p.material,
-                object: p.object,
-                ..Default::default()
-            })
-            .collect()
-    };
+    let capped =
+        |list: &Vec<crate::reference::scene_data::Prim<crate::reference::scene_data::Capped<f32>>>| -> Vec<GpuCapped> {
+            list.iter()
+                .map(|p| GpuCapped {
+                    bottom: a(p.geom.bottom),
+                    radius: p.geom.radius,
+                    top: a(p.geom.top),
+                    material: p.material,
+                    object: p.object,
+                    ..Default::default()
+                })
+                .collect()
+        };
     vec![
         bytemuck::bytes_of(&globals).to_vec(),
         bytemuck::cast_slice(&materials).to_vec(),
@@ -176,8 +165,5 @@ pub fn spec_constants(s: &SceneData<f32>) -> Vec<u32> {
 
 /// Perlin's permutation table as the kernel's `uint perm_table[256]`.
 pub fn perm_table() -> Vec<u32> {
-    crate::reference::textures::PERM
-        .iter()
-        .map(|&p| p as u32)
-        .collect()
+    crate::reference::textures::PERM.iter().map(|&p| p as u32).collect()
 }

@@ -27,8 +27,7 @@ pub fn render<R: Real>(scene: &SceneData<R>) -> Frame {
             let mut colors = Vec::with_capacity(w as usize);
             let mut objects = Vec::with_capacity(w as usize);
             for x in 0..w {
-                let ray =
-                    trace::camera_ray(scene.eye, scene.forward, scene.right, scene.up, x, y, w, h);
+                let ray = trace::camera_ray(scene.eye, scene.forward, scene.right, scene.up, x, y, w, h);
                 let (c, obj) = trace::trace_ray(scene, ray, y * w + x);
                 let c = c.to_dvec3();
                 colors.push([c.x as f32, c.y as f32, c.z as f32, 1.0]);
@@ -37,12 +36,7 @@ pub fn render<R: Real>(scene: &SceneData<R>) -> Frame {
             (colors, objects)
         })
         .collect();
-    let mut frame = Frame {
-        width: w,
-        height: h,
-        color: Vec::new(),
-        object: Vec::new(),
-    };
+    let mut frame = Frame { width: w, height: h, color: Vec::new(), object: Vec::new() };
     for (c, o) in rows {
         frame.color.extend(c);
         frame.object.extend(o);

@@ -9,9 +9,7 @@ pub fn pcg_hash(v: u32) -> u32 {
 }
 
 pub fn hash4(a: u32, b: u32, c: u32, d: u32) -> u32 {
-    pcg_hash(a.wrapping_add(pcg_hash(
-        b.wrapping_add(pcg_hash(c.wrapping_add(pcg_hash(d)))),
-    )))
+    pcg_hash(a.wrapping_add(pcg_hash(b.wrapping_add(pcg_hash(c.wrapping_add(pcg_hash(d)))))))
 }
 
 /// Uniform in [0, 1) with 24 bits: exact in f32 and f64 alike.
@@ -35,10 +33,6 @@ mod tests {
         }
         // Mean of 10^4 uniforms: standard error 0.0029; 0.01 is 3.5 sigma.
         assert!((sum / 10000.0 - 0.5).abs() < 0.01, "mean {}", sum / 10000.0);
-        assert_ne!(
-            hash4(1, 2, 3, 4),
-            hash4(2, 1, 3, 4),
-            "keys are not symmetric"
-        );
+        assert_ne!(hash4(1, 2, 3, 4), hash4(2, 1, 3, 4), "keys are not symmetric");
     }
 }

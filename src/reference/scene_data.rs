@@ -5,8 +5,7 @@
 
 use crate::real::{Real, Vector};
 use crate::scene::{
-    Bounce, MaterialKind, Numerics, ReflectType, Scene, ShadowPattern, Shape, Special, TirMode,
-    TriangleTest,
+    Bounce, MaterialKind, Numerics, ReflectType, Scene, ShadowPattern, Shape, Special, TirMode, TriangleTest,
 };
 
 #[derive(Debug, Clone, Copy)]
@@ -161,70 +160,35 @@ impl<R: Real> SceneData<R> {
             });
             let object = index as u32;
             let tri = |t: &[glam::DVec3; 3]| Prim {
-                geom: Triangle {
-                    v0: v(t[0]),
-                    v1: v(t[1]),
-                    v2: v(t[2]),
-                },
+                geom: Triangle { v0: v(t[0]), v1: v(t[1]), v2: v(t[2]) },
                 object,
                 material,
             };
             match &obj.shape {
-                Shape::Plane { normal, dist } => data.planes.push(Prim {
-                    geom: Plane {
-                        normal: v(*normal),
-                        dist: r(*dist),
-                    },
-                    object,
-                    material,
-                }),
+                Shape::Plane { normal, dist } => {
+                    data.planes.push(Prim { geom: Plane { normal: v(*normal), dist: r(*dist) }, object, material })
+                }
                 Shape::Sphere { center, radius } => {
                     let (k1, k2) = match (obj.bounce, s.animation) {
                         (Bounce::Custom { k1, k2 }, _) => (k1, k2),
                         (Bounce::Scene, Some(a)) => (a.k1, a.k2),
                         _ => (0.0, 1.0),
                     };
-                    let geom = Sphere {
-                        center: v(*center),
-                        radius: r(*radius),
-                        bounce_k1: r(k1),
-                        bounce_k2: r(k2),
-                    };
-                    data.spheres.push(Prim {
-                        geom,
-                        object,
-                        material,
-                    })
+                    let geom = Sphere { center: v(*center), radius: r(*radius), bounce_k1: r(k1), bounce_k2: r(k2) };
+                    data.spheres.push(Prim { geom, object, material })
                 }
                 Shape::Triangle(t) => data.triangles.push(tri(t)),
                 Shape::Mesh { triangles, .. } => data.triangles.extend(triangles.iter().map(tri)),
-                Shape::Box { min, max } => data.boxes.push(Prim {
-                    geom: Aabb {
-                        min: v(*min),
-                        max: v(*max),
-                    },
-                    object,
-                    material,
-                }),
-                Shape::Cylinder {
-                    bottom,
-                    top,
-                    radius,
-                } => data.cylinders.push(Prim {
-                    geom: Capped {
-                        bottom: v(*bottom),
-                        top: v(*top),
-                        radius: r(*radius),
-                    },
+                Shape::Box { min, max } => {
+                    data.boxes.push(Prim { geom: Aabb { min: v(*min), max: v(*max) }, object, material })
+                }
+                Shape::Cylinder { bottom, top, radius } => data.cylinders.push(Prim {
+                    geom: Capped { bottom: v(*bottom), top: v(*top), radius: r(*radius) },
                     object,
                     material,
                 }),
                 Shape::Cone { base, apex, radius } => data.cones.push(Prim {
-                    geom: Capped {
-                        bottom: v(*base),
-                        top: v(*apex),
-                        radius: r(*radius),
-                    },
+                    geom: Capped { bottom: v(*base), top: v(*apex), radius: r(*radius) },
                     object,
                     material,
                 }),

@@ -44,25 +44,12 @@ pub fn no_hit<R: Real>(t_max: R) -> Hit<R> {
 }
 
 /// Keep the nearer hit; an exact tie goes to the object earlier in the file.
-pub fn consider_hit<R: Real>(
-    best: &mut Hit<R>,
-    h: SurfaceHit<R>,
-    object: u32,
-    material: u32,
-    shape: Shape,
-) {
+pub fn consider_hit<R: Real>(best: &mut Hit<R>, h: SurfaceHit<R>, object: u32, material: u32, shape: Shape) {
     let SurfaceHit { t, normal, point } = h;
     let nearer = t < best.t;
     let tie_earlier = t == best.t && best.object != NO_OBJECT && object < best.object;
     if nearer || tie_earlier {
-        *best = Hit {
-            t,
-            normal,
-            point,
-            object,
-            material,
-            shape,
-        };
+        *best = Hit { t, normal, point, object, material, shape };
     }
 }
 
@@ -75,12 +62,7 @@ pub fn intersect_scene<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_
         }
     }
     for s in &scene.spheres {
-        let center = animated_center(
-            s.geom.center,
-            s.geom.bounce_k1,
-            s.geom.bounce_k2,
-            scene.frame,
-        );
+        let center = animated_center(s.geom.center, s.geom.bounce_k1, s.geom.bounce_k2, scene.frame);
         let hit = if num.sphere_stable {
             intersect_sphere_stable(ray, center, s.geom.radius, t_min)
         } else {

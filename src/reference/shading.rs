@@ -25,9 +25,7 @@ pub fn refract_dir<R: Real>(d: R::V, n: R::V, eta: R) -> Option<R::V> {
 /// The surface colour at p, with its texture; `n` is the geometric (unflipped) normal.
 pub fn material_color<R: Real>(m: &Material<R>, p: R::V, n: R::V, shape: Shape) -> R::V {
     match m.special {
-        Special::Checkerboard => {
-            m.color * checker_factor(p, n, shape == Shape::Plane, m.checker_size)
-        }
+        Special::Checkerboard => m.color * checker_factor(p, n, shape == Shape::Plane, m.checker_size),
         Special::Perlin => m.color * perlin_factor::<R>(p, m.noise_frequency, m.noise_octaves),
         Special::None => m.color,
     }
@@ -57,11 +55,7 @@ pub fn light_contribution<R: Real>(
         let r = reflect_dir::<R>(-l, n);
         let rv = r.dot(view).max(R::ZERO);
         // pow has no double overload in GLSL: the highlight is evaluated in f32 on both sides.
-        let highlight = if (rv.to_f64() as f32) > 0.0 {
-            rv.pow_f32(m.shininess)
-        } else {
-            R::ZERO
-        };
+        let highlight = if (rv.to_f64() as f32) > 0.0 { rv.pow_f32(m.shininess) } else { R::ZERO };
         c += m.specular * highlight * radiance;
     }
     c
@@ -89,13 +83,11 @@ pub fn shade_local<R: Real>(
         let to_light = light.pos - p;
         let dist = to_light.length();
         let l = to_light / dist;
-        let visibility =
-            light_visibility(scene, p, n, light.pos, eps, pixel, i as u32 | (depth << 16));
+        let visibility = light_visibility(scene, p, n, light.pos, eps, pixel, i as u32 | (depth << 16));
         if visibility == R::ZERO {
             continue;
         }
-        color +=
-            light_contribution(m, light, base_color, n, l, dist, view, phong_only) * visibility;
+        color += light_contribution(m, light, base_color, n, l, dist, view, phong_only) * visibility;
     }
     color
 }
@@ -119,28 +111,15 @@ mod tests {
             let r64 = refract_dir::<f64>(d, n, eta);
             let r32 = refract_dir::<f32>(d.as_vec3(), Vec3::Z, eta as f32);
             for r in [r64.map(|v| v.as_vec3()), r32].into_iter().flatten() {
-                assert!(
-                    r.is_finite() && (r.length() - 1.0).abs() < 1e-5,
-                    "sin {s}: {r}"
-                );
+                assert!(r.is_finite() && (r.length() - 1.0).abs() < 1e-5, "sin {s}: {r}");
             }
-            assert_eq!(
-                r64.is_none(),
-                s > critical,
-                "f64 decides TIR exactly at sin {s}"
-            );
+            assert_eq!(r64.is_none(), s > critical, "f64 decides TIR exactly at sin {s}");
             if (s - critical).abs() > 1e-6 {
-                assert_eq!(
-                    r32.is_none(),
-                    r64.is_none(),
-                    "f32 and f64 disagree on TIR at sin {s}"
-                );
+                assert_eq!(r32.is_none(), r64.is_none(), "f32 and f64 disagree on TIR at sin {s}");
             }
         }
         // Exactly grazing and exactly normal incidence.
-        assert!(
-            refract_dir::<f64>(DVec3::new(1.0, 0.0, 0.0), n, 0.8).is_some_and(|r| r.is_finite())
-        );
+        assert!(refract_dir::<f64>(DVec3::new(1.0, 0.0, 0.0), n, 0.8).is_some_and(|r| r.is_finite()));
         assert_eq!(refract_dir::<f64>(-n, n, 0.8), Some(-n));
     }
 }

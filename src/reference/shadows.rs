@@ -27,11 +27,7 @@ pub fn light_sample_point<R: Real>(
     let r1: R = random01(pixel, frame, light_key, 2 * s);
     let r2: R = random01(pixel, frame, light_key, 2 * s + 1);
     if matches!(pattern, ShadowPattern::Grid | ShadowPattern::Jittered) {
-        let (a, b) = if pattern == ShadowPattern::Grid {
-            (R::HALF, R::HALF)
-        } else {
-            (r1, r2)
-        };
+        let (a, b) = if pattern == ShadowPattern::Grid { (R::HALF, R::HALF) } else { (r1, r2) };
         let u = ((R::from_u32(i) + a) / kf * R::TWO - R::ONE) * radius;
         let v = ((R::from_u32(j) + b) / kf * R::TWO - R::ONE) * radius;
         let ax = plane_axis::<R>(axis);
@@ -65,11 +61,7 @@ pub fn light_visibility<R: Real>(
 ) -> R {
     let k = scene.shadow_samples;
     let offset = scene.numerics.spawn_offset;
-    let side = if n.dot(light_pos - p) >= R::ZERO {
-        n
-    } else {
-        -n
-    };
+    let side = if n.dot(light_pos - p) >= R::ZERO { n } else { -n };
     let origin = spawn_origin::<R>(p, side, offset);
     let t_min = spawn_t_min(eps, offset);
     if k == 0 {
@@ -78,20 +70,8 @@ pub fn light_visibility<R: Real>(
         if dist == R::ZERO {
             return R::ONE;
         }
-        let h = intersect_scene(
-            scene,
-            &Ray {
-                origin,
-                dir: to_light / dist,
-            },
-            t_min,
-            dist,
-        );
-        return if h.object == NO_OBJECT {
-            R::ONE
-        } else {
-            R::ZERO
-        };
+        let h = intersect_scene(scene, &Ray { origin, dir: to_light / dist }, t_min, dist);
+        return if h.object == NO_OBJECT { R::ONE } else { R::ZERO };
     }
     let axis = (light_pos - p).normalize();
     let mut unblocked = 0u32;
@@ -109,19 +89,7 @@ pub fn light_visibility<R: Real>(
         );
         let to_sample = q - origin;
         let d = to_sample.length();
-        if d == R::ZERO
-            || intersect_scene(
-                scene,
-                &Ray {
-                    origin,
-                    dir: to_sample / d,
-                },
-                t_min,
-                d,
-            )
-            .object
-                == NO_OBJECT
-        {
+        if d == R::ZERO || intersect_scene(scene, &Ray { origin, dir: to_sample / d }, t_min, d).object == NO_OBJECT {
             unblocked += 1;
         }
     }

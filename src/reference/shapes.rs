@@ -34,12 +34,7 @@ pub fn project_to_plane<R: Real>(p: R::V, anchor: R::V, n: R::V) -> R::V {
     p - n * off
 }
 
-pub fn intersect_plane<R: Real>(
-    ray: &Ray<R>,
-    plane_normal: R::V,
-    dist: R,
-    t_min: R,
-) -> Option<SurfaceHit<R>> {
+pub fn intersect_plane<R: Real>(ray: &Ray<R>, plane_normal: R::V, dist: R, t_min: R) -> Option<SurfaceHit<R>> {
     let denom = plane_normal.dot(ray.dir);
     if denom == R::ZERO {
         return None;
@@ -49,30 +44,17 @@ pub fn intersect_plane<R: Real>(
         return None;
     }
     let point = project_to_plane::<R>(ray.origin + ray.dir * t, plane_normal * dist, plane_normal);
-    Some(SurfaceHit {
-        t,
-        normal: plane_normal,
-        point,
-    })
+    Some(SurfaceHit { t, normal: plane_normal, point })
 }
 
 /// The sphere's hit normal and point from t: re-projected onto the sphere.
 pub fn sphere_surface<R: Real>(ray: &Ray<R>, center: R::V, radius: R, t: R) -> SurfaceHit<R> {
     let normal = (ray.origin + ray.dir * t - center).normalize();
-    SurfaceHit {
-        t,
-        normal,
-        point: center + normal * radius,
-    }
+    SurfaceHit { t, normal, point: center + normal * radius }
 }
 
 /// Textbook quadratic: t = -b ± sqrt(b² - ac) with b = f·d.
-pub fn intersect_sphere_naive<R: Real>(
-    ray: &Ray<R>,
-    center: R::V,
-    radius: R,
-    t_min: R,
-) -> Option<SurfaceHit<R>> {
+pub fn intersect_sphere_naive<R: Real>(ray: &Ray<R>, center: R::V, radius: R, t_min: R) -> Option<SurfaceHit<R>> {
     let f = ray.origin - center;
     let a = ray.dir.dot(ray.dir);
     let b = f.dot(ray.dir);
@@ -95,12 +77,7 @@ pub fn intersect_sphere_naive<R: Real>(
 }
 
 /// Haines et al., Ray Tracing Gems ch. 7: perpendicular-distance discriminant, q-form roots.
-pub fn intersect_sphere_stable<R: Real>(
-    ray: &Ray<R>,
-    center: R::V,
-    radius: R,
-    t_min: R,
-) -> Option<SurfaceHit<R>> {
+pub fn intersect_sphere_stable<R: Real>(ray: &Ray<R>, center: R::V, radius: R, t_min: R) -> Option<SurfaceHit<R>> {
     let f = ray.origin - center;
     let a = ray.dir.dot(ray.dir);
     let b = -f.dot(ray.dir);
@@ -111,11 +88,7 @@ pub fn intersect_sphere_stable<R: Real>(
     }
     let c = f.dot(f) - radius * radius;
     let q = b + sign(b) * (a * delta).sqrt();
-    let (t0, t1) = if q == R::ZERO {
-        (R::ZERO, R::ZERO)
-    } else {
-        (c / q, q / a)
-    };
+    let (t0, t1) = if q == R::ZERO { (R::ZERO, R::ZERO) } else { (c / q, q / a) };
     let (t_near, t_far) = (t0.min(t1), t0.max(t1));
     let t = if t_near > t_min {
         t_near
@@ -158,11 +131,7 @@ pub fn intersect_triangle_algebraic<R: Real>(
     if !(t > t_min) {
         return None;
     }
-    Some(SurfaceHit {
-        t,
-        normal,
-        point: project_to_plane::<R>(ray.origin + ray.dir * t, v0, normal),
-    })
+    Some(SurfaceHit { t, normal, point: project_to_plane::<R>(ray.origin + ray.dir * t, v0, normal) })
 }
 
 /// Plane first, then the inside test by the signs of the three signed areas.
@@ -190,11 +159,7 @@ pub fn intersect_triangle_geometric<R: Real>(
     {
         return None;
     }
-    Some(SurfaceHit {
-        t,
-        normal,
-        point: project_to_plane::<R>(p, v0, normal),
-    })
+    Some(SurfaceHit { t, normal, point: project_to_plane::<R>(p, v0, normal) })
 }
 
 /// Woop, Benthin and Wald's watertight test (see glsl/shapes.glsl).
@@ -206,11 +171,7 @@ pub fn intersect_triangle_watertight<R: Real>(
     t_min: R,
 ) -> Option<SurfaceHit<R>> {
     let normal = (v1 - v0).cross(v2 - v0).normalize();
-    let ad = R::V::new(
-        ray.dir.get(0).abs(),
-        ray.dir.get(1).abs(),
-        ray.dir.get(2).abs(),
-    );
+    let ad = R::V::new(ray.dir.get(0).abs(), ray.dir.get(1).abs(), ray.dir.get(2).abs());
     let kz = if ad.get(0) > ad.get(1) {
         if ad.get(0) > ad.get(2) {
             0
@@ -226,11 +187,7 @@ pub fn intersect_triangle_watertight<R: Real>(
     let ky = if kx == 2 { 0 } else { kx + 1 };
     let permute = |v: R::V| R::V::new(v.get(kx), v.get(ky), v.get(kz));
     let d = permute(ray.dir);
-    let (mut p0, mut p1, mut p2) = (
-        permute(v0 - ray.origin),
-        permute(v1 - ray.origin),
-        permute(v2 - ray.origin),
-    );
+    let (mut p0, mut p1, mut p2) = (permute(v0 - ray.origin), permute(v1 - ray.origin), permute(v2 - ray.origin));
     let sx = -d.get(0) / d.get(2);
     let sy = -d.get(1) / d.get(2);
     let sz = R::ONE / d.get(2);
@@ -294,38 +251,17 @@ pub fn intersect_box<R: Real>(ray: &Ray<R>, lo: R::V, hi: R::V, t_min: R) -> Opt
     // Entering through the near face its normal opposes the ray; leaving, it follows the ray.
     let mut normal = R::V::splat(R::ZERO);
     let (t, axis) = if t_near > t_min {
-        normal.set(
-            near_axis,
-            if ray.dir.get(near_axis) > R::ZERO {
-                -R::ONE
-            } else {
-                R::ONE
-            },
-        );
+        normal.set(near_axis, if ray.dir.get(near_axis) > R::ZERO { -R::ONE } else { R::ONE });
         (t_near, near_axis)
     } else if t_far > t_min {
-        normal.set(
-            far_axis,
-            if ray.dir.get(far_axis) > R::ZERO {
-                R::ONE
-            } else {
-                -R::ONE
-            },
-        );
+        normal.set(far_axis, if ray.dir.get(far_axis) > R::ZERO { R::ONE } else { -R::ONE });
         (t_far, far_axis)
     } else {
         return None;
     };
     // On the face, the face's coordinate exactly.
     let mut point = ray.origin + ray.dir * t;
-    point.set(
-        axis,
-        if normal.get(axis) > R::ZERO {
-            hi.get(axis)
-        } else {
-            lo.get(axis)
-        },
-    );
+    point.set(axis, if normal.get(axis) > R::ZERO { hi.get(axis) } else { lo.get(axis) });
     Some(SurfaceHit { t, normal, point })
 }
 
@@ -385,31 +321,19 @@ pub fn intersect_cylinder<R: Real>(
                 t = tc;
                 let normal = (o_p + d_p * tc).normalize();
                 // On the side: at height h on the axis, exactly radius away from it.
-                best = Some(SurfaceHit {
-                    t: tc,
-                    normal,
-                    point: bottom + axis * h + normal * radius,
-                });
+                best = Some(SurfaceHit { t: tc, normal, point: bottom + axis * h + normal * radius });
             }
         }
     }
     if let Some((tc, point)) = intersect_disc(ray, bottom, -axis, radius, t_min) {
         if tc < t {
             t = tc;
-            best = Some(SurfaceHit {
-                t: tc,
-                normal: -axis,
-                point,
-            });
+            best = Some(SurfaceHit { t: tc, normal: -axis, point });
         }
     }
     if let Some((tc, point)) = intersect_disc(ray, top, axis, radius, t_min) {
         if tc < t {
-            best = Some(SurfaceHit {
-                t: tc,
-                normal: axis,
-                point,
-            });
+            best = Some(SurfaceHit { t: tc, normal: axis, point });
         }
     }
     best
@@ -426,13 +350,7 @@ pub fn cone_normal<R: Real>(e: R::V, axis: R::V, cos_alpha: R) -> R::V {
 }
 
 /// Capped cone: the open side from apex to base (one nappe), plus the base cap.
-pub fn intersect_cone<R: Real>(
-    ray: &Ray<R>,
-    base: R::V,
-    apex: R::V,
-    radius: R,
-    t_min: R,
-) -> Option<SurfaceHit<R>> {
+pub fn intersect_cone<R: Real>(ray: &Ray<R>, base: R::V, apex: R::V, radius: R, t_min: R) -> Option<SurfaceHit<R>> {
     let mut best: Option<SurfaceHit<R>> = None;
     let mut t = R::INF;
     let axis_v = base - apex;
@@ -463,20 +381,12 @@ pub fn intersect_cone<R: Real>(
         if tc > t_min && tc < t && h >= R::ZERO && h <= height {
             t = tc;
             let normal = cone_normal(co + ray.dir * tc, axis, cos_alpha);
-            best = Some(SurfaceHit {
-                t: tc,
-                normal,
-                point: ray.origin + ray.dir * tc,
-            });
+            best = Some(SurfaceHit { t: tc, normal, point: ray.origin + ray.dir * tc });
         }
     }
     if let Some((tc, point)) = intersect_disc(ray, base, axis, radius, t_min) {
         if tc < t {
-            best = Some(SurfaceHit {
-                t: tc,
-                normal: axis,
-                point,
-            });
+            best = Some(SurfaceHit { t: tc, normal: axis, point });
         }
     }
     best
@@ -485,13 +395,7 @@ pub fn intersect_cone<R: Real>(
 /// The ray restarted at the point of its line nearest `center`; returns it and t_shift.
 pub fn shifted_ray<R: Real>(ray: &Ray<R>, center: R::V) -> (Ray<R>, R) {
     let t_shift = (center - ray.origin).dot(ray.dir) / ray.dir.dot(ray.dir);
-    (
-        Ray {
-            origin: ray.origin + ray.dir * t_shift,
-            dir: ray.dir,
-        },
-        t_shift,
-    )
+    (Ray { origin: ray.origin + ray.dir * t_shift, dir: ray.dir }, t_shift)
 }
 
 pub fn intersect_cylinder_shifted<R: Real>(
@@ -502,10 +406,7 @@ pub fn intersect_cylinder_shifted<R: Real>(
     t_min: R,
 ) -> Option<SurfaceHit<R>> {
     let (near_ray, t_shift) = shifted_ray(ray, (bottom + top) * R::HALF);
-    intersect_cylinder(&near_ray, bottom, top, radius, t_min - t_shift).map(|h| SurfaceHit {
-        t: h.t + t_shift,
-        ..h
-    })
+    intersect_cylinder(&near_ray, bottom, top, radius, t_min - t_shift).map(|h| SurfaceHit { t: h.t + t_shift, ..h })
 }
 
 pub fn intersect_cone_shifted<R: Real>(
@@ -516,10 +417,7 @@ pub fn intersect_cone_shifted<R: Real>(
     t_min: R,
 ) -> Option<SurfaceHit<R>> {
     let (near_ray, t_shift) = shifted_ray(ray, (base + apex) * R::HALF);
-    intersect_cone(&near_ray, base, apex, radius, t_min - t_shift).map(|h| SurfaceHit {
-        t: h.t + t_shift,
-        ..h
-    })
+    intersect_cone(&near_ray, base, apex, radius, t_min - t_shift).map(|h| SurfaceHit { t: h.t + t_shift, ..h })
 }
 
 #[cfg(test)]

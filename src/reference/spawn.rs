@@ -23,11 +23,7 @@ pub fn spawn_origin<R: Real>(p: R::V, n: R::V, offset: bool) -> R::V {
     if !offset {
         return p;
     }
-    R::V::new(
-        offset_coord(p.get(0), n.get(0)),
-        offset_coord(p.get(1), n.get(1)),
-        offset_coord(p.get(2), n.get(2)),
-    )
+    R::V::new(offset_coord(p.get(0), n.get(0)), offset_coord(p.get(1), n.get(1)), offset_coord(p.get(2), n.get(2)))
 }
 
 /// The t_min of a ray that spawn_origin started.

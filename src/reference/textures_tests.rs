@@ -22,18 +22,9 @@ fn perlin_reference_value_f32() {
 
 #[test]
 fn perlin_is_zero_at_lattice_points_and_periodic() {
-    for p in [
-        [0.0, 0.0, 0.0],
-        [1.0, 2.0, 3.0],
-        [-5.0, 17.0, -200.0],
-        [255.0, -1.0, 12345.0],
-    ] {
+    for p in [[0.0, 0.0, 0.0], [1.0, 2.0, 3.0], [-5.0, 17.0, -200.0], [255.0, -1.0, 12345.0]] {
         assert_eq!(perlin_noise::<f64>(DVec3::from_array(p)), 0.0, "{p:?}");
-        assert_eq!(
-            perlin_noise::<f32>(Vec3::from_array(p.map(|x| x as f32))),
-            0.0,
-            "{p:?}"
-        );
+        assert_eq!(perlin_noise::<f32>(Vec3::from_array(p.map(|x| x as f32))), 0.0, "{p:?}");
     }
     // Negative coordinates: period 256 holds exactly, and the value is not trivially 0.
     let a = perlin_noise::<f64>(DVec3::new(-3.3, -0.7, -12.25));
@@ -55,8 +46,7 @@ fn perlin_f32_keeps_its_fraction_far_from_the_origin() {
 fn checker_tiles_and_boundaries() {
     let size = 8.0;
     // 3-D parity: neighbouring tiles alternate.
-    let f =
-        |x: f64, y: f64, z: f64| checker_factor::<f64>(DVec3::new(x, y, z), DVec3::Y, false, size);
+    let f = |x: f64, y: f64, z: f64| checker_factor::<f64>(DVec3::new(x, y, z), DVec3::Y, false, size);
     assert_eq!(f(1.0, 1.0, 1.0), 1.0);
     assert_eq!(f(9.0, 1.0, 1.0), CHECKER_DARK);
     assert_eq!(f(-1.0, 1.0, 1.0), CHECKER_DARK, "negative coordinates");
@@ -68,29 +58,14 @@ fn checker_tiles_and_boundaries() {
     // Planes use their own 2-D frame: moving along the normal changes nothing.
     let n = DVec3::new(0.0, 1.0, 0.0);
     let g = |p: DVec3| checker_factor::<f64>(p, n, true, size);
-    assert_eq!(
-        g(DVec3::new(3.0, -30.0, 5.0)),
-        g(DVec3::new(3.0, 70.0, 5.0))
-    );
-    assert_ne!(
-        g(DVec3::new(3.0, -30.0, 5.0)),
-        g(DVec3::new(11.0, -30.0, 5.0))
-    );
+    assert_eq!(g(DVec3::new(3.0, -30.0, 5.0)), g(DVec3::new(3.0, 70.0, 5.0)));
+    assert_ne!(g(DVec3::new(3.0, -30.0, 5.0)), g(DVec3::new(11.0, -30.0, 5.0)));
 }
 
 #[test]
 fn plane_axis_is_orthonormal() {
-    for n in [
-        DVec3::X,
-        DVec3::Y,
-        DVec3::Z,
-        DVec3::new(0.6, 0.0, 0.8),
-        DVec3::new(-0.95, 0.3, 0.0).normalize(),
-    ] {
+    for n in [DVec3::X, DVec3::Y, DVec3::Z, DVec3::new(0.6, 0.0, 0.8), DVec3::new(-0.95, 0.3, 0.0).normalize()] {
         let ax = plane_axis::<f64>(n);
-        assert!(
-            (ax.length() - 1.0).abs() < 1e-12 && ax.dot(n).abs() < 1e-12,
-            "{n}"
-        );
+        assert!((ax.length() - 1.0).abs() < 1e-12 && ax.dot(n).abs() < 1e-12, "{n}");
     }
 }

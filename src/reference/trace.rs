@@ -22,10 +22,7 @@ pub fn camera_ray<R: Real>(
 ) -> Ray<R> {
     let u = (R::from_u32(px) + R::HALF) / R::from_u32(width) * R::TWO - R::ONE;
     let v = R::ONE - (R::from_u32(py) + R::HALF) / R::from_u32(height) * R::TWO;
-    Ray {
-        origin: eye,
-        dir: (forward + right * u + up * v).normalize(),
-    }
+    Ray { origin: eye, dir: (forward + right * u + up * v).normalize() }
 }
 
 /// The ray that continues from a mirror or glass surface at p (n facing the incoming ray,
@@ -55,10 +52,7 @@ pub fn continue_ray<R: Real>(
             None => (reflect_dir::<R>(ray.dir, n), n),
         }
     };
-    Some(Ray {
-        origin: spawn_origin::<R>(p, side, offset),
-        dir,
-    })
+    Some(Ray { origin: spawn_origin::<R>(p, side, offset), dir })
 }
 
 /// Up to max_depth segments; returns the colour and the primary ray's object (NO_OBJECT if none).
@@ -71,11 +65,7 @@ pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> 
     for depth in 0..scene.max_depth {
         let offset = scene.numerics.spawn_offset;
         // Primary rays reject t <= eps (the assignment's rule); spawned rays as spawn_origin says.
-        let t_min = if depth == 0 {
-            eps
-        } else {
-            spawn_t_min(eps, offset)
-        };
+        let t_min = if depth == 0 { eps } else { spawn_t_min(eps, offset) };
         let hit = intersect_scene(scene, &ray, t_min, R::INF);
         if depth == 0 {
             primary_object = hit.object;
@@ -83,11 +73,7 @@ pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> 
         if hit.object == NO_OBJECT {
             break;
         }
-        let p = if offset {
-            hit.point
-        } else {
-            ray.origin + ray.dir * hit.t
-        };
+        let p = if offset { hit.point } else { ray.origin + ray.dir * hit.t };
         let mut n = hit.normal;
         // A normal that had to be turned towards the ray means the ray was inside.
         let inside = n.dot(ray.dir) > R::ZERO;
@@ -95,19 +81,8 @@ pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> 
             n = -n;
         }
         let m = &scene.materials[hit.material as usize];
-        color += shade_local(
-            scene, m, p, n, hit.normal, hit.shape, -ray.dir, eps, pixel, depth,
-        ) * weight;
-        let Some(next) = continue_ray(
-            &ray,
-            p,
-            n,
-            inside,
-            m,
-            eps,
-            scene.tir == TirMode::Reflect,
-            offset,
-        ) else {
+        color += shade_local(scene, m, p, n, hit.normal, hit.shape, -ray.dir, eps, pixel, depth) * weight;
+        let Some(next) = continue_ray(&ray, p, n, inside, m, eps, scene.tir == TirMode::Reflect, offset) else {
             break;
         };
         weight *= m.reflectivity;

@@ -32,22 +32,12 @@ impl CameraSpec {
                     up: m * DVec3::new(0.0, FIXED_SCALE, 0.0),
                 }
             }
-            CameraSpec::LookAt {
-                position,
-                look_at,
-                up,
-                fov_y_deg,
-            } => {
+            CameraSpec::LookAt { position, look_at, up, fov_y_deg } => {
                 let s = (fov_y_deg.to_radians() / 2.0).tan();
                 let f = (look_at - position).normalize();
                 let right = up.cross(f).normalize();
                 let true_up = f.cross(right);
-                CameraBasis {
-                    eye: position,
-                    forward: f,
-                    right: right * (s * aspect),
-                    up: true_up * s,
-                }
+                CameraBasis { eye: position, forward: f, right: right * (s * aspect), up: true_up * s }
             }
         }
     }
@@ -68,22 +58,16 @@ mod tests {
         }
         .basis(800, 600);
         // fovY 77.3196° gives tan = 0.8 to about 5e-7 (the figure is rounded to 4 decimals).
-        for (a, b) in [
-            (fixed.eye, look.eye),
-            (fixed.forward, look.forward),
-            (fixed.right, look.right),
-            (fixed.up, look.up),
-        ] {
+        for (a, b) in
+            [(fixed.eye, look.eye), (fixed.forward, look.forward), (fixed.right, look.right), (fixed.up, look.up)]
+        {
             assert!((a - b).length() < 2e-6, "{a} vs {b}");
         }
     }
 
     #[test]
     fn rotation_moves_the_eye() {
-        let b = CameraSpec::Fixed {
-            angle: DVec3::new(0.0, 0.5, 0.0),
-        }
-        .basis(100, 100);
+        let b = CameraSpec::Fixed { angle: DVec3::new(0.0, 0.5, 0.0) }.basis(100, 100);
         // Ry(π/2) takes (0, 0, -25) to (-25, 0, 0) and +z to +x.
         assert!((b.eye - DVec3::new(-25.0, 0.0, 0.0)).length() < 1e-12);
         assert!((b.forward - DVec3::X).length() < 1e-12);

@@ -33,59 +33,28 @@ pub struct Reader {
 
 impl Reader {
     pub fn error(&self, path: &str, message: impl Into<String>) -> SceneError {
-        let path = if path.is_empty() {
-            "(top level)".into()
-        } else {
-            path.to_string()
-        };
-        SceneError::Invalid {
-            file: self.file.clone(),
-            path,
-            message: message.into(),
-        }
+        let path = if path.is_empty() { "(top level)".into() } else { path.to_string() };
+        SceneError::Invalid { file: self.file.clone(), path, message: message.into() }
     }
 
     /// An object whose keys are checked: unknown keys warn with the nearest known key.
-    pub fn object<'a>(
-        &mut self,
-        node: &Node<'a>,
-        known: &[&str],
-    ) -> Result<&'a Map<String, Value>, SceneError> {
-        let map = node.value.as_object().ok_or_else(|| {
-            self.error(
-                &node.path,
-                format!("expected an object, got {}", describe(node.value)),
-            )
-        })?;
+    pub fn object<'a>(&mut self, node: &Node<'a>, known: &[&str]) -> Result<&'a Map<String, Value>, SceneError> {
+        let map = node
+            .value
+            .as_object()
+            .ok_or_else(|| self.error(&node.path, format!("expected an object, got {}", describe(node.value))))?;
         for key in map.keys() {
             if key != "comment" && !known.contains(&key.as_str()) {
-                let hint = nearest(key, known)
-                    .map(|k| format!(" (did you mean `{k}`?)"))
-                    .unwrap_or_default();
-                let at = if node.path.is_empty() {
-                    "top level".to_string()
-                } else {
-                    node.path.clone()
-                };
-                self.warnings.push(format!(
-                    "{}: {at}: unknown key `{key}` ignored{hint}",
-                    self.file.display()
-                ));
+                let hint = nearest(key, known).map(|k| format!(" (did you mean `{k}`?)")).unwrap_or_default();
+                let at = if node.path.is_empty() { "top level".to_string() } else { node.path.clone() };
+                self.warnings.push(format!("{}: {at}: unknown key `{key}` ignored{hint}", self.file.display()));
             }
         }
         Ok(map)
     }
 
-    pub fn field<'a>(
-        &self,
-        node: &Node<'a>,
-        map: &'a Map<String, Value>,
-        key: &str,
-    ) -> Option<Node<'a>> {
-        map.get(key).map(|value| Node {
-            value,
-            path: child(&node.path, key),
-        })
+    pub fn field<'a>(&self, node: &Node<'a>, map: &'a Map<String, Value>, key: &str) -> Option<Node<'a>> {
+        map.get(key).map(|value| Node { value, path: child(&node.path, key) })
     }
 
     /// The first present spelling of a key (e.g. `objFile` / `objfile`); both at once is an error.
@@ -95,16 +64,9 @@ impl Reader {
         map: &'a Map<String, Value>,
         keys: &[&str],
     ) -> Result<Option<Node<'a>>, SceneError> {
-        let present: Vec<&str> = keys
-            .iter()
-            .copied()
-            .filter(|k| map.contains_key(*k))
-            .collect();
+        let present: Vec<&str> = keys.iter().copied().filter(|k| map.contains_key(*k)).collect();
         if present.len() > 1 {
-            return Err(self.error(
-                &node.path,
-                format!("both `{}` and `{}` given; use one", present[0], present[1]),
-            ));
+            return Err(self.error(&node.path, format!("both `{}` and `{}` given; use one", present[0], present[1])));
         }
         Ok(present.first().and_then(|k| self.field(node, map, k)))
     }
@@ -115,17 +77,14 @@ impl Reader {
         map: &'a Map<String, Value>,
         key: &str,
     ) -> Result<Node<'a>, SceneError> {
-        self.field(node, map, key)
-            .ok_or_else(|| self.error(&node.path, format!("missing required key `{key}`")))
+        self.field(node, map, key).ok_or_else(|| self.error(&node.path, format!("missing required key `{key}`")))
     }
 
     pub fn number(&self, node: &Node) -> Result<f64, SceneError> {
-        let x = node.value.as_f64().ok_or_else(|| {
-            self.error(
-                &node.path,
-                format!("expected a number, got {}", describe(node.value)),
-            )
-        })?;
+        let x = node
+            .value
+            .as_f64()
+            .ok_or_else(|| self.error(&node.path, format!("expected a number, got {}", describe(node.value))))?;
         if !x.is_finite() {
             return Err(self.error(&node.path, format!("must be finite, got {x}")));
         }
@@ -152,34 +111,20 @@ impl Reader {
     pub fn integer(&self, node: &Node, lo: u64, hi: u64) -> Result<u32, SceneError> {
         let x = self.number(node)?;
         if x.fract() != 0.0 || x < lo as f64 || x > hi as f64 {
-            return Err(self.error(
-                &node.path,
-                format!("must be an integer in {lo}..={hi}, got {x}"),
-            ));
+            return Err(self.error(&node.path, format!("must be an integer in {lo}..={hi}, got {x}")));
         }
         Ok(x as u32)
     }
 
     pub fn vec3(&self, node: &Node) -> Result<DVec3, SceneError> {
-        let bad = || {
-            self.error(
-                &node.path,
-                format!(
-                    "expected an array of 3 numbers, got {}",
-                    describe(node.value)
-                ),
-            )
-        };
+        let bad = || self.error(&node.path, format!("expected an array of 3 numbers, got {}", describe(node.value)));
         let arr = node.value.as_array().ok_or_else(bad)?;
         if arr.len() != 3 {
             return Err(bad());
         }
         let mut out = [0.0; 3];
         for (i, v) in arr.iter().enumerate() {
-            out[i] = self.number(&Node {
-                value: v,
-                path: format!("{}[{i}]", node.path),
-            })?;
+            out[i] = self.number(&Node { value: v, path: format!("{}[{i}]", node.path) })?;
         }
         Ok(DVec3::from_array(out))
     }
@@ -193,12 +138,9 @@ impl Reader {
     }
 
     pub fn string<'a>(&self, node: &Node<'a>) -> Result<&'a str, SceneError> {
-        node.value.as_str().ok_or_else(|| {
-            self.error(
-                &node.path,
-                format!("expected a string, got {}", describe(node.value)),
-            )
-        })
+        node.value
+            .as_str()
+            .ok_or_else(|| self.error(&node.path, format!("expected a string, got {}", describe(node.value))))
     }
 
     /// A string from a fixed set of spellings, each mapped to a value.
@@ -208,33 +150,16 @@ impl Reader {
             return Ok(*v);
         }
         let names: Vec<&str> = options.iter().map(|(n, _)| *n).collect();
-        let hint = nearest(s, &names)
-            .map(|k| format!(" (did you mean {k:?}?)"))
-            .unwrap_or_default();
-        Err(self.error(
-            &node.path,
-            format!(
-                "unknown value {s:?}{hint}; expected one of {}",
-                names.join(", ")
-            ),
-        ))
+        let hint = nearest(s, &names).map(|k| format!(" (did you mean {k:?}?)")).unwrap_or_default();
+        Err(self.error(&node.path, format!("unknown value {s:?}{hint}; expected one of {}", names.join(", "))))
     }
 
     pub fn array<'a>(&self, node: &Node<'a>) -> Result<Vec<Node<'a>>, SceneError> {
-        let arr = node.value.as_array().ok_or_else(|| {
-            self.error(
-                &node.path,
-                format!("expected an array, got {}", describe(node.value)),
-            )
-        })?;
-        Ok(arr
-            .iter()
-            .enumerate()
-            .map(|(i, value)| Node {
-                value,
-                path: format!("{}[{i}]", node.path),
-            })
-            .collect())
+        let arr = node
+            .value
+            .as_array()
+            .ok_or_else(|| self.error(&node.path, format!("expected an array, got {}", describe(node.value))))?;
+        Ok(arr.iter().enumerate().map(|(i, value)| Node { value, path: format!("{}[{i}]", node.path) }).collect())
     }
 }
 

@@ -43,10 +43,7 @@ const VKRAY_KEYS: &[&str] = &[
 pub const MAX_SIDE: u64 = 16384;
 
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
-        file: path.to_path_buf(),
-        source,
-    })?;
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { file: path.to_path_buf(), source })?;
     parse_scene(&text, path)
 }
 
@@ -58,14 +55,8 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
         column: e.column(),
         message: strip_position(&e.to_string()),
     })?;
-    let mut r = Reader {
-        file: path.to_path_buf(),
-        warnings: vec![],
-    };
-    let root = Node {
-        value: &value,
-        path: String::new(),
-    };
+    let mut r = Reader { file: path.to_path_buf(), warnings: vec![] };
+    let root = Node { value: &value, path: String::new() };
     let top = r.object(&root, TOP_KEYS)?;
 
     let settings_node = r.field(&root, top, "vkray");
@@ -94,14 +85,7 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     for n in r.array(&objects_node)? {
         objects.push(read_object(&mut r, &n, path)?);
     }
-    Ok(Scene {
-        path: path.to_path_buf(),
-        lights,
-        objects,
-        camera,
-        settings,
-        warnings: r.warnings,
-    })
+    Ok(Scene { path: path.to_path_buf(), lights, objects, camera, settings, warnings: r.warnings })
 }
 
 /// serde_json appends " at line L column C"; the error already carries both.
@@ -203,14 +187,9 @@ fn colour(r: &Reader, n: &Node) -> Result<DVec3, SceneError> {
 }
 
 fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, SceneError> {
-    let pre = n
-        .value
-        .as_object()
-        .ok_or_else(|| r.error(&n.path, "expected an object"))?;
+    let pre = n.value.as_object().ok_or_else(|| r.error(&n.path, "expected an object"))?;
     let ty_node = r.required(n, pre, "type")?;
-    let kinds = [
-        "plane", "sphere", "triangle", "box", "cylinder", "cone", "mesh",
-    ];
+    let kinds = ["plane", "sphere", "triangle", "box", "cylinder", "cone", "mesh"];
     let ty = r.choice(&ty_node, &kinds.map(|k| (k, k)))?;
     let shape_keys: &[&str] = match ty {
         "plane" => &["normal", "dist"],
@@ -220,41 +199,27 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
         "cylinder" | "cone" => &["bottomCenter", "topCenter", "radius"],
         _ => &["objFile", "objfile", "scale", "offset"],
     };
-    let known: Vec<&str> = ["type", "material"]
-        .iter()
-        .chain(shape_keys)
-        .copied()
-        .collect();
+    let known: Vec<&str> = ["type", "material"].iter().chain(shape_keys).copied().collect();
     let m = r.object(n, &known)?;
     let material = match r.field(n, m, "material") {
         Some(mn) => read_material(r, &mn)?,
         None => Material::default(),
     };
-    let req_vec =
-        |r: &Reader, key: &str| -> Result<DVec3, SceneError> { r.vec3(&r.required(n, m, key)?) };
+    let req_vec = |r: &Reader, key: &str| -> Result<DVec3, SceneError> { r.vec3(&r.required(n, m, key)?) };
     let shape = match ty {
         "plane" => {
             let normal = r.nonzero_vec3(&r.required(n, m, "normal")?)?;
             let dist = r.number(&r.required(n, m, "dist")?)?;
             let len = normal.length();
-            Shape::Plane {
-                normal: normal / len,
-                dist: dist / len,
-            }
+            Shape::Plane { normal: normal / len, dist: dist / len }
         }
-        "sphere" => Shape::Sphere {
-            center: req_vec(r, "center")?,
-            radius: r.positive(&r.required(n, m, "radius")?)?,
-        },
+        "sphere" => Shape::Sphere { center: req_vec(r, "center")?, radius: r.positive(&r.required(n, m, "radius")?)? },
         "triangle" => Shape::Triangle([req_vec(r, "t1")?, req_vec(r, "t2")?, req_vec(r, "t3")?]),
         "box" => {
             let min = req_vec(r, "minCorner")?;
             let max = req_vec(r, "maxCorner")?;
             if min.cmpgt(max).any() {
-                return Err(r.error(
-                    &n.path,
-                    format!("minCorner {min} exceeds maxCorner {max} on some axis"),
-                ));
+                return Err(r.error(&n.path, format!("minCorner {min} exceeds maxCorner {max} on some axis")));
             }
             Shape::Box { min, max }
         }
@@ -263,23 +228,12 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
             let top = req_vec(r, "topCenter")?;
             let radius = r.positive(&r.required(n, m, "radius")?)?;
             if bottom == top {
-                return Err(r.error(
-                    &n.path,
-                    "bottomCenter and topCenter coincide: the axis has no length",
-                ));
+                return Err(r.error(&n.path, "bottomCenter and topCenter coincide: the axis has no length"));
             }
             if ty == "cylinder" {
-                Shape::Cylinder {
-                    bottom,
-                    top,
-                    radius,
-                }
+                Shape::Cylinder { bottom, top, radius }
             } else {
-                Shape::Cone {
-                    base: bottom,
-                    apex: top,
-                    radius,
-                }
+                Shape::Cone { base: bottom, apex: top, radius }
             }
         }
         _ => {
@@ -301,8 +255,7 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
                 None => DVec3::ZERO,
             };
             let rel = r.string(&file)?;
-            let (triangles, source) =
-                load_mesh(scene_path, rel, scale, offset).map_err(|e| r.error(&file.path, e))?;
+            let (triangles, source) = load_mesh(scene_path, rel, scale, offset).map_err(|e| r.error(&file.path, e))?;
             Shape::Mesh { triangles, source }
         }
     };
@@ -312,17 +265,10 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
         Some(b) if b.value == &Value::Bool(true) => Bounce::Scene,
         Some(b) => {
             let bm = r.object(&b, &["k1", "k2"])?;
-            Bounce::Custom {
-                k1: r.number(&r.required(&b, bm, "k1")?)?,
-                k2: r.positive(&r.required(&b, bm, "k2")?)?,
-            }
+            Bounce::Custom { k1: r.number(&r.required(&b, bm, "k1")?)?, k2: r.positive(&r.required(&b, bm, "k2")?)? }
         }
     };
-    Ok(Object {
-        shape,
-        material,
-        bounce,
-    })
+    Ok(Object { shape, material, bounce })
 }
 
 fn read_settings(r: &mut Reader, n: &Node) -> Result<(Settings, Option<CameraSpec>), SceneError> {
@@ -363,21 +309,14 @@ fn read_settings(r: &mut Reader, n: &Node) -> Result<(Settings, Option<CameraSpe
         }
     }
     if let Some(v) = r.field(n, m, "totalInternalReflection") {
-        s.tir = r.choice(
-            &v,
-            &[("black", TirMode::Black), ("reflect", TirMode::Reflect)],
-        )?;
+        s.tir = r.choice(&v, &[("black", TirMode::Black), ("reflect", TirMode::Reflect)])?;
     }
     if let Some(v) = r.field(n, m, "checkerSize") {
         s.checker_size = r.positive(&v)?;
     }
     if let Some(v) = r.field(n, m, "softShadows") {
         let sm = r.object(&v, &["samples", "radius", "pattern"])?;
-        let mut soft = SoftShadows {
-            samples: 5,
-            radius: 1.0,
-            pattern: ShadowPattern::Jittered,
-        };
+        let mut soft = SoftShadows { samples: 5, radius: 1.0, pattern: ShadowPattern::Jittered };
         if let Some(x) = r.field(&v, sm, "samples") {
             soft.samples = r.integer(&x, 1, 64)?;
         }
@@ -399,12 +338,7 @@ fn read_settings(r: &mut Reader, n: &Node) -> Result<(Settings, Option<CameraSpe
     }
     if let Some(v) = r.field(n, m, "animation") {
         let am = r.object(&v, &["k1", "k2", "frames", "fps"])?;
-        let mut a = Animation {
-            k1: 10.0,
-            k2: 30.0,
-            frames: 60,
-            fps: 30.0,
-        };
+        let mut a = Animation { k1: 10.0, k2: 30.0, frames: 60, fps: 30.0 };
         if let Some(x) = r.field(&v, am, "k1") {
             a.k1 = r.number(&x)?;
         }
@@ -454,14 +388,8 @@ fn read_look_at(r: &mut Reader, n: &Node) -> Result<CameraSpec, SceneError> {
     if forward.length_squared() == 0.0 {
         return Err(r.error(&n.path, "position and lookAt coincide"));
     }
-    if up.cross(forward).length_squared() <= 1e-24 * up.length_squared() * forward.length_squared()
-    {
+    if up.cross(forward).length_squared() <= 1e-24 * up.length_squared() * forward.length_squared() {
         return Err(r.error(&n.path, "up is parallel to the viewing direction"));
     }
-    Ok(CameraSpec::LookAt {
-        position,
-        look_at,
-        up,
-        fov_y_deg,
-    })
+    Ok(CameraSpec::LookAt { position, look_at, up, fov_y_deg })
 }

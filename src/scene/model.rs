@@ -136,7 +136,9 @@ pub enum Bounce {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CameraSpec {
     /// The assignment's eye at (0, 0, -25), rotated by M = Rx(πx)·Ry(πy)·Rz(πz).
-    Fixed { angle: DVec3 },
+    Fixed {
+        angle: DVec3,
+    },
     LookAt {
         position: DVec3,
         look_at: DVec3,
@@ -165,11 +167,7 @@ pub struct Numerics {
 
 impl Default for Numerics {
     fn default() -> Self {
-        Numerics {
-            sphere_stable: true,
-            quadric_shift: true,
-            spawn_offset: true,
-        }
+        Numerics { sphere_stable: true, quadric_shift: true, spawn_offset: true }
     }
 }
 

@@ -7,18 +7,10 @@ use std::path::{Path, PathBuf};
 pub fn resolve(scene_path: &Path, rel: &str) -> Result<PathBuf, String> {
     let rel_path = Path::new(rel);
     if rel_path.is_absolute() {
-        return if rel_path.is_file() {
-            Ok(rel_path.to_path_buf())
-        } else {
-            Err(format!("{rel:?} does not exist"))
-        };
+        return if rel_path.is_file() { Ok(rel_path.to_path_buf()) } else { Err(format!("{rel:?} does not exist")) };
     }
     let start = scene_path.parent().unwrap_or(Path::new("."));
-    let start = if start.as_os_str().is_empty() {
-        Path::new(".")
-    } else {
-        start
-    };
+    let start = if start.as_os_str().is_empty() { Path::new(".") } else { start };
     let mut tried = vec![];
     for dir in start.ancestors() {
         let candidate = dir.join(rel_path);
@@ -53,23 +45,16 @@ pub fn load_mesh(
     offset: DVec3,
 ) -> Result<(Vec<[DVec3; 3]>, PathBuf), String> {
     let path = resolve(scene_path, rel)?;
-    let options = tobj::LoadOptions {
-        triangulate: true,
-        single_index: false,
-        ignore_points: true,
-        ignore_lines: true,
-    };
-    let (models, _materials) = tobj::load_obj(&path, &options)
-        .map_err(|e| format!("cannot read OBJ file {}: {e}", path.display()))?;
+    let options = tobj::LoadOptions { triangulate: true, single_index: false, ignore_points: true, ignore_lines: true };
+    let (models, _materials) =
+        tobj::load_obj(&path, &options).map_err(|e| format!("cannot read OBJ file {}: {e}", path.display()))?;
     let mut triangles = vec![];
     for model in &models {
         let mesh = &model.mesh;
         let vertex = |i: u32| -> Result<DVec3, String> {
             let i = i as usize * 3;
-            let p = mesh
-                .positions
-                .get(i..i + 3)
-                .ok_or_else(|| format!("{}: face index out of range", path.display()))?;
+            let p =
+                mesh.positions.get(i..i + 3).ok_or_else(|| format!("{}: face index out of range", path.display()))?;
             Ok(DVec3::new(p[0], p[1], p[2]) * scale + offset)
         };
         for face in mesh.indices.chunks_exact(3) {

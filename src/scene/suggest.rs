@@ -8,9 +8,7 @@ fn edit_distance(a: &str, b: &str) -> usize {
         let mut diag = row[0];
         row[0] = i + 1;
         for (j, cb) in b.iter().enumerate() {
-            let next = (diag + usize::from(ca != cb))
-                .min(row[j] + 1)
-                .min(row[j + 1] + 1);
+            let next = (diag + usize::from(ca != cb)).min(row[j] + 1).min(row[j + 1] + 1);
             diag = row[j + 1];
             row[j + 1] = next;
         }
@@ -26,14 +24,8 @@ pub fn nearest<'a>(word: &str, known: &[&'a str]) -> Option<&'a str> {
 mod tests {
     #[test]
     fn nearest_key() {
-        assert_eq!(
-            super::nearest("radus", &["center", "radius"]),
-            Some("radius")
-        );
-        assert_eq!(
-            super::nearest("objfle", &["objFile", "scale"]),
-            Some("objFile")
-        );
+        assert_eq!(super::nearest("radus", &["center", "radius"]), Some("radius"));
+        assert_eq!(super::nearest("objfle", &["objFile", "scale"]), Some("objFile"));
         assert_eq!(super::edit_distance("kitten", "sitting"), 3);
     }
 }

@@ -17,11 +17,7 @@ pub fn gpu() -> Option<Arc<Context>> {
 
 /// As `gpu`, optionally forcing staging copies (the discrete-GPU memory path).
 pub fn gpu_with(force_staging: bool) -> Option<Arc<Context>> {
-    let opts = ContextOptions {
-        validation: true,
-        device: std::env::var("VKRAY_TEST_DEVICE").ok(),
-        force_staging,
-    };
+    let opts = ContextOptions { validation: true, device: std::env::var("VKRAY_TEST_DEVICE").ok(), force_staging };
     match Context::new(&opts) {
         Ok(ctx) => Some(ctx),
         Err(e) if e.downcast_ref::<NoDevice>().is_some() && !in_ci() => {
@@ -38,21 +34,13 @@ pub fn project() -> PathBuf {
 
 /// `../shared/cos426` (or VKRAY_COS426_DIR); None with a message when absent outside CI.
 pub fn cos426_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("VKRAY_COS426_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| project().join("../shared/cos426"));
+    let dir =
+        std::env::var_os("VKRAY_COS426_DIR").map(PathBuf::from).unwrap_or_else(|| project().join("../shared/cos426"));
     if dir.is_dir() {
         return Some(dir);
     }
-    assert!(
-        !in_ci(),
-        "COS 426 scenes not found at {} (set VKRAY_COS426_DIR)",
-        dir.display()
-    );
-    eprintln!(
-        "SKIPPED: COS 426 scenes not found at {} (set VKRAY_COS426_DIR)",
-        dir.display()
-    );
+    assert!(!in_ci(), "COS 426 scenes not found at {} (set VKRAY_COS426_DIR)", dir.display());
+    eprintln!("SKIPPED: COS 426 scenes not found at {} (set VKRAY_COS426_DIR)", dir.display());
     None
 }
 
