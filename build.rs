@@ -45,6 +45,14 @@ const KERNELS: &[Kernel] = &[
         workgroup: [layout::WORKGROUP.0, layout::WORKGROUP.1, 1],
     },
     Kernel {
+        source: "ray_probe.comp",
+        output: "ray_probe.spv",
+        defines: &[],
+        float64: false,
+        bindings: layout::RAY_PROBE_BINDINGS,
+        workgroup: [layout::PROBE_WORKGROUP, 1, 1],
+    },
+    Kernel {
         source: "texture_probe.comp",
         output: "texture_probe.spv",
         defines: &[],

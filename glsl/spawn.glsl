@@ -11,9 +11,9 @@ const real SPAWN_INT_SCALE = real(256.0);
 // p moved by `of` units in the last place, away from zero for of > 0.
 real add_ulps(real p, int of) {
 #ifdef VKRAY_F64
-    // naga 31 cannot read unpackDouble2x32, so doubles move by of·|p|·2^-52 instead: between
-    // one half and one ulp per unit, the same scale.
-    return p + real(of) * abs(p) * real(2.220446049250313e-16);
+    // naga 31 cannot read unpackDouble2x32, so doubles move their magnitude by of·|p|·2^-52
+    // instead (between one half and one ulp per unit, the same scale): p + of·p·2^-52.
+    return p + real(of) * p * real(2.220446049250313e-16);
 #else
     return intBitsToFloat(floatBitsToInt(p) + of);
 #endif

@@ -21,6 +21,12 @@ struct Cli {
     command: Command,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ProbeBackend {
+    Cpu,
+    Gpu,
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum TriangleFlag {
     Algebraic,
@@ -64,6 +70,34 @@ enum Command {
         #[arg(long, value_name = "K[:PATTERN]", value_parser = parse_soft_shadows)]
         soft_shadows: Option<(u32, Option<ShadowPattern>)>,
     },
+    /// Closest hits of rays (RAYS.json: [{"origin": [..], "direction": [..]}]) as JSON on stdout.
+    Probe {
+        scene: PathBuf,
+        #[arg(long)]
+        rays: PathBuf,
+        /// cpu, or gpu (the renderer's own intersection code in the f32 kernel).
+        #[arg(long, value_enum, default_value = "cpu")]
+        backend: ProbeBackend,
+        #[arg(long, value_enum, default_value = "f64")]
+        precision: Precision,
+        #[arg(long, value_enum)]
+        triangle: Option<TriangleFlag>,
+        /// Smallest accepted t (default: the scene's eps; 0 for rays spawned by offset origins).
+        #[arg(long)]
+        t_min: Option<f64>,
+        #[arg(long, default_value_t = 0)]
+        frame: u32,
+        #[arg(long)]
+        device: Option<String>,
+    },
+    /// Compare two PNG images: RMSE, PSNR, max error, share of pixels off by > 1/255 and > 2/255.
+    Compare {
+        a: PathBuf,
+        b: PathBuf,
+        /// Write |a - b| amplified 16x here.
+        #[arg(long)]
+        diff: Option<PathBuf>,
+    },
     /// List Vulkan devices and their limits.
     Info,
 }
@@ -78,9 +112,66 @@ pub fn main() -> ExitCode {
     }
 }
 
+impl TriangleFlag {
+    fn test(self) -> TriangleTest {
+        match self {
+            TriangleFlag::Algebraic => TriangleTest::Algebraic,
+            TriangleFlag::Geometric => TriangleTest::Geometric,
+            TriangleFlag::Watertight => TriangleTest::Watertight,
+        }
+    }
+}
+
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Info => info(),
+        Command::Probe { scene, rays, backend, precision, triangle, t_min, frame, device } => {
+            let mut s = load_scene(&scene)?;
+            for w in &s.warnings {
+                eprintln!("vkray: warning: {w}");
+            }
+            if let Some(t) = triangle {
+                s.settings.triangle = t.test();
+            }
+            let rays = crate::probe::read_rays(&rays)?;
+            let ctx = match backend {
+                ProbeBackend::Gpu => Some(crate::gpu::Context::new(&ContextOptions { device, ..Default::default() })?),
+                ProbeBackend::Cpu => None,
+            };
+            let hits = crate::probe::probe(&s, &rays, ctx.as_ref(), precision, t_min, frame)?;
+            println!("{}", serde_json::to_string_pretty(&hits)?);
+            Ok(())
+        }
+        Command::Compare { a, b, diff } => {
+            let open = |p: &PathBuf| -> Result<image::RgbaImage> {
+                Ok(image::open(p).with_context(|| format!("{}: cannot read image", p.display()))?.to_rgba8())
+            };
+            let (ia, ib) = (open(&a)?, open(&b)?);
+            anyhow::ensure!(
+                ia.dimensions() == ib.dimensions(),
+                "{} is {}x{} but {} is {}x{}",
+                a.display(),
+                ia.width(),
+                ia.height(),
+                b.display(),
+                ib.width(),
+                ib.height()
+            );
+            let s = crate::compare::compare_images(&ia, &ib);
+            println!(
+                "RMSE {:.4}/255, PSNR {:.2} dB, max abs {}/255, >1/255 {:.4}%, >2/255 {:.4}% of {} px",
+                s.rmse,
+                s.psnr(),
+                s.max_abs,
+                100.0 * s.share_over_1(),
+                100.0 * s.share_over_2(),
+                s.pixels
+            );
+            if let Some(d) = diff {
+                write_png_atomic(&crate::compare::diff_images(&ia, &ib), &d)?;
+            }
+            Ok(())
+        }
         Command::Render {
             scene,
             output,
@@ -110,11 +201,7 @@ fn run(cli: Cli) -> Result<()> {
             s.settings.width = width.unwrap_or(s.settings.width);
             s.settings.height = height.unwrap_or(s.settings.height);
             if let Some(t) = triangle {
-                s.settings.triangle = match t {
-                    TriangleFlag::Algebraic => TriangleTest::Algebraic,
-                    TriangleFlag::Geometric => TriangleTest::Geometric,
-                    TriangleFlag::Watertight => TriangleTest::Watertight,
-                };
+                s.settings.triangle = t.test();
             }
             if let Some((k, pattern)) = soft_shadows {
                 s.settings.soft_shadows = (k > 0).then(|| {

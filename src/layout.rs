@@ -83,6 +83,16 @@ gpu_structs! {
     struct GpuPush as "Push" {
         frame: u32, width: u32, height: u32, row_offset: u32,
     }
+    /// A probe ray (direction need not be unit: the kernel normalises it).
+    struct GpuProbeRay as "ProbeRay" {
+        origin: [f32; 3], _pad0: u32,
+        dir: [f32; 3], _pad1: u32,
+    }
+    /// A probe result: object NO_OBJECT when nothing was hit.
+    struct GpuProbeHit as "ProbeHit" {
+        point: [f32; 3], t: f32,
+        normal: [f32; 3], object: u32,
+    }
     struct GpuProbePush as "ProbePush" {
         count: u32,
     }
@@ -117,6 +127,26 @@ pub const RENDER_BINDINGS: &[(u32, BindingKind)] = &[
 /// Perlin's permutation table.
 pub const TEXTURE_PROBE_BINDINGS: &[(u32, BindingKind)] =
     &[(0, BindingKind::Array("vec4", 16)), (1, BindingKind::Array("vec4", 16)), (2, BindingKind::Array("uint", 4))];
+
+/// Bindings of the ray probe kernel (glsl/ray_probe.comp): the scene as the renderer sees it
+/// (bindings 0-11), then rays in and hits out.
+pub const RAY_PROBE_BINDINGS: &[(u32, BindingKind)] = &[
+    (0, BindingKind::Single("Globals")),
+    (1, BindingKind::Array("Material", std::mem::size_of::<GpuMaterial>())),
+    (2, BindingKind::Array("Light", std::mem::size_of::<GpuLight>())),
+    (3, BindingKind::Array("Plane", std::mem::size_of::<GpuPlane>())),
+    (4, BindingKind::Array("Sphere", std::mem::size_of::<GpuSphere>())),
+    (5, BindingKind::Array("Triangle", std::mem::size_of::<GpuTriangle>())),
+    (6, BindingKind::Array("Box", std::mem::size_of::<GpuBox>())),
+    (7, BindingKind::Array("Capped", std::mem::size_of::<GpuCapped>())),
+    (8, BindingKind::Array("Capped", std::mem::size_of::<GpuCapped>())),
+    // Declared by bindings.glsl and kept by glslang; the probe binds placeholders.
+    (9, BindingKind::Array("vec4", 16)),
+    (10, BindingKind::Array("uint", 4)),
+    (11, BindingKind::Array("uint", 4)),
+    (12, BindingKind::Array("ProbeRay", std::mem::size_of::<GpuProbeRay>())),
+    (13, BindingKind::Array("ProbeHit", std::mem::size_of::<GpuProbeHit>())),
+];
 
 /// Workgroup size of the probe kernels (one invocation per query).
 pub const PROBE_WORKGROUP: u32 = 64;

@@ -7,6 +7,7 @@ pub mod compare;
 pub mod gpu;
 pub mod image_out;
 pub mod layout;
+pub mod probe;
 pub mod real;
 pub mod reference;
 pub mod scene;

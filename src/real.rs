@@ -166,7 +166,27 @@ fn add_ulps_f32(x: f32, of: i32) -> f32 {
     f32::from_bits((x.to_bits() as i32).wrapping_add(of) as u32)
 }
 
-/// f64: of·|x|·2^-52, as the double kernel does (naga cannot read its bit casts).
+/// f64: the magnitude moved by of·|x|·2^-52, as the double kernel does (naga cannot read its
+/// bit casts).
 fn add_ulps_f64(x: f64, of: i32) -> f64 {
-    x + of as f64 * x.abs() * f64::EPSILON
+    x + of as f64 * x * f64::EPSILON
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Real;
+
+    #[test]
+    fn add_ulps_moves_the_magnitude() {
+        for x in [1.0f64, -1.0, 40.0, -40.0, 1e5, -3e-3] {
+            // Positive counts move away from zero in both precisions, by ~that many ulps.
+            let (a, b) = (x.add_ulps(256), (x as f32).add_ulps(256));
+            assert!(a.abs() > x.abs() && b.abs() > (x as f32).abs(), "{x}");
+            // 256·|x|·2^-52 is 128 to 256 ulps of x; rounding the sum adds at most half an ulp.
+            let ulps64 = (a - x).abs() / (x.abs() * f64::EPSILON);
+            assert!((128.0..=256.5).contains(&ulps64), "{x}: {ulps64}");
+            assert_eq!((b.to_bits() as i64 - (x as f32).to_bits() as i64).abs(), 256);
+            assert!(x.add_ulps(-256).abs() < x.abs());
+        }
+    }
 }

@@ -1,10 +1,14 @@
-//! The texture probe kernel: the renderer's own texture functions evaluated at given points.
+//! Probe kernels: the renderer's own texture functions at given points, and its closest-hit
+//! search for given rays.
 
 use super::context::Context;
 use super::job::Job;
 use super::pipeline::ComputePipeline;
-use super::upload::perm_table;
-use crate::layout::{GpuProbePush, PROBE_WORKGROUP, TEXTURE_PROBE_BINDINGS};
+use super::upload::{perm_table, scene_buffers, spec_constants};
+use crate::layout::{
+    GpuProbeHit, GpuProbePush, GpuProbeRay, GpuPush, PROBE_WORKGROUP, RAY_PROBE_BINDINGS, TEXTURE_PROBE_BINDINGS,
+};
+use crate::reference::SceneData;
 use anyhow::{Context as _, Result};
 use std::sync::Arc;
 
@@ -23,6 +27,31 @@ pub fn probe_textures(ctx: &Arc<Context>, points: &[[f32; 4]]) -> Result<Vec<[f3
     let count = points.len() as u32;
     let out = job.run(&pipeline, |rec| {
         let push = GpuProbePush { count };
+        rec.push_and_dispatch(bytemuck::bytes_of(&push), [count.div_ceil(PROBE_WORKGROUP), 1, 1]);
+    })?;
+    Ok(bytemuck::pod_collect_to_vec(&out[0]))
+}
+
+static RAY_PROBE_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/ray_probe.spv"));
+
+/// Closest hits of `rays` through the renderer's intersect_scene, with t_min = `scene.eps`.
+pub fn probe_rays(ctx: &Arc<Context>, scene: &SceneData<f32>, rays: &[GpuProbeRay]) -> Result<Vec<GpuProbeHit>> {
+    let mut job = Job::new(ctx);
+    for (i, bytes) in scene_buffers(scene).iter().enumerate() {
+        job.input(bytes, &format!("scene buffer {i}"))?;
+    }
+    for what in ["placeholder 9", "placeholder 10", "placeholder 11"] {
+        job.input(&[], what)?;
+    }
+    job.input(bytemuck::cast_slice(rays), "probe rays")?;
+    job.output(std::mem::size_of_val(rays) as u64, "probe hits")?;
+    let spirv = ash::util::read_spv(&mut std::io::Cursor::new(RAY_PROBE_SPV)).context("embedded SPIR-V")?;
+    let push_size = std::mem::size_of::<GpuPush>() as u32;
+    let pipeline =
+        ComputePipeline::new(ctx, &spirv, RAY_PROBE_BINDINGS.len() as u32, push_size, &spec_constants(scene))?;
+    let count = rays.len() as u32;
+    let out = job.run(&pipeline, |rec| {
+        let push = GpuPush { frame: scene.frame, width: count, height: 1, row_offset: 0 };
         rec.push_and_dispatch(bytemuck::bytes_of(&push), [count.div_ceil(PROBE_WORKGROUP), 1, 1]);
     })?;
     Ok(bytemuck::pod_collect_to_vec(&out[0]))
