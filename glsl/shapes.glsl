@@ -5,6 +5,13 @@
 // hit point recomputed from the surface (projected onto it) rather than o + t·d, whose rounding
 // grows with t: secondary rays start from it (numerics.md, "Self-intersection").
 
+// normalize(v), or `fallback` where v is zero (or too small to square): never NaN. A sphere
+// smaller than the coordinates' ulp, or a needle triangle, can produce such a v.
+vec3r safe_normalize(vec3r v, vec3r fallback) {
+    real len2 = dot(v, v);
+    return len2 > real(0.0) ? v * (real(1.0) / sqrt(len2)) : fallback;
+}
+
 // p moved onto the plane through `anchor` with unit normal n.
 vec3r project_to_plane(vec3r p, vec3r anchor, vec3r n) {
     precise real off = dot(p - anchor, n);
@@ -27,7 +34,7 @@ bool intersect_plane(Ray ray, vec3r plane_normal, real dist, real t_min,
 // The sphere's hit point and normal from t: re-projected onto the sphere.
 void sphere_surface(Ray ray, vec3r center, real radius, real t, out vec3r normal,
                     out vec3r point) {
-    normal = normalize(ray.origin + t * ray.dir - center);
+    normal = safe_normalize(ray.origin + t * ray.dir - center, -ray.dir);
     point = center + radius * normal;
 }
 
@@ -102,7 +109,7 @@ bool intersect_triangle_algebraic(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_
     point = vec3r(0.0);
     vec3r e1 = v1 - v0;
     vec3r e2 = v2 - v0;
-    normal = normalize(cross(e1, e2));
+    normal = safe_normalize(cross(e1, e2), -ray.dir);
     vec3r p = cross(ray.dir, e2);
     precise real det = dot(e1, p);
     if (det == real(0.0)) return false;
@@ -125,7 +132,7 @@ bool intersect_triangle_geometric(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_
     t = INF;
     point = vec3r(0.0);
     vec3r n = cross(v1 - v0, v2 - v0);
-    normal = normalize(n);
+    normal = safe_normalize(n, -ray.dir);
     real denom = dot(n, ray.dir);
     if (denom == real(0.0)) return false;
     t = dot(n, v0 - ray.origin) / denom;
@@ -147,7 +154,7 @@ bool intersect_triangle_watertight(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t
                                    out real t, out vec3r normal, out vec3r point) {
     t = INF;
     point = vec3r(0.0);
-    normal = normalize(cross(v1 - v0, v2 - v0));
+    normal = safe_normalize(cross(v1 - v0, v2 - v0), -ray.dir);
     vec3r ad = abs(ray.dir);
     int kz = ad.x > ad.y ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);
     int kx = kz == 2 ? 0 : kz + 1;
@@ -280,7 +287,7 @@ bool intersect_cylinder(Ray ray, vec3r bottom, vec3r top, real radius, real t_mi
             real h = o_a + tc * d_a;
             if (tc > t_min && tc < t && h >= real(0.0) && h <= height) {
                 t = tc;
-                normal = normalize(o_p + tc * d_p);
+                normal = safe_normalize(o_p + tc * d_p, -d_p);
                 // On the side: at height h on the axis, exactly radius away from it.
                 point = bottom + h * axis + radius * normal;
                 found = true;
@@ -309,7 +316,7 @@ bool intersect_cylinder(Ray ray, vec3r bottom, vec3r top, real radius, real t_mi
 vec3r cone_normal(vec3r e, vec3r axis, real cos_alpha) {
     real len = length(e);
     if (len == real(0.0)) return -axis;
-    return normalize(e - (len / cos_alpha) * axis);
+    return safe_normalize(e - (len / cos_alpha) * axis, -axis);
 }
 
 // Capped cone: the open side from apex to base (one nappe), plus the base cap. Both roots are

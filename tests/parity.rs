@@ -11,7 +11,7 @@
 mod common;
 
 use std::path::Path;
-use vkray::backend::{render_cpu, render_with_context, Precision};
+use vkray::backend::{render_cpu, render_gpu_precision, Precision};
 use vkray::compare::{compare_frames, diff_image};
 use vkray::image_out::write_png_atomic;
 use vkray::scene::load_scene;
@@ -20,14 +20,14 @@ const W: u32 = 256;
 const H: u32 = 192;
 const MAX_SHARE: f64 = 0.005;
 
-fn check_scene(ctx: &std::sync::Arc<vkray::gpu::Context>, path: &Path) -> Result<String, String> {
+fn check_scene(ctx: &std::sync::Arc<vkray::gpu::Context>, path: &Path, precision: Precision) -> Result<String, String> {
     let mut scene = load_scene(path).map_err(|e| e.to_string())?;
     scene.settings.width = W;
     scene.settings.height = H;
-    let gpu = render_with_context(ctx, &scene, 0).map_err(|e| format!("{e:#}"))?;
+    let gpu = render_gpu_precision(ctx, &scene, 0, precision).map_err(|e| format!("{e:#}"))?;
     let cpu = render_cpu(&scene, Precision::F64, None, 0).map_err(|e| format!("{e:#}"))?;
     let stats = compare_frames(&gpu, &cpu);
-    let mut report = format!("{}: {stats}", path.display());
+    let mut report = format!("{} [gpu {precision:?}]: {stats}", path.display());
     let mismatches: Vec<String> = (0..gpu.object.len())
         .filter(|&i| gpu.object[i] != cpu.object[i])
         .take(5)
@@ -62,12 +62,12 @@ fn check_scene(ctx: &std::sync::Arc<vkray::gpu::Context>, path: &Path) -> Result
     Ok(report)
 }
 
-fn check_all(scenes: Vec<std::path::PathBuf>) {
+fn check_all(scenes: Vec<std::path::PathBuf>, precision: Precision) {
     let Some(ctx) = common::gpu() else { return };
     assert!(!scenes.is_empty(), "no scenes found");
     let mut failures = vec![];
     for path in scenes {
-        match check_scene(&ctx, &path) {
+        match check_scene(&ctx, &path, precision) {
             Ok(report) => println!("{report}"),
             Err(report) => {
                 println!("FAIL {report}");
@@ -81,13 +81,22 @@ fn check_all(scenes: Vec<std::path::PathBuf>) {
 
 #[test]
 fn parity_project_scenes() {
-    check_all(common::scenes_under(&common::project().join("scenes")));
+    check_all(common::scenes_under(&common::project().join("scenes")), Precision::F32);
 }
 
 #[test]
 fn parity_cos426_scenes() {
-    let Some(dir) = common::cos426_dir() else {
-        return;
-    };
-    check_all(common::scenes_under(&dir));
+    let Some(dir) = common::cos426_dir() else { return };
+    check_all(common::scenes_under(&dir), Precision::F32);
+}
+
+/// The double build of the kernel against the same f64 reference, same bound. It differs from
+/// the reference only where GLSL's float-only pow and sin/cos round differently.
+#[test]
+fn parity_f64_kernel() {
+    let mut scenes = common::scenes_under(&common::project().join("scenes"));
+    if let Some(dir) = common::cos426_dir() {
+        scenes.extend(common::scenes_under(&dir));
+    }
+    check_all(scenes, Precision::F64);
 }

@@ -36,6 +36,8 @@ fn impossible_values_name_the_path() {
     assert_eq!(e, "bad.json: lights[0].attenuate: must be > 0, got 0");
     let e = err(r#"{"lights": [], "objects": [], "vkray": {"width": 0}}"#);
     assert_eq!(e, "bad.json: vkray.width: must be an integer in 1..=16384, got 0");
+    let e = err(&scene_with(r#"{"type": "sphere", "center": [0,0,1e20], "radius": 1}"#));
+    assert_eq!(e, "bad.json: objects[1].center[2]: magnitude must be at most 1e15, got 100000000000000000000");
     // JSON has no infinity; an overflowing literal is caught by the parser, with its position.
     let e = err(r#"{"lights": [], "objects": [], "vkray": {"eps": 1e999}}"#);
     assert_eq!(e, "bad.json:1:52: invalid JSON: number out of range");

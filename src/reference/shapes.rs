@@ -28,6 +28,16 @@ fn sign<R: Real>(x: R) -> R {
     }
 }
 
+/// normalize(v), or `fallback` where v is zero (or too small to square): never NaN.
+pub fn safe_normalize<R: Real>(v: R::V, fallback: R::V) -> R::V {
+    let len2 = v.dot(v);
+    if len2 > R::ZERO {
+        v * (R::ONE / len2.sqrt())
+    } else {
+        fallback
+    }
+}
+
 /// p moved onto the plane through `anchor` with unit normal n.
 pub fn project_to_plane<R: Real>(p: R::V, anchor: R::V, n: R::V) -> R::V {
     let off = (p - anchor).dot(n);
@@ -49,7 +59,7 @@ pub fn intersect_plane<R: Real>(ray: &Ray<R>, plane_normal: R::V, dist: R, t_min
 
 /// The sphere's hit normal and point from t: re-projected onto the sphere.
 pub fn sphere_surface<R: Real>(ray: &Ray<R>, center: R::V, radius: R, t: R) -> SurfaceHit<R> {
-    let normal = (ray.origin + ray.dir * t - center).normalize();
+    let normal = safe_normalize::<R>(ray.origin + ray.dir * t - center, -ray.dir);
     SurfaceHit { t, normal, point: center + normal * radius }
 }
 
@@ -110,7 +120,7 @@ pub fn intersect_triangle_algebraic<R: Real>(
 ) -> Option<SurfaceHit<R>> {
     let e1 = v1 - v0;
     let e2 = v2 - v0;
-    let normal = e1.cross(e2).normalize();
+    let normal = safe_normalize::<R>(e1.cross(e2), -ray.dir);
     let p = ray.dir.cross(e2);
     let det = e1.dot(p);
     if det == R::ZERO {
@@ -143,7 +153,7 @@ pub fn intersect_triangle_geometric<R: Real>(
     t_min: R,
 ) -> Option<SurfaceHit<R>> {
     let n = (v1 - v0).cross(v2 - v0);
-    let normal = n.normalize();
+    let normal = safe_normalize::<R>(n, -ray.dir);
     let denom = n.dot(ray.dir);
     if denom == R::ZERO {
         return None;
@@ -170,7 +180,7 @@ pub fn intersect_triangle_watertight<R: Real>(
     v2: R::V,
     t_min: R,
 ) -> Option<SurfaceHit<R>> {
-    let normal = (v1 - v0).cross(v2 - v0).normalize();
+    let normal = safe_normalize::<R>((v1 - v0).cross(v2 - v0), -ray.dir);
     let ad = R::V::new(ray.dir.get(0).abs(), ray.dir.get(1).abs(), ray.dir.get(2).abs());
     let kz = if ad.get(0) > ad.get(1) {
         if ad.get(0) > ad.get(2) {
@@ -319,7 +329,7 @@ pub fn intersect_cylinder<R: Real>(
             let h = o_a + tc * d_a;
             if tc > t_min && tc < t && h >= R::ZERO && h <= height {
                 t = tc;
-                let normal = (o_p + d_p * tc).normalize();
+                let normal = safe_normalize::<R>(o_p + d_p * tc, -d_p);
                 // On the side: at height h on the axis, exactly radius away from it.
                 best = Some(SurfaceHit { t: tc, normal, point: bottom + axis * h + normal * radius });
             }
@@ -346,7 +356,7 @@ pub fn cone_normal<R: Real>(e: R::V, axis: R::V, cos_alpha: R) -> R::V {
     if len == R::ZERO {
         return -axis;
     }
-    (e - axis * (len / cos_alpha)).normalize()
+    safe_normalize::<R>(e - axis * (len / cos_alpha), -axis)
 }
 
 /// Capped cone: the open side from apex to base (one nappe), plus the base cap.

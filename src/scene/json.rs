@@ -7,6 +7,9 @@ use glam::DVec3;
 use serde_json::{Map, Value};
 use std::path::PathBuf;
 
+/// The largest accepted scene number: its square still fits in f32 (3.4e38) with room to spare.
+pub const MAX_MAGNITUDE: f64 = 1e15;
+
 /// One value and its path from the document root.
 #[derive(Clone)]
 pub struct Node<'a> {
@@ -87,6 +90,10 @@ impl Reader {
             .ok_or_else(|| self.error(&node.path, format!("expected a number, got {}", describe(node.value))))?;
         if !x.is_finite() {
             return Err(self.error(&node.path, format!("must be finite, got {x}")));
+        }
+        // The kernel computes in f32: beyond this, squares and products overflow to infinity.
+        if x.abs() > MAX_MAGNITUDE {
+            return Err(self.error(&node.path, format!("magnitude must be at most {MAX_MAGNITUDE:e}, got {x}")));
         }
         Ok(x)
     }
