@@ -5,6 +5,7 @@ pub mod backend;
 pub mod cli;
 pub mod compare;
 pub mod gpu;
+pub mod hardcases;
 pub mod image_out;
 pub mod layout;
 pub mod probe;

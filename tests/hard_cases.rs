@@ -13,6 +13,7 @@ use glam::DVec3;
 use std::path::Path;
 use std::sync::Arc;
 use vkray::gpu::Context;
+use vkray::hardcases::{capped, icosahedron, json_vec, scene_of, sphere, Rng};
 use vkray::probe::{probe_cpu, probe_gpu, ProbeHit, ProbeRay};
 use vkray::reference::spawn::spawn_origin;
 use vkray::scene::{parse_scene, Scene};
@@ -79,46 +80,15 @@ impl Drop for Suite {
 }
 
 fn scene(objects: &str) -> Scene {
-    parse_scene(&format!(r#"{{"lights": [], "objects": [{objects}]}}"#), Path::new("hard.json")).unwrap()
+    scene_of(objects, "")
 }
 
 fn v(a: DVec3) -> String {
-    format!("[{:?}, {:?}, {:?}]", a.x, a.y, a.z)
-}
-
-fn sphere(c: DVec3, r: f64) -> String {
-    format!(r#"{{"type": "sphere", "center": {}, "radius": {r:?}}}"#, v(c))
-}
-
-fn capped(kind: &str, bottom: DVec3, top: DVec3, r: f64) -> String {
-    format!(r#"{{"type": "{kind}", "bottomCenter": {}, "topCenter": {}, "radius": {r:?}}}"#, v(bottom), v(top))
+    json_vec(a)
 }
 
 fn ray(o: DVec3, d: DVec3) -> ProbeRay {
     ProbeRay { origin: o, direction: d }
-}
-
-/// Points of a reproducible pseudo-random sequence (SplitMix64) in [-1, 1]^3.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E3779B97F4A7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58476D1CE4E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D049BB133111EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    fn vec(&mut self) -> DVec3 {
-        DVec3::new(self.next(), self.next(), self.next())
-    }
-    fn unit(&mut self) -> DVec3 {
-        loop {
-            let p = self.vec();
-            if p.length_squared() > 1e-4 && p.length_squared() <= 1.0 {
-                return p.normalize();
-            }
-        }
-    }
 }
 
 /// Family 1: a small sphere 10^2 to 10^4 radii away; every aimed ray hits, t = D - r.
@@ -300,54 +270,6 @@ fn axis_parallel_rim_apex_and_generator_rays() {
     }
 }
 
-fn icosahedron(scale: f64, offset: DVec3) -> (Vec<[DVec3; 3]>, String) {
-    let g = (1.0 + 5f64.sqrt()) / 2.0;
-    let vs = [
-        [-1.0, g, 0.0],
-        [1.0, g, 0.0],
-        [-1.0, -g, 0.0],
-        [1.0, -g, 0.0],
-        [0.0, -1.0, g],
-        [0.0, 1.0, g],
-        [0.0, -1.0, -g],
-        [0.0, 1.0, -g],
-        [g, 0.0, -1.0],
-        [g, 0.0, 1.0],
-        [-g, 0.0, -1.0],
-        [-g, 0.0, 1.0],
-    ]
-    .map(|p| DVec3::from_array(p) * scale + offset);
-    let faces = [
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    let tris: Vec<[DVec3; 3]> = faces.iter().map(|f| [vs[f[0]], vs[f[1]], vs[f[2]]]).collect();
-    let json = tris
-        .iter()
-        .map(|t| format!(r#"{{"type": "triangle", "t1": {}, "t2": {}, "t3": {}}}"#, v(t[0]), v(t[1]), v(t[2])))
-        .collect::<Vec<_>>()
-        .join(",");
-    (tris, json)
-}
-
 /// Family 7: no ray from inside a closed mesh escapes in watertight mode, including rays aimed
 /// exactly at vertices and edge midpoints, near and far from the origin.
 #[test]
@@ -455,7 +377,7 @@ fn spawned_rays_do_not_rehit_their_surface() {
     for _ in 0..6 {
         // Scales 10^±4 and offsets up to 1e4, but no object smaller than 1e-3 of its distance
         // from the origin: below that f32 cannot represent its shape (ulp(1e4) is 1e-3).
-        let scale = 10f64.powf(rng.next() * 4.0);
+        let scale = 10f64.powf(rng.uniform() * 4.0);
         let offset = rng.vec() * (scale * 1e3).min(1e4);
         let shapes = [
             (sphere(offset, scale), true),
@@ -617,5 +539,28 @@ fn nonsense_rays_are_refused() {
         std::fs::write(&p, text).unwrap();
         let e = vkray::probe::read_rays(&p).expect_err("must be refused").to_string();
         assert!(e.contains(name), "{e}");
+    }
+}
+
+/// Families 3-5 from afar: cylinder and cone sides seen from 10^2 to 10^5 away (the origin
+/// shift keeps the quadratic's constant term from cancelling).
+#[test]
+fn quadrics_seen_from_far() {
+    let s = Suite::new();
+    let o = DVec3::new(10.0, -20.0, 5.0);
+    let cyl = scene(&capped("cylinder", o, o + DVec3::Y * 4.0, 2.0));
+    let cone = scene(&capped("cone", o, o + DVec3::Y * 4.0, 2.0));
+    for dist in [1e2, 1e3, 1e4, 1e5] {
+        for b in s.backends() {
+            let h = s.probe(b, &cyl, &[ray(o + DVec3::new(-dist, 2.0, 0.3), DVec3::X)], None)[0];
+            let want = dist - (4.0f64 - 0.09).sqrt();
+            // The distance dominates: 8 ulps of it (the report shows the naive solve at ~1e3).
+            assert!((h.t.expect("side hit") - want).abs() <= 8.0 * b.ulp(dist), "{b:?} cylinder from {dist}: {h:?}");
+            let h = s.probe(b, &cone, &[ray(o + DVec3::new(-dist, 2.0, 0.0), DVec3::X)], None)[0];
+            assert!(
+                (h.t.expect("side hit") - (dist - 1.0)).abs() <= 8.0 * b.ulp(dist),
+                "{b:?} cone from {dist}: {h:?}"
+            );
+        }
     }
 }

@@ -1,0 +1,360 @@
+//! The accuracy report (docs/accuracy.md): per hard-case family the worst error of each backend
+//! and method, the leak rate of the three triangle tests, self-hit counts with and without spawn
+//! offsets, and the time each robust method costs.
+//!
+//!     cargo run --release --example accuracy_report
+
+use glam::DVec3;
+use std::fmt::Write as _;
+use std::sync::Arc;
+use std::time::Instant;
+use vkray::backend::{render_cpu, render_with_context, Precision};
+use vkray::gpu::{Context, ContextOptions};
+use vkray::hardcases::*;
+use vkray::probe::{probe_cpu, probe_gpu, ProbeHit, ProbeRay};
+use vkray::reference::spawn::spawn_origin;
+use vkray::scene::{load_scene, Scene, TriangleTest};
+
+#[derive(Clone, Copy, PartialEq)]
+enum B {
+    Cpu64,
+    Cpu32,
+    Gpu32,
+}
+const BACKENDS: [B; 3] = [B::Cpu64, B::Cpu32, B::Gpu32];
+
+impl B {
+    fn ulp(self, s: f64) -> f64 {
+        if self == B::Cpu64 {
+            s * 2f64.powi(-52)
+        } else {
+            s * 2f64.powi(-23)
+        }
+    }
+}
+
+struct Lab {
+    ctx: Arc<Context>,
+}
+
+impl Lab {
+    fn probe(&self, b: B, s: &Scene, rays: &[ProbeRay], t_min: Option<f64>) -> Vec<ProbeHit> {
+        match b {
+            B::Cpu64 => probe_cpu::<f64>(s, rays, t_min, 0),
+            B::Cpu32 => probe_cpu::<f32>(s, rays, t_min, 0),
+            B::Gpu32 => probe_gpu(&self.ctx, s, rays, t_min, 0).expect("GPU probe"),
+        }
+    }
+}
+
+fn ray(o: DVec3, d: DVec3) -> ProbeRay {
+    ProbeRay { origin: o, direction: d }
+}
+
+/// (misses, worst |t - want| in ulps of `scale`) over rays with known answers.
+fn errors(hits: &[ProbeHit], want: &[f64], b: B, scale: f64) -> (usize, f64) {
+    let mut misses = 0;
+    let mut worst: f64 = 0.0;
+    for (h, w) in hits.iter().zip(want) {
+        match h.t {
+            Some(t) => worst = worst.max((t - w).abs() / b.ulp(scale)),
+            None => misses += 1,
+        }
+    }
+    (misses, worst)
+}
+
+fn fmt_err((m, w): (usize, f64)) -> String {
+    if m > 0 {
+        format!("{w:.1} ({m} missed)")
+    } else {
+        format!("{w:.1}")
+    }
+}
+
+fn family_table(lab: &Lab, out: &mut String) {
+    let mut rng = Rng(42);
+    writeln!(out, "## Worst error per family\n\nWorst |t − exact| in ulps of the case's scale (largest coordinate), over all instances; misses of rays that must hit in brackets.\n").unwrap();
+    writeln!(out, "| family | method | scale | CPU f64 | CPU f32 | GPU f32 |\n| --- | --- | --- | --- | --- | --- |")
+        .unwrap();
+    // 1. Small sphere far away.
+    for dist in [1e2, 1e3, 1e4, 1e5] {
+        for stable in [false, true] {
+            let mut row = vec![];
+            for b in BACKENDS {
+                let mut all = (0, 0.0f64);
+                let mut r2 = Rng(7);
+                for _ in 0..8 {
+                    let dir = r2.unit();
+                    let mut s = scene_of(&sphere(dir * dist, 1.0), "");
+                    s.settings.numerics.sphere_stable = stable;
+                    let rays = [ray(DVec3::ZERO, dir)];
+                    let e = errors(&lab.probe(b, &s, &rays, None), &[dist - 1.0], b, dist);
+                    all = (all.0 + e.0, all.1.max(e.1));
+                }
+                row.push(fmt_err(all));
+            }
+            let m = if stable { "stable" } else { "naive" };
+            writeln!(out, "| 1 small sphere at {dist:e} radii | {m} | {dist:e} | {} |", row.join(" | ")).unwrap();
+        }
+    }
+    // 2. Huge sphere as ground, ray from 1 above.
+    for radius in [1e4, 1e5] {
+        for stable in [false, true] {
+            let mut row = vec![];
+            for b in BACKENDS {
+                let mut s = scene_of(&sphere(DVec3::new(0.0, -radius, 0.0), radius), "");
+                s.settings.numerics.sphere_stable = stable;
+                let rays = [ray(DVec3::new(0.0, 1.0, 0.0), DVec3::NEG_Y), ray(DVec3::new(2.0, 1.0, 1.0), DVec3::NEG_Y)];
+                // The second ray meets the sphere at x² + z² = 5: t = 1 + R − sqrt(R² − 5), written
+                // without cancellation.
+                let want = [1.0, 1.0 + 5.0 / (radius + (radius * radius - 5.0).sqrt())];
+                row.push(fmt_err(errors(&lab.probe(b, &s, &rays, None), &want, b, radius)));
+            }
+            let m = if stable { "stable" } else { "naive" };
+            writeln!(out, "| 2 ground sphere r = {radius:e} | {m} | {radius:e} | {} |", row.join(" | ")).unwrap();
+        }
+    }
+    // 4/5. Cylinder and cone seen from far away (the case the origin shift is for): side rays and
+    // near-axis rays through a cap, from a distance D; and from inside.
+    for dist in [1e2, 1e4, 1e5] {
+        for shift in [false, true] {
+            let mut row = vec![];
+            for b in BACKENDS {
+                let o = DVec3::new(10.0, -20.0, 5.0);
+                let mut cyl = scene_of(&capped("cylinder", o, o + DVec3::Y * 4.0, 2.0), "");
+                let mut cone = scene_of(&capped("cone", o, o + DVec3::Y * 4.0, 2.0), "");
+                cyl.settings.numerics.quadric_shift = shift;
+                cone.settings.numerics.quadric_shift = shift;
+                let tilt = DVec3::new(1e-4, -1.0, 0.0);
+                let c_rays = [
+                    ray(o + DVec3::new(-dist, 2.0, 0.3), DVec3::X),
+                    ray(o + DVec3::new(0.5 - 1e-4 * dist, 4.0 + dist, 0.0), tilt),
+                    ray(o + DVec3::Y, DVec3::X),
+                ];
+                // Side: x² = r² − 0.09; cap: dist / cos(1e-4 rad); inside: r.
+                let c_want = [dist - (4.0f64 - 0.09).sqrt(), dist * (1.0f64 + 1e-8).sqrt(), 2.0];
+                let k_rays = [ray(o + DVec3::new(-dist, 2.0, 0.0), DVec3::X), ray(o + DVec3::Y, DVec3::X)];
+                let k_want = [dist - 1.0, 1.5];
+                let a = errors(&lab.probe(b, &cyl, &c_rays, None), &c_want, b, dist);
+                let k = errors(&lab.probe(b, &cone, &k_rays, None), &k_want, b, dist);
+                row.push(fmt_err((a.0 + k.0, a.1.max(k.1))));
+            }
+            let m = if shift { "shifted" } else { "naive" };
+            writeln!(
+                out,
+                "| 3-5 cylinder and cone seen from {dist:e} (side, near-axis cap, inside) | {m} | {dist:e} | {} |",
+                row.join(" | ")
+            )
+            .unwrap();
+        }
+    }
+    // 9. Grazing rays on far planes.
+    for dist in [1.0, 1e3, 1e5] {
+        let mut row = vec![];
+        for b in BACKENDS {
+            let s = scene_of(&format!(r#"{{"type": "plane", "normal": [0, 1, 0], "dist": {dist:?}}}"#), "");
+            let rays: Vec<ProbeRay> = [1e-1, 1e-2, 1e-3]
+                .iter()
+                .map(|&k| ray(DVec3::new(0.0, dist + 1.0, 0.0), DVec3::new(1.0, -k, 0.0)))
+                .collect();
+            let want: Vec<f64> = [1e-1f64, 1e-2, 1e-3].iter().map(|k| (1.0 + k * k).sqrt() / k).collect();
+            row.push(fmt_err(errors(&lab.probe(b, &s, &rays, None), &want, b, dist.max(1.0) * 1e3)));
+        }
+        writeln!(
+            out,
+            "| 9 grazing ray (slope 1e-3) on a plane at {dist:e} | — | {:e} | {} |",
+            dist.max(1.0) * 1e3,
+            row.join(" | ")
+        )
+        .unwrap();
+    }
+    let _ = rng.uniform();
+    writeln!(out).unwrap();
+}
+
+fn leak_table(lab: &Lab, out: &mut String) {
+    writeln!(out, "## Leak rate of the triangle tests\n\nRays from random points inside a closed icosahedron (circumradius 5.7) towards its vertices, edge midpoints and random directions; a ray that hits nothing escaped.\n").unwrap();
+    writeln!(
+        out,
+        "| distance from origin | test | rays | CPU f64 | CPU f32 | GPU f32 |\n| --- | --- | --- | --- | --- | --- |"
+    )
+    .unwrap();
+    for dist in [1.0, 1e3, 1e5] {
+        let offset = DVec3::new(dist, -dist, dist) / 3f64.sqrt();
+        let (tris, json) = icosahedron(3.0, offset);
+        let mut rng = Rng(99);
+        let mut rays = vec![];
+        for _ in 0..40 {
+            let o = offset + rng.vec();
+            for t in &tris {
+                for target in [t[0], t[1], t[2], (t[0] + t[1]) * 0.5, (t[1] + t[2]) * 0.5, (t[2] + t[0]) * 0.5] {
+                    rays.push(ray(o, target - o));
+                }
+            }
+            for _ in 0..120 {
+                rays.push(ray(o, rng.unit()));
+            }
+        }
+        for mode in [TriangleTest::Algebraic, TriangleTest::Geometric, TriangleTest::Watertight] {
+            let mut s = scene_of(&json, "");
+            s.settings.triangle = mode;
+            let mut row = vec![];
+            for b in BACKENDS {
+                let escaped = lab.probe(b, &s, &rays, Some(0.0)).iter().filter(|h| !h.hit).count();
+                row.push(format!("{:.2e}", escaped as f64 / rays.len() as f64));
+            }
+            writeln!(out, "| {dist:e} | {mode:?} | {} | {} |", rays.len(), row.join(" | ")).unwrap();
+        }
+    }
+    writeln!(out).unwrap();
+}
+
+fn self_hit_table(lab: &Lab, out: &mut String) {
+    writeln!(out, "## Self-hits of spawned rays\n\nRays hit a primitive (random scale 10^±4, offsets up to 1e4 but no object below 1e-3 of its distance), then leave the hit point outwards in random directions; any hit of a convex primitive or a plane/triangle is a self-hit. *offset*: recomputed point moved by Wächter–Binder offsets, t > 0 (the default). *eps*: o + t·d, t > 1e-3 (the assignment). *none*: o + t·d, t > 0.\n").unwrap();
+    writeln!(out, "| spawn | rays | CPU f64 | CPU f32 | GPU f32 |\n| --- | --- | --- | --- | --- |").unwrap();
+    for mode in ["offset", "eps", "none"] {
+        let mut row = vec![];
+        let mut total = 0;
+        for b in BACKENDS {
+            let mut rng = Rng(10);
+            let (mut rehits, mut count) = (0, 0);
+            for _ in 0..8 {
+                let scale = 10f64.powf(rng.uniform() * 4.0);
+                let offset = rng.vec() * (scale * 1e3).min(1e4);
+                let n0 = DVec3::new(0.3, 1.0, -0.2).normalize();
+                let shapes = [
+                    sphere(offset, scale),
+                    aabb(offset - DVec3::splat(scale), offset + DVec3::splat(scale)),
+                    capped("cylinder", offset - DVec3::Y * scale, offset + DVec3::Y * scale, scale * 0.7),
+                    capped("cone", offset - DVec3::Y * scale, offset + DVec3::Y * scale, scale),
+                    format!(r#"{{"type": "plane", "normal": {}, "dist": {:?}}}"#, json_vec(n0), n0.dot(offset)),
+                    triangle([
+                        offset + DVec3::new(-2.0, -1.0, 0.3) * scale,
+                        offset + DVec3::new(2.0, -1.0, -0.2) * scale,
+                        offset + DVec3::new(0.0, 2.0, 0.1) * scale,
+                    ]),
+                ];
+                for obj in shapes {
+                    let s = scene_of(&obj, "");
+                    let rays: Vec<ProbeRay> = (0..16)
+                        .map(|_| {
+                            let o = offset + rng.unit() * 6.0 * scale;
+                            ray(o, offset + rng.vec() * 0.5 * scale - o)
+                        })
+                        .collect();
+                    let first = lab.probe(b, &s, &rays, Some(0.0));
+                    let mut spawned = vec![];
+                    for (r, h) in rays.iter().zip(&first) {
+                        let (Some(p), Some(t)) = (h.point, h.t) else { continue };
+                        let n = DVec3::from_array(h.normal.unwrap());
+                        let n = if n.dot(r.direction) > 0.0 { -n } else { n };
+                        let naive_p = r.origin + r.direction.normalize() * t;
+                        for _ in 0..8 {
+                            let mut d = rng.unit();
+                            if d.dot(n) < 0.0 {
+                                d = -d;
+                            }
+                            let o = match (mode, b) {
+                                ("offset", B::Cpu64) => spawn_origin::<f64>(DVec3::from_array(p), n, true),
+                                ("offset", _) => {
+                                    spawn_origin::<f32>(DVec3::from_array(p).as_vec3(), n.as_vec3(), true).as_dvec3()
+                                }
+                                _ => naive_p,
+                            };
+                            spawned.push(ray(o, d + n * 1e-3));
+                        }
+                    }
+                    let t_min = if mode == "eps" { Some(1e-3) } else { Some(0.0) };
+                    rehits += lab.probe(b, &s, &spawned, t_min).iter().filter(|h| h.hit).count();
+                    count += spawned.len();
+                }
+            }
+            total = count;
+            row.push(format!("{rehits}"));
+        }
+        writeln!(out, "| {mode} | {total} | {} |", row.join(" | ")).unwrap();
+    }
+    writeln!(out, "\n(*eps* also loses real hits closer than 1e-3: a 1e-4 slab's far face, objects smaller than eps; the hard-case tests show both.)\n").unwrap();
+}
+
+fn median_ms(f: &mut dyn FnMut()) -> f64 {
+    f();
+    let mut t: Vec<f64> = (0..5)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[2]
+}
+
+fn cost_table(lab: &Lab, out: &mut String) {
+    writeln!(out, "## Cost of the robust methods\n\nTime per frame at 640×480 (median of 5 after a warm-up; GPU includes upload and pipeline creation), CPU reference f32 on all threads. Ratios are robust / naive in the same run.\n").unwrap();
+    writeln!(
+        out,
+        "| scene | method | GPU ms | GPU ratio | CPU ms | CPU ratio |\n| --- | --- | --- | --- | --- | --- |"
+    )
+    .unwrap();
+    let load = |p: &str| {
+        let mut s = load_scene(std::path::Path::new(p)).unwrap();
+        s.settings.width = 640;
+        s.settings.height = 480;
+        s
+    };
+    type Setter = fn(&mut Scene, u8);
+    let cases: [(&str, &str, &[&str], Setter); 4] = [
+        ("../shared/cos426/fall2023/scenes/default.json", "sphere", &["naive", "stable"], |s, i| {
+            s.settings.numerics.sphere_stable = i == 1
+        }),
+        ("scenes/primitives.json", "cylinder/cone", &["naive", "shifted"], |s, i| {
+            s.settings.numerics.quadric_shift = i == 1
+        }),
+        ("scenes/mirrors.json", "spawn", &["eps", "offset"], |s, i| s.settings.numerics.spawn_offset = i == 1),
+        ("scenes/meshes.json", "triangle", &["algebraic", "geometric", "watertight"], |s, i| {
+            s.settings.triangle =
+                [TriangleTest::Algebraic, TriangleTest::Geometric, TriangleTest::Watertight][i as usize]
+        }),
+    ];
+    for (path, what, variants, set) in cases {
+        if !std::path::Path::new(path).exists() {
+            continue;
+        }
+        let mut base: Option<(f64, f64)> = None;
+        for (i, name) in variants.iter().enumerate() {
+            let mut s = load(path);
+            set(&mut s, i as u8);
+            let g = median_ms(&mut || {
+                render_with_context(&lab.ctx, &s, 0).unwrap();
+            });
+            let c = median_ms(&mut || {
+                render_cpu(&s, Precision::F32, None, 0).unwrap();
+            });
+            let (g0, c0) = *base.get_or_insert((g, c));
+            writeln!(out, "| `{path}` | {what}: {name} | {g:.1} | {:.2} | {c:.1} | {:.2} |", g / g0, c / c0).unwrap();
+        }
+    }
+    writeln!(out).unwrap();
+}
+
+fn main() -> anyhow::Result<()> {
+    let ctx = Context::new(&ContextOptions::default())?;
+    let lab = Lab { ctx: ctx.clone() };
+    let mut out = format!(
+        "# Accuracy report\n\nGenerated by `cargo run --release --example accuracy_report` on {} (driver {}), {} CPU threads. \
+         The families are those of `../shared/numerics.md`; `tests/hard_cases.rs` asserts them, this report measures them, naive methods included.\n\n",
+        ctx.info.name,
+        ctx.info.driver,
+        rayon::current_num_threads()
+    );
+    family_table(&lab, &mut out);
+    leak_table(&lab, &mut out);
+    self_hit_table(&lab, &mut out);
+    cost_table(&lab, &mut out);
+    std::fs::create_dir_all("docs")?;
+    std::fs::write("docs/accuracy.md", &out)?;
+    println!("{out}");
+    Ok(())
+}
