@@ -23,7 +23,8 @@ struct Kernel {
     output: &'static str,
     defines: &'static [(&'static str, Option<&'static str>)],
     float64: bool,
-    bindings: &'static [(u32, layout::BindingKind)],
+    /// Binding tables, concatenated.
+    bindings: &'static [&'static [(u32, layout::BindingKind)]],
     workgroup: [u32; 3],
 }
 
@@ -33,7 +34,7 @@ const KERNELS: &[Kernel] = &[
         output: "render.spv",
         defines: &[],
         float64: false,
-        bindings: layout::RENDER_BINDINGS,
+        bindings: &[layout::RENDER_BINDINGS],
         workgroup: [layout::WORKGROUP.0, layout::WORKGROUP.1, 1],
     },
     Kernel {
@@ -41,7 +42,7 @@ const KERNELS: &[Kernel] = &[
         output: "render_f64.spv",
         defines: &[("VKRAY_F64", None)],
         float64: true,
-        bindings: layout::RENDER_BINDINGS,
+        bindings: &[layout::RENDER_BINDINGS],
         workgroup: [layout::WORKGROUP.0, layout::WORKGROUP.1, 1],
     },
     Kernel {
@@ -49,7 +50,7 @@ const KERNELS: &[Kernel] = &[
         output: "ray_probe.spv",
         defines: &[],
         float64: false,
-        bindings: layout::RAY_PROBE_BINDINGS,
+        bindings: &[layout::RENDER_BINDINGS, layout::RAY_PROBE_EXTRA_BINDINGS],
         workgroup: [layout::PROBE_WORKGROUP, 1, 1],
     },
     Kernel {
@@ -57,7 +58,7 @@ const KERNELS: &[Kernel] = &[
         output: "texture_probe.spv",
         defines: &[],
         float64: false,
-        bindings: layout::TEXTURE_PROBE_BINDINGS,
+        bindings: &[layout::TEXTURE_PROBE_BINDINGS],
         workgroup: [layout::PROBE_WORKGROUP, 1, 1],
     },
 ];
@@ -189,9 +190,15 @@ fn check_reflection(k: &Kernel, module: &naga::Module) {
         if binding.group != 0 {
             fail(format!("{kernel}: binding in set {} (only set 0 is used)", binding.group));
         }
-        let expected = k.bindings.iter().find(|(b, _)| *b == binding.binding).map(|(_, k)| k).unwrap_or_else(|| {
-            fail(format!("{kernel}: binding {} is not in its binding table in src/layout.rs", binding.binding))
-        });
+        let expected = k
+            .bindings
+            .iter()
+            .flat_map(|t| t.iter())
+            .find(|(b, _)| *b == binding.binding)
+            .map(|(_, k)| k)
+            .unwrap_or_else(|| {
+                fail(format!("{kernel}: binding {} is not in its binding table in src/layout.rs", binding.binding))
+            });
         let TypeInner::Struct { members, .. } = &module.types[var.ty].inner else {
             fail(format!("{kernel}: binding {} is not a buffer block", binding.binding));
         };
@@ -223,7 +230,7 @@ fn check_reflection(k: &Kernel, module: &naga::Module) {
     if !push_seen {
         fail(format!("{kernel}: no push-constant block"));
     }
-    for (b, _) in k.bindings {
+    for (b, _) in k.bindings.iter().flat_map(|t| t.iter()) {
         if !seen.contains(b) {
             fail(format!("{kernel}: binding {b} of its table in src/layout.rs is not used by the kernel"));
         }

@@ -31,6 +31,12 @@ bool intersect_plane(Ray ray, vec3r plane_normal, real dist, real t_min,
     return true;
 }
 
+// "Nearest valid" (scene-format.md §2): t_near if it is past t_min, else t_far if it is.
+bool pick_root(real t_near, real t_far, real t_min, out real t) {
+    t = t_near > t_min ? t_near : t_far;
+    return t > t_min;
+}
+
 // The sphere's hit point and normal from t: re-projected onto the sphere.
 void sphere_surface(Ray ray, vec3r center, real radius, real t, out vec3r normal,
                     out vec3r point) {
@@ -51,15 +57,7 @@ bool intersect_sphere_naive(Ray ray, vec3r center, real radius, real t_min,
     precise real disc = b * b - a * c;
     if (disc < real(0.0)) return false;
     real s = sqrt(disc);
-    real t1 = (-b - s) / a;
-    real t2 = (-b + s) / a;
-    if (t1 > t_min) {
-        t = t1;
-    } else if (t2 > t_min) {
-        t = t2;
-    } else {
-        return false;
-    }
+    if (!pick_root((-b - s) / a, (-b + s) / a, t_min, t)) return false;
     sphere_surface(ray, center, radius, t, normal, point);
     return true;
 }
@@ -89,15 +87,7 @@ bool intersect_sphere_stable(Ray ray, vec3r center, real radius, real t_min,
         t0 = c / q;
         t1 = q / a;
     }
-    real t_near = min(t0, t1);
-    real t_far = max(t0, t1);
-    if (t_near > t_min) {
-        t = t_near;
-    } else if (t_far > t_min) {
-        t = t_far;
-    } else {
-        return false;
-    }
+    if (!pick_root(min(t0, t1), max(t0, t1), t_min, t)) return false;
     sphere_surface(ray, center, radius, t, normal, point);
     return true;
 }

@@ -128,22 +128,9 @@ pub const RENDER_BINDINGS: &[(u32, BindingKind)] = &[
 pub const TEXTURE_PROBE_BINDINGS: &[(u32, BindingKind)] =
     &[(0, BindingKind::Array("vec4", 16)), (1, BindingKind::Array("vec4", 16)), (2, BindingKind::Array("uint", 4))];
 
-/// Bindings of the ray probe kernel (glsl/ray_probe.comp): the scene as the renderer sees it
-/// (bindings 0-11), then rays in and hits out.
-pub const RAY_PROBE_BINDINGS: &[(u32, BindingKind)] = &[
-    (0, BindingKind::Single("Globals")),
-    (1, BindingKind::Array("Material", std::mem::size_of::<GpuMaterial>())),
-    (2, BindingKind::Array("Light", std::mem::size_of::<GpuLight>())),
-    (3, BindingKind::Array("Plane", std::mem::size_of::<GpuPlane>())),
-    (4, BindingKind::Array("Sphere", std::mem::size_of::<GpuSphere>())),
-    (5, BindingKind::Array("Triangle", std::mem::size_of::<GpuTriangle>())),
-    (6, BindingKind::Array("Box", std::mem::size_of::<GpuBox>())),
-    (7, BindingKind::Array("Capped", std::mem::size_of::<GpuCapped>())),
-    (8, BindingKind::Array("Capped", std::mem::size_of::<GpuCapped>())),
-    // Declared by bindings.glsl and kept by glslang; the probe binds placeholders.
-    (9, BindingKind::Array("vec4", 16)),
-    (10, BindingKind::Array("uint", 4)),
-    (11, BindingKind::Array("uint", 4)),
+/// Bindings the ray probe kernel (glsl/ray_probe.comp) adds after RENDER_BINDINGS, which it
+/// shares (bindings.glsl: the scene as the renderer sees it; the outputs 9-11 get placeholders).
+pub const RAY_PROBE_EXTRA_BINDINGS: &[(u32, BindingKind)] = &[
     (12, BindingKind::Array("ProbeRay", std::mem::size_of::<GpuProbeRay>())),
     (13, BindingKind::Array("ProbeHit", std::mem::size_of::<GpuProbeHit>())),
 ];

@@ -6,7 +6,8 @@ use super::job::Job;
 use super::pipeline::ComputePipeline;
 use super::upload::{perm_table, scene_buffers, spec_constants};
 use crate::layout::{
-    GpuProbeHit, GpuProbePush, GpuProbeRay, GpuPush, PROBE_WORKGROUP, RAY_PROBE_BINDINGS, TEXTURE_PROBE_BINDINGS,
+    GpuProbeHit, GpuProbePush, GpuProbeRay, GpuPush, PROBE_WORKGROUP, RAY_PROBE_EXTRA_BINDINGS, RENDER_BINDINGS,
+    TEXTURE_PROBE_BINDINGS,
 };
 use crate::reference::SceneData;
 use anyhow::{Context as _, Result};
@@ -47,8 +48,13 @@ pub fn probe_rays(ctx: &Arc<Context>, scene: &SceneData<f32>, rays: &[GpuProbeRa
     job.output(std::mem::size_of_val(rays) as u64, "probe hits")?;
     let spirv = ash::util::read_spv(&mut std::io::Cursor::new(RAY_PROBE_SPV)).context("embedded SPIR-V")?;
     let push_size = std::mem::size_of::<GpuPush>() as u32;
-    let pipeline =
-        ComputePipeline::new(ctx, &spirv, RAY_PROBE_BINDINGS.len() as u32, push_size, &spec_constants(scene))?;
+    let pipeline = ComputePipeline::new(
+        ctx,
+        &spirv,
+        (RENDER_BINDINGS.len() + RAY_PROBE_EXTRA_BINDINGS.len()) as u32,
+        push_size,
+        &spec_constants(scene),
+    )?;
     let count = rays.len() as u32;
     let out = job.run(&pipeline, |rec| {
         let push = GpuPush { frame: scene.frame, width: count, height: 1, row_offset: 0 };

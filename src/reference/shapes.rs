@@ -57,6 +57,12 @@ pub fn intersect_plane<R: Real>(ray: &Ray<R>, plane_normal: R::V, dist: R, t_min
     Some(SurfaceHit { t, normal: plane_normal, point })
 }
 
+/// "Nearest valid" (scene-format.md §2): t_near if it is past t_min, else t_far if it is.
+pub fn pick_root<R: Real>(t_near: R, t_far: R, t_min: R) -> Option<R> {
+    let t = if t_near > t_min { t_near } else { t_far };
+    (t > t_min).then_some(t)
+}
+
 /// The sphere's hit normal and point from t: re-projected onto the sphere.
 pub fn sphere_surface<R: Real>(ray: &Ray<R>, center: R::V, radius: R, t: R) -> SurfaceHit<R> {
     let normal = safe_normalize::<R>(ray.origin + ray.dir * t - center, -ray.dir);
@@ -74,15 +80,7 @@ pub fn intersect_sphere_naive<R: Real>(ray: &Ray<R>, center: R::V, radius: R, t_
         return None;
     }
     let s = disc.sqrt();
-    let t1 = (-b - s) / a;
-    let t2 = (-b + s) / a;
-    let t = if t1 > t_min {
-        t1
-    } else if t2 > t_min {
-        t2
-    } else {
-        return None;
-    };
+    let t = pick_root((-b - s) / a, (-b + s) / a, t_min)?;
     Some(sphere_surface(ray, center, radius, t))
 }
 
@@ -99,14 +97,7 @@ pub fn intersect_sphere_stable<R: Real>(ray: &Ray<R>, center: R::V, radius: R, t
     let c = f.dot(f) - radius * radius;
     let q = b + sign(b) * (a * delta).sqrt();
     let (t0, t1) = if q == R::ZERO { (R::ZERO, R::ZERO) } else { (c / q, q / a) };
-    let (t_near, t_far) = (t0.min(t1), t0.max(t1));
-    let t = if t_near > t_min {
-        t_near
-    } else if t_far > t_min {
-        t_far
-    } else {
-        return None;
-    };
+    let t = pick_root(t0.min(t1), t0.max(t1), t_min)?;
     Some(sphere_surface(ray, center, radius, t))
 }
 
