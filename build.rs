@@ -54,6 +54,14 @@ const KERNELS: &[Kernel] = &[
         workgroup: [layout::PROBE_WORKGROUP, 1, 1],
     },
     Kernel {
+        source: "optics_probe.comp",
+        output: "optics_probe.spv",
+        defines: &[],
+        float64: false,
+        bindings: &[layout::OPTICS_PROBE_BINDINGS],
+        workgroup: [layout::PROBE_WORKGROUP, 1, 1],
+    },
+    Kernel {
         source: "texture_probe.comp",
         output: "texture_probe.spv",
         defines: &[],

@@ -10,6 +10,7 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 #include "shapes.glsl"
 #include "spawn.glsl"
 #include "scene_hit.glsl"
+#include "optics.glsl"
 #include "textures.glsl"
 #include "shadows.glsl"
 #include "shading.glsl"

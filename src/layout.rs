@@ -135,6 +135,10 @@ pub const RAY_PROBE_EXTRA_BINDINGS: &[(u32, BindingKind)] = &[
     (13, BindingKind::Array("ProbeHit", std::mem::size_of::<GpuProbeHit>())),
 ];
 
+/// Bindings of the optics probe kernel (glsl/optics_probe.comp): directions in, results out.
+pub const OPTICS_PROBE_BINDINGS: &[(u32, BindingKind)] =
+    &[(0, BindingKind::Array("vec4", 16)), (1, BindingKind::Array("vec4", 16))];
+
 /// Workgroup size of the probe kernels (one invocation per query).
 pub const PROBE_WORKGROUP: u32 = 64;
 

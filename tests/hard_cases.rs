@@ -564,3 +564,35 @@ fn quadrics_seen_from_far() {
         }
     }
 }
+
+/// Family 11: refraction at and near the critical angle on the GPU (the renderer's refract_dir,
+/// through the optics probe): never NaN, unit refracted rays, and the TIR decision of GPU f32
+/// agrees with CPU f64 except within 1e-6 of the critical sin(θ) (f32's rounding of the
+/// direction's components is ~6e-8; the band is 16 times that).
+#[test]
+fn critical_angle_on_the_gpu() {
+    let s = Suite::new();
+    let Some(ctx) = s.gpu.clone() else { return };
+    for eta in [1.5f64, 1.0 / 0.8, 2.4] {
+        let critical = 1.0 / eta;
+        let sins: Vec<f64> = (-3000..=3000).map(|i| critical + i as f64 * 1e-7).collect();
+        let inputs: Vec<[f32; 4]> =
+            sins.iter().map(|&s| [s as f32, 0.0, -(1.0 - s * s).sqrt() as f32, eta as f32]).collect();
+        let out = vkray::gpu::probe::probe_refraction(&ctx, &inputs).unwrap();
+        let mut disagree_outside = 0;
+        for (&sin, o) in sins.iter().zip(&out) {
+            assert!(o.iter().all(|x| x.is_finite()), "NaN at sin {sin}");
+            let tir_gpu = o[3] == 1.0;
+            if !tir_gpu {
+                let len = (o[0] * o[0] + o[1] * o[1] + o[2] * o[2]).sqrt();
+                assert!((len - 1.0).abs() < 1e-5, "refracted length {len} at sin {sin}");
+            }
+            let d = DVec3::new(sin, 0.0, -(1.0 - sin * sin).sqrt());
+            let tir_cpu = vkray::reference::optics::refract_dir::<f64>(d, DVec3::Z, eta).is_none();
+            if tir_gpu != tir_cpu && (sin - critical).abs() > 1e-6 {
+                disagree_outside += 1;
+            }
+        }
+        assert_eq!(disagree_outside, 0, "eta {eta}: TIR decisions differ outside the band");
+    }
+}

@@ -1,13 +1,13 @@
-//! Probe kernels: the renderer's own texture functions at given points, and its closest-hit
-//! search for given rays.
+//! Probe kernels: the renderer's own texture functions at given points, its refraction for
+//! given directions, and its closest-hit search for given rays.
 
 use super::context::Context;
 use super::job::Job;
 use super::pipeline::ComputePipeline;
 use super::upload::{perm_table, scene_buffers, spec_constants};
 use crate::layout::{
-    GpuProbeHit, GpuProbePush, GpuProbeRay, GpuPush, PROBE_WORKGROUP, RAY_PROBE_EXTRA_BINDINGS, RENDER_BINDINGS,
-    TEXTURE_PROBE_BINDINGS,
+    GpuProbeHit, GpuProbePush, GpuProbeRay, GpuPush, OPTICS_PROBE_BINDINGS, PROBE_WORKGROUP, RAY_PROBE_EXTRA_BINDINGS,
+    RENDER_BINDINGS, TEXTURE_PROBE_BINDINGS,
 };
 use crate::reference::SceneData;
 use anyhow::{Context as _, Result};
@@ -58,6 +58,25 @@ pub fn probe_rays(ctx: &Arc<Context>, scene: &SceneData<f32>, rays: &[GpuProbeRa
     let count = rays.len() as u32;
     let out = job.run(&pipeline, |rec| {
         let push = GpuPush { frame: scene.frame, width: count, height: 1, row_offset: 0 };
+        rec.push_and_dispatch(bytemuck::bytes_of(&push), [count.div_ceil(PROBE_WORKGROUP), 1, 1]);
+    })?;
+    Ok(bytemuck::pod_collect_to_vec(&out[0]))
+}
+
+static OPTICS_PROBE_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/optics_probe.spv"));
+
+/// The renderer's refract_dir for incident directions (x, y, z, eta) against the normal +z:
+/// [refracted x, y, z, 1 if total internal reflection else 0].
+pub fn probe_refraction(ctx: &Arc<Context>, inputs: &[[f32; 4]]) -> Result<Vec<[f32; 4]>> {
+    let mut job = Job::new(ctx);
+    job.input(bytemuck::cast_slice(inputs), "probe directions")?;
+    job.output(std::mem::size_of_val(inputs) as u64, "probe results")?;
+    let spirv = ash::util::read_spv(&mut std::io::Cursor::new(OPTICS_PROBE_SPV)).context("embedded SPIR-V")?;
+    let push_size = std::mem::size_of::<GpuProbePush>() as u32;
+    let pipeline = ComputePipeline::new(ctx, &spirv, OPTICS_PROBE_BINDINGS.len() as u32, push_size, &[])?;
+    let count = inputs.len() as u32;
+    let out = job.run(&pipeline, |rec| {
+        let push = GpuProbePush { count };
         rec.push_and_dispatch(bytemuck::bytes_of(&push), [count.div_ceil(PROBE_WORKGROUP), 1, 1]);
     })?;
     Ok(bytemuck::pod_collect_to_vec(&out[0]))

@@ -3,6 +3,7 @@
 //! can be traced to one function.
 
 pub mod animation;
+pub mod optics;
 pub mod random;
 pub mod scene_data;
 pub mod scene_hit;

@@ -165,7 +165,7 @@ fn sphere_spawned_ray_is_not_rehit<R: Real>() {
         let first = ray::<R>([0.0, 0.0, -5.0], d);
         let (t, n) = intersect_sphere(&first, c, r, eps()).unwrap_or_else(|| panic!("ray {i} must hit"));
         let p = first.origin + first.dir * t;
-        let out = Ray { origin: p, dir: crate::reference::shading::reflect_dir::<R>(first.dir, n) };
+        let out = Ray { origin: p, dir: crate::reference::optics::reflect_dir::<R>(first.dir, n) };
         assert!(intersect_sphere(&out, c, r, eps()).is_none(), "ray {i} re-hit its own sphere");
     }
 }
