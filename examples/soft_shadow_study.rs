@@ -29,11 +29,15 @@ fn main() -> anyhow::Result<()> {
          render of the same pattern (RMSE and max in 1/255 units after quantisation). Each render creates its\n\
          pipeline and buffers, which is most of the k = 1 time.\n\
          Regenerate with `cargo run --release --example soft_shadow_study`.\n\n\
-         | pattern | k | GPU ms | RMSE | max | > 1/255 | > 2/255 |\n| --- | --- | --- | --- | --- | --- | --- |\n",
+         A row is *dominated* when another setting is both faster and more accurate (lower RMSE). Each pattern\n\
+         is measured against its own converged image (the sphere patterns weight the light differently), so\n\
+         across patterns this compares convergence, not bias; times on this shared machine vary by about 20 %.\n\n\
+         | pattern | k | GPU ms | RMSE | max | > 1/255 | > 2/255 | dominated by |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n",
         ctx.info.name,
         ctx.info.driver,
         std::env::var("LP_NUM_THREADS").unwrap_or_else(|_| "default".into())
     );
+    let mut rows: Vec<(String, f64, f64, String)> = vec![];
     for pattern in
         [ShadowPattern::Grid, ShadowPattern::Jittered, ShadowPattern::SphereAngles, ShadowPattern::SphereSolidAngle]
     {
@@ -53,16 +57,21 @@ fn main() -> anyhow::Result<()> {
             let s = compare_frames(&frame.unwrap(), &reference);
             let (o1, o2) = (s.over_1 as f64 / s.pixels as f64, s.share_over_2());
             csv += &format!("{pattern:?},{k},{:.1},{:.3},{},{o1:.5},{o2:.5}\n", times[2], s.rmse, s.max_abs);
-            md += &format!(
-                "| {pattern:?} | {k} | {:.1} | {:.2} | {} | {:.2}% | {:.2}% |\n",
+            let line = format!(
+                "| {pattern:?} | {k} | {:.1} | {:.2} | {} | {:.2}% | {:.2}% |",
                 times[2],
                 s.rmse,
                 s.max_abs,
                 100.0 * o1,
                 100.0 * o2
             );
+            rows.push((format!("{pattern:?} k={k}"), times[2], s.rmse, line));
             println!("{pattern:?} k={k}: {:.1} ms, RMSE {:.2}/255", times[2], s.rmse);
         }
+    }
+    for (_, t, e, line) in &rows {
+        let by: Vec<&str> = rows.iter().filter(|(_, t2, e2, _)| t2 < t && e2 < e).map(|(n, ..)| n.as_str()).collect();
+        md += &format!("{line} {} |\n", if by.is_empty() { "—".to_string() } else { by.join(", ") });
     }
     std::fs::create_dir_all("docs")?;
     std::fs::write("docs/soft-shadows.md", md)?;
