@@ -78,8 +78,9 @@ enum Command {
         /// cpu, or gpu (the renderer's own intersection code in the f32 kernel).
         #[arg(long, value_enum, default_value = "cpu")]
         backend: ProbeBackend,
-        #[arg(long, value_enum, default_value = "f64")]
-        precision: Precision,
+        /// Default: f64 on the CPU, f32 (the kernel's) on the GPU.
+        #[arg(long, value_enum)]
+        precision: Option<Precision>,
         #[arg(long, value_enum)]
         triangle: Option<TriangleFlag>,
         /// Smallest accepted t (default: the scene's eps; 0 for rays spawned by offset origins).
@@ -138,6 +139,7 @@ fn run(cli: Cli) -> Result<()> {
                 ProbeBackend::Gpu => Some(crate::gpu::Context::new(&ContextOptions { device, ..Default::default() })?),
                 ProbeBackend::Cpu => None,
             };
+            let precision = precision.unwrap_or(if ctx.is_some() { Precision::F32 } else { Precision::F64 });
             let hits = crate::probe::probe(&s, &rays, ctx.as_ref(), precision, t_min, frame)?;
             println!("{}", serde_json::to_string_pretty(&hits)?);
             Ok(())

@@ -149,3 +149,72 @@ fn no_vulkan_driver_falls_back_to_cpu_or_fails_when_gpu_is_demanded() {
     assert!(!o.status.success());
     assert!(!dir.path().join("g.png").exists());
 }
+
+#[test]
+fn probe_prints_one_entry_per_ray() {
+    let dir = tempfile::tempdir().unwrap();
+    let rays = dir.path().join("rays.json");
+    // Straight at the default scene's mirror sphere (object 5, centre (12, -12, 25), radius 8),
+    // and up through the ceiling plane into nothing beyond it.
+    let d = [12.0f64, -12.0, 50.0];
+    let text_rays = format!(
+        r#"[{{"origin": [0, 0, -25], "direction": [{}, {}, {}]}}, {{"origin": [0, 40, 0], "direction": [0, 1, 0]}}]"#,
+        d[0], d[1], d[2]
+    );
+    std::fs::write(&rays, text_rays).unwrap();
+    let mut backends = vec![vec!["--backend", "cpu"], vec!["--backend", "cpu", "--precision", "f32"]];
+    if common::gpu().is_some() {
+        backends.push(vec!["--backend", "gpu"]);
+    }
+    for extra in backends {
+        let mut args = vec!["probe", "scenes/default.json", "--rays", rays.to_str().unwrap()];
+        args.extend(extra.iter());
+        let o = vkray(&args, &[]);
+        assert!(o.status.success(), "{}", text(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let hits = v.as_array().unwrap();
+        assert_eq!(hits.len(), 2);
+        assert_eq!(hits[0]["hit"], true);
+        assert_eq!(hits[0]["object"], 5, "{extra:?}: {}", hits[0]);
+        // |centre - origin| - r along the normalised direction.
+        let want = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - 8.0;
+        let t = hits[0]["t"].as_f64().unwrap();
+        assert!((t - want).abs() < 1e-4, "{extra:?}: t {t} want {want}");
+        let n = hits[0]["normal"].as_array().unwrap();
+        assert!(n[2].as_f64().unwrap() < 0.0, "outward normal faces the eye");
+        assert_eq!(hits[1], serde_json::json!({"hit": false}));
+    }
+}
+
+#[test]
+fn probe_refuses_nonsense_rays() {
+    let dir = tempfile::tempdir().unwrap();
+    let rays = dir.path().join("bad.json");
+    let bad = r#"[{"origin": [0, 0, 0], "direction": [0, 1, 0]}, {"origin": [0, 0, 0], "direction": [0, 0, 0]}]"#;
+    std::fs::write(&rays, bad).unwrap();
+    let o = vkray(&["probe", "scenes/default.json", "--rays", rays.to_str().unwrap()], &[]);
+    assert!(!o.status.success());
+    let msg = String::from_utf8_lossy(&o.stderr);
+    assert!(msg.contains("bad.json: [1].direction: must be a non-zero finite vector"), "{msg}");
+}
+
+#[test]
+fn compare_reports_statistics_and_writes_a_diff() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b, d) = (dir.path().join("a.png"), dir.path().join("b.png"), dir.path().join("d.png"));
+    let mut img = image::RgbaImage::from_pixel(10, 10, image::Rgba([100, 100, 100, 255]));
+    img.save(&a).unwrap();
+    img.put_pixel(3, 4, image::Rgba([110, 100, 100, 255]));
+    img.save(&b).unwrap();
+    let o = vkray(&["compare", a.to_str().unwrap(), b.to_str().unwrap(), "--diff", d.to_str().unwrap()], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    // One channel of one pixel off by 10: RMSE sqrt(100 / 300), 1 % of pixels off.
+    assert!(
+        out.contains("RMSE 0.5774/255") && out.contains("max abs 10/255") && out.contains(">2/255 1.0000%"),
+        "{out}"
+    );
+    let diff = image::open(&d).unwrap().to_rgba8();
+    assert_eq!(diff.get_pixel(3, 4).0[0], 160);
+    assert_eq!(diff.get_pixel(0, 0).0[0], 0);
+}
