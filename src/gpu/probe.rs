@@ -14,23 +14,44 @@ use anyhow::{Context as _, Result};
 use std::sync::Arc;
 
 static TEXTURE_PROBE_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/texture_probe.spv"));
+static OPTICS_PROBE_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/optics_probe.spv"));
 
-/// Per point (x, y, z, fractal frequency): [perlin_noise, perlin_factor with 4 octaves,
-/// 3-D checker_factor with tile 1, 0].
-pub fn probe_textures(ctx: &Arc<Context>, points: &[[f32; 4]]) -> Result<Vec<[f32; 4]>> {
+/// Runs a vec4-in, vec4-out probe kernel (binding 0 in, 1 out, then `extra` inputs).
+fn vec4_probe(
+    ctx: &Arc<Context>,
+    spv: &[u8],
+    bindings: usize,
+    inputs: &[[f32; 4]],
+    extra: &[&[u8]],
+) -> Result<Vec<[f32; 4]>> {
     let mut job = Job::new(ctx);
-    job.input(bytemuck::cast_slice(points), "probe points")?;
-    job.output(points.len() as u64 * 16, "probe results")?;
-    job.input(bytemuck::cast_slice(&perm_table()), "the permutation table")?;
-    let spirv = ash::util::read_spv(&mut std::io::Cursor::new(TEXTURE_PROBE_SPV)).context("embedded SPIR-V")?;
+    job.input(bytemuck::cast_slice(inputs), "probe inputs")?;
+    job.output(std::mem::size_of_val(inputs) as u64, "probe results")?;
+    for bytes in extra {
+        job.input(bytes, "probe table")?;
+    }
+    let spirv = ash::util::read_spv(&mut std::io::Cursor::new(spv)).context("embedded SPIR-V")?;
     let push_size = std::mem::size_of::<GpuProbePush>() as u32;
-    let pipeline = ComputePipeline::new(ctx, &spirv, TEXTURE_PROBE_BINDINGS.len() as u32, push_size, &[])?;
-    let count = points.len() as u32;
+    let pipeline = ComputePipeline::new(ctx, &spirv, bindings as u32, push_size, &[])?;
+    let count = inputs.len() as u32;
     let out = job.run(&pipeline, |rec| {
         let push = GpuProbePush { count };
         rec.push_and_dispatch(bytemuck::bytes_of(&push), [count.div_ceil(PROBE_WORKGROUP), 1, 1]);
     })?;
     Ok(bytemuck::pod_collect_to_vec(&out[0]))
+}
+
+/// Per point (x, y, z, fractal frequency): [perlin_noise, perlin_factor with 4 octaves,
+/// 3-D checker_factor with tile 1, 0].
+pub fn probe_textures(ctx: &Arc<Context>, points: &[[f32; 4]]) -> Result<Vec<[f32; 4]>> {
+    let perm = perm_table();
+    vec4_probe(ctx, TEXTURE_PROBE_SPV, TEXTURE_PROBE_BINDINGS.len(), points, &[bytemuck::cast_slice(&perm)])
+}
+
+/// The renderer's refract_dir for incident directions (x, y, z, eta) against the normal +z:
+/// [refracted x, y, z, 1 if total internal reflection else 0].
+pub fn probe_refraction(ctx: &Arc<Context>, inputs: &[[f32; 4]]) -> Result<Vec<[f32; 4]>> {
+    vec4_probe(ctx, OPTICS_PROBE_SPV, OPTICS_PROBE_BINDINGS.len(), inputs, &[])
 }
 
 static RAY_PROBE_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/ray_probe.spv"));
@@ -58,25 +79,6 @@ pub fn probe_rays(ctx: &Arc<Context>, scene: &SceneData<f32>, rays: &[GpuProbeRa
     let count = rays.len() as u32;
     let out = job.run(&pipeline, |rec| {
         let push = GpuPush { frame: scene.frame, width: count, height: 1, row_offset: 0 };
-        rec.push_and_dispatch(bytemuck::bytes_of(&push), [count.div_ceil(PROBE_WORKGROUP), 1, 1]);
-    })?;
-    Ok(bytemuck::pod_collect_to_vec(&out[0]))
-}
-
-static OPTICS_PROBE_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/optics_probe.spv"));
-
-/// The renderer's refract_dir for incident directions (x, y, z, eta) against the normal +z:
-/// [refracted x, y, z, 1 if total internal reflection else 0].
-pub fn probe_refraction(ctx: &Arc<Context>, inputs: &[[f32; 4]]) -> Result<Vec<[f32; 4]>> {
-    let mut job = Job::new(ctx);
-    job.input(bytemuck::cast_slice(inputs), "probe directions")?;
-    job.output(std::mem::size_of_val(inputs) as u64, "probe results")?;
-    let spirv = ash::util::read_spv(&mut std::io::Cursor::new(OPTICS_PROBE_SPV)).context("embedded SPIR-V")?;
-    let push_size = std::mem::size_of::<GpuProbePush>() as u32;
-    let pipeline = ComputePipeline::new(ctx, &spirv, OPTICS_PROBE_BINDINGS.len() as u32, push_size, &[])?;
-    let count = inputs.len() as u32;
-    let out = job.run(&pipeline, |rec| {
-        let push = GpuProbePush { count };
         rec.push_and_dispatch(bytemuck::bytes_of(&push), [count.div_ceil(PROBE_WORKGROUP), 1, 1]);
     })?;
     Ok(bytemuck::pod_collect_to_vec(&out[0]))
