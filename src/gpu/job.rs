@@ -43,7 +43,7 @@ impl Job {
     fn check_size(&self, size: u64, what: &str) -> Result<()> {
         let limit = self.ctx.info.max_storage_buffer_range as u64;
         if size > limit {
-            bail!("{what} needs {size} bytes, over this device's maxStorageBufferRange of {limit}");
+            bail!("{what} needs {size} bytes, over this device's maxStorageBufferRange of {limit} (render smaller, or use --backend cpu)");
         }
         Ok(())
     }
