@@ -9,9 +9,11 @@ use std::fmt::Write as _;
 use std::sync::Arc;
 use std::time::Instant;
 use vkray::backend::{render_cpu, render_with_context, Precision};
+use vkray::gpu::probe::probe_refraction;
 use vkray::gpu::{Context, ContextOptions};
 use vkray::hardcases::*;
 use vkray::probe::{probe_cpu, probe_gpu, ProbeHit, ProbeRay};
+use vkray::reference::optics::refract_dir;
 use vkray::reference::spawn::spawn_origin;
 use vkray::scene::{load_scene, Scene, TriangleTest};
 
@@ -169,7 +171,115 @@ fn family_table(lab: &Lab, out: &mut String) {
         )
         .unwrap();
     }
-    let _ = rng.uniform();
+    // 8. Degenerate triangles: any hit is wrong.
+    for mode in [TriangleTest::Algebraic, TriangleTest::Geometric, TriangleTest::Watertight] {
+        let mut row = vec![];
+        for b in BACKENDS {
+            let mut wrong = 0;
+            for offset in [DVec3::ZERO, DVec3::new(1e4, 0.0, 0.0)] {
+                for t in [
+                    [DVec3::new(-1.0, 0.0, 5.0), DVec3::new(0.0, 0.0, 5.0), DVec3::new(1.0, 0.0, 5.0)],
+                    [DVec3::new(0.0, 0.0, 5.0); 3],
+                    [DVec3::new(-1.0, 0.0, 5.0), DVec3::new(1.0, 0.0, 5.0), DVec3::new(1.0, 0.0, 5.0)],
+                ] {
+                    let mut sc = scene_of(&triangle(t.map(|p| p + offset)), "");
+                    sc.settings.triangle = mode;
+                    let rays: Vec<ProbeRay> =
+                        (0..32).map(|_| ray(offset + rng.vec() * 0.01, DVec3::Z + rng.vec() * 0.01)).collect();
+                    wrong += lab.probe(b, &sc, &rays, None).iter().filter(|h| h.hit).count();
+                }
+            }
+            row.push(format!("{wrong} hits"));
+        }
+        writeln!(out, "| 8 degenerate triangles (192 rays) | {mode:?} | 1e4 | {} |", row.join(" | ")).unwrap();
+    }
+    // 11. Critical angle: TIR decisions against CPU f64 outside a 1e-6 band in sin(θ).
+    {
+        let eta = 1.5f64;
+        let crit = 1.0 / eta;
+        let sins: Vec<f64> = (-3000..=3000).map(|i| crit + i as f64 * 1e-7).collect();
+        let dirs: Vec<DVec3> = sins.iter().map(|&s| DVec3::new(s, 0.0, -(1.0 - s * s).sqrt())).collect();
+        let truth: Vec<bool> = dirs.iter().map(|&d| refract_dir::<f64>(d, DVec3::Z, eta).is_none()).collect();
+        let cpu32: Vec<bool> =
+            dirs.iter().map(|d| refract_dir::<f32>(d.as_vec3(), glam::Vec3::Z, eta as f32).is_none()).collect();
+        let inputs: Vec<[f32; 4]> = dirs.iter().map(|d| [d.x as f32, d.y as f32, d.z as f32, eta as f32]).collect();
+        let gpu: Vec<bool> = probe_refraction(&lab.ctx, &inputs).unwrap().iter().map(|o| o[3] == 1.0).collect();
+        let outside =
+            |v: &Vec<bool>| (0..sins.len()).filter(|&i| v[i] != truth[i] && (sins[i] - crit).abs() > 1e-6).count();
+        let inside = |v: &Vec<bool>| (0..sins.len()).filter(|&i| v[i] != truth[i]).count();
+        writeln!(
+            out,
+            "| 11 TIR decision, 6001 angles within 3e-4 of critical (disagreements: outside band / all) | — | 1 | 0 / 0 | {} / {} | {} / {} |",
+            outside(&cpu32),
+            inside(&cpu32),
+            outside(&gpu),
+            inside(&gpu)
+        )
+        .unwrap();
+    }
+    // 12. A slab 1e-4 thick: is the exit face found from inside?
+    for spawn_offset in [false, true] {
+        let mut row = vec![];
+        for b in BACKENDS {
+            let mut found = 0;
+            let mut total = 0;
+            for offset in [DVec3::ZERO, DVec3::new(1e3, 0.0, 1e3)] {
+                let mut sc =
+                    scene_of(&aabb(offset + DVec3::new(-5.0, 0.0, -5.0), offset + DVec3::new(5.0, 1e-4, 5.0)), "");
+                sc.settings.numerics.spawn_offset = spawn_offset;
+                for _ in 0..16 {
+                    let o = offset + DVec3::new(rng.uniform() * 3.0, 3.0, rng.uniform() * 3.0);
+                    let first = lab.probe(b, &sc, &[ray(o, DVec3::NEG_Y)], None)[0];
+                    let (Some(p), Some(t)) = (first.point, first.t) else { continue };
+                    let start = if spawn_offset {
+                        match b {
+                            B::Cpu64 => spawn_origin::<f64>(DVec3::from_array(p), DVec3::NEG_Y, true),
+                            _ => {
+                                spawn_origin::<f32>(DVec3::from_array(p).as_vec3(), glam::Vec3::NEG_Y, true).as_dvec3()
+                            }
+                        }
+                    } else {
+                        o + DVec3::NEG_Y * t
+                    };
+                    let t_min = if spawn_offset { 0.0 } else { 1e-3 };
+                    total += 1;
+                    found += usize::from(lab.probe(b, &sc, &[ray(start, DVec3::NEG_Y)], Some(t_min))[0].hit);
+                }
+            }
+            row.push(format!("{found}/{total} found"));
+        }
+        let m = if spawn_offset { "offset" } else { "eps" };
+        writeln!(out, "| 12 exit face of a 1e-4 slab | {m} | 1e3 | {} |", row.join(" | ")).unwrap();
+    }
+    // 15. An animated sphere far from the origin, frame by frame.
+    {
+        let base = DVec3::new(3e4, 0.0, 2e4);
+        let sc = vkray::scene::parse_scene(
+            &format!(
+                r#"{{"lights": [], "objects": [{}], "vkray": {{"animation": {{"k1": 40, "k2": 30}}}}}}"#,
+                sphere(base, 2.0)
+            ),
+            std::path::Path::new("anim.json"),
+        )
+        .unwrap();
+        let mut row = vec![];
+        for b in BACKENDS {
+            let mut worst: f64 = 0.0;
+            for frame in 0..30 {
+                let phase = frame as f64 / 30.0;
+                let c = base + DVec3::Y * 40.0 * (phase.round() - phase).abs();
+                let rays = [ray(c - DVec3::Z * 50.0, DVec3::Z)];
+                let h = match b {
+                    B::Cpu64 => probe_cpu::<f64>(&sc, &rays, None, frame)[0],
+                    B::Cpu32 => probe_cpu::<f32>(&sc, &rays, None, frame)[0],
+                    B::Gpu32 => probe_gpu(&lab.ctx, &sc, &rays, None, frame).unwrap()[0],
+                };
+                worst = worst.max((h.t.unwrap_or(f64::INFINITY) - 48.0).abs() / b.ulp(4e4));
+            }
+            row.push(format!("{worst:.1}"));
+        }
+        writeln!(out, "| 15 animated sphere at 4e4, 30 frames | stable | 4e4 | {} |", row.join(" | ")).unwrap();
+    }
     writeln!(out).unwrap();
 }
 
