@@ -6,7 +6,7 @@ use std::io::Write;
 use std::path::Path;
 
 /// A rendered frame: linear RGBA per pixel, row-major from the top, and the primary object per
-/// pixel (`u32::MAX` where the primary ray hit nothing).
+/// pixel (`layout::NO_OBJECT` where the primary ray hit nothing).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
     pub width: u32,

@@ -160,6 +160,9 @@ pub const SPEC_CONSTANTS: &[(u32, &str)] = &[
 /// Workgroup size of the render kernel (naga mis-reads `local_size_x_id`, so it is fixed).
 pub const WORKGROUP: (u32, u32) = (8, 8);
 
+/// The object index of "no hit", in the kernel's hit records and the per-pixel object output.
+pub const NO_OBJECT: u32 = u32::MAX;
+
 /// Enumeration codes shared by host and kernel; `build.rs` emits them as `#define`s into the
 /// virtual include `codes.glsl`, so the GLSL never spells a number of its own.
 pub const CODES: &[(&str, u32)] = &[
@@ -172,7 +175,7 @@ pub const CODES: &[(&str, u32)] = &[
     ("SPECIAL_NONE", 0),
     ("SPECIAL_CHECKERBOARD", 1),
     ("SPECIAL_PERLIN", 2),
-    ("NO_OBJECT", u32::MAX),
+    ("NO_OBJECT", NO_OBJECT),
     ("SHAPE_PLANE", 0),
     ("SHAPE_SPHERE", 1),
     ("SHAPE_TRIANGLE", 2),

@@ -4,7 +4,7 @@
 use crate::backend::{scene_data, Precision};
 use crate::gpu::probe::probe_rays;
 use crate::gpu::Context;
-use crate::layout::{GpuProbeRay, CODES};
+use crate::layout::GpuProbeRay;
 use crate::real::{Real, Vector};
 use crate::reference::scene_hit::{intersect_scene, NO_OBJECT};
 use crate::reference::shapes::Ray;
@@ -115,12 +115,11 @@ pub fn probe_gpu(
             ..Default::default()
         })
         .collect();
-    let no_object = CODES.iter().find(|(n, _)| *n == "NO_OBJECT").map(|(_, v)| *v).unwrap_or(u32::MAX);
     Ok(probe_rays(ctx, &data, &input)?
         .iter()
         .map(|h| {
             let v = |a: [f32; 3]| DVec3::new(a[0] as f64, a[1] as f64, a[2] as f64);
-            if h.object == no_object {
+            if h.object == NO_OBJECT {
                 ProbeHit::MISS
             } else {
                 ProbeHit::new(h.t as f64, h.object, v(h.point), v(h.normal))

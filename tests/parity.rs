@@ -31,13 +31,13 @@ fn check_scene(ctx: &std::sync::Arc<vkray::gpu::Context>, path: &Path, precision
     let mismatches: Vec<String> = (0..gpu.object.len())
         .filter(|&i| gpu.object[i] != cpu.object[i])
         .take(5)
-        .map(|i| {
-            format!("({}, {}) gpu {} cpu {}", i as u32 % W, i as u32 / W, gpu.object[i] as i64, cpu.object[i] as i64)
-        })
+        .map(|i| format!("({}, {}) gpu {} cpu {}", i as u32 % W, i as u32 / W, gpu.object[i], cpu.object[i]))
         .collect();
     if !mismatches.is_empty() {
-        report +=
-            &format!("\n    primary-object disagreements (first 5; -1 would be u32::MAX): {}", mismatches.join("; "));
+        report += &format!(
+            "\n    primary-object disagreements (first 5; 4294967295 is NO_OBJECT): {}",
+            mismatches.join("; ")
+        );
     }
     let object_share = stats.object_mismatch as f64 / stats.pixels as f64;
     let failed = stats.share_over_2() > MAX_SHARE || object_share > MAX_SHARE;

@@ -6,8 +6,7 @@ use super::shapes::*;
 use crate::real::{Real, Vector};
 use crate::scene::TriangleTest;
 
-/// The object index of "no hit" (NO_OBJECT in the kernel).
-pub const NO_OBJECT: u32 = u32::MAX;
+pub use crate::layout::NO_OBJECT;
 
 #[derive(Debug, Clone, Copy)]
 pub struct Hit<R: Real> {
