@@ -221,14 +221,16 @@ fn compare_reports_statistics_and_writes_a_diff() {
 
 /// A scene over a truncating driver's loop limit (scenes/default.json with 24×24 soft-shadow
 /// samples) renders on the GPU with the pixels the kernel's loop cap stopped finished on the CPU,
-/// and says so.
+/// and says so. Run on the machine's driver if it truncates, else on Mesa 22.3 (`.ci/run` unpacks it).
 #[test]
 fn pixels_past_the_loop_limit_are_finished_on_the_cpu() {
     let Some(ctx) = common::gpu() else { return };
+    let mut envs = vec![];
     if !vkray::gpu::loop_budget::truncates_loops(&ctx.info) {
-        eprintln!("SKIPPED: {} does not truncate loops", ctx.info.driver);
-        return;
+        let Some(icd) = common::mesa_22_3() else { return };
+        envs = common::mesa_22_3_env(&icd);
     }
+    let envs: Vec<(&str, &str)> = envs.iter().map(|(k, v)| (*k, v.to_str().unwrap())).collect();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("soft.png");
     let o = vkray(
@@ -246,7 +248,7 @@ fn pixels_past_the_loop_limit_are_finished_on_the_cpu() {
             "--backend",
             "gpu",
         ],
-        &[],
+        &envs,
     );
     assert!(o.status.success(), "{}", text(&o));
     assert!(text(&o).contains("were finished on the CPU") && text(&o).contains("llvmpipe"), "{}", text(&o));

@@ -215,6 +215,16 @@ fn loop_limit_is_never_silent() {
     assert_eq!(ctx.validation_errors(), 0);
 }
 
+/// The parity tests once more on Mesa 22.3, the lavapipe a fresh Debian 12 installs and the one
+/// whose loop limit the kernel's cap exists for (the suite itself runs on Mesa 25, `.ci/run`).
+/// Measured on 2 cores: this binary takes 9 s on Mesa 25.0.7 and 20 s on 22.3.6, so the second
+/// driver costs 20 s of a ~6 minute run; the rest of the suite does not depend on the driver's
+/// loop handling and runs once.
+#[test]
+fn parity_holds_on_mesa_22_3() {
+    common::rerun_on_mesa_22_3("parity_holds_on_mesa_22_3");
+}
+
 /// The BVH changes which primitives a ray tests, never what it finds (issue 8, "same images with
 /// and without the BVH"): on every shipped scene the CPU f32 and f64 frames are identical to the
 /// bit with `accel: bvh` and `accel: none`, and so are the GPU's (ties resolve by (t, object,

@@ -19,13 +19,59 @@ pub fn gpu() -> Option<Arc<Context>> {
 pub fn gpu_with(force_staging: bool) -> Option<Arc<Context>> {
     let opts = ContextOptions { validation: true, device: std::env::var("VKRAY_TEST_DEVICE").ok(), force_staging };
     match Context::new(&opts) {
-        Ok(ctx) => Some(ctx),
+        Ok(ctx) => {
+            if let Ok(want) = std::env::var(EXPECT_DRIVER) {
+                assert!(ctx.info.driver.contains(&want), "expected driver {want}, got {}", ctx.info.driver);
+            }
+            Some(ctx)
+        }
         Err(e) if e.downcast_ref::<NoDevice>().is_some() && !in_ci() => {
             eprintln!("SKIPPED (no Vulkan device; CI=true would fail): {e}");
             None
         }
         Err(e) => panic!("GPU test needs a Vulkan device with validation layers: {e:#}"),
     }
+}
+
+/// Set in a test binary run again on another driver: the version its GPU context must report.
+const EXPECT_DRIVER: &str = "VKRAY_EXPECT_DRIVER";
+
+/// The ICD file of Mesa 22.3's lavapipe (the one a fresh Debian 12 installs, whose loop limit the
+/// kernel's cap exists for), unpacked by `.ci/run` into target/mesa-22.3, or VKRAY_MESA22_ICD.
+/// None with a message when absent outside CI; under CI=true its absence fails the test.
+pub fn mesa_22_3() -> Option<PathBuf> {
+    let icd = std::env::var_os("VKRAY_MESA22_ICD")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| project().join("target/mesa-22.3/lvp_icd.json"));
+    if icd.is_file() {
+        return Some(icd);
+    }
+    assert!(!in_ci(), "Mesa 22.3's ICD not found at {} (.ci/run unpacks it)", icd.display());
+    eprintln!("SKIPPED: Mesa 22.3's ICD not found at {} (.ci/run unpacks it)", icd.display());
+    None
+}
+
+/// Environment that selects Mesa 22.3's lavapipe for a child process.
+pub fn mesa_22_3_env(icd: &Path) -> Vec<(&'static str, std::ffi::OsString)> {
+    vec![("VK_DRIVER_FILES", icd.into()), ("VK_ICD_FILENAMES", icd.into()), (EXPECT_DRIVER, "Mesa 22.3".into())]
+}
+
+/// Runs every other test of this binary again on Mesa 22.3 and asserts they pass; a no-op inside
+/// such a run, or (outside CI) without the driver.
+pub fn rerun_on_mesa_22_3(me: &str) {
+    if std::env::var_os(EXPECT_DRIVER).is_some() {
+        return;
+    }
+    let Some(icd) = mesa_22_3() else { return };
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["--skip", me, "--nocapture"])
+        .envs(mesa_22_3_env(&icd))
+        .output()
+        .expect("run the test binary again");
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    println!("{text}");
+    assert!(out.status.success(), "on Mesa 22.3:\n{text}");
+    assert!(!text.contains("SKIPPED (no Vulkan device"), "Mesa 22.3 gave no device:\n{text}");
 }
 
 pub fn project() -> PathBuf {
