@@ -7,6 +7,31 @@ use crate::reference;
 use crate::scene::Scene;
 use anyhow::Result;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// Wall time per phase of one render, in order (`vkray render --timings`).
+#[derive(Debug, Default, Clone)]
+pub struct Phases(pub Vec<(&'static str, Duration)>);
+
+impl Phases {
+    pub fn time<T>(&mut self, name: &'static str, f: impl FnOnce() -> T) -> T {
+        let start = Instant::now();
+        let out = f();
+        self.0.push((name, start.elapsed()));
+        out
+    }
+
+    pub fn get(&self, name: &str) -> Option<Duration> {
+        self.0.iter().find(|(n, _)| *n == name).map(|(_, d)| *d)
+    }
+}
+
+impl std::fmt::Display for Phases {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        let parts: Vec<String> = self.0.iter().map(|(n, d)| format!("{n} {:.3} s", d.as_secs_f64())).collect();
+        write!(f, "{}", parts.join(", "))
+    }
+}
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum BackendChoice {
@@ -39,6 +64,9 @@ pub struct Rendered {
     pub fallback: Option<String>,
     /// Pixels the GPU's loop cap stopped and the reference finished (a lavapipe before Mesa 25).
     pub finished_on_cpu: usize,
+    pub phases: Phases,
+    /// The flattened scene's BVH: nodes, device bytes, depth (None when not used).
+    pub bvh: Option<(usize, usize, u32)>,
 }
 
 /// Scene data for one frame of an image of the scene's size.
@@ -49,9 +77,29 @@ pub fn scene_data<R: crate::real::Real>(scene: &Scene, frame: u32) -> SceneData<
 }
 
 pub fn render_cpu(scene: &Scene, precision: Precision, threads: Option<usize>, frame: u32) -> Result<Frame> {
-    let run = || match precision {
-        Precision::F32 => reference::render(&scene_data::<f32>(scene, frame)),
-        Precision::F64 => reference::render(&scene_data::<f64>(scene, frame)),
+    Ok(render_cpu_timed(scene, precision, threads, frame, &mut Phases::default())?.0)
+}
+
+fn bvh_stats<R: crate::real::Real>(data: &SceneData<R>) -> Option<(usize, usize, u32)> {
+    data.use_bvh.then(|| (data.bvh.nodes.len(), data.bvh.bytes(), data.bvh.depth))
+}
+
+fn render_cpu_timed(
+    scene: &Scene,
+    precision: Precision,
+    threads: Option<usize>,
+    frame: u32,
+    phases: &mut Phases,
+) -> Result<(Frame, Option<(usize, usize, u32)>)> {
+    let mut run = || match precision {
+        Precision::F32 => {
+            let data = phases.time("flatten+bvh", || scene_data::<f32>(scene, frame));
+            (phases.time("render", || reference::render(&data)), bvh_stats(&data))
+        }
+        Precision::F64 => {
+            let data = phases.time("flatten+bvh", || scene_data::<f64>(scene, frame));
+            (phases.time("render", || reference::render(&data)), bvh_stats(&data))
+        }
     };
     Ok(match threads {
         Some(n) => rayon::ThreadPoolBuilder::new().num_threads(n).build()?.install(run),
@@ -73,10 +121,16 @@ pub fn render_gpu_precision(ctx: &Arc<Context>, scene: &Scene, frame: u32, preci
 }
 
 /// A frame on the GPU and how many of its pixels the reference finished.
-fn render_counted<R: gpu::upload::KernelReal>(ctx: &Arc<Context>, data: &SceneData<R>) -> Result<(Frame, usize)> {
-    let renderer = gpu::Renderer::new(ctx, data)?;
-    let frame = renderer.render(data.frame)?;
-    Ok((frame, renderer.finished_on_cpu()))
+fn render_counted<R: gpu::upload::KernelReal>(
+    ctx: &Arc<Context>,
+    scene: &Scene,
+    frame: u32,
+    phases: &mut Phases,
+) -> Result<(Frame, usize, Option<(usize, usize, u32)>)> {
+    let data = phases.time("flatten+bvh", || scene_data::<R>(scene, frame));
+    let renderer = phases.time("upload+pipeline", || gpu::Renderer::new(ctx, &data))?;
+    let image = phases.time("render", || renderer.render(data.frame))?;
+    Ok((image, renderer.finished_on_cpu(), bvh_stats(&data)))
 }
 
 pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
@@ -87,22 +141,36 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
             opts.threads.unwrap_or_else(rayon::current_num_threads)
         )
     };
+    let mut phases = Phases::default();
+    let cpu = |fallback: Option<String>, mut phases: Phases| -> Result<Rendered> {
+        let (frame, bvh) = render_cpu_timed(scene, opts.precision, opts.threads, opts.frame, &mut phases)?;
+        Ok(Rendered { frame, device: cpu_name(opts.precision), fallback, finished_on_cpu: 0, phases, bvh })
+    };
     if opts.backend == BackendChoice::Cpu {
-        let frame = render_cpu(scene, opts.precision, opts.threads, opts.frame)?;
-        return Ok(Rendered { frame, device: cpu_name(opts.precision), fallback: None, finished_on_cpu: 0 });
+        return cpu(None, phases);
     }
-    match Context::new(&opts.gpu) {
+    match phases.time("device", || Context::new(&opts.gpu)) {
         Ok(ctx) => {
-            let (frame, finished_on_cpu) = match opts.precision {
-                Precision::F32 => render_counted(&ctx, &scene_data::<f32>(scene, opts.frame))?,
-                Precision::F64 => render_counted(&ctx, &scene_data::<f64>(scene, opts.frame))?,
+            let counted = match opts.precision {
+                Precision::F32 => render_counted::<f32>(&ctx, scene, opts.frame, &mut phases),
+                Precision::F64 => render_counted::<f64>(&ctx, scene, opts.frame, &mut phases),
+            };
+            let (frame, finished_on_cpu, bvh) = match counted {
+                // A scene or frame past the device's buffer limit renders on the CPU when the
+                // user did not ask for the GPU.
+                Err(e)
+                    if opts.backend == BackendChoice::Auto && e.downcast_ref::<gpu::submit::TooLarge>().is_some() =>
+                {
+                    return cpu(Some(e.to_string()), Phases::default());
+                }
+                other => other?,
             };
             let p = if opts.precision == Precision::F64 { "f64" } else { "f32" };
-            Ok(Rendered { frame, device: format!("{} (gpu {p})", ctx.info.name), fallback: None, finished_on_cpu })
+            let device = format!("{} (gpu {p})", ctx.info.name);
+            Ok(Rendered { frame, device, fallback: None, finished_on_cpu, phases, bvh })
         }
         Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<NoDevice>().is_some() => {
-            let frame = render_cpu(scene, opts.precision, opts.threads, opts.frame)?;
-            Ok(Rendered { frame, device: cpu_name(opts.precision), fallback: Some(e.to_string()), finished_on_cpu: 0 })
+            cpu(Some(e.to_string()), phases)
         }
         Err(e) => Err(e),
     }

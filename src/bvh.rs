@@ -102,7 +102,12 @@ pub fn build<R: Real>(s: &SceneData<R>) -> Bvh {
             Aabb::new(a, b)
         })
         .collect();
-    let tree = obvhs::bvh2::builder::build_bvh2(&boxes, BvhBuildParams::medium_build(), &mut Duration::default());
+    // obvhs's fastest preset: on the 1,783,296-triangle bunny at 1280×720 (2 cores, Mesa 25.0.7)
+    // it built in 0.45–0.58 s against medium's 0.78–1.04 s, and the frame rendered no slower
+    // (CPU 0.18–0.19 s against 0.21–0.26 s, lavapipe 0.34–0.40 s against 0.39–0.42 s): for
+    // Whitted rays the tree's quality is not where the time goes.
+    let tree = obvhs::bvh2::builder::build_bvh2(&boxes, BvhBuildParams::very_fast_build(), &mut Duration::default());
+
     let refs: Vec<u32> = tree.primitive_indices.iter().map(|&i| prims[i as usize].0).collect();
     let nodes: Vec<GpuBvhNode> = tree
         .nodes
@@ -128,6 +133,11 @@ fn depth_of(nodes: &[GpuBvhNode], i: usize) -> u32 {
 }
 
 impl Bvh {
+    /// Bytes the tree takes on the device (nodes and leaf references).
+    pub fn bytes(&self) -> usize {
+        self.nodes.len() * std::mem::size_of::<GpuBvhNode>() + self.refs.len() * 4
+    }
+
     /// Whether the kernel's traversal stack (BVH_STACK entries; a node pushes both children, so
     /// depth + 1 entries at most) holds this tree.
     pub fn fits_the_stack(&self) -> bool {

@@ -254,3 +254,82 @@ fn pixels_past_the_loop_limit_are_finished_on_the_cpu() {
     assert!(text(&o).contains("were finished on the CPU") && text(&o).contains("llvmpipe"), "{}", text(&o));
     assert!(out.exists());
 }
+
+/// A mesh over the device's storage-buffer limit (issue 8, item 5): 1,401,138 triangles are
+/// 134.5 MB in the f64 kernel's 96-byte layout, over lavapipe's 128 MiB. `--backend gpu` refuses
+/// with the buffer, its size and the limit; `auto` renders on the CPU and says why.
+#[test]
+fn a_mesh_over_the_buffer_limit_is_refused_or_rendered_on_the_cpu() {
+    let Some(ctx) = common::gpu() else { return };
+    let limit = ctx.info.max_storage_buffer_range as u64;
+    let side = 837usize; // cells per side: 2·837² triangles
+    if 2 * (side * side) as u64 * 96 <= limit {
+        eprintln!("SKIPPED: {} holds {} bytes per buffer", ctx.info.name, limit);
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let mut obj = String::with_capacity(60 << 20);
+    use std::fmt::Write as _;
+    for j in 0..=side {
+        for i in 0..=side {
+            writeln!(obj, "v {} 0 {}", i as f64 / side as f64 - 0.5, j as f64 / side as f64 - 0.5).unwrap();
+        }
+    }
+    let at = |i: usize, j: usize| j * (side + 1) + i + 1;
+    for j in 0..side {
+        for i in 0..side {
+            writeln!(
+                obj,
+                "f {} {} {}\nf {} {} {}",
+                at(i, j),
+                at(i + 1, j),
+                at(i + 1, j + 1),
+                at(i, j),
+                at(i + 1, j + 1),
+                at(i, j + 1)
+            )
+            .unwrap();
+        }
+    }
+    std::fs::write(dir.path().join("grid.obj"), obj).unwrap();
+    let scene = dir.path().join("grid.json");
+    std::fs::write(
+        &scene,
+        r#"{"lights": [{"pos": [0, 5, 0], "color": [1, 1, 1], "intensity": 10, "attenuate": 1}],
+            "objects": [{"type": "mesh", "objFile": "grid.obj", "scale": 4}],
+            "vkray": {"camera": {"position": [0, 3, 3], "lookAt": [0, 0, 0], "up": [0, 1, 0], "fovY": 45}}}"#,
+    )
+    .unwrap();
+    let out = dir.path().join("grid.png");
+    let (scene_arg, out_arg) = (scene.to_str().unwrap(), out.to_str().unwrap());
+    let args = |backend: &'static str| {
+        [
+            "render",
+            scene_arg,
+            "-o",
+            out_arg,
+            "--precision",
+            "f64",
+            "--width",
+            "8",
+            "--height",
+            "6",
+            "--backend",
+            backend,
+        ]
+    };
+    let o = vkray(&args("gpu"), &[]);
+    let msg = text(&o);
+    assert!(!o.status.success(), "{msg}");
+    let want = format!("the f64 kernel's TRIANGLES buffer needs {} bytes", 2 * side * side * 96);
+    assert!(msg.contains(&want) && msg.contains(&format!("maxStorageBufferRange of {limit} bytes")), "{msg}");
+    assert!(!out.exists(), "no output on an error");
+    let o = vkray(&args("auto"), &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        text(&o).contains("falling back to the CPU backend") && text(&o).contains("cpu reference (f64"),
+        "{}",
+        text(&o)
+    );
+    assert!(out.exists());
+}

@@ -142,10 +142,16 @@ pub(crate) fn scene_set<R: KernelReal>(
     data: &SceneData<R>,
 ) -> Result<DescriptorSet> {
     let bytes = R::scene_buffers(data);
-    let names: Vec<String> = bytes.iter().map(|(n, _)| format!("scene buffer {n}")).collect();
+    let names: Vec<String> = bytes.iter().map(|(n, _)| scene_buffer_name::<R>(*n)).collect();
     let inputs: Vec<(u32, &[u8], &str)> =
         bytes.iter().zip(&names).map(|((n, b), what)| (*n, b.as_slice(), what.as_str())).collect();
     DescriptorSet::new(ctx, pipeline, set::SCENE_SET, upload(ctx, &inputs)?)
+}
+
+/// What a scene binding holds, for messages: "the f32 kernel's TRIANGLES buffer".
+fn scene_buffer_name<R: KernelReal>(binding: u32) -> String {
+    let name = crate::layout::binding::ALL.iter().find(|(_, n)| *n == binding).map_or("?", |(name, _)| name);
+    format!("the {} kernel's {name} buffer", R::NAME)
 }
 
 /// Renders animation frame `data.frame` once (a renderer made and dropped; the pipeline stays

@@ -128,10 +128,23 @@ pub fn submit(ctx: &Arc<Context>, record: impl FnOnce(&Recorder)) -> Result<()> 
     Ok(())
 }
 
-fn check_size(ctx: &Context, size: u64, what: &str) -> Result<()> {
+/// A buffer over the device's `maxStorageBufferRange`: the scene or frame does not fit this
+/// device (the CPU backend has no such limit). `auto` falls back to the CPU on it.
+#[derive(Debug, thiserror::Error)]
+#[error("{what} needs {size} bytes ({:.1} MiB), over {device}'s maxStorageBufferRange of {limit} bytes ({:.1} MiB){hint}", *size as f64 / 1048576.0, *limit as f64 / 1048576.0)]
+pub struct TooLarge {
+    pub what: String,
+    pub size: u64,
+    pub limit: u64,
+    pub device: String,
+    pub hint: &'static str,
+}
+
+fn check_size(ctx: &Context, size: u64, what: &str, hint: &'static str) -> Result<()> {
     let limit = ctx.info.max_storage_buffer_range as u64;
     if size > limit {
-        bail!("{what} needs {size} bytes, over this device's maxStorageBufferRange of {limit} (render smaller, or use --backend cpu)");
+        let device = ctx.info.name.clone();
+        return Err(TooLarge { what: what.into(), size, limit, device, hint }.into());
     }
     Ok(())
 }
@@ -143,7 +156,7 @@ pub fn upload(ctx: &Arc<Context>, inputs: &[(u32, &[u8], &str)]) -> Result<Vec<(
     let mut staged = vec![];
     for (n, bytes, what) in inputs {
         let size = bytes.len() as u64;
-        check_size(ctx, size, what)?;
+        check_size(ctx, size, what, "; render it with --backend cpu")?;
         let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
         let mut buf = Buffer::new(ctx, size, usage, false)?;
         if size > 0 {
@@ -178,7 +191,7 @@ pub struct Output {
 impl Output {
     /// The device buffer (to bind) and its readback, `size` bytes.
     pub fn new(ctx: &Arc<Context>, size: u64, what: &str) -> Result<(Buffer, Output)> {
-        check_size(ctx, size, what)?;
+        check_size(ctx, size, what, "; render smaller, or with --backend cpu")?;
         let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC;
         let buf = Buffer::new(ctx, size, usage, false)?;
         let readback = if buf.is_mapped() {

@@ -1,9 +1,12 @@
 //! The `vkray` command line.
 
-use crate::backend::{self, BackendChoice, Precision, RenderOptions};
+use crate::backend::{self, Precision};
 use crate::gpu::{list_devices, ContextOptions};
 use crate::image_out::write_png_atomic;
-use crate::scene::{load_scene, ShadowPattern, SoftShadows, TriangleTest};
+use crate::scene::load_scene;
+use render_flags::RenderFlags;
+
+mod render_flags;
 use anyhow::{Context as _, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -27,19 +30,6 @@ enum ProbeBackend {
     Gpu,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum AccelFlag {
-    Bvh,
-    None,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum TriangleFlag {
-    Algebraic,
-    Geometric,
-    Watertight,
-}
-
 #[derive(Subcommand)]
 enum Command {
     /// Render one frame of a scene to a PNG file.
@@ -49,36 +39,11 @@ enum Command {
         /// Output PNG (written atomically).
         #[arg(short, long)]
         output: PathBuf,
-        #[arg(long)]
-        width: Option<u32>,
-        #[arg(long)]
-        height: Option<u32>,
-        /// auto: the GPU kernel, or the CPU reference when no Vulkan device exists.
-        #[arg(long, value_enum, default_value = "auto")]
-        backend: BackendChoice,
-        /// Working precision: the CPU reference, or the GPU kernel's double build (shaderFloat64).
-        #[arg(long, value_enum, default_value = "f32")]
-        precision: Precision,
         /// Animation frame number.
         #[arg(long, default_value_t = 0)]
         frame: u32,
-        /// Threads of the CPU backend (default: all cores).
-        #[arg(long)]
-        threads: Option<usize>,
-        /// Vulkan device: an index from `vkray info` or part of its name.
-        #[arg(long)]
-        device: Option<String>,
-        /// Triangle test (overrides the scene's vkray.triangle).
-        #[arg(long, value_enum)]
-        triangle: Option<TriangleFlag>,
-        /// Acceleration: bvh (the default) or none, every ray tests every primitive (the same
-        /// image, for measurement; overrides the scene's vkray.accel).
-        #[arg(long, value_enum)]
-        accel: Option<AccelFlag>,
-        /// Soft shadows: K x K shadow rays per light, optionally with a pattern
-        /// (grid, jittered, sphereAngles, sphereSolidAngle), e.g. `5:jittered`; 0 for hard shadows.
-        #[arg(long, value_name = "K[:PATTERN]", value_parser = parse_soft_shadows)]
-        soft_shadows: Option<(u32, Option<ShadowPattern>)>,
+        #[command(flatten)]
+        flags: RenderFlags,
     },
     /// Closest hits of rays (RAYS.json: [{"origin": [..], "direction": [..]}]) as JSON on stdout.
     Probe {
@@ -92,7 +57,7 @@ enum Command {
         #[arg(long, value_enum)]
         precision: Option<Precision>,
         #[arg(long, value_enum)]
-        triangle: Option<TriangleFlag>,
+        triangle: Option<render_flags::TriangleFlag>,
         /// Smallest accepted t (default: the scene's eps; 0 for rays spawned by offset origins).
         #[arg(long)]
         t_min: Option<f64>,
@@ -119,16 +84,6 @@ pub fn main() -> ExitCode {
         Err(e) => {
             eprintln!("vkray: error: {e:#}");
             ExitCode::FAILURE
-        }
-    }
-}
-
-impl TriangleFlag {
-    fn test(self) -> TriangleTest {
-        match self {
-            TriangleFlag::Algebraic => TriangleTest::Algebraic,
-            TriangleFlag::Geometric => TriangleTest::Geometric,
-            TriangleFlag::Watertight => TriangleTest::Watertight,
         }
     }
 }
@@ -184,61 +139,15 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Render {
-            scene,
-            output,
-            width,
-            height,
-            backend,
-            precision,
-            frame,
-            threads,
-            device,
-            triangle,
-            accel,
-            soft_shadows,
-        } => {
+        Command::Render { scene, output, frame, flags } => {
+            let load = Instant::now();
             let mut s = load_scene(&scene)?;
+            let load = load.elapsed();
             for w in &s.warnings {
                 eprintln!("vkray: warning: {w}");
             }
-            let max = crate::scene::load::MAX_SIDE as u32;
-            for (name, v) in [("--width", width), ("--height", height)] {
-                if let Some(v) = v {
-                    anyhow::ensure!((1..=max).contains(&v), "{name} must be in 1..={max}, got {v}");
-                }
-            }
-            if threads == Some(0) {
-                anyhow::bail!("--threads must be at least 1");
-            }
-            s.settings.width = width.unwrap_or(s.settings.width);
-            s.settings.height = height.unwrap_or(s.settings.height);
-            if let Some(t) = triangle {
-                s.settings.triangle = t.test();
-            }
-            if let Some(a) = accel {
-                s.settings.accel = match a {
-                    AccelFlag::Bvh => crate::scene::Accel::Bvh,
-                    AccelFlag::None => crate::scene::Accel::None,
-                };
-            }
-            if let Some((k, pattern)) = soft_shadows {
-                s.settings.soft_shadows = (k > 0).then(|| {
-                    let base = s.settings.soft_shadows.unwrap_or(SoftShadows {
-                        samples: k,
-                        radius: 1.0,
-                        pattern: ShadowPattern::Jittered,
-                    });
-                    SoftShadows { samples: k, pattern: pattern.unwrap_or(base.pattern), ..base }
-                });
-            }
-            let opts = RenderOptions {
-                backend,
-                precision,
-                frame,
-                threads,
-                gpu: ContextOptions { device, ..Default::default() },
-            };
+            flags.apply(&mut s)?;
+            let opts = flags.options(frame);
             let start = Instant::now();
             let rendered = backend::render(&s, &opts)?;
             let elapsed = start.elapsed();
@@ -252,8 +161,23 @@ fn run(cli: Cli) -> Result<()> {
                     rendered.finished_on_cpu
                 );
             }
+            let write = Instant::now();
             write_png_atomic(&rendered.frame.to_rgba8(), &output)
                 .with_context(|| format!("writing {}", output.display()))?;
+            if flags.timings {
+                let bvh = match rendered.bvh {
+                    Some((nodes, bytes, depth)) => {
+                        format!("; BVH {nodes} nodes, {:.1} MiB, depth {depth}", bytes as f64 / (1 << 20) as f64)
+                    }
+                    None => "; no BVH".into(),
+                };
+                eprintln!(
+                    "vkray: timings: load {:.3} s, {}, write {:.3} s{bvh}",
+                    load.as_secs_f64(),
+                    rendered.phases,
+                    write.elapsed().as_secs_f64()
+                );
+            }
             println!(
                 "{}: {}x{} on {} in {:.3} s -> {}",
                 scene.display(),
@@ -266,28 +190,6 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
     }
-}
-
-fn parse_soft_shadows(arg: &str) -> Result<(u32, Option<ShadowPattern>), String> {
-    let (k, pattern) = match arg.split_once(':') {
-        Some((k, p)) => (k, Some(p)),
-        None => (arg, None),
-    };
-    let k: u32 = k.parse().map_err(|_| format!("K must be a whole number, got {k:?}"))?;
-    if k > 64 {
-        return Err(format!("K must be at most 64 (K x K rays per light), got {k}"));
-    }
-    let pattern = match pattern {
-        None => None,
-        Some("grid") => Some(ShadowPattern::Grid),
-        Some("jittered") => Some(ShadowPattern::Jittered),
-        Some("sphereAngles") => Some(ShadowPattern::SphereAngles),
-        Some("sphereSolidAngle") => Some(ShadowPattern::SphereSolidAngle),
-        Some(p) => {
-            return Err(format!("unknown pattern {p:?}; expected grid, jittered, sphereAngles or sphereSolidAngle"))
-        }
-    };
-    Ok((k, pattern))
 }
 
 fn info() -> Result<()> {

@@ -1,0 +1,135 @@
+//! The flags every rendering command shares (`render`, `animate`): they override the scene's
+//! `vkray` block and choose the backend.
+
+use crate::backend::{BackendChoice, Precision, RenderOptions};
+use crate::gpu::ContextOptions;
+use crate::scene::{Accel, Scene, ShadowPattern, SoftShadows, TriangleTest};
+use anyhow::Result;
+use clap::{Args, ValueEnum};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AccelFlag {
+    Bvh,
+    None,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum TriangleFlag {
+    Algebraic,
+    Geometric,
+    Watertight,
+}
+
+impl TriangleFlag {
+    pub fn test(self) -> TriangleTest {
+        match self {
+            TriangleFlag::Algebraic => TriangleTest::Algebraic,
+            TriangleFlag::Geometric => TriangleTest::Geometric,
+            TriangleFlag::Watertight => TriangleTest::Watertight,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct RenderFlags {
+    #[arg(long)]
+    pub width: Option<u32>,
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// auto: the GPU kernel, or the CPU reference when no Vulkan device exists.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub backend: BackendChoice,
+    /// Working precision: the CPU reference, or the GPU kernel's double build (shaderFloat64).
+    #[arg(long, value_enum, default_value = "f32")]
+    pub precision: Precision,
+    /// Threads of the CPU backend (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Vulkan device: an index from `vkray info` or part of its name.
+    #[arg(long)]
+    pub device: Option<String>,
+    /// Triangle test (overrides the scene's vkray.triangle).
+    #[arg(long, value_enum)]
+    pub triangle: Option<TriangleFlag>,
+    /// Acceleration: bvh (the default) or none, every ray tests every primitive (the same
+    /// image, for measurement; overrides the scene's vkray.accel).
+    #[arg(long, value_enum)]
+    pub accel: Option<AccelFlag>,
+    /// Soft shadows: K x K shadow rays per light, optionally with a pattern
+    /// (grid, jittered, sphereAngles, sphereSolidAngle), e.g. `5:jittered`; 0 for hard shadows.
+    #[arg(long, value_name = "K[:PATTERN]", value_parser = parse_soft_shadows)]
+    pub soft_shadows: Option<(u32, Option<ShadowPattern>)>,
+    /// Print the wall time of each phase (load, flatten and BVH build, device, upload, render,
+    /// write) and the BVH's size to stderr.
+    #[arg(long)]
+    pub timings: bool,
+}
+
+impl RenderFlags {
+    /// Checks the flags and writes them into the scene's settings.
+    pub fn apply(&self, s: &mut Scene) -> Result<()> {
+        let max = crate::scene::load::MAX_SIDE as u32;
+        for (name, v) in [("--width", self.width), ("--height", self.height)] {
+            if let Some(v) = v {
+                anyhow::ensure!((1..=max).contains(&v), "{name} must be in 1..={max}, got {v}");
+            }
+        }
+        if self.threads == Some(0) {
+            anyhow::bail!("--threads must be at least 1");
+        }
+        s.settings.width = self.width.unwrap_or(s.settings.width);
+        s.settings.height = self.height.unwrap_or(s.settings.height);
+        if let Some(t) = self.triangle {
+            s.settings.triangle = t.test();
+        }
+        if let Some(a) = self.accel {
+            s.settings.accel = match a {
+                AccelFlag::Bvh => Accel::Bvh,
+                AccelFlag::None => Accel::None,
+            };
+        }
+        if let Some((k, pattern)) = self.soft_shadows {
+            s.settings.soft_shadows = (k > 0).then(|| {
+                let base = s.settings.soft_shadows.unwrap_or(SoftShadows {
+                    samples: k,
+                    radius: 1.0,
+                    pattern: ShadowPattern::Jittered,
+                });
+                SoftShadows { samples: k, pattern: pattern.unwrap_or(base.pattern), ..base }
+            });
+        }
+        Ok(())
+    }
+
+    pub fn options(&self, frame: u32) -> RenderOptions {
+        RenderOptions {
+            backend: self.backend,
+            precision: self.precision,
+            frame,
+            threads: self.threads,
+            gpu: ContextOptions { device: self.device.clone(), ..Default::default() },
+        }
+    }
+}
+
+fn parse_soft_shadows(arg: &str) -> Result<(u32, Option<ShadowPattern>), String> {
+    let (k, pattern) = match arg.split_once(':') {
+        Some((k, p)) => (k, Some(p)),
+        None => (arg, None),
+    };
+    let k: u32 = k.parse().map_err(|_| format!("K must be a whole number, got {k:?}"))?;
+    if k > 64 {
+        return Err(format!("K must be at most 64 (K x K rays per light), got {k}"));
+    }
+    let pattern = match pattern {
+        None => None,
+        Some("grid") => Some(ShadowPattern::Grid),
+        Some("jittered") => Some(ShadowPattern::Jittered),
+        Some("sphereAngles") => Some(ShadowPattern::SphereAngles),
+        Some("sphereSolidAngle") => Some(ShadowPattern::SphereSolidAngle),
+        Some(p) => {
+            return Err(format!("unknown pattern {p:?}; expected grid, jittered, sphereAngles or sphereSolidAngle"))
+        }
+    };
+    Ok((k, pattern))
+}
