@@ -254,9 +254,16 @@ fn bvh_and_linear_loop_give_the_same_image() {
             );
         }
         if let Some(ctx) = &gpu {
-            let a = render_gpu_precision(ctx, &scene, 0, Precision::F32).unwrap();
-            let b = render_gpu_precision(ctx, &linear, 0, Precision::F32).unwrap();
-            assert!(a == b, "{}: GPU differs with and without the BVH: {}", path.display(), compare_frames(&a, &b));
+            let render = |s: &vkray::scene::Scene| {
+                let renderer = vkray::gpu::Renderer::new(ctx, &vkray::backend::scene_data::<f32>(s, 0)).unwrap();
+                (renderer.render(0).unwrap(), renderer.finished_on_cpu())
+            };
+            let ((a, cut_a), (b, cut_b)) = (render(&scene), render(&linear));
+            // Pixels a truncating driver's loop cap stopped were finished by the reference, whose
+            // transcendentals (pow, exp) differ from the kernel's by ulps: those frames must give
+            // the same image, to the byte, rather than the same floats.
+            let same = if cut_a + cut_b > 0 { a.to_rgba8() == b.to_rgba8() } else { a == b };
+            assert!(same, "{}: GPU differs with and without the BVH: {}", path.display(), compare_frames(&a, &b));
         }
     }
     if let Some(ctx) = gpu {
