@@ -65,8 +65,16 @@ pub struct Rendered {
     /// Pixels the GPU's loop cap stopped and the reference finished (a lavapipe before Mesa 25).
     pub finished_on_cpu: usize,
     pub phases: Phases,
-    /// The flattened scene's BVH: nodes, device bytes, depth (None when not used).
-    pub bvh: Option<(usize, usize, u32)>,
+    /// The flattened scene's BVH (None when not used).
+    pub bvh: Option<BvhStats>,
+}
+
+/// The size of a scene's BVH, for `--timings`.
+#[derive(Debug, Clone, Copy)]
+pub struct BvhStats {
+    pub nodes: usize,
+    pub bytes: usize,
+    pub depth: u32,
 }
 
 /// Scene data for one frame of an image of the scene's size.
@@ -80,8 +88,8 @@ pub fn render_cpu(scene: &Scene, precision: Precision, threads: Option<usize>, f
     Ok(render_cpu_timed(scene, precision, threads, frame, &mut Phases::default())?.0)
 }
 
-fn bvh_stats<R: crate::real::Real>(data: &SceneData<R>) -> Option<(usize, usize, u32)> {
-    data.use_bvh.then(|| (data.bvh.nodes.len(), data.bvh.bytes(), data.bvh.depth))
+fn bvh_stats<R: crate::real::Real>(data: &SceneData<R>) -> Option<BvhStats> {
+    data.use_bvh.then(|| BvhStats { nodes: data.bvh.nodes.len(), bytes: data.bvh.bytes(), depth: data.bvh.depth })
 }
 
 fn render_cpu_timed(
@@ -90,7 +98,7 @@ fn render_cpu_timed(
     threads: Option<usize>,
     frame: u32,
     phases: &mut Phases,
-) -> Result<(Frame, Option<(usize, usize, u32)>)> {
+) -> Result<(Frame, Option<BvhStats>)> {
     let mut run = || match precision {
         Precision::F32 => {
             let data = phases.time("flatten+bvh", || scene_data::<f32>(scene, frame));
@@ -126,7 +134,7 @@ fn render_counted<R: gpu::upload::KernelReal>(
     scene: &Scene,
     frame: u32,
     phases: &mut Phases,
-) -> Result<(Frame, usize, Option<(usize, usize, u32)>)> {
+) -> Result<(Frame, usize, Option<BvhStats>)> {
     let data = phases.time("flatten+bvh", || scene_data::<R>(scene, frame));
     let renderer = phases.time("upload+pipeline", || gpu::Renderer::new(ctx, &data))?;
     let image = phases.time("render", || renderer.render(data.frame))?;

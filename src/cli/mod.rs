@@ -166,8 +166,13 @@ fn run(cli: Cli) -> Result<()> {
                 .with_context(|| format!("writing {}", output.display()))?;
             if flags.timings {
                 let bvh = match rendered.bvh {
-                    Some((nodes, bytes, depth)) => {
-                        format!("; BVH {nodes} nodes, {:.1} MiB, depth {depth}", bytes as f64 / (1 << 20) as f64)
+                    Some(b) => {
+                        format!(
+                            "; BVH {} nodes, {:.1} MiB, depth {}",
+                            b.nodes,
+                            b.bytes as f64 / (1 << 20) as f64,
+                            b.depth
+                        )
                     }
                     None => "; no BVH".into(),
                 };
