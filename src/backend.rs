@@ -183,3 +183,78 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
         Err(e) => Err(e),
     }
 }
+
+/// A persistent renderer for a sequence of frames of one scene (`vkray animate`): the scene is
+/// flattened (and its BVH built) once; on the GPU it is uploaded and the pipeline made once, and
+/// each frame only changes the push constant.
+pub enum FrameSource {
+    GpuF32(gpu::Renderer<f32>),
+    GpuF64(gpu::Renderer<f64>),
+    CpuF32(SceneData<f32>, rayon::ThreadPool),
+    CpuF64(SceneData<f64>, rayon::ThreadPool),
+}
+
+/// A frame source and where it runs.
+pub struct Source {
+    pub frames: FrameSource,
+    pub device: String,
+    /// Set when the GPU was asked for (auto) but could not be used.
+    pub fallback: Option<String>,
+}
+
+impl Source {
+    pub fn new(scene: &Scene, opts: &RenderOptions) -> Result<Source> {
+        let threads = opts.threads.unwrap_or_else(rayon::current_num_threads);
+        let cpu = |fallback: Option<String>| -> Result<Source> {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+            let (frames, p) = match opts.precision {
+                Precision::F32 => (FrameSource::CpuF32(scene_data(scene, 0), pool), "f32"),
+                Precision::F64 => (FrameSource::CpuF64(scene_data(scene, 0), pool), "f64"),
+            };
+            Ok(Source { frames, device: format!("cpu reference ({p}, {threads} threads)"), fallback })
+        };
+        if opts.backend == BackendChoice::Cpu {
+            return cpu(None);
+        }
+        let ctx = match Context::new(&opts.gpu) {
+            Ok(ctx) => ctx,
+            Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<NoDevice>().is_some() => {
+                return cpu(Some(e.to_string()))
+            }
+            Err(e) => return Err(e),
+        };
+        let made = match opts.precision {
+            Precision::F32 => gpu::Renderer::new(&ctx, &scene_data::<f32>(scene, 0)).map(FrameSource::GpuF32),
+            Precision::F64 => gpu::Renderer::new(&ctx, &scene_data::<f64>(scene, 0)).map(FrameSource::GpuF64),
+        };
+        match made {
+            Ok(frames) => {
+                let p = if opts.precision == Precision::F64 { "f64" } else { "f32" };
+                Ok(Source { frames, device: format!("{} (gpu {p})", ctx.info.name), fallback: None })
+            }
+            Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<gpu::submit::TooLarge>().is_some() => {
+                cpu(Some(e.to_string()))
+            }
+            Err(e) => Err(e),
+        }
+    }
+}
+
+impl FrameSource {
+    /// Renders animation frame `n`; also returns how many pixels the CPU finished (a truncating
+    /// lavapipe's loop cap).
+    pub fn render(&mut self, n: u32) -> Result<(Frame, usize)> {
+        Ok(match self {
+            FrameSource::GpuF32(r) => (r.render(n)?, r.finished_on_cpu()),
+            FrameSource::GpuF64(r) => (r.render(n)?, r.finished_on_cpu()),
+            FrameSource::CpuF32(data, pool) => {
+                data.frame = n;
+                (pool.install(|| reference::render(data)), 0)
+            }
+            FrameSource::CpuF64(data, pool) => {
+                data.frame = n;
+                (pool.install(|| reference::render(data)), 0)
+            }
+        })
+    }
+}

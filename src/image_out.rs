@@ -1,23 +1,66 @@
-//! PNG output. Files are written atomically: into a temporary file beside the
-//! target, then renamed over it, so an error never leaves a partial file or clobbers an old one.
+//! Files written atomically: into a temporary file beside the target, then renamed over it, so an
+//! error (or an interrupted run) never leaves a partial file or clobbers an old one.
 
 use anyhow::{Context, Result};
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// A file being written: a hidden temporary beside `path` until `commit` renames it into place.
+/// Dropped without `commit`, the temporary is removed.
+pub struct AtomicFile {
+    tmp: tempfile::NamedTempFile,
+    path: PathBuf,
+}
+
+impl AtomicFile {
+    /// `suffix` ends the temporary's name (ffmpeg chooses its muxer by the extension).
+    pub fn new(path: &Path, suffix: &str) -> Result<AtomicFile> {
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        let tmp = tempfile::Builder::new()
+            .prefix(".vkray-")
+            .suffix(suffix)
+            .tempfile_in(dir)
+            .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
+        Ok(AtomicFile { tmp, path: path.to_path_buf() })
+    }
+
+    pub fn file(&mut self) -> &mut std::fs::File {
+        self.tmp.as_file_mut()
+    }
+
+    /// The temporary's path (for a program that writes it, such as ffmpeg).
+    pub fn temp_path(&self) -> &Path {
+        self.tmp.path()
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Flushes the data to disk and renames the file into place.
+    pub fn commit(self) -> Result<()> {
+        let path = self.path;
+        self.tmp.as_file().sync_all().with_context(|| format!("cannot write {}", path.display()))?;
+        // tempfile creates 0600 files; an image should get the usual permissions (or keep the old file's).
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = std::fs::metadata(&path).map(|m| m.permissions().mode() & 0o777).unwrap_or(0o644);
+            self.tmp.as_file().set_permissions(std::fs::Permissions::from_mode(mode)).ok();
+        }
+        self.tmp.persist(&path).map_err(|e| e.error).with_context(|| format!("cannot write {}", path.display()))?;
+        Ok(())
+    }
+}
 
 /// Encodes `img` as PNG into `path` atomically.
 pub fn write_png_atomic(img: &image::RgbaImage, path: &Path) -> Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".vkray-")
-        .suffix(".png.tmp")
-        .tempfile_in(dir)
-        .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
+    let mut out = AtomicFile::new(path, ".png.tmp")?;
     {
-        let mut buf = std::io::BufWriter::new(tmp.as_file_mut());
+        let mut buf = std::io::BufWriter::new(out.file());
         let encoder = image::codecs::png::PngEncoder::new(&mut buf);
         image::ImageEncoder::write_image(
             encoder,
@@ -29,14 +72,5 @@ pub fn write_png_atomic(img: &image::RgbaImage, path: &Path) -> Result<()> {
         .with_context(|| format!("cannot encode PNG for {}", path.display()))?;
         buf.flush().with_context(|| format!("cannot write {}", path.display()))?;
     }
-    tmp.as_file().sync_all().ok();
-    // tempfile creates 0600 files; an image should get the usual permissions (or keep the old file's).
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let mode = std::fs::metadata(path).map(|m| m.permissions().mode() & 0o777).unwrap_or(0o644);
-        tmp.as_file().set_permissions(std::fs::Permissions::from_mode(mode)).ok();
-    }
-    tmp.persist(path).map_err(|e| e.error).with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
+    out.commit()
 }

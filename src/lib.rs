@@ -2,6 +2,7 @@
 //! (glsl/, driven through `ash` in `gpu`); `reference` is a scalar Rust twin used to check it. Both
 //! render the flattened scene of `flat` into a `frame::Frame`.
 
+pub mod animate;
 pub mod backend;
 pub mod bvh;
 pub mod cli;
@@ -13,6 +14,7 @@ pub mod hardcases;
 pub mod image_out;
 pub mod layout;
 pub mod probe;
+pub mod progress;
 pub mod real;
 pub mod reference;
 pub mod scene;

@@ -6,6 +6,7 @@ use crate::image_out::write_png_atomic;
 use crate::scene::load_scene;
 use render_flags::RenderFlags;
 
+mod animate;
 mod render_flags;
 use anyhow::{Context as _, Result};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -74,6 +75,8 @@ enum Command {
         #[arg(long)]
         diff: Option<PathBuf>,
     },
+    /// Render a frame range to a video (ffmpeg), GIF, APNG or PNG files; or mux finished frames.
+    Animate(animate::AnimateArgs),
     /// List Vulkan devices and their limits.
     Info,
 }
@@ -81,6 +84,10 @@ enum Command {
 pub fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.downcast_ref::<animate::Interrupted>().is_some() => {
+            eprintln!("vkray: {e:#}");
+            ExitCode::from(130)
+        }
         Err(e) => {
             eprintln!("vkray: error: {e:#}");
             ExitCode::FAILURE
@@ -91,6 +98,7 @@ pub fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Info => info(),
+        Command::Animate(a) => animate::run(a),
         Command::Probe { scene, rays, backend, precision, triangle, t_min, frame, device } => {
             let mut s = load_scene(&scene)?;
             for w in &s.warnings {
