@@ -1,0 +1,339 @@
+//! `vkray animate` (issue 9): videos, GIF, APNG and PNG sequences, shards, resume, interrupts.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn vkray(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vkray")).args(args).current_dir(common::project()).output().expect("run vkray")
+}
+
+fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// ffmpeg and ffprobe, which `.ci/run` installs; a skip (or under CI a failure) without them.
+fn ffmpeg() -> bool {
+    let ok = Command::new("ffprobe").arg("-version").stdout(Stdio::null()).status().is_ok_and(|s| s.success());
+    assert!(ok || !common::in_ci(), "ffmpeg/ffprobe not installed (.ci/run installs them)");
+    if !ok {
+        eprintln!("SKIPPED: no ffprobe");
+    }
+    ok
+}
+
+/// (frames, width, height, duration in seconds) of a video's first stream.
+fn probe(path: &Path) -> (u32, u32, u32, f64) {
+    let o = Command::new("ffprobe")
+        .args(["-v", "error", "-count_frames", "-select_streams", "v:0"])
+        .args(["-show_entries", "stream=nb_read_frames,width,height:format=duration", "-of", "default=nw=1"])
+        .arg(path)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "ffprobe {}: {}", path.display(), text(&o));
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    let field = |k: &str| {
+        out.lines().find_map(|l| l.strip_prefix(&format!("{k}="))).unwrap_or_else(|| panic!("{k} in {out}")).to_string()
+    };
+    (
+        field("nb_read_frames").parse().unwrap(),
+        field("width").parse().unwrap(),
+        field("height").parse().unwrap(),
+        field("duration").parse().unwrap(),
+    )
+}
+
+fn bounce() -> String {
+    common::project().join("scenes/bounce.json").to_string_lossy().into_owned()
+}
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn videos_have_the_frames_size_and_duration_asked_for() {
+    if !ffmpeg() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    // An odd size: yuv420p needs even sides, so the video is padded by one row and column.
+    for (name, fps) in [("a.mp4", 30.0), ("a.webm", 24.0), ("a.mkv", 25.0)] {
+        let out = dir.path().join(name);
+        let fps_arg = fps.to_string();
+        let o = vkray(&[
+            "animate",
+            &bounce(),
+            "-o",
+            s(&out),
+            "--frames",
+            "3..15",
+            "--fps",
+            &fps_arg,
+            "--width",
+            "33",
+            "--height",
+            "25",
+            "--backend",
+            "cpu",
+        ]);
+        assert!(o.status.success(), "{}", text(&o));
+        let (frames, w, h, duration) = probe(&out);
+        assert_eq!((frames, w, h), (12, 34, 26), "{name}");
+        assert!((duration - 12.0 / fps).abs() < 0.05, "{name}: {duration} s");
+    }
+    assert_eq!(files(dir.path()), ["a.mkv", "a.mp4", "a.webm"], "no temporary files left");
+}
+
+#[test]
+fn gif_and_apng_hold_every_frame_with_its_delay() {
+    let dir = tempfile::tempdir().unwrap();
+    let (gif_path, apng_path) = (dir.path().join("a.gif"), dir.path().join("a.apng"));
+    for out in [&gif_path, &apng_path] {
+        let o = vkray(&[
+            "animate",
+            &bounce(),
+            "-o",
+            s(out),
+            "--frames",
+            "0..9",
+            "--fps",
+            "30",
+            "--width",
+            "32",
+            "--height",
+            "24",
+            "--backend",
+            "cpu",
+        ]);
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    let mut decoder = gif::DecodeOptions::new();
+    decoder.set_color_output(gif::ColorOutput::RGBA);
+    let mut gif = decoder.read_info(std::fs::File::open(&gif_path).unwrap()).unwrap();
+    let mut delays = vec![];
+    while let Some(f) = gif.read_next_frame().unwrap() {
+        assert_eq!((f.width, f.height), (32, 24));
+        delays.push(f.delay);
+    }
+    // Centiseconds, accumulated so that 9 frames at 30 fps last 0.30 s.
+    assert_eq!(delays, [3, 4, 3, 3, 4, 3, 3, 4, 3]);
+    let mut apng =
+        png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&apng_path).unwrap())).read_info().unwrap();
+    assert_eq!(apng.info().animation_control.map(|a| a.num_frames), Some(9));
+    let mut buf = vec![0; apng.output_buffer_size().unwrap()];
+    let mut frames = 0;
+    while apng.next_frame(&mut buf).is_ok() {
+        let fc = apng.info().frame_control.expect("every APNG frame has a frame control");
+        assert_eq!((fc.width, fc.height, fc.delay_num, fc.delay_den), (32, 24, 1, 30));
+        frames += 1;
+    }
+    assert_eq!(frames, 9);
+    // Lossless: the APNG's last frame is the frame `render` gives.
+    let single = dir.path().join("f8.png");
+    let o = vkray(&[
+        "render",
+        &bounce(),
+        "-o",
+        s(&single),
+        "--frame",
+        "8",
+        "--width",
+        "32",
+        "--height",
+        "24",
+        "--backend",
+        "cpu",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(image::open(&single).unwrap().to_rgba8().into_raw(), buf);
+}
+
+/// Every PNG of a GPU sequence is the frame `vkray render --frame N` gives, pixel for pixel; the
+/// shards together are the unsharded sequence, file for file.
+#[test]
+fn sequences_equal_single_renders_and_shards_add_up() {
+    let Some(_ctx) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let all = dir.path().join("all");
+    let size = ["--width", "40", "--height", "30", "--backend", "gpu"];
+    let o = vkray(&[&["animate", &bounce(), "-o", &format!("{}/", s(&all)), "--frames", "5..12"][..], &size].concat());
+    assert!(o.status.success(), "{}", text(&o));
+    let names: Vec<String> = (5..12).map(|n| format!("frame_{n:04}.png")).collect();
+    assert_eq!(files(&all), names);
+    for n in [5, 8, 11] {
+        let single = dir.path().join(format!("single{n}.png"));
+        let o = vkray(&[&["render", &bounce(), "-o", s(&single), "--frame", &n.to_string()][..], &size].concat());
+        assert!(o.status.success(), "{}", text(&o));
+        let a = image::open(all.join(format!("frame_{n:04}.png"))).unwrap().to_rgba8();
+        assert!(a == image::open(&single).unwrap().to_rgba8(), "frame {n} differs from render --frame {n}");
+    }
+    let sharded = dir.path().join("sharded");
+    let pattern = format!("{}/f_%03d.png", s(&sharded));
+    for i in 0..3 {
+        let shard = format!("{i}/3");
+        let o = vkray(
+            &[&["animate", &bounce(), "-o", &pattern, "--frames", "5..12", "--shard", &shard][..], &size].concat(),
+        );
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    for n in 5..12 {
+        let a = std::fs::read(all.join(format!("frame_{n:04}.png"))).unwrap();
+        assert_eq!(a, std::fs::read(sharded.join(format!("f_{n:03}.png"))).unwrap(), "frame {n}");
+    }
+    assert_eq!(files(&sharded).len(), 7);
+}
+
+#[test]
+fn without_ffmpeg_a_video_is_refused_before_rendering() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("a.mp4");
+    let empty = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_vkray"))
+        .args(["animate", &bounce(), "-o", s(&out), "--backend", "cpu"])
+        .env("PATH", empty.path())
+        .output()
+        .unwrap();
+    let msg = text(&o);
+    assert!(!o.status.success());
+    assert!(
+        msg.contains("needs the ffmpeg program") && msg.contains("apt-get install ffmpeg") && msg.contains(".gif"),
+        "{msg}"
+    );
+    assert!(!msg.contains("frames ("), "nothing was rendered: {msg}");
+    assert!(files(dir.path()).is_empty(), "no output, no temporary: {:?}", files(dir.path()));
+}
+
+#[test]
+fn muxing_a_folder_names_missing_frames() {
+    if !ffmpeg() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let frames = dir.path().join("frames");
+    let o = vkray(&[
+        "animate",
+        &bounce(),
+        "-o",
+        &format!("{}/", s(&frames)),
+        "--frames",
+        "0..6",
+        "--width",
+        "16",
+        "--height",
+        "12",
+        "--backend",
+        "cpu",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let out = dir.path().join("m.mp4");
+    let o = vkray(&["animate", "--from-frames", s(&frames), "-o", s(&out), "--fps", "10"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(probe(&out).0, 6);
+    std::fs::remove_file(frames.join("frame_0002.png")).unwrap();
+    std::fs::remove_file(frames.join("frame_0003.png")).unwrap();
+    let out2 = dir.path().join("m2.mp4");
+    let o = vkray(&["animate", "--from-frames", s(&frames), "-o", s(&out2)]);
+    assert!(!o.status.success() && text(&o).contains("frames 2..=3 of 0..6 are missing"), "{}", text(&o));
+    assert!(!out2.exists());
+}
+
+fn interrupt_after(mut child: std::process::Child, dir: &Path, frames: usize) -> Output {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while files(dir).iter().filter(|n| n.ends_with(".png")).count() < frames {
+        assert!(std::time::Instant::now() < deadline, "no progress");
+        assert!(child.try_wait().unwrap().is_none(), "finished before the interrupt");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(kill.success());
+    child.wait_with_output().unwrap()
+}
+
+/// Ctrl-C (SIGINT) mid-sequence (200 frames of about 10 ms each: the signal comes after 3) leaves only complete frames and exits 130; `--resume` renders
+/// the rest, and the folder then equals an uninterrupted run, file for file.
+#[test]
+fn an_interrupted_sequence_resumes_to_the_same_frames() {
+    let dir = tempfile::tempdir().unwrap();
+    let (cut, whole) = (dir.path().join("cut"), dir.path().join("whole"));
+    let args = |out: &PathBuf, resume: bool| {
+        let mut a: Vec<String> = ["animate", &bounce(), "-o", &format!("{}/", s(out)), "--frames", "0..200"]
+            .into_iter()
+            .map(String::from)
+            .collect();
+        a.extend(["--width", "96", "--height", "72", "--backend", "cpu", "--threads", "1"].map(String::from));
+        if resume {
+            a.push("--resume".into());
+        }
+        a
+    };
+    std::fs::create_dir_all(&cut).unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_vkray"))
+        .args(args(&cut, false))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let o = interrupt_after(child, &cut, 3);
+    assert_eq!(o.status.code(), Some(130), "{}", text(&o));
+    assert!(text(&o).contains("interrupted"), "{}", text(&o));
+    let done = files(&cut);
+    assert!(done.len() < 200 && done.iter().all(|n| n.starts_with("frame_") && n.ends_with(".png")), "{done:?}");
+    for n in &done {
+        assert!(image::open(cut.join(n)).is_ok(), "{n} is complete");
+    }
+    let o = vkray(&args(&cut, true).iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains(&format!("{} already complete", done.len())), "{}", text(&o));
+    let o = vkray(&args(&whole, false).iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(files(&cut), files(&whole));
+    for n in files(&whole) {
+        assert_eq!(std::fs::read(cut.join(&n)).unwrap(), std::fs::read(whole.join(&n)).unwrap(), "{n}");
+    }
+}
+
+/// An interrupted video is finished with the frames done: a file ffprobe reads in full.
+#[test]
+fn an_interrupted_video_is_finished_not_corrupt() {
+    if !ffmpeg() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("v.mp4");
+    let child = Command::new(env!("CARGO_BIN_EXE_vkray"))
+        .args(["animate", &bounce(), "-o", s(&out), "--frames", "0..400", "--width", "96", "--height", "72"])
+        .args(["--backend", "cpu", "--threads", "1"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // ffmpeg's temporary output appears once the renderer is up; then frames flow.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while !files(dir.path()).iter().any(|n| n.starts_with(".vkray-")) {
+        assert!(std::time::Instant::now() < deadline, "ffmpeg never started");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", text(&o));
+    let msg = text(&o);
+    let done: u32 = msg
+        .split("interrupted: ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{msg}"));
+    assert!(done > 0 && done < 400, "{msg}");
+    assert_eq!(probe(&out).0, done, "the video holds exactly the frames done");
+    assert_eq!(files(dir.path()), ["v.mp4"]);
+}
