@@ -79,8 +79,12 @@ pub struct BvhStats {
 
 /// Scene data for one frame of an image of the scene's size.
 pub fn scene_data<R: crate::real::Real>(scene: &Scene, frame: u32) -> SceneData<R> {
-    let mut data = SceneData::<R>::new(scene, scene.settings.width, scene.settings.height);
+    let (w, h) = (scene.settings.width, scene.settings.height);
+    let mut data = SceneData::<R>::new(scene, w, h);
     data.frame = frame;
+    if scene.camera_motion.is_some() {
+        data.set_camera(&scene.camera_at(frame).basis(w, h));
+    }
     data
 }
 
@@ -186,10 +190,11 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
 
 /// A persistent renderer for a sequence of frames of one scene (`vkray animate`): the scene is
 /// flattened (and its BVH built) once; on the GPU it is uploaded and the pipeline made once, and
-/// each frame only changes the push constant.
+/// each frame only changes the push constant (and, for a moving camera, the GLOBALS buffer).
 pub enum FrameSource {
-    GpuF32(gpu::Renderer<f32>),
-    GpuF64(gpu::Renderer<f64>),
+    /// The renderer, and the scene data when its camera moves (the source of each frame's globals).
+    GpuF32(gpu::Renderer<f32>, Option<SceneData<f32>>),
+    GpuF64(gpu::Renderer<f64>, Option<SceneData<f64>>),
     CpuF32(SceneData<f32>, rayon::ThreadPool),
     CpuF64(SceneData<f64>, rayon::ThreadPool),
 }
@@ -200,18 +205,39 @@ pub struct Source {
     pub device: String,
     /// Set when the GPU was asked for (auto) but could not be used.
     pub fallback: Option<String>,
+    scene: Scene,
+}
+
+fn gpu_source<R: gpu::upload::KernelReal>(
+    ctx: &Arc<Context>,
+    scene: &Scene,
+) -> Result<(gpu::Renderer<R>, Option<SceneData<R>>)> {
+    let data = scene_data::<R>(scene, 0);
+    let renderer = gpu::Renderer::new(ctx, &data)?;
+    Ok((renderer, scene.camera_motion.is_some().then_some(data)))
 }
 
 impl Source {
     pub fn new(scene: &Scene, opts: &RenderOptions) -> Result<Source> {
         let threads = opts.threads.unwrap_or_else(rayon::current_num_threads);
+        // The camera path only: the frames' primitives live in the flattened data.
+        let camera_scene = Scene {
+            path: scene.path.clone(),
+            lights: vec![],
+            objects: vec![],
+            camera: scene.camera,
+            camera_motion: scene.camera_motion.clone(),
+            settings: scene.settings,
+            warnings: vec![],
+        };
         let cpu = |fallback: Option<String>| -> Result<Source> {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
             let (frames, p) = match opts.precision {
                 Precision::F32 => (FrameSource::CpuF32(scene_data(scene, 0), pool), "f32"),
                 Precision::F64 => (FrameSource::CpuF64(scene_data(scene, 0), pool), "f64"),
             };
-            Ok(Source { frames, device: format!("cpu reference ({p}, {threads} threads)"), fallback })
+            let device = format!("cpu reference ({p}, {threads} threads)");
+            Ok(Source { frames, device, fallback, scene: camera_scene.clone() })
         };
         if opts.backend == BackendChoice::Cpu {
             return cpu(None);
@@ -224,13 +250,14 @@ impl Source {
             Err(e) => return Err(e),
         };
         let made = match opts.precision {
-            Precision::F32 => gpu::Renderer::new(&ctx, &scene_data::<f32>(scene, 0)).map(FrameSource::GpuF32),
-            Precision::F64 => gpu::Renderer::new(&ctx, &scene_data::<f64>(scene, 0)).map(FrameSource::GpuF64),
+            Precision::F32 => gpu_source::<f32>(&ctx, scene).map(|(r, d)| FrameSource::GpuF32(r, d)),
+            Precision::F64 => gpu_source::<f64>(&ctx, scene).map(|(r, d)| FrameSource::GpuF64(r, d)),
         };
         match made {
             Ok(frames) => {
                 let p = if opts.precision == Precision::F64 { "f64" } else { "f32" };
-                Ok(Source { frames, device: format!("{} (gpu {p})", ctx.info.name), fallback: None })
+                let device = format!("{} (gpu {p})", ctx.info.name);
+                Ok(Source { frames, device, fallback: None, scene: camera_scene })
             }
             Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<gpu::submit::TooLarge>().is_some() => {
                 cpu(Some(e.to_string()))
@@ -238,21 +265,39 @@ impl Source {
             Err(e) => Err(e),
         }
     }
-}
 
-impl FrameSource {
     /// Renders animation frame `n`; also returns how many pixels the CPU finished (a truncating
     /// lavapipe's loop cap).
     pub fn render(&mut self, n: u32) -> Result<(Frame, usize)> {
-        Ok(match self {
-            FrameSource::GpuF32(r) => (r.render(n)?, r.finished_on_cpu()),
-            FrameSource::GpuF64(r) => (r.render(n)?, r.finished_on_cpu()),
+        let (w, h) = (self.scene.settings.width, self.scene.settings.height);
+        let camera = self.scene.camera_motion.is_some().then(|| self.scene.camera_at(n).basis(w, h));
+        Ok(match &mut self.frames {
+            FrameSource::GpuF32(r, data) => {
+                if let (Some(c), Some(d)) = (&camera, data) {
+                    d.set_camera(c);
+                    r.set_camera(d)?;
+                }
+                (r.render(n)?, r.finished_on_cpu())
+            }
+            FrameSource::GpuF64(r, data) => {
+                if let (Some(c), Some(d)) = (&camera, data) {
+                    d.set_camera(c);
+                    r.set_camera(d)?;
+                }
+                (r.render(n)?, r.finished_on_cpu())
+            }
             FrameSource::CpuF32(data, pool) => {
                 data.frame = n;
+                if let Some(c) = &camera {
+                    data.set_camera(c);
+                }
                 (pool.install(|| reference::render(data)), 0)
             }
             FrameSource::CpuF64(data, pool) => {
                 data.frame = n;
+                if let Some(c) = &camera {
+                    data.set_camera(c);
+                }
                 (pool.install(|| reference::render(data)), 0)
             }
         })

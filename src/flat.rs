@@ -108,10 +108,16 @@ pub struct SceneData<R: Real> {
 impl<R: Real> SceneData<R> {
     /// Flattens `scene` for a width x height image at animation frame 0 (the scene's own settings
     /// give the rest).
+    /// Points the camera at `b` (an animated camera's frame).
+    pub fn set_camera(&mut self, b: &crate::scene::CameraBasis) {
+        let v = |d: glam::DVec3| R::V::from_dvec3(d);
+        (self.eye, self.forward, self.right, self.up) = (v(b.eye), v(b.forward), v(b.right), v(b.up));
+    }
+
     pub fn new(scene: &Scene, width: u32, height: u32) -> Self {
         let v = |d: glam::DVec3| R::V::from_dvec3(d);
         let r = R::from_f64;
-        let cam = scene.camera.basis(width, height);
+        let cam = scene.camera_at(0).basis(width, height);
         let s = &scene.settings;
         let mut data = SceneData {
             width,

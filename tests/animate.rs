@@ -5,8 +5,15 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
+/// vkray with the validation layer on (any validation error fails the run).
 fn vkray(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vkray")).args(args).current_dir(common::project()).output().expect("run vkray")
+    vkray_env(args, &[])
+}
+
+fn vkray_env(args: &[&str], envs: &[(&str, &str)]) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_vkray"));
+    c.args(args).current_dir(common::project()).env("VKRAY_VALIDATION", "1");
+    c.envs(envs.iter().copied()).output().expect("run vkray")
 }
 
 fn text(o: &Output) -> String {
@@ -336,4 +343,49 @@ fn an_interrupted_video_is_finished_not_corrupt() {
     assert!(done > 0 && done < 400, "{msg}");
     assert_eq!(probe(&out).0, done, "the video holds exactly the frames done");
     assert_eq!(files(dir.path()), ["v.mp4"]);
+}
+
+/// A moving camera (an orbit, and keys with a changing field of view) renders each frame as
+/// `render --frame N` does, on the GPU (its camera comes in a rewritten GLOBALS buffer) and on
+/// the CPU; and the GPU frame is not the previous one (the camera did move).
+#[test]
+fn a_moving_camera_renders_what_render_frame_gives() {
+    let gpu = common::gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let keys = dir.path().join("keys.json");
+    std::fs::write(
+        &keys,
+        r#"{"lights": [{"pos": [5, 10, -10], "color": [1, 1, 1], "intensity": 50, "attenuate": 1}],
+            "objects": [{"type": "plane", "normal": [0, 1, 0], "dist": -1, "material": {"special": "CHECKERBOARD"}},
+                        {"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"color": [0.9, 0.3, 0.2]}}],
+            "vkray": {"camera": {"position": [0, 2, -8], "lookAt": [0, 0, 0], "fovY": 50},
+                      "animation": {"frames": 12, "camera": {"keys": [{"frame": 0}, {"frame": 6, "position": [6, 3, -4]},
+                                                                      {"frame": 11, "position": [0, 5, 6], "fovY": 30}]}}}}"#,
+    )
+    .unwrap();
+    let turntable = common::project().join("scenes/turntable.json");
+    let backends: Vec<&str> = if gpu.is_some() { vec!["cpu", "gpu"] } else { vec!["cpu"] };
+    for scene in [keys.as_path(), turntable.as_path()] {
+        for backend in &backends {
+            let out = dir.path().join(format!("{backend}-{}", scene.file_stem().unwrap().to_string_lossy()));
+            let size = ["--width", "40", "--height", "30", "--backend", backend];
+            let o = vkray(
+                &[&["animate", s(scene), "-o", &format!("{}/", s(&out)), "--frames", "3..9"][..], &size].concat(),
+            );
+            assert!(o.status.success(), "{}", text(&o));
+            let frame = |n: u32| image::open(out.join(format!("frame_{n:04}.png"))).unwrap().to_rgba8();
+            for n in [4, 8] {
+                let single = dir.path().join("single.png");
+                let o =
+                    vkray(&[&["render", s(scene), "-o", s(&single), "--frame", &n.to_string()][..], &size].concat());
+                assert!(o.status.success(), "{}", text(&o));
+                assert!(
+                    frame(n) == image::open(&single).unwrap().to_rgba8(),
+                    "{}: frame {n} on {backend}",
+                    scene.display()
+                );
+                assert!(frame(n) != frame(n - 1), "{}: the camera moved between {} and {n}", scene.display(), n - 1);
+            }
+        }
+    }
 }

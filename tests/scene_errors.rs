@@ -135,3 +135,32 @@ fn polygon_faces_are_fans() {
     // scale 6, offset (-9, -2, 8): the first vertex (1, -1, 0) lands at (-3, -8, 8).
     assert_eq!(triangles[0][0], glam::DVec3::new(-3.0, -8.0, 8.0));
 }
+
+/// `vkray.animation.camera` (issue 9, item 5): malformed orbits and keys, and a key path that
+/// runs through its lookAt, are errors naming the path (and the frame).
+#[test]
+fn camera_motion_errors_name_the_path() {
+    let with = |camera: &str| {
+        format!(
+            r#"{{"lights": [], "objects": [], "vkray": {{"camera": {{"position": [0, 0, -10], "lookAt": [0, 0, 0]}},
+                "animation": {{"frames": 20, "camera": {camera}}}}}}}"#
+        )
+    };
+    let e = err(&with(r#"{"orbit": {"turns": 1, "degreesPerFrame": 3}}"#));
+    assert!(e.contains("vkray.animation.camera.orbit: give turns or degreesPerFrame, not both"), "{e}");
+    let e = err(&with(r#"{"keys": [{"frame": 5}, {"frame": 5}]}"#));
+    assert!(e.contains("vkray.animation.camera.keys[1]: frame 5 must come after the previous key's 5"), "{e}");
+    let e = err(&with(r#"{"keys": []}"#));
+    assert!(e.contains("keys: needs at least one key"), "{e}");
+    let e = err(&with(r#"{"keys": [{"frame": 0}, {"frame": 10, "position": [0, 0, 10]}]}"#));
+    assert!(e.contains("vkray.animation.camera: frame") && e.contains("coincide"), "through the lookAt: {e}");
+    let e = err(&with(r#"{"keys": [{"frame": 0, "fovY": 190}]}"#));
+    assert!(e.contains("keys[0].fovY: must be in (0, 180) degrees, got 190"), "{e}");
+    let e = err(&with(r#"{"spin": 1}"#));
+    assert!(e.contains("expected orbit or keys"), "{e}");
+    let ok = parse_scene(
+        &with(r#"{"keys": [{"frame": 0}, {"frame": 10, "position": [10, 0, 0], "fovY": 30}]}"#),
+        Path::new("ok.json"),
+    );
+    assert!(ok.is_ok(), "{:?}", ok.err());
+}

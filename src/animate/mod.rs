@@ -163,7 +163,7 @@ pub fn animate(job: &Job, stop: &AtomicBool) -> Result<Report> {
                 break;
             }
             let t = Instant::now();
-            let (frame, finished) = source.frames.render(n).with_context(|| format!("rendering frame {n}"))?;
+            let (frame, finished) = source.render(n).with_context(|| format!("rendering frame {n}"))?;
             busy += t.elapsed();
             cut += finished;
             if tx.send((n, frame.to_rgba8())).is_err() {

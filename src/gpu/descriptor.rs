@@ -64,6 +64,28 @@ impl DescriptorSet {
         Ok(this)
     }
 
+    /// Overwrites the whole buffer at binding `n` (no submission may be using it: every
+    /// submission here has finished when `submit` returns).
+    pub fn rewrite(&mut self, n: u32, bytes: &[u8]) -> Result<()> {
+        let ctx = self.ctx.clone();
+        let buf = &mut self.buffers.iter_mut().find(|(b, _)| *b == n).expect("a binding of this set").1;
+        if bytes.len() as u64 > buf.size() {
+            bail!("binding {n} holds {} bytes, not {}", buf.size(), bytes.len());
+        }
+        if buf.is_mapped() {
+            buf.write(bytes);
+            return Ok(());
+        }
+        let mut staging = Buffer::new(&ctx, bytes.len() as u64, vk::BufferUsageFlags::TRANSFER_SRC, true)?;
+        staging.write(bytes);
+        let buf = &*buf;
+        super::submit::submit(&ctx, |rec| {
+            rec.barrier(super::submit::Stage::Shader, super::submit::Stage::Transfer);
+            rec.copy(&staging, buf, bytes.len() as u64);
+            rec.barrier(super::submit::Stage::Transfer, super::submit::Stage::Shader);
+        })
+    }
+
     /// The buffer at binding `n`.
     pub fn buffer(&self, n: u32) -> &Buffer {
         &self.buffers.iter().find(|(b, _)| *b == n).expect("a binding of this set").1

@@ -129,6 +129,17 @@ impl<R: KernelReal> Renderer<R> {
         Ok(frame)
     }
 
+    /// Moves the camera to `data`'s (the rest of `data` must be the scene this renderer holds):
+    /// the GLOBALS buffer is rewritten, nothing else.
+    pub fn set_camera(&mut self, data: &SceneData<R>) -> Result<()> {
+        self.scene.rewrite(crate::layout::binding::GLOBALS, &R::globals(data))?;
+        if let Some(kept) = &self.data {
+            let mut kept = kept.lock().unwrap_or_else(|e| e.into_inner());
+            (kept.eye, kept.forward, kept.right, kept.up) = (data.eye, data.forward, data.right, data.up);
+        }
+        Ok(())
+    }
+
     /// How many pixels of the last frame the loop cap stopped and the reference finished.
     pub fn finished_on_cpu(&self) -> usize {
         self.finished_on_cpu.get()

@@ -15,6 +15,8 @@ pub trait KernelReal: Real {
     const SCENE_BINDINGS: &'static [(u32, BindingKind)];
     /// The scene set's buffers, Perlin's permutation table included: (binding number, bytes).
     fn scene_buffers(s: &SceneData<Self>) -> Vec<(u32, Vec<u8>)>;
+    /// The GLOBALS buffer alone (camera, counts, tolerances): rewritten when the camera moves.
+    fn globals(s: &SceneData<Self>) -> Vec<u8>;
 }
 
 macro_rules! kernel_real {
@@ -24,9 +26,8 @@ macro_rules! kernel_real {
             const RENDER_KERNEL: &'static str = $spv;
             const SCENE_BINDINGS: &'static [(u32, BindingKind)] = $bindings;
 
-            // The f64 structs carry padding that the f32 ones do not: one body serves both.
             #[allow(clippy::needless_update)]
-            fn scene_buffers(s: &SceneData<$r>) -> Vec<(u32, Vec<u8>)> {
+            fn globals(s: &SceneData<$r>) -> Vec<u8> {
                 use $layout as l;
                 let globals = l::GpuGlobals {
                     eye: arr(s.eye),
@@ -53,6 +54,13 @@ macro_rules! kernel_real {
                     shadow_radius: s.shadow_radius,
                     ..Default::default()
                 };
+                bytemuck::bytes_of(&globals).to_vec()
+            }
+
+            // The f64 structs carry padding that the f32 ones do not: one body serves both.
+            #[allow(clippy::needless_update)]
+            fn scene_buffers(s: &SceneData<$r>) -> Vec<(u32, Vec<u8>)> {
+                use $layout as l;
                 let materials: Vec<l::GpuMaterial> = s
                     .materials
                     .iter()
@@ -153,7 +161,7 @@ macro_rules! kernel_real {
                         .collect()
                 };
                 vec![
-                    (binding::GLOBALS, bytemuck::bytes_of(&globals).to_vec()),
+                    (binding::GLOBALS, Self::globals(s)),
                     (binding::MATERIALS, bytemuck::cast_slice(&materials).to_vec()),
                     (binding::LIGHTS, bytemuck::cast_slice(&lights).to_vec()),
                     (binding::PLANES, bytemuck::cast_slice(&planes).to_vec()),

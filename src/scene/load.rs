@@ -2,6 +2,7 @@
 //! `vkray` block (§3) into a `Scene`. Syntax errors carry line and column; wrong types and
 //! impossible values carry the JSON path; unknown keys warn with the nearest known key.
 
+use super::camera_motion::{CameraKey, CameraMotion};
 use super::error::SceneError;
 use super::json::{Node, Reader};
 use super::model::*;
@@ -61,9 +62,9 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let top = r.object(&root, TOP_KEYS)?;
 
     let settings_node = r.field(&root, top, "vkray");
-    let (settings, look_at) = match &settings_node {
+    let (settings, look_at, camera_motion) = match &settings_node {
         Some(n) => read_settings(&mut r, n)?,
-        None => (Settings::default(), None),
+        None => (Settings::default(), None, None),
     };
     let camera = match look_at {
         Some(c) => c,
@@ -86,7 +87,17 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     for n in r.array(&objects_node)? {
         objects.push(read_object(&mut r, &n, path)?);
     }
-    Ok(Scene { path: path.to_path_buf(), lights, objects, camera, settings, warnings: r.warnings })
+    if let (Some(motion), Some(a)) = (&camera_motion, settings.animation) {
+        // Every frame's camera must form an image (a key path can pass through its lookAt).
+        let scene_camera = camera;
+        for f in 0..a.frames {
+            if let Some(why) = super::camera_motion::camera_problem(&motion.at(&scene_camera, f)) {
+                let node = settings_node.as_ref().expect("an animation comes from the vkray block");
+                return Err(r.error(&format!("{}.animation.camera", node.path), format!("frame {f}: {why}")));
+            }
+        }
+    }
+    Ok(Scene { path: path.to_path_buf(), lights, objects, camera, camera_motion, settings, warnings: r.warnings })
 }
 
 /// serde_json appends " at line L column C"; the error already carries both.
@@ -290,7 +301,9 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
     Ok(Object { shape, material, bounce })
 }
 
-fn read_settings(r: &mut Reader, n: &Node) -> Result<(Settings, Option<CameraSpec>), SceneError> {
+type SettingsRead = (Settings, Option<CameraSpec>, Option<CameraMotion>);
+
+fn read_settings(r: &mut Reader, n: &Node) -> Result<SettingsRead, SceneError> {
     let m = r.object(n, VKRAY_KEYS)?;
     let mut s = Settings::default();
     if let Some(v) = r.field(n, m, "width") {
@@ -358,8 +371,9 @@ fn read_settings(r: &mut Reader, n: &Node) -> Result<(Settings, Option<CameraSpe
         }
         s.soft_shadows = Some(soft);
     }
+    let mut motion = None;
     if let Some(v) = r.field(n, m, "animation") {
-        let am = r.object(&v, &["k1", "k2", "frames", "fps"])?;
+        let am = r.object(&v, &["k1", "k2", "frames", "fps", "camera"])?;
         let mut a = Animation { k1: 10.0, k2: 30.0, frames: 60, fps: 30.0 };
         if let Some(x) = r.field(&v, am, "k1") {
             a.k1 = r.number(&x)?;
@@ -373,13 +387,79 @@ fn read_settings(r: &mut Reader, n: &Node) -> Result<(Settings, Option<CameraSpe
         if let Some(x) = r.field(&v, am, "fps") {
             a.fps = r.positive(&x)?;
         }
+        if let Some(c) = r.field(&v, am, "camera") {
+            motion = Some(read_camera_motion(r, &c, a.frames)?);
+        }
         s.animation = Some(a);
     }
     let camera = match r.field(n, m, "camera") {
         Some(c) => Some(read_look_at(r, &c)?),
         None => None,
     };
-    Ok((s, camera))
+    Ok((s, camera, motion))
+}
+
+/// `{"orbit": {"turns": T | "degreesPerFrame": D, "axis": [x, y, z]}}` (T turns over the
+/// animation's frames; axis default the camera's up) or `{"keys": [{"frame", "position",
+/// "lookAt", "fovY"}, ...]}` with frames increasing.
+fn read_camera_motion(r: &mut Reader, n: &Node, frames: u32) -> Result<CameraMotion, SceneError> {
+    let m = r.object(n, &["orbit", "keys"])?;
+    match (r.field(n, m, "orbit"), r.field(n, m, "keys")) {
+        (Some(o), None) => {
+            let om = r.object(&o, &["turns", "degreesPerFrame", "axis"])?;
+            let degrees_per_frame = match (r.field(&o, om, "turns"), r.field(&o, om, "degreesPerFrame")) {
+                (Some(t), None) => 360.0 * r.number(&t)? / frames as f64,
+                (None, Some(d)) => r.number(&d)?,
+                (None, None) => 360.0 / frames as f64,
+                (Some(_), Some(_)) => return Err(r.error(&o.path, "give turns or degreesPerFrame, not both")),
+            };
+            let axis = match r.field(&o, om, "axis") {
+                Some(a) => Some(r.nonzero_vec3(&a)?),
+                None => None,
+            };
+            Ok(CameraMotion::Orbit { degrees_per_frame, axis })
+        }
+        (None, Some(k)) => {
+            let mut keys: Vec<CameraKey> = vec![];
+            for key in r.array(&k)? {
+                let km = r.object(&key, &["frame", "position", "lookAt", "fovY"])?;
+                let frame = r.non_negative(&r.required(&key, km, "frame")?)?;
+                if let Some(prev) = keys.last() {
+                    if frame <= prev.frame {
+                        return Err(r.error(
+                            &key.path,
+                            format!("frame {frame} must come after the previous key's {}", prev.frame),
+                        ));
+                    }
+                }
+                let position = match r.field(&key, km, "position") {
+                    Some(p) => Some(r.vec3(&p)?),
+                    None => None,
+                };
+                let look_at = match r.field(&key, km, "lookAt") {
+                    Some(p) => Some(r.vec3(&p)?),
+                    None => None,
+                };
+                let fov_y_deg = match r.field(&key, km, "fovY") {
+                    Some(f) => {
+                        let v = r.number(&f)?;
+                        if !(v > 0.0 && v < 180.0) {
+                            return Err(r.error(&f.path, format!("must be in (0, 180) degrees, got {v}")));
+                        }
+                        Some(v)
+                    }
+                    None => None,
+                };
+                keys.push(CameraKey { frame, position, look_at, fov_y_deg });
+            }
+            if keys.is_empty() {
+                return Err(r.error(&k.path, "needs at least one key"));
+            }
+            Ok(CameraMotion::Keys(keys))
+        }
+        (Some(_), Some(_)) => Err(r.error(&n.path, "give orbit or keys, not both")),
+        (None, None) => Err(r.error(&n.path, "expected orbit or keys")),
+    }
 }
 
 fn read_look_at(r: &mut Reader, n: &Node) -> Result<CameraSpec, SceneError> {

@@ -1,6 +1,7 @@
 //! Scene description: the model, its loader and the camera.
 
 pub mod camera;
+pub mod camera_motion;
 pub mod error;
 mod json;
 pub mod load;
@@ -9,6 +10,7 @@ mod obj;
 mod suggest;
 
 pub use camera::CameraBasis;
+pub use camera_motion::CameraMotion;
 pub use error::SceneError;
 pub use load::{load_scene, parse_scene};
 pub use model::*;

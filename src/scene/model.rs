@@ -10,9 +10,21 @@ pub struct Scene {
     pub lights: Vec<Light>,
     pub objects: Vec<Object>,
     pub camera: CameraSpec,
+    /// `vkray.animation.camera`: the camera moves from frame to frame.
+    pub camera_motion: Option<super::CameraMotion>,
     pub settings: Settings,
     /// Unknown keys and other non-fatal findings, already phrased for the user.
     pub warnings: Vec<String>,
+}
+
+impl Scene {
+    /// The camera of animation frame `frame` (the scene's camera unless it moves).
+    pub fn camera_at(&self, frame: u32) -> CameraSpec {
+        match &self.camera_motion {
+            Some(m) => m.at(&self.camera, frame),
+            None => self.camera,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
