@@ -93,7 +93,8 @@ impl CameraMotion {
 pub fn camera_problem(c: &CameraSpec) -> Option<&'static str> {
     let CameraSpec::LookAt { position, look_at, up, fov_y_deg } = *c else { return None };
     let forward = look_at - position;
-    if !(forward.length_squared() > 0.0) {
+    let length2 = forward.length_squared();
+    if length2 == 0.0 || length2.is_nan() {
         Some("position and lookAt coincide")
     } else if up.cross(forward).length_squared() <= 1e-24 * up.length_squared() * forward.length_squared() {
         Some("up is parallel to the viewing direction")
