@@ -39,9 +39,6 @@ pub struct AnimateArgs {
     /// ffmpeg's video codec (default libx264; libvpx-vp9 for .webm).
     #[arg(long)]
     codec: Option<String>,
-    /// No progress bar.
-    #[arg(short, long)]
-    quiet: bool,
     #[command(flatten)]
     flags: RenderFlags,
 }
@@ -73,7 +70,7 @@ pub fn run(a: AnimateArgs) -> Result<()> {
     let video = VideoOptions { codec: a.codec.clone(), crf: a.crf };
     install_stop_handler();
     let report = if let Some(from) = &a.from_frames {
-        animate::mux(from, &a.output, a.frames.clone(), fps_flag.unwrap_or(30.0), &video, a.quiet, &STOP)?
+        animate::mux(from, &a.output, a.frames.clone(), fps_flag.unwrap_or(30.0), &video, a.flags.quiet, &STOP)?
     } else {
         let path = a.scene.as_ref().expect("clap requires a scene without --from-frames");
         let mut scene = load_scene(path)?;
@@ -97,7 +94,7 @@ pub fn run(a: AnimateArgs) -> Result<()> {
             resume: a.resume,
             render: a.flags.options(0),
             video,
-            quiet: a.quiet,
+            quiet: a.flags.quiet,
         };
         let r = animate::animate(&job, &STOP)?;
         if r.finished_on_cpu > 0 {

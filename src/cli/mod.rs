@@ -157,7 +157,11 @@ fn run(cli: Cli) -> Result<()> {
             flags.apply(&mut s)?;
             let opts = flags.options(frame);
             let start = Instant::now();
-            let rendered = backend::render(&s, &opts)?;
+            let spinner = crate::progress::spinner(flags.quiet);
+            spinner.set_message(format!("rendering {} at {}x{}", scene.display(), s.settings.width, s.settings.height));
+            let rendered = backend::render(&s, &opts);
+            spinner.finish_and_clear();
+            let rendered = rendered?;
             let elapsed = start.elapsed();
             if let Some(why) = &rendered.fallback {
                 eprintln!("vkray: {why}");

@@ -63,6 +63,9 @@ pub struct RenderFlags {
     /// write) and the BVH's size to stderr.
     #[arg(long)]
     pub timings: bool,
+    /// No progress display (it is drawn only when stderr is a terminal anyway).
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 impl RenderFlags {
