@@ -60,7 +60,8 @@ where
     let (m0, m1) = (tangent(i) * h, tangent(i + 1) * h);
     let s = (t - t0) / h;
     let (s2, s3) = (s * s, s * s * s);
-    p0 * (2.0 * s3 - 3.0 * s2 + 1.0) + m0 * (s3 - 2.0 * s2 + s) + p1 * (-2.0 * s3 + 3.0 * s2) + m1 * (s3 - s2)
+    // p0 + (p1 − p0)·h01: a track that does not change stays exactly constant.
+    p0 + (p1 - p0) * (3.0 * s2 - 2.0 * s3) + m0 * (s3 - 2.0 * s2 + s) + m1 * (s3 - s2)
 }
 
 impl CameraMotion {
