@@ -4,6 +4,7 @@
 
 pub mod animate;
 pub mod backend;
+pub mod bench;
 pub mod bvh;
 pub mod cli;
 pub mod compare;

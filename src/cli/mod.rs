@@ -77,6 +77,27 @@ enum Command {
     },
     /// Render a frame range to a video (ffmpeg), GIF, APNG or PNG files; or mux finished frames.
     Animate(animate::AnimateArgs),
+    /// Speed against error: time per frame per backend, and every setting's time and error
+    /// against a converged CPU f64 reference; writes bench.md, bench.csv and bench.png.
+    Bench {
+        /// Scenes (default: scenes/default.json and scenes/bunny.json).
+        scenes: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "bench")]
+        out: PathBuf,
+        /// One repeat and fewer settings, for a quick look.
+        #[arg(long)]
+        quick: bool,
+        #[arg(long, default_value_t = 640)]
+        width: u32,
+        #[arg(long, default_value_t = 480)]
+        height: u32,
+        /// Vulkan device: an index from `vkray info` or part of its name.
+        #[arg(long)]
+        device: Option<String>,
+        #[arg(short, long)]
+        quiet: bool,
+    },
     /// List Vulkan devices and their limits.
     Info,
 }
@@ -99,6 +120,27 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Info => info(),
         Command::Animate(a) => animate::run(a),
+        Command::Bench { scenes, out, quick, width, height, device, quiet } => {
+            let max = crate::scene::load::MAX_SIDE as u32;
+            anyhow::ensure!(
+                (1..=max).contains(&width) && (1..=max).contains(&height),
+                "--width and --height must be in 1..={max}"
+            );
+            let scenes = if scenes.is_empty() {
+                vec![PathBuf::from("scenes/default.json"), PathBuf::from("scenes/bunny.json")]
+            } else {
+                scenes
+            };
+            let opts = crate::bench::BenchOptions { scenes, out: out.clone(), quick, width, height, device, quiet };
+            let b = crate::bench::run(&opts)?;
+            println!(
+                "{} scenes on {} at {width}x{height} -> {}/bench.md, bench.csv, bench.png",
+                b.scenes.len(),
+                b.device,
+                out.display()
+            );
+            Ok(())
+        }
         Command::Probe { scene, rays, backend, precision, triangle, t_min, frame, device } => {
             let mut s = load_scene(&scene)?;
             for w in &s.warnings {

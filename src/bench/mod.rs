@@ -1,0 +1,290 @@
+//! `vkray bench`: per scene, time per frame on each backend (whole process and steady state,
+//! ratios from the same run) and, for every setting that trades speed for accuracy, the time
+//! and the error against a converged CPU f64 reference. Writes bench.md, bench.csv and
+//! bench.png (time against RMSE) into the output folder.
+
+mod plot;
+mod report;
+
+use crate::backend::{BackendChoice, Precision, RenderOptions, Source};
+use crate::compare::{compare_frames, Stats};
+use crate::frame::Frame;
+use crate::gpu::{Context, ContextOptions};
+use crate::scene::{load_scene, Accel, Scene, ShadowPattern, SoftShadows, TriangleTest};
+use anyhow::{Context as _, Result};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+pub struct BenchOptions {
+    pub scenes: Vec<PathBuf>,
+    pub out: PathBuf,
+    pub quick: bool,
+    pub width: u32,
+    pub height: u32,
+    pub device: Option<String>,
+    pub quiet: bool,
+}
+
+/// One backend's frame times for a scene.
+pub struct BackendTime {
+    pub backend: String,
+    /// Whole process, start to PNG (`vkray render`), median of runs.
+    pub process_s: f64,
+    /// One frame in a running renderer (after a warm-up frame), median.
+    pub frame_s: f64,
+}
+
+/// A setting's speed and error.
+pub struct Trade {
+    pub scene: String,
+    pub group: &'static str,
+    pub setting: String,
+    pub frame_s: f64,
+    pub error: Stats,
+    /// Settings of the same scene and group at least as fast and as accurate, better in one.
+    pub dominated_by: Vec<String>,
+}
+
+pub struct SceneBench {
+    pub scene: String,
+    pub times: Vec<BackendTime>,
+    pub trades: Vec<Trade>,
+}
+
+pub struct Bench {
+    pub device: String,
+    pub driver: String,
+    pub threads: usize,
+    pub width: u32,
+    pub height: u32,
+    pub commit: String,
+    pub repeats: usize,
+    pub trades_on: String,
+    pub scenes: Vec<SceneBench>,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// A warm-up frame, then the median of `repeats` frames, in one renderer; and the last frame.
+fn steady(scene: &Scene, opts: &RenderOptions, repeats: usize) -> Result<(f64, Frame)> {
+    let mut source = Source::new(scene, opts)?;
+    let mut frame = source.render(0)?.0;
+    let mut times = vec![];
+    for _ in 0..repeats {
+        let t = Instant::now();
+        frame = source.render(0)?.0;
+        times.push(t.elapsed().as_secs_f64());
+    }
+    Ok((median(times), frame))
+}
+
+/// `vkray render` of the scene as a child process, start to PNG, median of `repeats`.
+fn whole_process(path: &Path, w: u32, h: u32, backend: &str, threads: Option<usize>, repeats: usize) -> Result<f64> {
+    let exe = std::env::current_exe()?;
+    let dir = tempfile::tempdir()?;
+    let out = dir.path().join("bench.png");
+    let mut times = vec![];
+    for _ in 0..repeats {
+        let mut cmd = std::process::Command::new(&exe);
+        cmd.args(["render", "--quiet", "--backend", backend, "--width", &w.to_string(), "--height", &h.to_string()]);
+        if let Some(n) = threads {
+            cmd.args(["--threads", &n.to_string()]);
+        }
+        cmd.arg(path).arg("-o").arg(&out).stdout(std::process::Stdio::null());
+        let t = Instant::now();
+        let o = cmd.output()?;
+        times.push(t.elapsed().as_secs_f64());
+        anyhow::ensure!(o.status.success(), "vkray render {}: {}", path.display(), String::from_utf8_lossy(&o.stderr));
+    }
+    Ok(median(times))
+}
+
+/// A setting to measure: (group, label, change to the scene, precision, its reference: None for
+/// hard shadows, else the soft-shadow pattern whose converged image it approaches).
+type Variant = (&'static str, String, Box<dyn Fn(&mut Scene)>, Precision, Option<ShadowPattern>);
+
+fn variants(scene: &Scene, quick: bool) -> Vec<Variant> {
+    let mut v: Vec<Variant> = vec![];
+    let hard = |s: &mut Scene| s.settings.soft_shadows = None;
+    v.push(("exactness", "f32 kernel".into(), Box::new(hard), Precision::F32, None));
+    v.push(("exactness", "f64 kernel".into(), Box::new(hard), Precision::F64, None));
+    let data = crate::backend::scene_data::<f32>(scene, 0);
+    if !data.triangles.is_empty() {
+        for (name, t) in [("geometric", TriangleTest::Geometric), ("watertight", TriangleTest::Watertight)] {
+            let f = move |s: &mut Scene| {
+                s.settings.soft_shadows = None;
+                s.settings.triangle = t;
+            };
+            v.push(("exactness", format!("triangle {name}"), Box::new(f), Precision::F32, None));
+        }
+    }
+    // The linear loop costs primitives × rays: measured only where it ends in reasonable time.
+    let bounded =
+        data.spheres.len() + data.triangles.len() + data.cuboids.len() + data.cylinders.len() + data.cones.len();
+    if bounded <= 2000 {
+        let f = |s: &mut Scene| {
+            s.settings.soft_shadows = None;
+            s.settings.accel = Accel::None;
+        };
+        v.push(("exactness", "no BVH".into(), Box::new(f), Precision::F32, None));
+    }
+    if !scene.lights.is_empty() {
+        let radius = scene.settings.soft_shadows.map_or(1.0, |s| s.radius);
+        let ks: &[u32] = if quick { &[2, 4] } else { &[1, 2, 4, 8] };
+        for pattern in [ShadowPattern::Grid, ShadowPattern::Jittered] {
+            for &k in ks {
+                let f =
+                    move |s: &mut Scene| s.settings.soft_shadows = Some(SoftShadows { samples: k, radius, pattern });
+                v.push(("soft shadows", format!("{pattern:?} k={k}"), Box::new(f), Precision::F32, Some(pattern)));
+            }
+        }
+    }
+    v
+}
+
+/// K of the converged soft-shadow reference (K × K rays per light, f64): twice the largest k measured; 32 would cost minutes per scene on two cores.
+const CONVERGED_K: u32 = 16;
+
+pub fn run(o: &BenchOptions) -> Result<Bench> {
+    let repeats = if o.quick { 1 } else { 5 };
+    let threads = rayon::current_num_threads();
+    let ctx = Context::new(&ContextOptions { device: o.device.clone(), ..Default::default() }).ok();
+    let (device, driver) = match &ctx {
+        Some(c) => (c.info.name.clone(), c.info.driver.clone()),
+        None => ("none (no Vulkan device)".into(), "-".into()),
+    };
+    let has_gpu = ctx.is_some();
+    drop(ctx);
+    let gpu = |precision| RenderOptions {
+        backend: BackendChoice::Gpu,
+        precision,
+        frame: 0,
+        threads: None,
+        gpu: ContextOptions { device: o.device.clone(), ..Default::default() },
+    };
+    let cpu = |n: Option<usize>, precision| RenderOptions {
+        backend: BackendChoice::Cpu,
+        precision,
+        frame: 0,
+        threads: n,
+        gpu: ContextOptions::default(),
+    };
+    let mut scenes = vec![];
+    let bar = crate::progress::bar(o.scenes.len() as u64, "scenes", o.quiet);
+    for path in &o.scenes {
+        let mut scene = load_scene(path)?;
+        scene.settings.width = o.width;
+        scene.settings.height = o.height;
+        let name = path.display().to_string();
+        bar.set_message(name.clone());
+        let mut backends: Vec<(String, &str, Option<usize>, RenderOptions)> = vec![];
+        if has_gpu {
+            backends.push(("GPU".into(), "gpu", None, gpu(Precision::F32)));
+        }
+        backends.push(("CPU, 1 thread".into(), "cpu", Some(1), cpu(Some(1), Precision::F32)));
+        backends.push((format!("CPU, {threads} threads"), "cpu", None, cpu(None, Precision::F32)));
+        let mut times = vec![];
+        for (label, flag, n, opts) in &backends {
+            let process_s = whole_process(path, o.width, o.height, flag, *n, repeats.min(3))
+                .with_context(|| format!("timing {name} on {label}"))?;
+            let (frame_s, _) = steady(&scene, opts, repeats)?;
+            times.push(BackendTime { backend: label.clone(), process_s, frame_s });
+        }
+        // Trades run on the GPU where there is one, else on the CPU with all threads.
+        let primary = |p| if has_gpu { gpu(p) } else { cpu(None, p) };
+        let mut references: Vec<(Option<ShadowPattern>, Frame)> = vec![];
+        let mut trades = vec![];
+        for (group, setting, change, precision, key) in variants(&scene, o.quick) {
+            let mut s = scene.clone();
+            change(&mut s);
+            if !references.iter().any(|(k, _)| *k == key) {
+                let mut r = scene.clone();
+                r.settings.soft_shadows = key.map(|pattern| SoftShadows {
+                    samples: CONVERGED_K,
+                    radius: scene.settings.soft_shadows.map_or(1.0, |s| s.radius),
+                    pattern,
+                });
+                let reference = Source::new(&r, &cpu(None, Precision::F64))?.render(0)?.0;
+                references.push((key, reference));
+            }
+            let reference = &references.iter().find(|(k, _)| *k == key).expect("made above").1;
+            let (frame_s, frame) = steady(&s, &primary(precision), repeats)?;
+            let error = compare_frames(&frame, reference);
+            trades.push(Trade { scene: name.clone(), group, setting, frame_s, error, dominated_by: vec![] });
+        }
+        mark_dominated(&mut trades);
+        scenes.push(SceneBench { scene: name, times, trades });
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let commit = std::process::Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_else(|| format!("v{}", env!("CARGO_PKG_VERSION")));
+    let trades_on =
+        if has_gpu { format!("{device} (f32 unless noted)") } else { format!("the CPU backend, {threads} threads") };
+    let bench = Bench { device, driver, threads, width: o.width, height: o.height, commit, repeats, trades_on, scenes };
+    std::fs::create_dir_all(&o.out).with_context(|| format!("cannot create {}", o.out.display()))?;
+    let write = |name: &str, bytes: &[u8]| -> Result<()> {
+        let path = o.out.join(name);
+        let mut f = crate::image_out::AtomicFile::new(&path, ".tmp")?;
+        std::io::Write::write_all(f.file(), bytes).with_context(|| format!("cannot write {}", path.display()))?;
+        f.commit()
+    };
+    write("bench.md", report::markdown(&bench).as_bytes())?;
+    write("bench.csv", report::csv(&bench).as_bytes())?;
+    write("bench.png", &plot::speed_against_error(&bench)?)?;
+    Ok(bench)
+}
+
+/// Marks each setting dominated by those of its scene and group at least as fast and as
+/// accurate (RMSE) and better in one of the two.
+fn mark_dominated(trades: &mut [Trade]) {
+    let marks: Vec<Vec<String>> = trades
+        .iter()
+        .map(|a| {
+            trades
+                .iter()
+                .filter(|b| {
+                    b.group == a.group
+                        && b.frame_s <= a.frame_s
+                        && b.error.rmse <= a.error.rmse
+                        && (b.frame_s < a.frame_s || b.error.rmse < a.error.rmse)
+                })
+                .map(|b| b.setting.clone())
+                .collect()
+        })
+        .collect();
+    for (t, m) in trades.iter_mut().zip(marks) {
+        t.dominated_by = m;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn domination_needs_both_axes() {
+        let stats = |rmse| Stats { pixels: 1, over_1: 0, over_2: 0, max_abs: 0, rmse, object_mismatch: 0 };
+        let t = |name: &str, s, e| Trade {
+            scene: "x".into(),
+            group: "g",
+            setting: name.into(),
+            frame_s: s,
+            error: stats(e),
+            dominated_by: vec![],
+        };
+        let mut v =
+            vec![t("fast-bad", 1.0, 5.0), t("slow-good", 3.0, 1.0), t("slow-bad", 3.0, 6.0), t("same", 1.0, 5.0)];
+        mark_dominated(&mut v);
+        assert!(v[0].dominated_by.is_empty() && v[1].dominated_by.is_empty() && v[3].dominated_by.is_empty());
+        assert_eq!(v[2].dominated_by, ["fast-bad", "slow-good", "same"]);
+    }
+}
