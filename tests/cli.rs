@@ -333,3 +333,41 @@ fn a_mesh_over_the_buffer_limit_is_refused_or_rendered_on_the_cpu() {
     );
     assert!(out.exists());
 }
+
+/// `vkray bench` writes its three outputs: a table naming device, driver, threads, resolution and
+/// commit with a row per backend and per setting, a CSV of the same rows, and a PNG plot.
+#[test]
+fn bench_writes_table_csv_and_plot() {
+    let gpu = common::gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("b");
+    let o = vkray(
+        &[
+            "bench",
+            "scenes/primitives.json",
+            "--quick",
+            "--width",
+            "24",
+            "--height",
+            "18",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    let md = std::fs::read_to_string(out.join("bench.md")).unwrap();
+    assert!(md.contains("24×18") && md.contains("commit ") && md.contains("CPU backend threads"), "{md}");
+    let backends = if gpu.is_some() { 3 } else { 2 };
+    let time_rows = md.lines().filter(|l| l.starts_with("| scenes/primitives.json | ")).count();
+    let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
+    let (times, trades) = (csv.matches(",time,").count(), csv.matches(",trade,").count());
+    assert_eq!(times, backends, "{csv}");
+    // f32, f64, two triangle tests (primitives.json has triangles), no BVH, 2 patterns × 2 k.
+    assert_eq!(trades, 9, "{csv}");
+    assert_eq!(time_rows, times + trades, "{md}");
+    let f32_row = md.lines().find(|l| l.contains("| exactness | f32 kernel |")).unwrap();
+    assert!(f32_row.contains("| 0.000 % |"), "the f32 kernel agrees with f64 on primitives.json: {f32_row}");
+    let plot = image::open(out.join("bench.png")).unwrap();
+    assert!(plot.width() > 100 && plot.height() > 100);
+}

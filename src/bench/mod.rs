@@ -60,6 +60,8 @@ pub struct Bench {
     pub commit: String,
     pub repeats: usize,
     pub trades_on: String,
+    /// The command line that made it.
+    pub command: String,
     pub scenes: Vec<SceneBench>,
 }
 
@@ -134,7 +136,17 @@ fn variants(scene: &Scene, quick: bool) -> Vec<Variant> {
     if !scene.lights.is_empty() {
         let radius = scene.settings.soft_shadows.map_or(1.0, |s| s.radius);
         let ks: &[u32] = if quick { &[2, 4] } else { &[1, 2, 4, 8] };
-        for pattern in [ShadowPattern::Grid, ShadowPattern::Jittered] {
+        let patterns: &[ShadowPattern] = if quick {
+            &[ShadowPattern::Grid, ShadowPattern::Jittered]
+        } else {
+            &[
+                ShadowPattern::Grid,
+                ShadowPattern::Jittered,
+                ShadowPattern::SphereAngles,
+                ShadowPattern::SphereSolidAngle,
+            ]
+        };
+        for &pattern in patterns {
             for &k in ks {
                 let f =
                     move |s: &mut Scene| s.settings.soft_shadows = Some(SoftShadows { samples: k, radius, pattern });
@@ -221,7 +233,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
     }
     bar.finish_and_clear();
     let commit = std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
+        .args(["describe", "--always", "--dirty"])
         .output()
         .ok()
         .filter(|o| o.status.success())
@@ -229,7 +241,20 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         .unwrap_or_else(|| format!("v{}", env!("CARGO_PKG_VERSION")));
     let trades_on =
         if has_gpu { format!("{device} (f32 unless noted)") } else { format!("the CPU backend, {threads} threads") };
-    let bench = Bench { device, driver, threads, width: o.width, height: o.height, commit, repeats, trades_on, scenes };
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let command = format!("vkray {}", args.join(" "));
+    let bench = Bench {
+        device,
+        driver,
+        threads,
+        width: o.width,
+        height: o.height,
+        commit,
+        repeats,
+        trades_on,
+        command,
+        scenes,
+    };
     std::fs::create_dir_all(&o.out).with_context(|| format!("cannot create {}", o.out.display()))?;
     let write = |name: &str, bytes: &[u8]| -> Result<()> {
         let path = o.out.join(name);

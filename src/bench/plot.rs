@@ -1,5 +1,6 @@
 //! bench.png: frame time against RMSE for the soft-shadow settings, one panel per scene, the
-//! settings on the Pareto front joined, dominated ones hollow (grid red, jittered green).
+//! settings on the Pareto front joined, dominated ones hollow (grid red, jittered green, sphereAngles magenta,
+//! sphereSolidAngle cyan).
 
 use super::Bench;
 use anyhow::{anyhow, Result};
@@ -42,9 +43,14 @@ pub fn speed_against_error(b: &Bench) -> Result<Vec<u8>> {
             let mut front: Vec<(f64, f64)> =
                 soft.iter().filter(|t| t.dominated_by.is_empty()).map(|t| (ms(t), t.error.rmse)).collect();
             front.sort_by(|a, b| a.0.total_cmp(&b.0));
-            chart.draw_series(LineSeries::new(front, BLUE.stroke_width(2))).map_err(|e| anyhow!("plot: {e}"))?;
+            chart.draw_series(LineSeries::new(front, BLACK.stroke_width(1))).map_err(|e| anyhow!("plot: {e}"))?;
             for t in &soft {
-                let color = if t.setting.starts_with("Grid") { RED } else { GREEN };
+                let color = match t.setting.split(' ').next() {
+                    Some("Grid") => RED,
+                    Some("Jittered") => GREEN,
+                    Some("SphereAngles") => MAGENTA,
+                    _ => CYAN,
+                };
                 let style = if t.dominated_by.is_empty() { color.filled() } else { color.stroke_width(2) };
                 let label = t.setting.clone();
                 let point = EmptyElement::at((ms(t), t.error.rmse))

@@ -1,0 +1,86 @@
+//! `cargo bench`: the BVH build, the CPU intersectors, and one frame per backend (criterion).
+//! Speed across settings and against error is `vkray bench`; this tracks the building blocks.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use glam::Vec3;
+use std::path::Path;
+use vkray::backend::{BackendChoice, Precision, RenderOptions, Source};
+use vkray::gpu::ContextOptions;
+use vkray::reference::shapes::{self, Ray};
+use vkray::scene::load_scene;
+
+fn scene(path: &str, w: u32, h: u32) -> vkray::scene::Scene {
+    let mut s = load_scene(Path::new(path)).expect("a shipped scene");
+    s.settings.width = w;
+    s.settings.height = h;
+    s
+}
+
+fn bvh_build(c: &mut Criterion) {
+    let bunny = scene("scenes/bunny.json", 4, 4);
+    let data = vkray::flat::SceneData::<f32>::new(&bunny, 4, 4);
+    c.bench_function("bvh build, 27,864-triangle bunny", |b| b.iter(|| black_box(vkray::bvh::build(&data))));
+}
+
+fn intersectors(c: &mut Criterion) {
+    // A fan of rays from one origin over a unit-sized target: about half hit.
+    let rays: Vec<Ray<f32>> = (0..256)
+        .map(|i| {
+            let (u, v) = ((i % 16) as f32 / 8.0 - 1.0, (i / 16) as f32 / 8.0 - 1.0);
+            Ray { origin: Vec3::new(0.0, 0.0, -5.0), dir: Vec3::new(u * 0.3, v * 0.3, 1.0).normalize() }
+        })
+        .collect();
+    let t_min = 1e-4;
+    let mut group = c.benchmark_group("intersect 256 rays (f32 reference)");
+    group.bench_function("sphere", |b| {
+        b.iter(|| rays.iter().filter(|r| shapes::intersect_sphere_stable(r, Vec3::ZERO, 1.0, t_min).is_some()).count())
+    });
+    let (a, b2, c2) = (Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
+    group.bench_function("triangle, watertight", |b| {
+        b.iter(|| rays.iter().filter(|r| shapes::intersect_triangle_watertight(r, a, b2, c2, t_min).is_some()).count())
+    });
+    group.bench_function("cuboid", |b| {
+        b.iter(|| {
+            rays.iter()
+                .filter(|r| shapes::intersect_cuboid(r, Vec3::splat(-0.7), Vec3::splat(0.7), t_min).is_some())
+                .count()
+        })
+    });
+    let (bottom, top) = (Vec3::new(0.0, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.3));
+    group.bench_function("cylinder", |b| {
+        b.iter(|| rays.iter().filter(|r| shapes::intersect_cylinder(r, bottom, top, 0.6, t_min).is_some()).count())
+    });
+    group.bench_function("cone", |b| {
+        b.iter(|| rays.iter().filter(|r| shapes::intersect_cone(r, bottom, top, 0.8, t_min).is_some()).count())
+    });
+    group.finish();
+}
+
+fn frames(c: &mut Criterion) {
+    let s = scene("scenes/default.json", 160, 120);
+    let mut group = c.benchmark_group("one 160x120 frame of scenes/default.json");
+    group.sample_size(20);
+    let opts = |backend, threads| RenderOptions {
+        backend,
+        precision: Precision::F32,
+        frame: 0,
+        threads,
+        gpu: ContextOptions::default(),
+    };
+    for (name, o) in
+        [("cpu, 1 thread", opts(BackendChoice::Cpu, Some(1))), ("cpu, all threads", opts(BackendChoice::Cpu, None))]
+            .into_iter()
+            .chain(std::iter::once(("gpu", opts(BackendChoice::Gpu, None))))
+    {
+        match Source::new(&s, &o) {
+            Ok(mut source) => {
+                group.bench_function(name, |b| b.iter(|| black_box(source.render(0).expect("a frame"))));
+            }
+            Err(e) => eprintln!("{name}: skipped ({e})"),
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bvh_build, intersectors, frames);
+criterion_main!(benches);
