@@ -1,12 +1,23 @@
 // Camera rays and the Whitted bounce loop; mirrored in src/reference/trace.rs.
 
-// Pixel centre (px, py) of a width x height image through the camera basis; `right` and `up`
-// already carry the field-of-view and aspect scale.
+// The point (px + ox, py + oy) of a width x height image through the camera basis; `right` and
+// `up` already carry the field-of-view and aspect scale.
 Ray camera_ray(vec3r eye, vec3r forward, vec3r right, vec3r up, uint px, uint py,
-               uint width, uint height) {
-    real u = (real(px) + real(0.5)) / real(width) * real(2.0) - real(1.0);
-    real v = real(1.0) - (real(py) + real(0.5)) / real(height) * real(2.0);
+               uint width, uint height, real ox, real oy) {
+    real u = (real(px) + ox) / real(width) * real(2.0) - real(1.0);
+    real v = real(1.0) - (real(py) + oy) / real(height) * real(2.0);
     return Ray(eye, unit(forward + u * right + v * up));
+}
+
+// Where camera sample s of spp falls in its pixel: the centre for one sample, else a random
+// point of cell s of a grid `columns` wide (stratified jitter), from the shared random numbers.
+void pixel_sample(uint pixel, uint frame, uint s, uint spp, uint columns, out real ox, out real oy) {
+    ox = real(0.5);
+    oy = real(0.5);
+    if (spp <= 1u) return;
+    uint rows = (spp + columns - 1u) / columns;
+    ox = (real(s % columns) + random01(pixel, frame, PIXEL_SAMPLE_KEY, 2u * s)) / real(columns);
+    oy = (real(s / columns) + random01(pixel, frame, PIXEL_SAMPLE_KEY, 2u * s + 1u)) / real(rows);
 }
 
 // The ray that continues from a mirror or glass surface at p (n facing the incoming ray,

@@ -23,7 +23,7 @@ struct Globals {
     vec3r up; uint tir_reflect;
     uint num_planes; uint num_spheres; uint num_triangles; uint num_cuboids;
     uint num_cylinders; uint num_cones; uint shadow_samples; uint shadow_pattern;
-    real shadow_radius;
+    real shadow_radius; uint spp; uint spp_columns;
 };
 
 struct Material {

@@ -82,6 +82,9 @@ pub struct SceneData<R: Real> {
     pub up: R::V,
     pub eps: R,
     pub max_depth: u32,
+    /// Camera samples per pixel, in a grid `spp_columns` wide (the smallest with columns² ≥ spp).
+    pub spp: u32,
+    pub spp_columns: u32,
     pub triangle: TriangleTest,
     pub numerics: Numerics,
     pub tir: TirMode,
@@ -128,6 +131,8 @@ impl<R: Real> SceneData<R> {
             up: v(cam.up),
             eps: r(s.eps),
             max_depth: s.max_depth,
+            spp: s.spp.max(1),
+            spp_columns: (1..).find(|c: &u32| c * c >= s.spp.max(1)).expect("a column count"),
             triangle: s.triangle,
             numerics: s.numerics,
             tir: s.tir,

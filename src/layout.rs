@@ -53,7 +53,7 @@ gpu_structs! {
         up: [f32; 3], tir_reflect: u32,
         num_planes: u32, num_spheres: u32, num_triangles: u32, num_cuboids: u32,
         num_cylinders: u32, num_cones: u32, shadow_samples: u32, shadow_pattern: u32,
-        shadow_radius: f32, _pad0: u32, _pad1: u32, _pad2: u32,
+        shadow_radius: f32, spp: u32, spp_columns: u32, _pad2: u32,
     }
     struct GpuMaterial as "Material" {
         color: [f32; 3], kind: u32,
@@ -131,7 +131,7 @@ pub mod f64_layout {
             up: [f64; 3], tir_reflect: u32,
             num_planes: u32, num_spheres: u32, num_triangles: u32, num_cuboids: u32,
             num_cylinders: u32, num_cones: u32, shadow_samples: u32, shadow_pattern: u32, _pad2: u32,
-            shadow_radius: f64, _pad3: [f64; 3],
+            shadow_radius: f64, spp: u32, spp_columns: u32, _pad3: [f64; 2],
         }
         struct GpuMaterial as "Material" {
             color: [f64; 3], kind: u32, _pad0: u32,
@@ -326,6 +326,9 @@ pub mod code {
         /// The per-pixel (or per-probe-ray) output of an invocation that reached LOOP_CAP: its
         /// result is not valid, and the host computes it with the reference instead.
         LOOP_CUT = u32::MAX - 1,
+        /// The random-number key of camera samples within a pixel (`--spp`); soft shadows key by
+        /// light | depth << 16, which never reaches it.
+        PIXEL_SAMPLE_KEY = u32::MAX,
         SHAPE_PLANE = 0,
         SHAPE_SPHERE = 1,
         SHAPE_TRIANGLE = 2,

@@ -236,3 +236,32 @@ fn a_light_at_the_shaded_point_adds_nothing() {
         assert!(centre[0] > 0.0, "{name}: centre pixel {centre:?}");
     }
 }
+
+/// Camera samples per pixel (`--spp`, stratified jitter) converge: against a 64-sample f64
+/// render, 16 samples are closer than 4, and 4 closer than the pixel centre alone. The GPU
+/// agrees with the CPU at 4 samples.
+#[test]
+fn samples_per_pixel_converge_on_both_backends() {
+    let mut s = scene(
+        r#"{"lights": [{"pos": [0, 10, -5], "color": [1, 1, 1], "intensity": 40, "attenuate": 1}],
+            "objects": [{"type": "plane", "normal": [0, 1, 0], "dist": -1, "material": {"special": "CHECKERBOARD"}},
+                        {"type": "sphere", "center": [0, 0, 3], "radius": 1}],
+            "vkray": {"width": 48, "height": 36, "checkerSize": 0.5,
+                      "camera": {"position": [0, 1, -6], "lookAt": [0, 0, 3], "fovY": 40}}}"#,
+    );
+    let at = |s: &mut Scene, spp: u32, p: Precision| {
+        s.settings.spp = spp;
+        render_cpu(s, p, None, 0).unwrap()
+    };
+    let reference = at(&mut s, 64, Precision::F64);
+    let rmse: Vec<f64> =
+        [1, 4, 16].iter().map(|&n| compare_frames(&at(&mut s, n, Precision::F32), &reference).rmse).collect();
+    println!("RMSE against 64 samples: 1 {:.3}, 4 {:.3}, 16 {:.3}", rmse[0], rmse[1], rmse[2]);
+    assert!(rmse[2] < rmse[1] && rmse[1] < rmse[0], "{rmse:?}");
+    let Some(ctx) = common::gpu() else { return };
+    s.settings.spp = 4;
+    let gpu = render_with_context(&ctx, &s, 0).unwrap();
+    let stats = compare_frames(&gpu, &at(&mut s, 4, Precision::F32));
+    assert!(stats.over_1 == 0 && stats.object_mismatch == 0, "GPU and CPU at 4 samples: {stats}");
+    assert_eq!(ctx.validation_errors(), 0);
+}

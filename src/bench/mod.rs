@@ -104,15 +104,25 @@ fn whole_process(path: &Path, w: u32, h: u32, backend: &str, threads: Option<usi
     Ok(median(times))
 }
 
-/// A setting to measure: (group, label, change to the scene, precision, its reference: None for
-/// hard shadows, else the soft-shadow pattern whose converged image it approaches).
-type Variant = (&'static str, String, Box<dyn Fn(&mut Scene)>, Precision, Option<ShadowPattern>);
+/// The converged image a setting is measured against.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Reference {
+    /// The scene with hard shadows, one camera ray per pixel, in f64.
+    Hard,
+    /// CONVERGED_K × CONVERGED_K shadow rays per light of this pattern.
+    Soft(ShadowPattern),
+    /// CONVERGED_SPP camera samples per pixel, hard shadows.
+    Antialiased,
+}
+
+/// A setting to measure: (group, label, change to the scene, precision, reference).
+type Variant = (&'static str, String, Box<dyn Fn(&mut Scene)>, Precision, Reference);
 
 fn variants(scene: &Scene, quick: bool) -> Vec<Variant> {
     let mut v: Vec<Variant> = vec![];
     let hard = |s: &mut Scene| s.settings.soft_shadows = None;
-    v.push(("exactness", "f32 kernel".into(), Box::new(hard), Precision::F32, None));
-    v.push(("exactness", "f64 kernel".into(), Box::new(hard), Precision::F64, None));
+    v.push(("exactness", "f32 kernel".into(), Box::new(hard), Precision::F32, Reference::Hard));
+    v.push(("exactness", "f64 kernel".into(), Box::new(hard), Precision::F64, Reference::Hard));
     let data = crate::backend::scene_data::<f32>(scene, 0);
     if !data.triangles.is_empty() {
         for (name, t) in [("geometric", TriangleTest::Geometric), ("watertight", TriangleTest::Watertight)] {
@@ -120,7 +130,7 @@ fn variants(scene: &Scene, quick: bool) -> Vec<Variant> {
                 s.settings.soft_shadows = None;
                 s.settings.triangle = t;
             };
-            v.push(("exactness", format!("triangle {name}"), Box::new(f), Precision::F32, None));
+            v.push(("exactness", format!("triangle {name}"), Box::new(f), Precision::F32, Reference::Hard));
         }
     }
     // The linear loop costs primitives × rays: measured only where it ends in reasonable time.
@@ -131,7 +141,15 @@ fn variants(scene: &Scene, quick: bool) -> Vec<Variant> {
             s.settings.soft_shadows = None;
             s.settings.accel = Accel::None;
         };
-        v.push(("exactness", "no BVH".into(), Box::new(f), Precision::F32, None));
+        v.push(("exactness", "no BVH".into(), Box::new(f), Precision::F32, Reference::Hard));
+    }
+    for n in if quick { &[1u32, 4][..] } else { &[1, 4, 16][..] } {
+        let n = *n;
+        let f = move |s: &mut Scene| {
+            s.settings.soft_shadows = None;
+            s.settings.spp = n;
+        };
+        v.push(("antialiasing", format!("spp {n}"), Box::new(f), Precision::F32, Reference::Antialiased));
     }
     if !scene.lights.is_empty() {
         let radius = scene.settings.soft_shadows.map_or(1.0, |s| s.radius);
@@ -150,12 +168,21 @@ fn variants(scene: &Scene, quick: bool) -> Vec<Variant> {
             for &k in ks {
                 let f =
                     move |s: &mut Scene| s.settings.soft_shadows = Some(SoftShadows { samples: k, radius, pattern });
-                v.push(("soft shadows", format!("{pattern:?} k={k}"), Box::new(f), Precision::F32, Some(pattern)));
+                v.push((
+                    "soft shadows",
+                    format!("{pattern:?} k={k}"),
+                    Box::new(f),
+                    Precision::F32,
+                    Reference::Soft(pattern),
+                ));
             }
         }
     }
     v
 }
+
+/// Camera samples per pixel of the converged antialiasing reference (f64).
+const CONVERGED_SPP: u32 = 64;
 
 /// K of the converged soft-shadow reference (K × K rays per light, f64): twice the largest k measured; 32 would cost minutes per scene on two cores.
 const CONVERGED_K: u32 = 16;
@@ -205,20 +232,26 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
             let (frame_s, _) = steady(&scene, opts, repeats)?;
             times.push(BackendTime { backend: label.clone(), process_s, frame_s });
         }
+        // Every setting starts from the scene with one camera sample per pixel.
+        scene.settings.spp = 1;
         // Trades run on the GPU where there is one, else on the CPU with all threads.
         let primary = |p| if has_gpu { gpu(p) } else { cpu(None, p) };
-        let mut references: Vec<(Option<ShadowPattern>, Frame)> = vec![];
+        let mut references: Vec<(Reference, Frame)> = vec![];
         let mut trades = vec![];
         for (group, setting, change, precision, key) in variants(&scene, o.quick) {
             let mut s = scene.clone();
             change(&mut s);
             if !references.iter().any(|(k, _)| *k == key) {
                 let mut r = scene.clone();
-                r.settings.soft_shadows = key.map(|pattern| SoftShadows {
-                    samples: CONVERGED_K,
-                    radius: scene.settings.soft_shadows.map_or(1.0, |s| s.radius),
-                    pattern,
-                });
+                r.settings.soft_shadows = match key {
+                    Reference::Soft(pattern) => Some(SoftShadows {
+                        samples: CONVERGED_K,
+                        radius: scene.settings.soft_shadows.map_or(1.0, |s| s.radius),
+                        pattern,
+                    }),
+                    _ => None,
+                };
+                r.settings.spp = if key == Reference::Antialiased { CONVERGED_SPP } else { 1 };
                 let reference = Source::new(&r, &cpu(None, Precision::F64))?.render(0)?.0;
                 references.push((key, reference));
             }

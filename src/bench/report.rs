@@ -39,15 +39,17 @@ pub fn markdown(b: &Bench) -> String {
     md += &format!(
         "\n## Speed against error\n\n\
          Each setting rendered on {} and compared with a converged CPU f64 reference: for\n\
-         `exactness` the f64 reference of the scene with hard shadows, for `soft shadows` a {k}×{k}-sample\n\
-         f64 render of the same pattern (each pattern converges to its own image). RMSE and max in 1/255\n\
+         `exactness` the f64 reference of the scene with hard shadows, for `antialiasing` a {spp}-sample\n\
+         f64 render (`--spp`), for `soft shadows` a {k}×{k}-sample f64 render of the same pattern (each\n\
+         pattern converges to its own image). RMSE and max in 1/255\n\
          of the quantised image; \"objects\" is the share of pixels whose primary object differs. A setting\n\
          is *dominated* when another of its group is at least as fast and as accurate and better in one.\n\n\
          ![speed against error](bench.png)\n\n\
          | scene | group | setting | frame | RMSE | max | > 1/255 | objects | dominated by |\n\
          | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | --- |\n",
         b.trades_on,
-        k = super::CONVERGED_K
+        k = super::CONVERGED_K,
+        spp = super::CONVERGED_SPP
     );
     for s in &b.scenes {
         for t in &s.trades {

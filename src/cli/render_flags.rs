@@ -59,6 +59,10 @@ pub struct RenderFlags {
     /// (grid, jittered, sphereAngles, sphereSolidAngle), e.g. `5:jittered`; 0 for hard shadows.
     #[arg(long, value_name = "K[:PATTERN]", value_parser = parse_soft_shadows)]
     pub soft_shadows: Option<(u32, Option<ShadowPattern>)>,
+    /// Camera samples per pixel: stratified jitter over the pixel (overrides vkray.spp; 1, the
+    /// default, traces the pixel centre as the assignment does).
+    #[arg(long)]
+    pub spp: Option<u32>,
     /// Print the wall time of each phase (load, flatten and BVH build, device, upload, render,
     /// write) and the BVH's size to stderr.
     #[arg(long)]
@@ -76,6 +80,11 @@ impl RenderFlags {
             if let Some(v) = v {
                 anyhow::ensure!((1..=max).contains(&v), "{name} must be in 1..={max}, got {v}");
             }
+        }
+        if let Some(n) = self.spp {
+            let most = crate::scene::load::MAX_SPP;
+            anyhow::ensure!((1..=most).contains(&n), "--spp must be in 1..={most}, got {n}");
+            s.settings.spp = n;
         }
         if self.threads == Some(0) {
             anyhow::bail!("--threads must be at least 1");

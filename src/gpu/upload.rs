@@ -52,6 +52,8 @@ macro_rules! kernel_real {
                         ShadowPattern::SphereSolidAngle => code::PATTERN_SPHERE_SOLID_ANGLE,
                     },
                     shadow_radius: s.shadow_radius,
+                    spp: s.spp,
+                    spp_columns: s.spp_columns,
                     ..Default::default()
                 };
                 bytemuck::bytes_of(&globals).to_vec()

@@ -21,10 +21,21 @@ use rayon::prelude::*;
 /// One pixel as the kernel's main does it: its colour (linear RGBA) and primary object.
 pub fn render_pixel<R: Real>(scene: &SceneData<R>, x: u32, y: u32) -> ([f32; 4], u32) {
     let (w, h) = (scene.width, scene.height);
-    let ray = trace::camera_ray(scene.eye, scene.forward, scene.right, scene.up, x, y, w, h);
-    let (c, obj) = trace::trace_ray(scene, ray, y * w + x);
-    let c = c.to_dvec3();
-    ([c.x as f32, c.y as f32, c.z as f32, 1.0], obj)
+    let index = y * w + x;
+    let spp = scene.spp.max(1);
+    let mut color = R::V::splat(R::ZERO);
+    let mut primary = crate::layout::NO_OBJECT;
+    for s in 0..spp {
+        let (ox, oy) = trace::pixel_sample::<R>(index, scene.frame, s, spp, scene.spp_columns);
+        let ray = trace::camera_ray(scene.eye, scene.forward, scene.right, scene.up, x, y, w, h, ox, oy);
+        let (c, object) = trace::trace_ray(scene, ray, index.wrapping_add(s.wrapping_mul(w.wrapping_mul(h))));
+        color = color + c;
+        if s == 0 {
+            primary = object;
+        }
+    }
+    let c = (color / R::from_u32(spp)).to_dvec3();
+    ([c.x as f32, c.y as f32, c.z as f32, 1.0], primary)
 }
 
 /// Renders every pixel (rows in parallel on the current rayon pool).

@@ -1,6 +1,7 @@
 //! Camera rays and the Whitted bounce loop, mirroring glsl/trace.glsl.
 
 use super::optics::{reflect_dir, refract_dir};
+use super::random::random01;
 use super::scene_hit::{intersect_scene, NO_OBJECT};
 use super::shading::shade_local;
 use super::shapes::Ray;
@@ -9,7 +10,7 @@ use crate::flat::{Material, SceneData};
 use crate::real::{Real, Vector};
 use crate::scene::{ReflectType, TirMode};
 
-/// Pixel centre (px, py) through the camera basis; `right` and `up` carry fov and aspect.
+/// The point (px + ox, py + oy) through the camera basis; `right` and `up` carry fov and aspect.
 #[allow(clippy::too_many_arguments)]
 pub fn camera_ray<R: Real>(
     eye: R::V,
@@ -20,10 +21,25 @@ pub fn camera_ray<R: Real>(
     py: u32,
     width: u32,
     height: u32,
+    ox: R,
+    oy: R,
 ) -> Ray<R> {
-    let u = (R::from_u32(px) + R::HALF) / R::from_u32(width) * R::TWO - R::ONE;
-    let v = R::ONE - (R::from_u32(py) + R::HALF) / R::from_u32(height) * R::TWO;
+    let u = (R::from_u32(px) + ox) / R::from_u32(width) * R::TWO - R::ONE;
+    let v = R::ONE - (R::from_u32(py) + oy) / R::from_u32(height) * R::TWO;
     Ray { origin: eye, dir: (forward + right * u + up * v).unit() }
+}
+
+/// Where camera sample s of spp falls in its pixel: the centre for one sample, else a random
+/// point of cell s of a grid `columns` wide (stratified jitter).
+pub fn pixel_sample<R: Real>(pixel: u32, frame: u32, s: u32, spp: u32, columns: u32) -> (R, R) {
+    if spp <= 1 {
+        return (R::HALF, R::HALF);
+    }
+    let rows = spp.div_ceil(columns);
+    let key = crate::layout::code::PIXEL_SAMPLE_KEY;
+    let ox = (R::from_u32(s % columns) + random01::<R>(pixel, frame, key, 2 * s)) / R::from_u32(columns);
+    let oy = (R::from_u32(s / columns) + random01::<R>(pixel, frame, key, 2 * s + 1)) / R::from_u32(rows);
+    (ox, oy)
 }
 
 /// The ray that continues from a mirror or glass surface at p (n facing the incoming ray,

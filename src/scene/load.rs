@@ -31,6 +31,7 @@ const VKRAY_KEYS: &[&str] = &[
     "height",
     "camera",
     "maxDepth",
+    "spp",
     "eps",
     "triangle",
     "accel",
@@ -43,6 +44,8 @@ const VKRAY_KEYS: &[&str] = &[
 
 /// Largest accepted image side; beyond it the output buffers stop fitting one allocation.
 pub const MAX_SIDE: u64 = 16384;
+/// The most camera samples per pixel (`vkray.spp`, `--spp`).
+pub const MAX_SPP: u32 = 4096;
 
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { file: path.to_path_buf(), source })?;
@@ -311,6 +314,9 @@ fn read_settings(r: &mut Reader, n: &Node) -> Result<SettingsRead, SceneError> {
     }
     if let Some(v) = r.field(n, m, "height") {
         s.height = r.integer(&v, 1, MAX_SIDE)?;
+    }
+    if let Some(v) = r.field(n, m, "spp") {
+        s.spp = r.integer(&v, 1, MAX_SPP as u64)?;
     }
     if let Some(v) = r.field(n, m, "maxDepth") {
         s.max_depth = r.integer(&v, 1, 1000)?;

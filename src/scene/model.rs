@@ -234,6 +234,8 @@ pub struct Settings {
     pub checker_size: f64,
     pub soft_shadows: Option<SoftShadows>,
     pub animation: Option<Animation>,
+    /// Camera samples per pixel (stratified jitter; 1: the pixel centre, the assignment's rule).
+    pub spp: u32,
 }
 
 impl Default for Settings {
@@ -250,6 +252,7 @@ impl Default for Settings {
             checker_size: 8.0,
             soft_shadows: None,
             animation: None,
+            spp: 1,
         }
     }
 }
