@@ -217,8 +217,8 @@ fn loop_limit_is_never_silent() {
 
 /// The parity tests once more on Mesa 22.3, the lavapipe a fresh Debian 12 installs and the one
 /// whose loop limit the kernel's cap exists for (the suite itself runs on Mesa 25, `.ci/run`).
-/// Measured on 2 cores: this binary takes 9 s on Mesa 25.0.7 and 20 s on 22.3.6, so the second
-/// driver costs 20 s of a ~6 minute run; the rest of the suite does not depend on the driver's
+/// Measured on 2 cores before the bunny scenes: this binary took 9 s on Mesa 25.0.7 and 20 s on
+/// 22.3.6; with them, both drivers together take about 45 s of a 7-minute CI run; the rest of the suite does not depend on the driver's
 /// loop handling and runs once.
 #[test]
 fn parity_holds_on_mesa_22_3() {
