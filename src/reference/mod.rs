@@ -29,7 +29,7 @@ pub fn render_pixel<R: Real>(scene: &SceneData<R>, x: u32, y: u32) -> ([f32; 4],
         let (ox, oy) = trace::pixel_sample::<R>(index, scene.frame, s, spp, scene.spp_columns);
         let ray = trace::camera_ray(scene.eye, scene.forward, scene.right, scene.up, x, y, w, h, ox, oy);
         let (c, object) = trace::trace_ray(scene, ray, index.wrapping_add(s.wrapping_mul(w.wrapping_mul(h))));
-        color = color + c;
+        color += c;
         if s == 0 {
             primary = object;
         }
