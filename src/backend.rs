@@ -89,34 +89,18 @@ pub fn scene_data<R: crate::real::Real>(scene: &Scene, frame: u32) -> SceneData<
 }
 
 pub fn render_cpu(scene: &Scene, precision: Precision, threads: Option<usize>, frame: u32) -> Result<Frame> {
-    Ok(render_cpu_timed(scene, precision, threads, frame, &mut Phases::default())?.0)
-}
-
-fn bvh_stats<R: crate::real::Real>(data: &SceneData<R>) -> Option<BvhStats> {
-    data.use_bvh.then(|| BvhStats { nodes: data.bvh.nodes.len(), bytes: data.bvh.bytes(), depth: data.bvh.depth })
-}
-
-fn render_cpu_timed(
-    scene: &Scene,
-    precision: Precision,
-    threads: Option<usize>,
-    frame: u32,
-    phases: &mut Phases,
-) -> Result<(Frame, Option<BvhStats>)> {
-    let mut run = || match precision {
-        Precision::F32 => {
-            let data = phases.time("flatten+bvh", || scene_data::<f32>(scene, frame));
-            (phases.time("render", || reference::render(&data)), bvh_stats(&data))
-        }
-        Precision::F64 => {
-            let data = phases.time("flatten+bvh", || scene_data::<f64>(scene, frame));
-            (phases.time("render", || reference::render(&data)), bvh_stats(&data))
-        }
+    let run = || match precision {
+        Precision::F32 => reference::render(&scene_data::<f32>(scene, frame)),
+        Precision::F64 => reference::render(&scene_data::<f64>(scene, frame)),
     };
     Ok(match threads {
         Some(n) => rayon::ThreadPoolBuilder::new().num_threads(n).build()?.install(run),
         None => run(),
     })
+}
+
+fn bvh_stats<R: crate::real::Real>(data: &SceneData<R>) -> Option<BvhStats> {
+    data.use_bvh.then(|| BvhStats { nodes: data.bvh.nodes.len(), bytes: data.bvh.bytes(), depth: data.bvh.depth })
 }
 
 pub fn render_with_context(ctx: &Arc<Context>, scene: &Scene, frame: u32) -> Result<Frame> {
@@ -132,60 +116,13 @@ pub fn render_gpu_precision(ctx: &Arc<Context>, scene: &Scene, frame: u32, preci
     }
 }
 
-/// A frame on the GPU and how many of its pixels the reference finished.
-fn render_counted<R: gpu::upload::KernelReal>(
-    ctx: &Arc<Context>,
-    scene: &Scene,
-    frame: u32,
-    phases: &mut Phases,
-) -> Result<(Frame, usize, Option<BvhStats>)> {
-    let data = phases.time("flatten+bvh", || scene_data::<R>(scene, frame));
-    let renderer = phases.time("upload+pipeline", || gpu::Renderer::new(ctx, &data))?;
-    let image = phases.time("render", || renderer.render(data.frame))?;
-    Ok((image, renderer.finished_on_cpu(), bvh_stats(&data)))
-}
-
+/// One frame, through the same `Source` an animation uses (its phases timed for `--timings`).
 pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
-    let cpu_name = |p: Precision| {
-        format!(
-            "cpu reference ({}, {} threads)",
-            if p == Precision::F32 { "f32" } else { "f64" },
-            opts.threads.unwrap_or_else(rayon::current_num_threads)
-        )
-    };
     let mut phases = Phases::default();
-    let cpu = |fallback: Option<String>, mut phases: Phases| -> Result<Rendered> {
-        let (frame, bvh) = render_cpu_timed(scene, opts.precision, opts.threads, opts.frame, &mut phases)?;
-        Ok(Rendered { frame, device: cpu_name(opts.precision), fallback, finished_on_cpu: 0, phases, bvh })
-    };
-    if opts.backend == BackendChoice::Cpu {
-        return cpu(None, phases);
-    }
-    match phases.time("device", || Context::new(&opts.gpu)) {
-        Ok(ctx) => {
-            let counted = match opts.precision {
-                Precision::F32 => render_counted::<f32>(&ctx, scene, opts.frame, &mut phases),
-                Precision::F64 => render_counted::<f64>(&ctx, scene, opts.frame, &mut phases),
-            };
-            let (frame, finished_on_cpu, bvh) = match counted {
-                // A scene or frame past the device's buffer limit renders on the CPU when the
-                // user did not ask for the GPU.
-                Err(e)
-                    if opts.backend == BackendChoice::Auto && e.downcast_ref::<gpu::submit::TooLarge>().is_some() =>
-                {
-                    return cpu(Some(e.to_string()), Phases::default());
-                }
-                other => other?,
-            };
-            let p = if opts.precision == Precision::F64 { "f64" } else { "f32" };
-            let device = format!("{} (gpu {p})", ctx.info.name);
-            Ok(Rendered { frame, device, fallback: None, finished_on_cpu, phases, bvh })
-        }
-        Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<NoDevice>().is_some() => {
-            cpu(Some(e.to_string()), phases)
-        }
-        Err(e) => Err(e),
-    }
+    let mut source = Source::timed(scene, opts, &mut phases)?;
+    let (frame, finished_on_cpu) = phases.time("render", || source.render(opts.frame))?;
+    let Source { device, fallback, bvh, .. } = source;
+    Ok(Rendered { frame, device, fallback, finished_on_cpu, phases, bvh })
 }
 
 /// A persistent renderer for a sequence of frames of one scene (`vkray animate`): the scene is
@@ -205,20 +142,31 @@ pub struct Source {
     pub device: String,
     /// Set when the GPU was asked for (auto) but could not be used.
     pub fallback: Option<String>,
+    pub bvh: Option<BvhStats>,
     scene: Scene,
 }
+
+/// A GPU renderer, the scene data when its camera moves, and the BVH's size.
+type GpuSource<R> = (gpu::Renderer<R>, Option<SceneData<R>>, Option<BvhStats>);
 
 fn gpu_source<R: gpu::upload::KernelReal>(
     ctx: &Arc<Context>,
     scene: &Scene,
-) -> Result<(gpu::Renderer<R>, Option<SceneData<R>>)> {
-    let data = scene_data::<R>(scene, 0);
-    let renderer = gpu::Renderer::new(ctx, &data)?;
-    Ok((renderer, scene.camera_motion.is_some().then_some(data)))
+    phases: &mut Phases,
+) -> Result<GpuSource<R>> {
+    let data = phases.time("flatten+bvh", || scene_data::<R>(scene, 0));
+    let renderer = phases.time("upload+pipeline", || gpu::Renderer::new(ctx, &data))?;
+    let bvh = bvh_stats(&data);
+    Ok((renderer, scene.camera_motion.is_some().then_some(data), bvh))
 }
 
 impl Source {
     pub fn new(scene: &Scene, opts: &RenderOptions) -> Result<Source> {
+        Self::timed(scene, opts, &mut Phases::default())
+    }
+
+    /// As `new`, timing the device start, flattening (with the BVH) and upload into `phases`.
+    pub fn timed(scene: &Scene, opts: &RenderOptions, phases: &mut Phases) -> Result<Source> {
         let threads = opts.threads.unwrap_or_else(rayon::current_num_threads);
         // The camera path only: the frames' primitives live in the flattened data.
         let camera_scene = Scene {
@@ -230,37 +178,46 @@ impl Source {
             settings: scene.settings,
             warnings: vec![],
         };
-        let cpu = |fallback: Option<String>| -> Result<Source> {
+        let cpu = |fallback: Option<String>, phases: &mut Phases| -> Result<Source> {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
-            let (frames, p) = match opts.precision {
-                Precision::F32 => (FrameSource::CpuF32(scene_data(scene, 0), pool), "f32"),
-                Precision::F64 => (FrameSource::CpuF64(scene_data(scene, 0), pool), "f64"),
+            // Flattened on the pool: the BVH build uses the threads the user gave.
+            let (bvh, frames, p) = match opts.precision {
+                Precision::F32 => {
+                    let data = pool.install(|| phases.time("flatten+bvh", || scene_data::<f32>(scene, 0)));
+                    (bvh_stats(&data), FrameSource::CpuF32(data, pool), "f32")
+                }
+                Precision::F64 => {
+                    let data = pool.install(|| phases.time("flatten+bvh", || scene_data::<f64>(scene, 0)));
+                    (bvh_stats(&data), FrameSource::CpuF64(data, pool), "f64")
+                }
             };
             let device = format!("cpu reference ({p}, {threads} threads)");
-            Ok(Source { frames, device, fallback, scene: camera_scene.clone() })
+            Ok(Source { frames, device, fallback, bvh, scene: camera_scene.clone() })
         };
         if opts.backend == BackendChoice::Cpu {
-            return cpu(None);
+            return cpu(None, phases);
         }
-        let ctx = match Context::new(&opts.gpu) {
+        let ctx = match phases.time("device", || Context::new(&opts.gpu)) {
             Ok(ctx) => ctx,
             Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<NoDevice>().is_some() => {
-                return cpu(Some(e.to_string()))
+                return cpu(Some(e.to_string()), phases)
             }
             Err(e) => return Err(e),
         };
         let made = match opts.precision {
-            Precision::F32 => gpu_source::<f32>(&ctx, scene).map(|(r, d)| FrameSource::GpuF32(r, d)),
-            Precision::F64 => gpu_source::<f64>(&ctx, scene).map(|(r, d)| FrameSource::GpuF64(r, d)),
+            Precision::F32 => gpu_source::<f32>(&ctx, scene, phases).map(|(r, d, b)| (FrameSource::GpuF32(r, d), b)),
+            Precision::F64 => gpu_source::<f64>(&ctx, scene, phases).map(|(r, d, b)| (FrameSource::GpuF64(r, d), b)),
         };
         match made {
-            Ok(frames) => {
+            Ok((frames, bvh)) => {
                 let p = if opts.precision == Precision::F64 { "f64" } else { "f32" };
                 let device = format!("{} (gpu {p})", ctx.info.name);
-                Ok(Source { frames, device, fallback: None, scene: camera_scene })
+                Ok(Source { frames, device, fallback: None, bvh, scene: camera_scene })
             }
+            // A scene or frame past the device's buffer limit renders on the CPU when the user
+            // did not ask for the GPU.
             Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<gpu::submit::TooLarge>().is_some() => {
-                cpu(Some(e.to_string()))
+                cpu(Some(e.to_string()), &mut Phases::default())
             }
             Err(e) => Err(e),
         }
@@ -272,34 +229,36 @@ impl Source {
         let (w, h) = (self.scene.settings.width, self.scene.settings.height);
         let camera = self.scene.camera_motion.is_some().then(|| self.scene.camera_at(n).basis(w, h));
         Ok(match &mut self.frames {
-            FrameSource::GpuF32(r, data) => {
-                if let (Some(c), Some(d)) = (&camera, data) {
-                    d.set_camera(c);
-                    r.set_camera(d)?;
-                }
-                (r.render(n)?, r.finished_on_cpu())
-            }
-            FrameSource::GpuF64(r, data) => {
-                if let (Some(c), Some(d)) = (&camera, data) {
-                    d.set_camera(c);
-                    r.set_camera(d)?;
-                }
-                (r.render(n)?, r.finished_on_cpu())
-            }
-            FrameSource::CpuF32(data, pool) => {
-                data.frame = n;
-                if let Some(c) = &camera {
-                    data.set_camera(c);
-                }
-                (pool.install(|| reference::render(data)), 0)
-            }
-            FrameSource::CpuF64(data, pool) => {
-                data.frame = n;
-                if let Some(c) = &camera {
-                    data.set_camera(c);
-                }
-                (pool.install(|| reference::render(data)), 0)
-            }
+            FrameSource::GpuF32(r, data) => gpu_frame(r, data, camera.as_ref(), n)?,
+            FrameSource::GpuF64(r, data) => gpu_frame(r, data, camera.as_ref(), n)?,
+            FrameSource::CpuF32(data, pool) => (cpu_frame(data, pool, camera.as_ref(), n), 0),
+            FrameSource::CpuF64(data, pool) => (cpu_frame(data, pool, camera.as_ref(), n), 0),
         })
     }
+}
+
+fn gpu_frame<R: gpu::upload::KernelReal>(
+    r: &mut gpu::Renderer<R>,
+    data: &mut Option<SceneData<R>>,
+    camera: Option<&crate::scene::CameraBasis>,
+    n: u32,
+) -> Result<(Frame, usize)> {
+    if let (Some(c), Some(d)) = (camera, data) {
+        d.set_camera(c);
+        r.set_camera(d)?;
+    }
+    Ok((r.render(n)?, r.finished_on_cpu()))
+}
+
+fn cpu_frame<R: crate::real::Real>(
+    data: &mut SceneData<R>,
+    pool: &rayon::ThreadPool,
+    camera: Option<&crate::scene::CameraBasis>,
+    n: u32,
+) -> Frame {
+    data.frame = n;
+    if let Some(c) = camera {
+        data.set_camera(c);
+    }
+    pool.install(|| reference::render(data))
 }
