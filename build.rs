@@ -185,6 +185,7 @@ fn type_name(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String {
             format!("vec{}", *size as u8)
         }
         (None, TypeInner::Scalar(s)) if s.kind == naga::ScalarKind::Uint => "uint".into(),
+        (None, TypeInner::Scalar(s)) if s.kind == naga::ScalarKind::Float && s.width == 4 => "float".into(),
         (None, inner) => format!("{inner:?}"),
     }
 }

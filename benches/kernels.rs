@@ -66,6 +66,7 @@ fn frames(c: &mut Criterion) {
         frame: 0,
         threads,
         gpu: ContextOptions::default(),
+        outputs: vkray::frame::Outputs::IMAGE,
     };
     for (name, o) in
         [("cpu, 1 thread", opts(BackendChoice::Cpu, Some(1))), ("cpu, all threads", opts(BackendChoice::Cpu, None))]
@@ -82,5 +83,32 @@ fn frames(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bvh_build, intersectors, frames);
+/// What the kernel writes and the host reads back (issue 10 item 4): the 8-bit image alone (4 B a
+/// pixel), the path before it (linear f32 colour and the object id, 20 B), and every output (44 B).
+fn outputs(c: &mut Criterion) {
+    use vkray::frame::Outputs;
+    let s = scene("scenes/default.json", 1280, 720);
+    let mut group = c.benchmark_group("one 1280x720 frame of scenes/default.json on the GPU, by outputs");
+    group.sample_size(10);
+    let old = Outputs { linear: true, object: true, ..Outputs::IMAGE };
+    for (name, outputs) in [("image only", Outputs::IMAGE), ("linear + object", old), ("all outputs", Outputs::ALL)] {
+        let o = RenderOptions {
+            backend: BackendChoice::Gpu,
+            precision: Precision::F32,
+            frame: 0,
+            threads: None,
+            gpu: ContextOptions::default(),
+            outputs,
+        };
+        match Source::new(&s, &o) {
+            Ok(mut source) => {
+                group.bench_function(name, |b| b.iter(|| black_box(source.render(0).expect("a frame"))));
+            }
+            Err(e) => eprintln!("{name}: skipped ({e})"),
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bvh_build, intersectors, frames, outputs);
 criterion_main!(benches);

@@ -6,9 +6,18 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 #include "types.glsl"
 #include "bindings.glsl"
 
-// The render kernel's targets. Not `writeonly`: naga 31 rejects that qualifier on storage buffers.
+// The render kernel's targets: 8-bit RGBA always; the rest only where the host asked for them
+// (frame::Outputs), else a placeholder is bound and the specialisation removes the store.
+// Not `writeonly`: naga 31 rejects that qualifier on storage buffers.
+layout(std430, set = IO_SET, binding = TARGET_BINDING_RGBA8_OUT) buffer Rgba8Buffer { uint out_rgba8[]; };
 layout(std430, set = IO_SET, binding = TARGET_BINDING_COLOR_OUT) buffer ColorBuffer { vec4 out_color[]; };
 layout(std430, set = IO_SET, binding = TARGET_BINDING_OBJECT_OUT) buffer ObjectBuffer { uint out_object[]; };
+layout(std430, set = IO_SET, binding = TARGET_BINDING_DEPTH_OUT) buffer DepthBuffer { float out_depth[]; };
+layout(std430, set = IO_SET, binding = TARGET_BINDING_NORMAL_OUT) buffer NormalBuffer { vec4 out_normal[]; };
+layout(constant_id = SPEC_ID_OUT_LINEAR) const bool OUT_LINEAR = true;
+layout(constant_id = SPEC_ID_OUT_OBJECT) const bool OUT_OBJECT = true;
+layout(constant_id = SPEC_ID_OUT_DEPTH) const bool OUT_DEPTH = true;
+layout(constant_id = SPEC_ID_OUT_NORMAL) const bool OUT_NORMAL = true;
 #include "loop_cap.glsl"
 #include "random.glsl"
 #include "animation.glsl"
@@ -20,6 +29,7 @@ layout(std430, set = IO_SET, binding = TARGET_BINDING_OBJECT_OUT) buffer ObjectB
 #include "shadows.glsl"
 #include "shading.glsl"
 #include "trace.glsl"
+#include "output.glsl"
 
 void main() {
     uint x = gl_GlobalInvocationID.x;
@@ -27,21 +37,24 @@ void main() {
     if (x >= push.width || y >= push.height) return;
     uint index = y * push.width + x;
     uint spp = max(globals.spp, 1u);
-    uint primary = NO_OBJECT;
+    Primary first = Primary(NO_OBJECT, INF, vec3r(0.0));
     vec3r color = vec3r(0.0);
-    // Camera samples average; the primary object is sample 0's. Sample s keys its soft shadows
-    // by index + s * pixels (wrapping), so sample 0 draws what a one-sample render draws.
+    // Camera samples average; the per-pixel outputs are sample 0's. Sample s keys its soft
+    // shadows by index + s * pixels (wrapping), so sample 0 draws what a one-sample render draws.
     for (uint s = 0u; s < spp; s++) {
         if (!loop_step(1u)) break;
         real ox, oy;
         pixel_sample(index, push.frame, s, spp, globals.spp_columns, ox, oy);
         Ray ray = camera_ray(vec3r(globals.eye), vec3r(globals.forward), vec3r(globals.right),
                              vec3r(globals.up), x, y, push.width, push.height, ox, oy);
-        uint object;
-        color += trace_ray(ray, index + s * push.width * push.height, object);
-        if (s == 0u) primary = object;
+        Primary primary;
+        color += trace_ray(ray, index + s * push.width * push.height, primary);
+        if (s == 0u) first = primary;
     }
-    color /= real(spp);
-    out_color[index] = vec4(vec3(color), 1.0);
-    out_object[index] = loop_cut ? LOOP_CUT : primary;
+    vec3 c = vec3(color / real(spp));
+    out_rgba8[index] = pack_rgba8(c, loop_cut);
+    if (OUT_LINEAR) out_color[index] = vec4(c, loop_cut ? 0.0 : 1.0);
+    if (OUT_OBJECT) out_object[index] = first.object;
+    if (OUT_DEPTH) out_depth[index] = float(first.t);
+    if (OUT_NORMAL) out_normal[index] = vec4(vec3(first.normal), 0.0);
 }

@@ -47,23 +47,23 @@ bool continue_ray(Ray ray, vec3r p, vec3r n, real err, bool inside, Material m, 
 }
 
 // Up to max_depth segments; each adds weight * local colour, mirrors and glass continue.
-// `pixel` keys the random numbers of soft shadows.
-vec3r trace_ray(Ray ray, uint pixel, out uint primary_object) {
+// `pixel` keys the random numbers of soft shadows; `primary` is what the first segment met.
+vec3r trace_ray(Ray ray, uint pixel, out Primary primary) {
     real eps = real(globals.eps);
     vec3r color = vec3r(0.0);
     real weight = real(1.0);
-    primary_object = NO_OBJECT;
+    primary = Primary(NO_OBJECT, INF, vec3r(0.0));
     for (uint depth = 0u; depth < globals.max_depth; depth++) {
         if (!loop_step(1u)) break;
         // Primary rays reject t <= eps (the assignment's rule); spawned rays as spawn_origin says.
         Hit hit = intersect_scene(ray, depth == 0u ? eps : spawn_t_min(eps), INF);
-        if (depth == 0u) primary_object = hit.object;
         if (hit.object == NO_OBJECT) break;
         vec3r p = SPAWN_OFFSET ? hit.point : ray.origin + hit.t * ray.dir;
         vec3r n = hit.normal;
         // A normal that had to be turned towards the ray means the ray was inside.
         bool inside = dot(n, ray.dir) > real(0.0);
         if (inside) n = -n;
+        if (depth == 0u) primary = Primary(hit.object, hit.t, n);
         Material m = materials[hit.material];
         color += weight * shade_local(m, p, n, hit.err, hit.normal, hit.shape, -ray.dir, eps, pixel, depth);
         Ray next;

@@ -91,6 +91,10 @@ struct Hit {
     real err;  // spawn_error of the hit: how far off the surface spawned rays start
 };
 
+// What the primary ray met, for the per-pixel outputs: its object (NO_OBJECT for none), the
+// distance along the unit camera ray (INF for none) and the normal turned towards the ray.
+struct Primary { uint object; real t; vec3r normal; };
+
 Hit no_hit(real t_max) {
     Hit h;
     h.t = t_max;

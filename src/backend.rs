@@ -1,7 +1,7 @@
 //! Choosing and running a backend: the GPU kernel (f32) or the CPU reference (f32 or f64).
 
 use crate::flat::SceneData;
-use crate::frame::Frame;
+use crate::frame::{Frame, Outputs};
 use crate::gpu::{self, Context, ContextOptions, NoDevice};
 use crate::reference;
 use crate::scene::Scene;
@@ -54,6 +54,8 @@ pub struct RenderOptions {
     pub frame: u32,
     pub threads: Option<usize>,
     pub gpu: ContextOptions,
+    /// What each frame keeps beside its 8-bit colour.
+    pub outputs: Outputs,
 }
 
 /// A finished render and where it ran.
@@ -144,6 +146,7 @@ pub struct Source {
     pub fallback: Option<String>,
     pub bvh: Option<BvhStats>,
     scene: Scene,
+    outputs: Outputs,
 }
 
 /// A GPU renderer, the scene data when its camera moves, and the BVH's size.
@@ -152,10 +155,11 @@ type GpuSource<R> = (gpu::Renderer<R>, Option<SceneData<R>>, Option<BvhStats>);
 fn gpu_source<R: gpu::upload::KernelReal>(
     ctx: &Arc<Context>,
     scene: &Scene,
+    outputs: Outputs,
     phases: &mut Phases,
 ) -> Result<GpuSource<R>> {
     let data = phases.time("flatten+bvh", || scene_data::<R>(scene, 0));
-    let renderer = phases.time("upload+pipeline", || gpu::Renderer::new(ctx, &data))?;
+    let renderer = phases.time("upload+pipeline", || gpu::Renderer::with_outputs(ctx, &data, outputs))?;
     let bvh = bvh_stats(&data);
     Ok((renderer, scene.camera_motion.is_some().then_some(data), bvh))
 }
@@ -192,7 +196,7 @@ impl Source {
                 }
             };
             let device = format!("cpu reference ({p}, {threads} threads)");
-            Ok(Source { frames, device, fallback, bvh, scene: camera_scene.clone() })
+            Ok(Source { frames, device, fallback, bvh, scene: camera_scene.clone(), outputs: opts.outputs })
         };
         if opts.backend == BackendChoice::Cpu {
             return cpu(None, phases);
@@ -205,14 +209,18 @@ impl Source {
             Err(e) => return Err(e),
         };
         let made = match opts.precision {
-            Precision::F32 => gpu_source::<f32>(&ctx, scene, phases).map(|(r, d, b)| (FrameSource::GpuF32(r, d), b)),
-            Precision::F64 => gpu_source::<f64>(&ctx, scene, phases).map(|(r, d, b)| (FrameSource::GpuF64(r, d), b)),
+            Precision::F32 => {
+                gpu_source::<f32>(&ctx, scene, opts.outputs, phases).map(|(r, d, b)| (FrameSource::GpuF32(r, d), b))
+            }
+            Precision::F64 => {
+                gpu_source::<f64>(&ctx, scene, opts.outputs, phases).map(|(r, d, b)| (FrameSource::GpuF64(r, d), b))
+            }
         };
         match made {
             Ok((frames, bvh)) => {
                 let p = if opts.precision == Precision::F64 { "f64" } else { "f32" };
                 let device = format!("{} (gpu {p})", ctx.info.name);
-                Ok(Source { frames, device, fallback: None, bvh, scene: camera_scene })
+                Ok(Source { frames, device, fallback: None, bvh, scene: camera_scene, outputs: opts.outputs })
             }
             // A scene or frame past the device's buffer limit renders on the CPU when the user
             // did not ask for the GPU.
@@ -231,8 +239,8 @@ impl Source {
         Ok(match &mut self.frames {
             FrameSource::GpuF32(r, data) => gpu_frame(r, data, camera.as_ref(), n)?,
             FrameSource::GpuF64(r, data) => gpu_frame(r, data, camera.as_ref(), n)?,
-            FrameSource::CpuF32(data, pool) => (cpu_frame(data, pool, camera.as_ref(), n), 0),
-            FrameSource::CpuF64(data, pool) => (cpu_frame(data, pool, camera.as_ref(), n), 0),
+            FrameSource::CpuF32(data, pool) => (cpu_frame(data, pool, camera.as_ref(), n, self.outputs), 0),
+            FrameSource::CpuF64(data, pool) => (cpu_frame(data, pool, camera.as_ref(), n, self.outputs), 0),
         })
     }
 }
@@ -255,10 +263,11 @@ fn cpu_frame<R: crate::real::Real>(
     pool: &rayon::ThreadPool,
     camera: Option<&crate::scene::CameraBasis>,
     n: u32,
+    outputs: Outputs,
 ) -> Frame {
     data.frame = n;
     if let Some(c) = camera {
         data.set_camera(c);
     }
-    pool.install(|| reference::render(data))
+    pool.install(|| reference::render_outputs(data, outputs))
 }

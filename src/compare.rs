@@ -74,7 +74,12 @@ pub fn compare_images(a: &RgbaImage, b: &RgbaImage) -> Stats {
 }
 
 /// As `compare_images` on the quantised frames, plus the primary-object disagreement.
+/// Both frames must hold the object output (`Outputs::object`).
 pub fn compare_frames(a: &Frame, b: &Frame) -> Stats {
+    assert!(
+        a.object.len() == a.rgba8.len() / 4 && b.object.len() == b.rgba8.len() / 4,
+        "compare_frames needs the object output of both frames"
+    );
     let mut s = compare_images(&a.to_rgba8(), &b.to_rgba8());
     s.object_mismatch = a.object.iter().zip(&b.object).filter(|(x, y)| x != y).count();
     s

@@ -56,21 +56,36 @@ impl AtomicFile {
     }
 }
 
+/// Commits several files together: none is renamed into place unless all can be. A rename within
+/// one directory fails only where the target is a directory (the temporaries already prove the
+/// directory writable), so that is checked for all before the first rename.
+pub fn commit_all(files: Vec<AtomicFile>) -> Result<()> {
+    for f in &files {
+        if f.path().is_dir() {
+            anyhow::bail!("cannot write {}: it is a directory", f.path().display());
+        }
+    }
+    for f in files {
+        f.commit()?;
+    }
+    Ok(())
+}
+
 /// Encodes `img` as PNG into `path` atomically.
 pub fn write_png_atomic(img: &image::RgbaImage, path: &Path) -> Result<()> {
+    encode_png(img.as_raw(), img.width(), img.height(), path)?.commit()
+}
+
+/// Encodes `rgba` (8-bit RGBA, `width` x `height`) as PNG into a temporary beside `path`; `commit`
+/// puts it in place (so several files can be written, then committed only if all succeeded).
+pub fn encode_png(rgba: &[u8], width: u32, height: u32, path: &Path) -> Result<AtomicFile> {
     let mut out = AtomicFile::new(path, ".png.tmp")?;
     {
         let mut buf = std::io::BufWriter::new(out.file());
         let encoder = image::codecs::png::PngEncoder::new(&mut buf);
-        image::ImageEncoder::write_image(
-            encoder,
-            img.as_raw(),
-            img.width(),
-            img.height(),
-            image::ExtendedColorType::Rgba8,
-        )
-        .with_context(|| format!("cannot encode PNG for {}", path.display()))?;
+        image::ImageEncoder::write_image(encoder, rgba, width, height, image::ExtendedColorType::Rgba8)
+            .with_context(|| format!("cannot encode PNG for {}", path.display()))?;
         buf.flush().with_context(|| format!("cannot write {}", path.display()))?;
     }
-    out.commit()
+    Ok(out)
 }

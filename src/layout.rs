@@ -199,10 +199,18 @@ pub mod binding {
 /// Binding numbers of the render kernel's IO set (its targets), emitted as `TARGET_BINDING_<NAME>`.
 pub mod target_binding {
     named_u32s! {
-        /// Linear RGBA per pixel.
+        /// Linear RGBA per pixel (vec4; alpha 1, or 0 where the loop cap stopped the pixel),
+        /// written when OUT_LINEAR.
         COLOR_OUT = 0,
-        /// The primary object per pixel.
+        /// The primary object per pixel, written when OUT_OBJECT.
         OBJECT_OUT = 1,
+        /// 8-bit RGBA per pixel packed r | g << 8 | b << 16 | a << 24 (`quantize`; alpha 255, or
+        /// 0 where the loop cap stopped the pixel): the PNG's bytes, always written.
+        RGBA8_OUT = 2,
+        /// The primary ray's hit distance (INF for none), written when OUT_DEPTH.
+        DEPTH_OUT = 3,
+        /// The primary hit's normal facing the ray (vec4, w 0; zero for none), when OUT_NORMAL.
+        NORMAL_OUT = 4,
     }
 }
 
@@ -262,6 +270,9 @@ pub const SCENE_BINDINGS_F64: &[(u32, BindingKind)] = scene_bindings!(f64_layout
 pub const RENDER_TARGET_BINDINGS: &[(u32, BindingKind)] = &[
     (target_binding::COLOR_OUT, BindingKind::Array("vec4", 16)),
     (target_binding::OBJECT_OUT, BindingKind::Array("uint", 4)),
+    (target_binding::RGBA8_OUT, BindingKind::Array("uint", 4)),
+    (target_binding::DEPTH_OUT, BindingKind::Array("float", 4)),
+    (target_binding::NORMAL_OUT, BindingKind::Array("vec4", 16)),
 ];
 
 /// The ray probe kernel's IO set (glsl/ray_probe.comp).
@@ -302,6 +313,11 @@ pub mod spec {
         /// Loop iterations (weighted, see glsl/loop_cap.glsl) an invocation may take before it
         /// stops and flags its pixel LOOP_CUT; u32::MAX where the driver has no loop limit.
         LOOP_CAP = 12,
+        /// Which optional targets the kernel writes (`frame::Outputs`); RGBA8 always.
+        OUT_LINEAR = 13,
+        OUT_OBJECT = 14,
+        OUT_DEPTH = 15,
+        OUT_NORMAL = 16,
     }
 }
 

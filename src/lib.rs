@@ -3,6 +3,7 @@
 //! render the flattened scene of `flat` into a `frame::Frame`.
 
 pub mod animate;
+pub mod aov;
 pub mod backend;
 pub mod bench;
 pub mod bvh;

@@ -164,3 +164,43 @@ fn a_renderer_renders_every_frame_as_a_fresh_render() {
     assert_eq!(ctx.cached_pipelines(), cached, "the same scene must reuse its pipeline");
     assert_eq!(ctx.validation_errors(), 0);
 }
+
+/// The pipeline cache lives on disk, one file per device named by its pipelineCacheUUID, with a
+/// header the driver wrote (Vulkan's: length 32, version 1, vendor, device, UUID); data it
+/// rejects (garbage in the file) does not stop a render and is replaced; `off` writes nothing.
+#[test]
+fn the_pipeline_cache_is_kept_on_disk_per_device() {
+    let Some(ctx) = common::gpu() else { return };
+    let uuid = ctx.info.pipeline_cache_uuid;
+    let dir = common::out_dir("pipeline-cache");
+    let file = vkray::gpu::pipeline_cache::cache_file(&dir, &uuid);
+    let _ = std::fs::remove_file(&file);
+    let render = |cache: &std::path::Path| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_vkray"))
+            .args(["render", "scenes/default.json", "--width", "16", "--height", "12", "--backend", "gpu", "-o"])
+            .arg(dir.join("out.png"))
+            .env("VKRAY_CACHE_DIR", cache)
+            .env("VKRAY_VALIDATION", "1")
+            .current_dir(common::project())
+            .output()
+            .unwrap();
+        let text = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+        assert!(o.status.success() && !text.contains("validation error"), "{text}");
+    };
+    let header_ok = |bytes: &[u8]| {
+        bytes.len() >= 32
+            && u32::from_le_bytes(bytes[0..4].try_into().unwrap()) == 32
+            && u32::from_le_bytes(bytes[4..8].try_into().unwrap()) == 1
+            && bytes[16..32] == uuid
+    };
+    render(&dir);
+    let saved = std::fs::read(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+    assert!(header_ok(&saved), "{} has no valid header: {:?}", file.display(), &saved[..saved.len().min(32)]);
+    std::fs::write(&file, b"not a pipeline cache, and longer than its header would be").unwrap();
+    render(&dir);
+    assert!(header_ok(&std::fs::read(&file).unwrap()), "garbage in the cache file was not replaced");
+    let off = dir.join("off");
+    let _ = std::fs::remove_dir_all(&off);
+    render(std::path::Path::new("off"));
+    assert!(!std::path::Path::new("off").exists() && !off.exists());
+}

@@ -186,7 +186,8 @@ fn loop_limit_is_never_silent() {
     assert!(shadowed > 20 && shadowed < cpu.color.len() - 20, "the occluder must shadow part of the field");
     let data = scene_data::<f32>(&big, 0);
     if truncates {
-        let cut = Renderer::with_loop_cap(&ctx, &data, u32::MAX).unwrap().render(0).unwrap();
+        let cut =
+            Renderer::with_loop_cap(&ctx, &data, vkray::frame::Outputs::ALL, u32::MAX).unwrap().render(0).unwrap();
         let stats = compare_frames(&cut, &cpu);
         println!("70,001 triangles without the loop cap: {stats}");
         assert!(stats.share_over_2() > 0.05, "the truncation the cap exists for did not show: {stats}");

@@ -8,7 +8,7 @@ mod report;
 
 use crate::backend::{BackendChoice, Precision, RenderOptions, Source};
 use crate::compare::{compare_frames, Stats};
-use crate::frame::Frame;
+use crate::frame::{Frame, Outputs};
 use crate::gpu::{Context, ContextOptions};
 use crate::scene::{load_scene, Accel, Scene, ShadowPattern, SoftShadows, TriangleTest};
 use anyhow::{Context as _, Result};
@@ -187,6 +187,9 @@ const CONVERGED_SPP: u32 = 64;
 /// K of the converged soft-shadow reference (K × K rays per light, f64): twice the largest k measured; 32 would cost minutes per scene on two cores.
 const CONVERGED_K: u32 = 16;
 
+/// The outputs of the settings' renders and their references: the image and the primary object.
+const WITH_OBJECT: Outputs = Outputs { object: true, ..Outputs::IMAGE };
+
 pub fn run(o: &BenchOptions) -> Result<Bench> {
     let repeats = if o.quick { 1 } else { 5 };
     let threads = rayon::current_num_threads();
@@ -203,6 +206,8 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         frame: 0,
         threads: None,
         gpu: ContextOptions { device: o.device.clone(), ..Default::default() },
+        // Settings are compared by primary object too.
+        outputs: WITH_OBJECT,
     };
     let cpu = |n: Option<usize>, precision| RenderOptions {
         backend: BackendChoice::Cpu,
@@ -210,6 +215,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         frame: 0,
         threads: n,
         gpu: ContextOptions::default(),
+        outputs: WITH_OBJECT,
     };
     let mut scenes = vec![];
     let bar = crate::progress::bar(o.scenes.len() as u64, "scenes", o.quiet);
@@ -229,7 +235,9 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         for (label, flag, n, opts) in &backends {
             let process_s = whole_process(path, o.width, o.height, flag, *n, repeats.min(3))
                 .with_context(|| format!("timing {name} on {label}"))?;
-            let (frame_s, _) = steady(&scene, opts, repeats)?;
+            // Timed with what `vkray render` reads back: the 8-bit image only.
+            let opts = RenderOptions { outputs: Outputs::IMAGE, ..opts.clone() };
+            let (frame_s, _) = steady(&scene, &opts, repeats)?;
             times.push(BackendTime { backend: label.clone(), process_s, frame_s });
         }
         // Every setting starts from the scene with one camera sample per pixel.

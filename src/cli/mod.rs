@@ -1,6 +1,6 @@
 //! The `vkray` command line.
 
-use crate::backend::{self, Precision};
+use crate::backend::{self, Precision, RenderOptions};
 use crate::gpu::{list_devices, ContextOptions};
 use crate::image_out::write_png_atomic;
 use crate::scene::load_scene;
@@ -43,6 +43,10 @@ enum Command {
         /// Animation frame number.
         #[arg(long, default_value_t = 0)]
         frame: u32,
+        /// Per-pixel debug outputs written beside the image as OpenEXR (OUTPUT.object.exr,
+        /// .depth.exr, .normal.exr): what the primary ray met, the same on both backends.
+        #[arg(long, value_enum, value_delimiter = ',', value_name = "object,depth,normal")]
+        aov: Vec<crate::aov::Aov>,
         #[command(flatten)]
         flags: RenderFlags,
     },
@@ -189,7 +193,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Render { scene, output, frame, flags } => {
+        Command::Render { scene, output, frame, aov, flags } => {
             let load = Instant::now();
             let mut s = load_scene(&scene)?;
             let load = load.elapsed();
@@ -197,7 +201,7 @@ fn run(cli: Cli) -> Result<()> {
                 eprintln!("vkray: warning: {w}");
             }
             flags.apply(&mut s)?;
-            let opts = flags.options(frame);
+            let opts = RenderOptions { outputs: crate::aov::outputs(&aov), ..flags.options(frame) };
             let start = Instant::now();
             let spinner = crate::progress::spinner(flags.quiet);
             spinner.set_message(format!("rendering {} at {}x{}", scene.display(), s.settings.width, s.settings.height));
@@ -216,8 +220,7 @@ fn run(cli: Cli) -> Result<()> {
                 );
             }
             let write = Instant::now();
-            write_png_atomic(&rendered.frame.to_rgba8(), &output)
-                .with_context(|| format!("writing {}", output.display()))?;
+            write_outputs(rendered.frame, &aov, &output)?;
             if flags.timings {
                 let bvh = match rendered.bvh {
                     Some(b) => {
@@ -249,6 +252,21 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// The image and its AOVs, each encoded on a thread of its own, then all committed (or none).
+fn write_outputs(frame: crate::frame::Frame, aovs: &[crate::aov::Aov], output: &std::path::Path) -> Result<()> {
+    let files = std::thread::scope(|scope| {
+        let frame = &frame;
+        let aov_jobs: Vec<_> =
+            aovs.iter().map(|&a| scope.spawn(move || crate::aov::encode(frame, a, output))).collect();
+        let image = crate::image_out::encode_png(&frame.rgba8, frame.width, frame.height, output);
+        let mut files = vec![image];
+        files.extend(aov_jobs.into_iter().map(|j| j.join().expect("an AOV encoder panicked")));
+        files.into_iter().collect::<Result<Vec<_>>>()
+    })
+    .with_context(|| format!("writing {}", output.display()))?;
+    crate::image_out::commit_all(files)
 }
 
 fn info() -> Result<()> {

@@ -120,6 +120,7 @@ impl RenderFlags {
             frame,
             threads: self.threads,
             gpu: ContextOptions { device: self.device.clone(), ..Default::default() },
+            outputs: crate::frame::Outputs::IMAGE,
         }
     }
 }

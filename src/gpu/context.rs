@@ -9,6 +9,7 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::Arc;
 
 use super::pipeline::{Pipeline, PipelineKey};
+use super::pipeline_cache::PipelineCache;
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 
@@ -50,6 +51,8 @@ pub struct DeviceInfo {
     pub max_workgroup_invocations: u32,
     pub max_workgroup_count: [u32; 3],
     pub host_visible_device_local: bool,
+    /// Names the device's pipeline-cache data (its file on disk).
+    pub pipeline_cache_uuid: [u8; 16],
 }
 
 pub struct Context {
@@ -72,6 +75,8 @@ pub struct Context {
     /// Pipelines by kernel and specialisation, made once per process (lavapipe spends ~110 ms of
     /// SPIR-V→NIR work on each) and destroyed with the context.
     pipelines: std::sync::Mutex<std::collections::HashMap<PipelineKey, Arc<Pipeline>>>,
+    /// The driver's pipeline cache, loaded from and saved to disk (gpu/pipeline_cache.rs).
+    pipeline_cache: PipelineCache,
     pub force_staging: bool,
 }
 
@@ -176,6 +181,7 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
         max_workgroup_invocations: p.limits.max_compute_work_group_invocations,
         max_workgroup_count: p.limits.max_compute_work_group_count,
         host_visible_device_local,
+        pipeline_cache_uuid: p.pipeline_cache_uuid,
     }
 }
 
@@ -265,6 +271,16 @@ impl Context {
                 return Err(anyhow!(e).context("vkCreateCommandPool"));
             }
         };
+        let pipeline_cache = match PipelineCache::open(&device, &info.pipeline_cache_uuid) {
+            Ok(c) => c,
+            Err(e) => {
+                unsafe {
+                    device.destroy_command_pool(command_pool, None);
+                    device.destroy_device(None);
+                }
+                return Err(e);
+            }
+        };
         let memory = unsafe { instance.get_physical_device_memory_properties(physical) };
         let (instance, debug) = partial.release();
         Ok(Arc::new(Context {
@@ -281,6 +297,7 @@ impl Context {
             command_pool,
             submit_lock: std::sync::Mutex::new(()),
             pipelines: Default::default(),
+            pipeline_cache,
             force_staging: options.force_staging || env_flag("VKRAY_FORCE_STAGING"),
         }))
     }
@@ -299,7 +316,7 @@ impl Context {
             return Ok(p.clone());
         }
         let spirv = ash::util::read_spv(&mut std::io::Cursor::new(spv)).context("embedded SPIR-V")?;
-        let p = Arc::new(Pipeline::new(&self.device, &spirv, sets, push_size, &key.spec)?);
+        let p = Arc::new(Pipeline::new(&self.device, self.pipeline_cache.handle, &spirv, sets, push_size, &key.spec)?);
         cache.insert(key, p.clone());
         Ok(p)
     }
@@ -370,6 +387,10 @@ impl Drop for Context {
     fn drop(&mut self) {
         unsafe {
             let _ = self.device.device_wait_idle();
+            if !self.pipelines.get_mut().unwrap_or_else(|e| e.into_inner()).is_empty() {
+                self.pipeline_cache.save(&self.device);
+            }
+            self.pipeline_cache.destroy(&self.device);
             for p in self.pipelines.get_mut().unwrap_or_else(|e| e.into_inner()).values() {
                 p.destroy(&self.device);
             }

@@ -6,6 +6,7 @@ pub mod context;
 pub mod descriptor;
 pub mod loop_budget;
 pub mod pipeline;
+pub mod pipeline_cache;
 pub mod probe;
 pub mod renderer;
 pub mod submit;

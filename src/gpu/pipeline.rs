@@ -27,6 +27,7 @@ impl Pipeline {
     /// `sets[i]`: the binding tables of set i; `spec`: (constant id, 32-bit value).
     pub(crate) fn new(
         device: &ash::Device,
+        cache: vk::PipelineCache,
         spirv: &[u32],
         sets: &[&[&[(u32, BindingKind)]]],
         push_size: u32,
@@ -39,7 +40,7 @@ impl Pipeline {
             layout: vk::PipelineLayout::null(),
             pipeline: vk::Pipeline::null(),
         };
-        let result = this.build(device, spirv, sets, push_size, spec);
+        let result = this.build(device, cache, spirv, sets, push_size, spec);
         if let Err(e) = result {
             this.destroy(device);
             return Err(e);
@@ -50,6 +51,7 @@ impl Pipeline {
     fn build(
         &mut self,
         device: &ash::Device,
+        cache: vk::PipelineCache,
         spirv: &[u32],
         sets: &[&[&[(u32, BindingKind)]]],
         push_size: u32,
@@ -100,7 +102,7 @@ impl Pipeline {
             .name(c"main")
             .specialization_info(&spec_info);
         let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(self.layout);
-        self.pipeline = unsafe { device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
+        self.pipeline = unsafe { device.create_compute_pipelines(cache, &[info], None) }
             .map_err(|(_, e)| e)
             .context("vkCreateComputePipelines")?[0];
         Ok(())

@@ -69,8 +69,10 @@ static RAY_PROBE_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/ray_prob
 /// Closest hits of `rays` through the renderer's intersect_scene, with t_min = `scene.eps`.
 pub fn probe_rays(ctx: &Arc<Context>, scene: &SceneData<f32>, rays: &[GpuProbeRay]) -> Result<Vec<GpuProbeHit>> {
     let push_size = std::mem::size_of::<GpuPush>() as u32;
-    let key =
-        PipelineKey { kernel: "ray_probe.spv", spec: spec_constants(scene, super::loop_budget::loop_cap(&ctx.info)) };
+    let key = PipelineKey {
+        kernel: "ray_probe.spv",
+        spec: spec_constants(scene, super::loop_budget::loop_cap(&ctx.info), crate::frame::Outputs::IMAGE),
+    };
     let pipeline = ctx.pipeline(key, RAY_PROBE_SPV, &[&[f32::SCENE_BINDINGS], &[RAY_PROBE_BINDINGS]], push_size)?;
     let scene_set = scene_set::<f32>(ctx, &pipeline, scene)?;
     let mut buffers = upload(ctx, &[(ray_binding::RAYS, bytemuck::cast_slice(rays), "probe rays")])?;

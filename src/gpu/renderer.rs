@@ -3,15 +3,18 @@
 //! frame only the push constant changes, so an animation pays for the upload and the pipeline
 //! once.
 
+use super::buffer::Buffer;
 use super::context::Context;
 use super::descriptor::DescriptorSet;
 use super::pipeline::{Pipeline, PipelineKey};
 use super::submit::{submit, upload, Output, Stage};
 use super::upload::{spec_constants, KernelReal};
 use crate::flat::SceneData;
-use crate::frame::Frame;
-use crate::layout::{code, set, target_binding, GpuPush, RENDER_TARGET_BINDINGS, WORKGROUP};
+use crate::frame::{Frame, Outputs};
+use crate::layout::{set, target_binding, GpuPush, RENDER_TARGET_BINDINGS, WORKGROUP};
+use crate::reference::Pixel;
 use anyhow::{bail, Result};
+use ash::vk;
 use rayon::prelude::*;
 use std::sync::Arc;
 
@@ -29,23 +32,37 @@ pub struct Renderer<R: KernelReal> {
     pipeline: Arc<Pipeline>,
     scene: DescriptorSet,
     targets: DescriptorSet,
-    color: Output,
-    object: Output,
+    outputs: Outputs,
+    /// (binding, readback) of each target the kernel writes: RGBA8 first, then those asked for.
+    written: Vec<(u32, Output)>,
     width: u32,
     height: u32,
 }
 
+/// Bytes per pixel of each target binding.
+fn target_bytes(binding: u32) -> u64 {
+    match binding {
+        target_binding::COLOR_OUT | target_binding::NORMAL_OUT => 16,
+        _ => 4,
+    }
+}
+
 impl<R: KernelReal> Renderer<R> {
     /// Uploads `data` (at its resolution: the camera basis depends on it) for the kernel of
-    /// precision R (f64 needs shaderFloat64).
+    /// precision R (f64 needs shaderFloat64), reading back every output (`Outputs::ALL`).
     pub fn new(ctx: &Arc<Context>, data: &SceneData<R>) -> Result<Self> {
-        Self::with_loop_cap(ctx, data, super::loop_budget::loop_cap(&ctx.info))
+        Self::with_outputs(ctx, data, Outputs::ALL)
     }
 
-    /// As `new` with the kernel's loop cap given: u32::MAX on a truncating driver gives wrong
-    /// images. Only the test that shows the limit is real uses it.
+    /// As `new`, the kernel specialised to write (and the host to read back) only `outputs`.
+    pub fn with_outputs(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs) -> Result<Self> {
+        Self::with_loop_cap(ctx, data, outputs, super::loop_budget::loop_cap(&ctx.info))
+    }
+
+    /// As `with_outputs` with the kernel's loop cap given: u32::MAX on a truncating driver gives
+    /// wrong images. Only the test that shows the limit is real uses it.
     #[doc(hidden)]
-    pub fn with_loop_cap(ctx: &Arc<Context>, data: &SceneData<R>, loop_cap: u32) -> Result<Self> {
+    pub fn with_loop_cap(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs, loop_cap: u32) -> Result<Self> {
         if R::NAME == "f64" && !ctx.info.float64 {
             bail!(
                 "{} has no shaderFloat64, so the f64 kernel cannot run on it; use --precision f32 or --backend cpu",
@@ -53,20 +70,32 @@ impl<R: KernelReal> Renderer<R> {
             );
         }
         let (w, h) = (data.width, data.height);
-        let key = PipelineKey { kernel: R::RENDER_KERNEL, spec: spec_constants(data, loop_cap) };
+        let key = PipelineKey { kernel: R::RENDER_KERNEL, spec: spec_constants(data, loop_cap, outputs) };
         let push_size = std::mem::size_of::<GpuPush>() as u32;
         let pipeline =
             ctx.pipeline(key, R::RENDER_SPV, &[&[R::SCENE_BINDINGS], &[RENDER_TARGET_BINDINGS]], push_size)?;
         let scene = scene_set::<R>(ctx, &pipeline, data)?;
         let pixels = w as u64 * h as u64;
-        let (color_buf, color) = Output::new(ctx, pixels * 16, &format!("a {w}x{h} colour buffer"))?;
-        let (object_buf, object) = Output::new(ctx, pixels * 4, &format!("a {w}x{h} object buffer"))?;
-        let targets = DescriptorSet::new(
-            ctx,
-            &pipeline,
-            set::IO_SET,
-            vec![(target_binding::COLOR_OUT, color_buf), (target_binding::OBJECT_OUT, object_buf)],
-        )?;
+        let asked = [
+            (target_binding::RGBA8_OUT, true, "colour"),
+            (target_binding::COLOR_OUT, outputs.linear, "linear colour"),
+            (target_binding::OBJECT_OUT, outputs.object, "object"),
+            (target_binding::DEPTH_OUT, outputs.depth, "depth"),
+            (target_binding::NORMAL_OUT, outputs.normal, "normal"),
+        ];
+        let (mut bound, mut written) = (vec![], vec![]);
+        for (binding, on, name) in asked {
+            if on {
+                let size = pixels * target_bytes(binding);
+                let (buf, out) = Output::new(ctx, size, &format!("a {w}x{h} {name} buffer"))?;
+                bound.push((binding, buf));
+                written.push((binding, out));
+            } else {
+                // The layout needs every binding; the specialised kernel never touches this one.
+                bound.push((binding, Buffer::new(ctx, 16, vk::BufferUsageFlags::STORAGE_BUFFER, false)?));
+            }
+        }
+        let targets = DescriptorSet::new(ctx, &pipeline, set::IO_SET, bound)?;
         Ok(Renderer {
             ctx: ctx.clone(),
             data: (loop_cap != u32::MAX).then(|| std::sync::Mutex::new(data.clone())),
@@ -74,8 +103,8 @@ impl<R: KernelReal> Renderer<R> {
             pipeline,
             scene,
             targets,
-            color,
-            object,
+            outputs,
+            written,
             width: w,
             height: h,
         })
@@ -84,8 +113,6 @@ impl<R: KernelReal> Renderer<R> {
     /// Renders animation frame `frame_number`.
     pub fn render(&self, frame_number: u32) -> Result<Frame> {
         let (w, h) = (self.width, self.height);
-        let color_buf = self.targets.buffer(target_binding::COLOR_OUT);
-        let object_buf = self.targets.buffer(target_binding::OBJECT_OUT);
         submit(&self.ctx, |rec| {
             rec.bind(&self.pipeline, &[&self.scene, &self.targets]);
             let mut row = 0;
@@ -96,33 +123,46 @@ impl<R: KernelReal> Renderer<R> {
                 rec.push_and_dispatch(&self.pipeline, bytemuck::bytes_of(&push), groups);
                 row += rows;
             }
-            if self.color.needs_copy() || self.object.needs_copy() {
+            if self.written.iter().any(|(_, o)| o.needs_copy()) {
                 rec.barrier(Stage::Shader, Stage::Transfer);
-                self.color.record_readback(rec, color_buf);
-                self.object.record_readback(rec, object_buf);
+                for (binding, out) in &self.written {
+                    out.record_readback(rec, self.targets.buffer(*binding));
+                }
                 rec.barrier(Stage::Transfer, Stage::Host);
             } else {
                 rec.barrier(Stage::Shader, Stage::Host);
             }
         })?;
+        let read = |binding: u32| -> Vec<u8> {
+            match self.written.iter().find(|(b, _)| *b == binding) {
+                Some((_, out)) => out.read(self.targets.buffer(binding)),
+                None => vec![],
+            }
+        };
         let mut frame = Frame {
             width: w,
             height: h,
-            color: bytemuck::pod_collect_to_vec(&self.color.read(color_buf)),
-            object: bytemuck::pod_collect_to_vec(&self.object.read(object_buf)),
+            rgba8: read(target_binding::RGBA8_OUT),
+            color: bytemuck::pod_collect_to_vec(&read(target_binding::COLOR_OUT)),
+            object: bytemuck::pod_collect_to_vec(&read(target_binding::OBJECT_OUT)),
+            depth: bytemuck::pod_collect_to_vec(&read(target_binding::DEPTH_OUT)),
+            normal: bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(&read(target_binding::NORMAL_OUT))
+                .into_iter()
+                .map(|n| [n[0], n[1], n[2]])
+                .collect(),
         };
-        // Pixels the loop cap stopped: the reference twin finishes them.
-        let cut: Vec<usize> = (0..frame.object.len()).filter(|&i| frame.object[i] == code::LOOP_CUT).collect();
+        debug_assert_eq!(frame.outputs(), self.outputs);
+        // Pixels the loop cap stopped (alpha 0): the reference twin finishes them.
+        let cut: Vec<usize> = (0..frame.rgba8.len() / 4).filter(|&i| frame.rgba8[4 * i + 3] == 0).collect();
         if !cut.is_empty() {
             let lock = self.data.as_ref().expect("pixels are cut only under a loop cap, which keeps the scene");
             let mut data = lock.lock().unwrap_or_else(|e| e.into_inner());
             data.frame = frame_number;
             let data = &*data;
-            let done: Vec<([f32; 4], u32)> =
+            let done: Vec<Pixel> =
                 cut.par_iter().map(|&i| crate::reference::render_pixel(data, i as u32 % w, i as u32 / w)).collect();
-            for (&i, (c, o)) in cut.iter().zip(done) {
-                frame.color[i] = c;
-                frame.object[i] = o;
+            for (&i, p) in cut.iter().zip(&done) {
+                frame.set(i, p);
             }
         }
         self.finished_on_cpu.set(cut.len());

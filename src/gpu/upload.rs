@@ -2,6 +2,7 @@
 //! f32 kernel's, and `f64_layout`'s for the double kernel), one byte vector per binding number.
 
 use crate::flat::SceneData;
+use crate::frame::Outputs;
 use crate::layout::*;
 use crate::real::Real;
 use crate::scene::{MaterialKind, ReflectType, ShadowPattern, Special, TirMode, TriangleTest};
@@ -197,7 +198,7 @@ kernel_real!(f64, f64_layout, "render_f64.spv", SCENE_BINDINGS_F64);
 
 /// The render kernel's specialisation constants for this scene and the device's loop cap
 /// (gpu::loop_budget::loop_cap): (id, value), VkBool32 values for the switches.
-pub fn spec_constants<R: Real>(s: &SceneData<R>, loop_cap: u32) -> Vec<(u32, u32)> {
+pub fn spec_constants<R: Real>(s: &SceneData<R>, loop_cap: u32, outputs: Outputs) -> Vec<(u32, u32)> {
     let mut spec: Vec<(u32, u32)> = [
         (spec::TRIANGLE_GEOMETRIC, s.triangle == TriangleTest::Geometric),
         (spec::HAS_PLANES, !s.planes.is_empty()),
@@ -211,6 +212,10 @@ pub fn spec_constants<R: Real>(s: &SceneData<R>, loop_cap: u32) -> Vec<(u32, u32
         (spec::QUADRIC_SHIFT, s.numerics.quadric_shift),
         (spec::SPAWN_OFFSET, s.numerics.spawn_offset),
         (spec::USE_BVH, s.use_bvh),
+        (spec::OUT_LINEAR, outputs.linear),
+        (spec::OUT_OBJECT, outputs.object),
+        (spec::OUT_DEPTH, outputs.depth),
+        (spec::OUT_NORMAL, outputs.normal),
     ]
     .map(|(id, on)| (id, u32::from(on)))
     .to_vec();
@@ -234,7 +239,7 @@ mod tests {
     fn spec_constants_cover_every_id_once() {
         let scene = parse_scene(r#"{"lights": [], "objects": []}"#, Path::new("empty.json")).unwrap();
         let data = SceneData::<f32>::new(&scene, 4, 4);
-        let mut ids: Vec<u32> = spec_constants(&data, u32::MAX).iter().map(|(id, _)| *id).collect();
+        let mut ids: Vec<u32> = spec_constants(&data, u32::MAX, Outputs::ALL).iter().map(|(id, _)| *id).collect();
         ids.sort_unstable();
         let mut want: Vec<u32> = spec::ALL.iter().map(|(_, id)| *id).collect();
         want.sort_unstable();

@@ -4,6 +4,7 @@
 
 pub mod animation;
 pub mod optics;
+pub mod output;
 pub mod random;
 pub mod scene_hit;
 pub mod shading;
@@ -14,50 +15,68 @@ pub mod textures;
 pub mod trace;
 
 use crate::flat::SceneData;
-use crate::frame::Frame;
+use crate::frame::{Frame, Outputs};
 use crate::real::{Real, Vector};
 use rayon::prelude::*;
 
-/// One pixel as the kernel's main does it: its colour (linear RGBA) and primary object.
-pub fn render_pixel<R: Real>(scene: &SceneData<R>, x: u32, y: u32) -> ([f32; 4], u32) {
+/// One pixel as the kernel's main does it: its colour (linear, as the kernel stores it) and what
+/// sample 0's primary ray met.
+pub fn render_pixel<R: Real>(scene: &SceneData<R>, x: u32, y: u32) -> Pixel {
     let (w, h) = (scene.width, scene.height);
     let index = y * w + x;
     let spp = scene.spp.max(1);
     let mut color = R::V::splat(R::ZERO);
-    let mut primary = crate::layout::NO_OBJECT;
+    let mut first = trace::Primary::<R>::none();
     for s in 0..spp {
         let (ox, oy) = trace::pixel_sample::<R>(index, scene.frame, s, spp, scene.spp_columns);
         let ray = trace::camera_ray(scene.eye, scene.forward, scene.right, scene.up, x, y, w, h, ox, oy);
-        let (c, object) = trace::trace_ray(scene, ray, index.wrapping_add(s.wrapping_mul(w.wrapping_mul(h))));
+        let (c, primary) = trace::trace_ray(scene, ray, index.wrapping_add(s.wrapping_mul(w.wrapping_mul(h))));
         color += c;
         if s == 0 {
-            primary = object;
+            first = primary;
         }
     }
     let c = (color / R::from_u32(spp)).to_dvec3();
-    ([c.x as f32, c.y as f32, c.z as f32, 1.0], primary)
+    let n = first.normal.to_dvec3();
+    Pixel {
+        color: [c.x as f32, c.y as f32, c.z as f32],
+        object: first.object,
+        depth: first.t.to_f64() as f32,
+        normal: [n.x as f32, n.y as f32, n.z as f32],
+    }
 }
 
-/// Renders every pixel (rows in parallel on the current rayon pool).
+/// A pixel's outputs, each as the kernel writes it (f32 whatever the working precision).
+#[derive(Debug, Clone, Copy)]
+pub struct Pixel {
+    pub color: [f32; 3],
+    pub object: u32,
+    pub depth: f32,
+    pub normal: [f32; 3],
+}
+
+/// Renders every pixel with every output (rows in parallel on the current rayon pool).
 pub fn render<R: Real>(scene: &SceneData<R>) -> Frame {
+    render_outputs(scene, Outputs::ALL)
+}
+
+/// Renders every pixel (rows in parallel on the current rayon pool), keeping the outputs asked for.
+pub fn render_outputs<R: Real>(scene: &SceneData<R>, outputs: Outputs) -> Frame {
     let (w, h) = (scene.width, scene.height);
-    let rows: Vec<(Vec<[f32; 4]>, Vec<u32>)> = (0..h)
+    let rows: Vec<Frame> = (0..h)
         .into_par_iter()
         .map(|y| {
-            let mut colors = Vec::with_capacity(w as usize);
-            let mut objects = Vec::with_capacity(w as usize);
+            let mut row = Frame::empty(w, 1, outputs);
             for x in 0..w {
-                let (c, obj) = render_pixel(scene, x, y);
-                colors.push(c);
-                objects.push(obj);
+                row.set(x as usize, &render_pixel(scene, x, y));
             }
-            (colors, objects)
+            row
         })
         .collect();
-    let mut frame = Frame { width: w, height: h, color: Vec::new(), object: Vec::new() };
-    for (c, o) in rows {
-        frame.color.extend(c);
-        frame.object.extend(o);
+    let mut rows = rows.into_iter();
+    let mut frame = rows.next().unwrap_or_else(|| Frame::empty(w, 0, outputs));
+    for row in rows {
+        frame.append(row);
     }
     frame
 }

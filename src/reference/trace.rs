@@ -73,21 +73,34 @@ pub fn continue_ray<R: Real>(
     Some(Ray { origin: spawn_origin::<R>(p, side, err, offset), dir })
 }
 
-/// Up to max_depth segments; returns the colour and the primary ray's object (NO_OBJECT if none).
-/// `pixel` keys the random numbers of soft shadows.
-pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> (R::V, u32) {
+/// What the primary ray met, for the per-pixel outputs (glsl/types.glsl `Primary`): its object
+/// (NO_OBJECT for none), the distance along the unit camera ray (INF for none) and the normal
+/// turned towards the ray (zero for none).
+#[derive(Debug, Clone, Copy)]
+pub struct Primary<R: Real> {
+    pub object: u32,
+    pub t: R,
+    pub normal: R::V,
+}
+
+impl<R: Real> Primary<R> {
+    pub fn none() -> Self {
+        Primary { object: NO_OBJECT, t: R::INF, normal: R::V::splat(R::ZERO) }
+    }
+}
+
+/// Up to max_depth segments; returns the colour and what the first segment met. `pixel` keys the
+/// random numbers of soft shadows.
+pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> (R::V, Primary<R>) {
     let eps = scene.eps;
     let mut color = R::V::splat(R::ZERO);
     let mut weight = R::ONE;
-    let mut primary_object = NO_OBJECT;
+    let mut primary = Primary::none();
     for depth in 0..scene.max_depth {
         let offset = scene.numerics.spawn_offset;
         // Primary rays reject t <= eps (the assignment's rule); spawned rays as spawn_origin says.
         let t_min = if depth == 0 { eps } else { spawn_t_min(eps, offset) };
         let hit = intersect_scene(scene, &ray, t_min, R::INF);
-        if depth == 0 {
-            primary_object = hit.object;
-        }
         if hit.object == NO_OBJECT {
             break;
         }
@@ -98,6 +111,9 @@ pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> 
         if inside {
             n = -n;
         }
+        if depth == 0 {
+            primary = Primary { object: hit.object, t: hit.t, normal: n };
+        }
         let m = &scene.materials[hit.material as usize];
         color += shade_local(scene, m, p, n, hit.err, hit.normal, hit.shape, -ray.dir, eps, pixel, depth) * weight;
         let Some(next) = continue_ray(&ray, p, n, hit.err, inside, m, eps, scene.tir == TirMode::Reflect, offset)
@@ -107,5 +123,5 @@ pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> 
         weight *= m.reflectivity;
         ray = next;
     }
-    (color, primary_object)
+    (color, primary)
 }

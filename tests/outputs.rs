@@ -1,0 +1,225 @@
+//! The per-pixel outputs (issue 10 items 4 and 5): the kernel's 8-bit colour is the quantised
+//! linear colour to the byte (its `quantize` against the Rust twin), a renderer asked for the
+//! image only reads back the same bytes and nothing else, and the debug outputs (object, depth,
+//! normal) are the same on both backends, through the library and through `vkray render --aov`.
+
+mod common;
+
+use std::path::Path;
+use vkray::backend::scene_data;
+use vkray::frame::{quantize, Frame, Outputs};
+use vkray::gpu::Renderer;
+
+fn small_scenes() -> Vec<std::path::PathBuf> {
+    let mut v = common::scenes_under(&common::project().join("scenes"));
+    if let Some(d) = common::cos426_dir() {
+        v.extend(common::scenes_under(&d));
+    }
+    v
+}
+
+fn load(path: &Path, w: u32, h: u32) -> vkray::scene::Scene {
+    let mut s = vkray::scene::load_scene(path).unwrap();
+    s.settings.width = w;
+    s.settings.height = h;
+    s
+}
+
+/// Pixels where two frames' `what` differ, as "(x, y) a vs b" for the first few.
+fn differ<T: PartialEq + std::fmt::Debug>(a: &[T], b: &[T], w: u32) -> (usize, Vec<String>) {
+    assert_eq!(a.len(), b.len());
+    let bad: Vec<usize> = (0..a.len()).filter(|&i| a[i] != b[i]).collect();
+    let shown = bad.iter().take(3).map(|&i| format!("({}, {}) {:?} vs {:?}", i as u32 % w, i as u32 / w, a[i], b[i]));
+    (bad.len(), shown.collect())
+}
+
+#[test]
+fn gpu_colour_bytes_are_the_quantised_linear_colour_and_aovs_match_the_cpu() {
+    let Some(ctx) = common::gpu() else { return };
+    let (w, h) = (64, 48);
+    let mut problems = vec![];
+    for path in small_scenes() {
+        let scene = load(&path, w, h);
+        let data = scene_data::<f32>(&scene, 0);
+        let all = Renderer::new(&ctx, &data).unwrap().render(0).unwrap();
+        let name = path.strip_prefix(common::project()).unwrap_or(&path).display().to_string();
+        // The kernel's quantize and pack against the Rust twin, on the kernel's own linear colour.
+        let want: Vec<u8> =
+            all.color.iter().flat_map(|c| [quantize(c[0]), quantize(c[1]), quantize(c[2]), 255]).collect();
+        let (n, shown) = differ(&all.rgba8.chunks(4).collect::<Vec<_>>(), &want.chunks(4).collect::<Vec<_>>(), w);
+        if n > 0 {
+            problems.push(format!("{name}: {n} pixels' bytes are not quantize(linear): {shown:?}"));
+        }
+        // Asked for the image only: the same bytes, and nothing else read back.
+        let image = Renderer::with_outputs(&ctx, &data, Outputs::IMAGE).unwrap().render(0).unwrap();
+        if image.rgba8 != all.rgba8 {
+            problems.push(format!("{name}: the image-only render's bytes differ from the full render's"));
+        }
+        assert_eq!(image.outputs(), Outputs::IMAGE, "{name}");
+        assert!(image.color.is_empty() && image.object.is_empty() && image.depth.is_empty() && image.normal.is_empty());
+        // What the primary ray met does not involve pow, so the twins agree on it bit for bit.
+        let cpu: Frame = vkray::reference::render(&data);
+        for (what, (n, shown)) in [
+            ("object", differ(&all.object, &cpu.object, w)),
+            (
+                "depth",
+                differ(
+                    &all.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                    &cpu.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                    w,
+                ),
+            ),
+            (
+                "normal",
+                differ(
+                    &all.normal.iter().map(|n| n.map(f32::to_bits)).collect::<Vec<_>>(),
+                    &cpu.normal.iter().map(|n| n.map(f32::to_bits)).collect::<Vec<_>>(),
+                    w,
+                ),
+            ),
+        ] {
+            if n > 0 {
+                problems.push(format!("{name}: {what} differs from the CPU's at {n} pixels: {shown:?}"));
+            }
+        }
+        // And they say what they claim: where the ray hit, a unit normal facing the camera ray and
+        // a depth that puts the hit in front of the eye.
+        for i in 0..(w * h) as usize {
+            let n = all.normal[i];
+            let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+            let hit = all.object[i] != vkray::layout::NO_OBJECT;
+            let ok = if hit {
+                (len - 1.0).abs() < 1e-5 && all.depth[i] > 0.0 && all.depth[i] < 1e29
+            } else {
+                len == 0.0 && all.depth[i] >= 1e29
+            };
+            if !ok {
+                problems
+                    .push(format!("{name}: pixel {i}: object {} depth {} normal {n:?}", all.object[i], all.depth[i]));
+                break;
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+    assert_eq!(ctx.validation_errors(), 0);
+}
+
+/// The CPU backend keeps only what it is asked for, and the same values as with everything.
+#[test]
+fn cpu_outputs_are_opt_in() {
+    let scene = load(&common::project().join("scenes/primitives.json"), 32, 24);
+    let data = scene_data::<f32>(&scene, 0);
+    let all = vkray::reference::render(&data);
+    let some = Outputs { depth: true, ..Outputs::IMAGE };
+    let part = vkray::reference::render_outputs(&data, some);
+    assert_eq!(part.outputs(), some);
+    assert_eq!(part.rgba8, all.rgba8);
+    assert_eq!(part.depth, all.depth);
+}
+
+/// Reads channel `name` of an EXR file as f32 (u32 channels converted).
+fn exr_channel(path: &Path, name: &str) -> Vec<f64> {
+    use exr::prelude::*;
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .first_valid_layer()
+        .all_attributes()
+        .from_file(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let ch = image
+        .layer_data
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == name)
+        .unwrap_or_else(|| panic!("{}: no channel {name}", path.display()));
+    match &ch.sample_data {
+        FlatSamples::F32(v) => v.iter().map(|&x| x as f64).collect(),
+        FlatSamples::U32(v) => v.iter().map(|&x| x as f64).collect(),
+        FlatSamples::F16(v) => v.iter().map(|x| x.to_f32() as f64).collect(),
+    }
+}
+
+#[test]
+fn render_aov_writes_the_same_files_on_both_backends() {
+    let dir = common::out_dir("aov");
+    let bin = env!("CARGO_BIN_EXE_vkray");
+    // Sky around a sphere, a tilted cone and a mirror box: misses, curved and flat normals, and
+    // depth through a reflection that must not leak into the primary's.
+    let scene = dir.join("scene.json");
+    std::fs::write(
+        &scene,
+        r#"{"lights": [{"pos": [5, 8, -5], "color": [1, 1, 1], "intensity": 40, "attenuate": 1}],
+            "objects": [
+              {"type": "sphere", "center": [-2, 0, 8], "radius": 1.5, "material": {"color": [0.8, 0.2, 0.2]}},
+              {"type": "cone", "bottomCenter": [2, -1.5, 9], "topCenter": [2.8, 1.8, 9.5], "radius": 1.2, "material": {"color": [0.2, 0.6, 0.9]}},
+              {"type": "box", "minCorner": [-1, -3.5, 7], "maxCorner": [1, -2.5, 11], "material": {"reflectType": "MIRROR_REFLECT", "color": [1, 1, 1], "reflectivity": 0.8}}
+            ]}"#,
+    )
+    .unwrap();
+    let run = |backend: &str, out: &Path| {
+        let o = std::process::Command::new(bin)
+            .args([
+                "render",
+                scene.to_str().unwrap(),
+                "--width",
+                "48",
+                "--height",
+                "36",
+                "--aov",
+                "object,depth,normal",
+                "--backend",
+                backend,
+                "-o",
+            ])
+            .arg(out)
+            .current_dir(common::project())
+            .output()
+            .unwrap();
+        let text = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+        (o.status.success(), text)
+    };
+    let cpu = dir.join("cpu.png");
+    let (ok, text) = run("cpu", &cpu);
+    assert!(ok, "{text}");
+    let object = exr_channel(&dir.join("cpu.object.exr"), "object");
+    let depth = exr_channel(&dir.join("cpu.depth.exr"), "Z");
+    let normal_x = exr_channel(&dir.join("cpu.normal.exr"), "R");
+    assert_eq!(object.len(), 48 * 36);
+    let misses = object.iter().filter(|&&o| o == u32::MAX as f64).count();
+    assert!(misses > 0 && misses < object.len(), "the scene has sky and objects: {misses} misses");
+    for i in 0..object.len() {
+        let miss = object[i] == u32::MAX as f64;
+        assert_eq!(miss, depth[i] == f64::INFINITY, "pixel {i}: object {} depth {}", object[i], depth[i]);
+        assert!(!miss || normal_x[i] == 0.0);
+    }
+    if common::gpu().is_some() {
+        let gpu = dir.join("gpu.png");
+        let (ok, text) = run("gpu", &gpu);
+        assert!(ok, "{text}");
+        for aov in ["object", "depth", "normal"] {
+            let a = std::fs::read(dir.join(format!("gpu.{aov}.exr"))).unwrap();
+            let b = std::fs::read(dir.join(format!("cpu.{aov}.exr"))).unwrap();
+            assert!(a == b, "{aov}: the GPU's file differs from the CPU's");
+        }
+    }
+    // One output that cannot be written (a directory in the way): an error, and none of the others.
+    let blocked = dir.join("blocked.png");
+    for aov in ["png", "object.exr", "depth.exr"] {
+        let _ = std::fs::remove_file(dir.join(format!("blocked.{aov}")));
+    }
+    std::fs::create_dir_all(dir.join("blocked.normal.exr")).unwrap();
+    let (ok, text) = run("cpu", &blocked);
+    assert!(!ok && text.contains("blocked.normal.exr") && text.contains("directory"), "{text}");
+    for f in ["blocked.png", "blocked.object.exr", "blocked.depth.exr"] {
+        assert!(!dir.join(f).exists(), "{f} was written though the render failed");
+    }
+    let stray: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with(".vkray-"))
+        .collect();
+    assert!(stray.is_empty(), "temporaries left: {stray:?}");
+}
