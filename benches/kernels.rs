@@ -7,7 +7,7 @@ use std::path::Path;
 use vkray::backend::{BackendChoice, Precision, RenderOptions, Source};
 use vkray::gpu::ContextOptions;
 use vkray::reference::shapes::{self, Ray};
-use vkray::scene::load_scene;
+use vkray::scene::{load_scene, PipelineChoice};
 
 fn scene(path: &str, w: u32, h: u32) -> vkray::scene::Scene {
     let mut s = load_scene(Path::new(path)).expect("a shipped scene");
@@ -110,5 +110,42 @@ fn outputs(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bvh_build, intersectors, frames, outputs);
+/// The pipeline specialised to each shipped scene against the generic one (issue 10's target: the
+/// specialised one at least as fast on every scene). Steady-state frames; the images are the same
+/// (tests/parity.rs).
+fn specialisation(c: &mut Criterion) {
+    let mut group = c.benchmark_group("one 320x240 GPU frame, specialised vs generic pipeline");
+    group.sample_size(10).warm_up_time(std::time::Duration::from_secs(1));
+    group.measurement_time(std::time::Duration::from_secs(3));
+    let mut paths: Vec<_> =
+        std::fs::read_dir("scenes").expect("scenes/").filter_map(|e| e.ok()).map(|e| e.path()).collect();
+    paths.retain(|p| p.extension().is_some_and(|x| x == "json"));
+    paths.sort();
+    for path in paths {
+        let mut s = scene(path.to_str().expect("a UTF-8 path"), 320, 240);
+        let name = path.file_stem().expect("a file").to_string_lossy().to_string();
+        for (label, choice) in [("specialised", PipelineChoice::Specialised), ("generic", PipelineChoice::Generic)] {
+            s.settings.pipeline = choice;
+            let o = RenderOptions {
+                backend: BackendChoice::Gpu,
+                precision: Precision::F32,
+                frame: 0,
+                threads: None,
+                gpu: ContextOptions::default(),
+                outputs: vkray::frame::Outputs::IMAGE,
+            };
+            match Source::new(&s, &o) {
+                Ok(mut source) => {
+                    group.bench_function(format!("{name}/{label}"), |b| {
+                        b.iter(|| black_box(source.render(0).expect("a frame")))
+                    });
+                }
+                Err(e) => eprintln!("{name}/{label}: skipped ({e})"),
+            }
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bvh_build, intersectors, frames, outputs, specialisation);
 criterion_main!(benches);

@@ -33,6 +33,14 @@ layout(constant_id = SPEC_ID_HAS_TRIANGLES) const bool HAS_TRIANGLES = true;
 layout(constant_id = SPEC_ID_HAS_CUBOIDS) const bool HAS_CUBOIDS = true;
 layout(constant_id = SPEC_ID_HAS_CYLINDERS) const bool HAS_CYLINDERS = true;
 layout(constant_id = SPEC_ID_HAS_CONES) const bool HAS_CONES = true;
+// What the materials and settings use: a pipeline leaves out the textures, highlights, soft-shadow
+// loop and bounces its scene never reaches (the images are the same; `--pipeline generic` keeps
+// them all, for measurement).
+layout(constant_id = SPEC_ID_HAS_CHECKER) const bool HAS_CHECKER = true;
+layout(constant_id = SPEC_ID_HAS_PERLIN) const bool HAS_PERLIN = true;
+layout(constant_id = SPEC_ID_HAS_PHONG) const bool HAS_PHONG = true;
+layout(constant_id = SPEC_ID_HAS_SOFT_SHADOWS) const bool HAS_SOFT_SHADOWS = true;
+layout(constant_id = SPEC_ID_HAS_REFLECT) const bool HAS_REFLECT = true;
 // Numerics (numerics.md): each robust method beside the naive one it replaced, so both can be
 // measured. Defaults are the robust choices.
 layout(constant_id = SPEC_ID_TRIANGLE_WATERTIGHT) const bool TRIANGLE_WATERTIGHT = false;

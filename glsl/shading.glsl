@@ -5,10 +5,14 @@
 // sides of a plane show the same checker.
 vec3r material_color(Material m, vec3r p, vec3r n, uint shape) {
     vec3r c = vec3r(m.color);
-    if (m.special == SPECIAL_CHECKERBOARD)
-        return c * checker_factor(p, n, shape == SHAPE_PLANE, real(m.checker_size));
-    if (m.special == SPECIAL_PERLIN)
-        return c * perlin_factor(p, real(m.noise_frequency), m.noise_octaves);
+    if (HAS_CHECKER) {
+        if (m.special == SPECIAL_CHECKERBOARD)
+            return c * checker_factor(p, n, shape == SHAPE_PLANE, real(m.checker_size));
+    }
+    if (HAS_PERLIN) {
+        if (m.special == SPECIAL_PERLIN)
+            return c * perlin_factor(p, real(m.noise_frequency), m.noise_octaves);
+    }
     return c;
 }
 
@@ -19,12 +23,14 @@ vec3r light_contribution(Material m, Light light, vec3r base_color, vec3r n, vec
     vec3r radiance = real(light.intensity) * vec3r(light.color) / attenuation;
     vec3r c = vec3r(0.0);
     if (!phong_only) c += base_color * select_max(dot(n, l), real(0.0)) * radiance;
-    if (m.kind == KIND_PHONG) {
-        vec3r r = reflect_dir(-l, n);
-        float rv = float(select_max(dot(r, view), real(0.0)));
-        // pow has no double overload in GLSL: the highlight is evaluated in float.
-        real highlight = rv > 0.0 ? real(pow(rv, m.shininess)) : real(0.0);
-        c += vec3r(m.specular) * highlight * radiance;
+    if (HAS_PHONG) {
+        if (m.kind == KIND_PHONG) {
+            vec3r r = reflect_dir(-l, n);
+            float rv = float(select_max(dot(r, view), real(0.0)));
+            // pow has no double overload in GLSL: the highlight is evaluated in float.
+            real highlight = rv > 0.0 ? real(pow(rv, m.shininess)) : real(0.0);
+            c += vec3r(m.specular) * highlight * radiance;
+        }
     }
     return c;
 }

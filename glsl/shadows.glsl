@@ -55,7 +55,10 @@ real light_visibility(vec3r p, vec3r n, real err, vec3r light_pos, real eps, uin
     vec3r side = dot(n, light_pos - p) >= real(0.0) ? n : -n;
     vec3r origin = spawn_origin(p, side, err);
     real t_min = spawn_t_min(eps);
-    if (k == 0u) return sample_unblocked(origin, light_pos, t_min) ? real(1.0) : real(0.0);
+    // Specialisation constants only as plain conditions: naga 31 cannot parse `!HAS_...`.
+    bool soft = false;
+    if (HAS_SOFT_SHADOWS) soft = k != 0u;
+    if (!soft) return sample_unblocked(origin, light_pos, t_min) ? real(1.0) : real(0.0);
     // A light at p itself has no direction: any axis serves, n is at hand.
     vec3r axis = safe_normalize(light_pos - p, n);
     uint unblocked = 0u;

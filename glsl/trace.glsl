@@ -27,7 +27,9 @@ void pixel_sample(uint pixel, uint frame, uint s, uint spp, uint columns, out re
 bool continue_ray(Ray ray, vec3r p, vec3r n, real err, bool inside, Material m, real eps,
                   bool tir_reflect, out Ray next) {
     next = ray;
-    if (m.reflect_type == REFLECT_NONE || real(m.reflectivity) < eps) return false;
+    bool reflects = false;
+    if (HAS_REFLECT) reflects = m.reflect_type != REFLECT_NONE;
+    if (!reflects || real(m.reflectivity) < eps) return false;
     vec3r dir;
     vec3r side = n;
     if (m.reflect_type == REFLECT_MIRROR) {

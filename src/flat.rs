@@ -6,7 +6,8 @@
 use crate::bvh::Bvh;
 use crate::real::{Real, Vector};
 use crate::scene::{
-    Accel, Bounce, MaterialKind, Numerics, ReflectType, Scene, ShadowPattern, Shape, Special, TirMode, TriangleTest,
+    Accel, Bounce, MaterialKind, Numerics, PipelineChoice, ReflectType, Scene, ShadowPattern, Shape, Special, TirMode,
+    TriangleTest,
 };
 
 #[derive(Debug, Clone, Copy)]
@@ -106,6 +107,8 @@ pub struct SceneData<R: Real> {
     /// there is nothing to bound or the tree is deeper than the kernel's stack).
     pub bvh: Bvh,
     pub use_bvh: bool,
+    /// Whether the GPU pipeline leaves out what the scene does not use (`vkray.pipeline`).
+    pub specialise: bool,
 }
 
 impl<R: Real> SceneData<R> {
@@ -159,6 +162,7 @@ impl<R: Real> SceneData<R> {
             cones: vec![],
             bvh: Bvh::default(),
             use_bvh: false,
+            specialise: s.pipeline == PipelineChoice::Specialised,
         };
         for (index, obj) in scene.objects.iter().enumerate() {
             let m = &obj.material;

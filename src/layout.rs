@@ -318,6 +318,13 @@ pub mod spec {
         OUT_OBJECT = 14,
         OUT_DEPTH = 15,
         OUT_NORMAL = 16,
+        /// What the scene's materials and settings use (all true in the generic pipeline).
+        HAS_CHECKER = 17,
+        HAS_PERLIN = 18,
+        HAS_PHONG = 19,
+        HAS_SOFT_SHADOWS = 20,
+        /// Mirror or glass.
+        HAS_REFLECT = 21,
     }
 }
 

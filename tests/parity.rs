@@ -229,7 +229,8 @@ fn parity_holds_on_mesa_22_3() {
 /// The BVH changes which primitives a ray tests, never what it finds (issue 8, "same images with
 /// and without the BVH"): on every shipped scene the CPU f32 and f64 frames are identical to the
 /// bit with `accel: bvh` and `accel: none`, and so are the GPU's (ties resolve by (t, object,
-/// primitive), whatever order the tree visits primitives in).
+/// primitive), whatever order the tree visits primitives in); and the GPU's generic pipeline (every
+/// shape, texture and shading path kept) gives the specialised one's frame.
 #[test]
 fn bvh_and_linear_loop_give_the_same_image() {
     use vkray::scene::Accel;
@@ -265,6 +266,12 @@ fn bvh_and_linear_loop_give_the_same_image() {
             // the same image, to the byte, rather than the same floats.
             let same = if cut_a + cut_b > 0 { a.to_rgba8() == b.to_rgba8() } else { a == b };
             assert!(same, "{}: GPU differs with and without the BVH: {}", path.display(), compare_frames(&a, &b));
+            // The pipeline specialised to the scene against the generic one, every path kept.
+            let mut generic = scene.clone();
+            generic.settings.pipeline = vkray::scene::PipelineChoice::Generic;
+            let (g, cut_g) = render(&generic);
+            let same = if cut_a + cut_g > 0 { a.to_rgba8() == g.to_rgba8() } else { a == g };
+            assert!(same, "{}: the generic pipeline differs: {}", path.display(), compare_frames(&a, &g));
         }
     }
     if let Some(ctx) = gpu {

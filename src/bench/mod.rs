@@ -118,11 +118,19 @@ enum Reference {
 /// A setting to measure: (group, label, change to the scene, precision, reference).
 type Variant = (&'static str, String, Box<dyn Fn(&mut Scene)>, Precision, Reference);
 
-fn variants(scene: &Scene, quick: bool) -> Vec<Variant> {
+fn variants(scene: &Scene, quick: bool, gpu: bool) -> Vec<Variant> {
     let mut v: Vec<Variant> = vec![];
     let hard = |s: &mut Scene| s.settings.soft_shadows = None;
     v.push(("exactness", "f32 kernel".into(), Box::new(hard), Precision::F32, Reference::Hard));
     v.push(("exactness", "f64 kernel".into(), Box::new(hard), Precision::F64, Reference::Hard));
+    if gpu {
+        // The same image as the f32 kernel's: only its speed is at stake.
+        let f = |s: &mut Scene| {
+            s.settings.soft_shadows = None;
+            s.settings.pipeline = crate::scene::PipelineChoice::Generic;
+        };
+        v.push(("exactness", "generic pipeline".into(), Box::new(f), Precision::F32, Reference::Hard));
+    }
     let data = crate::backend::scene_data::<f32>(scene, 0);
     if !data.triangles.is_empty() {
         for (name, t) in [("geometric", TriangleTest::Geometric), ("watertight", TriangleTest::Watertight)] {
@@ -246,7 +254,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         let primary = |p| if has_gpu { gpu(p) } else { cpu(None, p) };
         let mut references: Vec<(Reference, Frame)> = vec![];
         let mut trades = vec![];
-        for (group, setting, change, precision, key) in variants(&scene, o.quick) {
+        for (group, setting, change, precision, key) in variants(&scene, o.quick, has_gpu) {
             let mut s = scene.clone();
             change(&mut s);
             if !references.iter().any(|(k, _)| *k == key) {

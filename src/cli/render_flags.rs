@@ -3,7 +3,7 @@
 
 use crate::backend::{BackendChoice, Precision, RenderOptions};
 use crate::gpu::ContextOptions;
-use crate::scene::{Accel, Scene, ShadowPattern, SoftShadows, TriangleTest};
+use crate::scene::{Accel, PipelineChoice, Scene, ShadowPattern, SoftShadows, TriangleTest};
 use anyhow::Result;
 use clap::{Args, ValueEnum};
 
@@ -11,6 +11,12 @@ use clap::{Args, ValueEnum};
 pub enum AccelFlag {
     Bvh,
     None,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PipelineFlag {
+    Specialised,
+    Generic,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -55,6 +61,10 @@ pub struct RenderFlags {
     /// image, for measurement; overrides the scene's vkray.accel).
     #[arg(long, value_enum)]
     pub accel: Option<AccelFlag>,
+    /// GPU pipeline: specialised to what the scene uses (the default) or generic, every path kept
+    /// (the same image, for measurement; overrides the scene's vkray.pipeline).
+    #[arg(long, value_enum)]
+    pub pipeline: Option<PipelineFlag>,
     /// Soft shadows: K x K shadow rays per light, optionally with a pattern
     /// (grid, jittered, sphereAngles, sphereSolidAngle), e.g. `5:jittered`; 0 for hard shadows.
     #[arg(long, value_name = "K[:PATTERN]", value_parser = parse_soft_shadows)]
@@ -98,6 +108,12 @@ impl RenderFlags {
             s.settings.accel = match a {
                 AccelFlag::Bvh => Accel::Bvh,
                 AccelFlag::None => Accel::None,
+            };
+        }
+        if let Some(p) = self.pipeline {
+            s.settings.pipeline = match p {
+                PipelineFlag::Specialised => PipelineChoice::Specialised,
+                PipelineFlag::Generic => PipelineChoice::Generic,
             };
         }
         if let Some((k, pattern)) = self.soft_shadows {

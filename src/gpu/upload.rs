@@ -199,14 +199,17 @@ kernel_real!(f64, f64_layout, "render_f64.spv", SCENE_BINDINGS_F64);
 /// The render kernel's specialisation constants for this scene and the device's loop cap
 /// (gpu::loop_budget::loop_cap): (id, value), VkBool32 values for the switches.
 pub fn spec_constants<R: Real>(s: &SceneData<R>, loop_cap: u32, outputs: Outputs) -> Vec<(u32, u32)> {
+    // A generic pipeline (`--pipeline generic`, for measurement) keeps every path.
+    let uses = |used: bool| used || !s.specialise;
+    let material = |f: &dyn Fn(&crate::flat::Material<R>) -> bool| uses(s.materials.iter().any(f));
     let mut spec: Vec<(u32, u32)> = [
         (spec::TRIANGLE_GEOMETRIC, s.triangle == TriangleTest::Geometric),
-        (spec::HAS_PLANES, !s.planes.is_empty()),
-        (spec::HAS_SPHERES, !s.spheres.is_empty()),
-        (spec::HAS_TRIANGLES, !s.triangles.is_empty()),
-        (spec::HAS_CUBOIDS, !s.cuboids.is_empty()),
-        (spec::HAS_CYLINDERS, !s.cylinders.is_empty()),
-        (spec::HAS_CONES, !s.cones.is_empty()),
+        (spec::HAS_PLANES, uses(!s.planes.is_empty())),
+        (spec::HAS_SPHERES, uses(!s.spheres.is_empty())),
+        (spec::HAS_TRIANGLES, uses(!s.triangles.is_empty())),
+        (spec::HAS_CUBOIDS, uses(!s.cuboids.is_empty())),
+        (spec::HAS_CYLINDERS, uses(!s.cylinders.is_empty())),
+        (spec::HAS_CONES, uses(!s.cones.is_empty())),
         (spec::TRIANGLE_WATERTIGHT, s.triangle == TriangleTest::Watertight),
         (spec::SPHERE_STABLE, s.numerics.sphere_stable),
         (spec::QUADRIC_SHIFT, s.numerics.quadric_shift),
@@ -216,6 +219,11 @@ pub fn spec_constants<R: Real>(s: &SceneData<R>, loop_cap: u32, outputs: Outputs
         (spec::OUT_OBJECT, outputs.object),
         (spec::OUT_DEPTH, outputs.depth),
         (spec::OUT_NORMAL, outputs.normal),
+        (spec::HAS_CHECKER, material(&|m| m.special == Special::Checkerboard)),
+        (spec::HAS_PERLIN, material(&|m| m.special == Special::Perlin)),
+        (spec::HAS_PHONG, material(&|m| m.kind == MaterialKind::Phong)),
+        (spec::HAS_SOFT_SHADOWS, uses(s.shadow_samples > 0)),
+        (spec::HAS_REFLECT, material(&|m| m.reflect_type != ReflectType::None)),
     ]
     .map(|(id, on)| (id, u32::from(on)))
     .to_vec();

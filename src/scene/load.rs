@@ -35,6 +35,7 @@ const VKRAY_KEYS: &[&str] = &[
     "eps",
     "triangle",
     "accel",
+    "pipeline",
     "totalInternalReflection",
     "checkerSize",
     "softShadows",
@@ -336,6 +337,10 @@ fn read_settings(r: &mut Reader, n: &Node) -> Result<SettingsRead, SceneError> {
     }
     if let Some(v) = r.field(n, m, "accel") {
         s.accel = r.choice(&v, &[("bvh", Accel::Bvh), ("none", Accel::None)])?;
+    }
+    if let Some(v) = r.field(n, m, "pipeline") {
+        s.pipeline =
+            r.choice(&v, &[("specialised", PipelineChoice::Specialised), ("generic", PipelineChoice::Generic)])?;
     }
     if let Some(v) = r.field(n, m, "numerics") {
         let nm = r.object(&v, &["sphere", "quadrics", "spawn"])?;

@@ -167,6 +167,14 @@ pub enum Accel {
     None,
 }
 
+/// Whether the GPU pipeline is specialised to what the scene uses (the default) or keeps every
+/// shape, texture and shading path (kept for the bench; the images are the same).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PipelineChoice {
+    Specialised,
+    Generic,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TriangleTest {
     Algebraic,
@@ -236,6 +244,7 @@ pub struct Settings {
     pub animation: Option<Animation>,
     /// Camera samples per pixel (stratified jitter; 1: the pixel centre, the assignment's rule).
     pub spp: u32,
+    pub pipeline: PipelineChoice,
 }
 
 impl Default for Settings {
@@ -247,6 +256,7 @@ impl Default for Settings {
             eps: 1e-3,
             triangle: TriangleTest::Algebraic,
             accel: Accel::Bvh,
+            pipeline: PipelineChoice::Specialised,
             numerics: Numerics::default(),
             tir: TirMode::Black,
             checker_size: 8.0,
