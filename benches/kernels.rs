@@ -116,7 +116,9 @@ fn outputs(c: &mut Criterion) {
 fn specialisation(c: &mut Criterion) {
     let mut group = c.benchmark_group("one 320x240 GPU frame, specialised vs generic pipeline");
     group.sample_size(10).warm_up_time(std::time::Duration::from_secs(1));
-    group.measurement_time(std::time::Duration::from_secs(3));
+    group.measurement_time(std::time::Duration::from_secs(
+        std::env::var("VKRAY_BENCH_SECONDS").ok().and_then(|s| s.parse().ok()).unwrap_or(3),
+    ));
     let mut paths: Vec<_> =
         std::fs::read_dir("scenes").expect("scenes/").filter_map(|e| e.ok()).map(|e| e.path()).collect();
     paths.retain(|p| p.extension().is_some_and(|x| x == "json"));
@@ -147,5 +149,37 @@ fn specialisation(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bvh_build, intersectors, frames, outputs, specialisation);
+/// Start-up on the GPU, which bounds a one-frame render on lavapipe: a fresh device context alone,
+/// and with the render pipeline of a scene (its upload too, which is small here), specialised and
+/// generic. Mesa's shader cache is warm after the first iteration, as it is for a user's second
+/// render; what remains is the driver's SPIR-V → NIR front end and its passes.
+fn start_up(c: &mut Criterion) {
+    use vkray::backend::scene_data;
+    use vkray::gpu::{Context, Renderer};
+    let mut group = c.benchmark_group("GPU start-up");
+    group.sample_size(10);
+    if let Err(e) = Context::new(&ContextOptions::default()) {
+        eprintln!("GPU start-up: skipped ({e})");
+        return;
+    }
+    group.bench_function("device context", |b| {
+        b.iter(|| black_box(Context::new(&ContextOptions::default()).expect("a device")))
+    });
+    for path in ["scenes/default.json", "scenes/bunny.json"] {
+        let mut s = scene(path, 320, 240);
+        for (label, choice) in [("specialised", PipelineChoice::Specialised), ("generic", PipelineChoice::Generic)] {
+            s.settings.pipeline = choice;
+            let data = scene_data::<f32>(&s, 0);
+            group.bench_function(format!("context + {label} pipeline of {path}"), |b| {
+                b.iter(|| {
+                    let ctx = Context::new(&ContextOptions::default()).expect("a device");
+                    black_box(Renderer::with_outputs(&ctx, &data, vkray::frame::Outputs::IMAGE).expect("a renderer"));
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bvh_build, intersectors, frames, outputs, specialisation, start_up);
 criterion_main!(benches);
