@@ -14,6 +14,7 @@ pub mod frame;
 pub mod gpu;
 pub mod hardcases;
 pub mod image_out;
+pub mod invariants;
 pub mod layout;
 pub mod probe;
 pub mod progress;

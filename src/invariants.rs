@@ -1,0 +1,143 @@
+//! What a flattened scene promises the kernel, checked: every number finite (after rounding to
+//! the working precision), unit plane normals, well-formed shapes, every material and object
+//! index in range, and a BVH whose nodes and references are in bounds and cover each bounded
+//! primitive exactly once. The loader's validation exists so that this always holds; the fuzz
+//! targets (fuzz/) and tests assert it on whatever loads.
+
+use crate::flat::SceneData;
+use crate::layout::code;
+use crate::real::{Real, Vector};
+
+impl<R: Real> SceneData<R> {
+    /// The first few broken promises, or Ok.
+    pub fn check_invariants(&self) -> Result<(), String> {
+        let mut bad = vec![];
+        let mut fail = |what: String| {
+            if bad.len() < 8 {
+                bad.push(what)
+            }
+        };
+        let num = |x: R| x.to_f64().is_finite();
+        let vec = |v: R::V| v.to_dvec3().is_finite();
+        for (name, v) in [("eye", self.eye), ("forward", self.forward), ("right", self.right), ("up", self.up)] {
+            if !vec(v) {
+                fail(format!("camera {name} {:?} is not finite", v.to_dvec3()));
+            }
+        }
+        if !(num(self.eps) && self.eps > R::ZERO) {
+            fail(format!("eps {} is not a positive number", self.eps.to_f64()));
+        }
+        if !(self.spp >= 1 && self.spp_columns * self.spp_columns >= self.spp) {
+            fail(format!("spp {} in {} columns", self.spp, self.spp_columns));
+        }
+        if self.shadow_samples > 0 && !(num(self.shadow_radius) && self.shadow_radius >= R::ZERO) {
+            fail(format!("soft-shadow radius {}", self.shadow_radius.to_f64()));
+        }
+        let materials = self.materials.len() as u32;
+        for (i, m) in self.materials.iter().enumerate() {
+            let numbers = [m.reflectivity, m.refraction_ratio, m.checker_size, m.noise_frequency];
+            if !(vec(m.color) && vec(m.specular) && m.shininess.is_finite() && numbers.iter().all(|&x| num(x))) {
+                fail(format!("material {i} has a number that is not finite"));
+            }
+        }
+        for (i, l) in self.lights.iter().enumerate() {
+            if !(vec(l.pos) && vec(l.color) && num(l.intensity) && num(l.attenuate) && l.attenuate > R::ZERO) {
+                fail(format!("light {i}: position, colour, intensity or attenuate is not finite (or attenuate <= 0)"));
+            }
+        }
+        // One material per object, in file order: an object index is a material index.
+        let index = |kind: &str, i: usize, object: u32, material: u32, fail: &mut dyn FnMut(String)| {
+            if object >= materials || material >= materials || object == code::NO_OBJECT {
+                fail(format!("{kind} {i}: object {object} / material {material} of {materials}"));
+            }
+        };
+        for (i, p) in self.planes.iter().enumerate() {
+            index("plane", i, p.object, p.material, &mut fail);
+            let len = p.geom.normal.to_dvec3().length();
+            if !(vec(p.geom.normal) && num(p.geom.dist) && (len - 1.0).abs() < 1e-5) {
+                fail(format!("plane {i}: normal {:?} is not unit, or dist not finite", p.geom.normal.to_dvec3()));
+            }
+        }
+        for (i, s) in self.spheres.iter().enumerate() {
+            index("sphere", i, s.object, s.material, &mut fail);
+            let g = &s.geom;
+            if !(vec(g.center) && num(g.radius) && g.radius > R::ZERO && num(g.bounce_k1) && num(g.bounce_k2)) {
+                fail(format!("sphere {i}: centre, radius (> 0) or bounce not finite"));
+            }
+        }
+        for (i, t) in self.triangles.iter().enumerate() {
+            index("triangle", i, t.object, t.material, &mut fail);
+            if !(vec(t.geom.v0) && vec(t.geom.v1) && vec(t.geom.v2)) {
+                fail(format!("triangle {i}: a vertex is not finite"));
+            }
+        }
+        for (i, c) in self.cuboids.iter().enumerate() {
+            index("box", i, c.object, c.material, &mut fail);
+            let (lo, hi) = (c.geom.min.to_dvec3(), c.geom.max.to_dvec3());
+            if !(lo.is_finite() && hi.is_finite() && lo.cmple(hi).all()) {
+                fail(format!("box {i}: corners {lo:?} {hi:?} not finite or not ordered"));
+            }
+        }
+        for (kind, list) in [("cylinder", &self.cylinders), ("cone", &self.cones)] {
+            for (i, c) in list.iter().enumerate() {
+                index(kind, i, c.object, c.material, &mut fail);
+                let g = &c.geom;
+                let axis = (g.top - g.bottom).to_dvec3();
+                if !(vec(g.bottom) && vec(g.top) && num(g.radius) && g.radius > R::ZERO && axis.length() > 0.0) {
+                    fail(format!("{kind} {i}: ends, radius (> 0) or axis length not finite and positive"));
+                }
+            }
+        }
+        if self.use_bvh {
+            self.check_bvh(&mut fail);
+        }
+        if bad.is_empty() {
+            Ok(())
+        } else {
+            Err(bad.join("; "))
+        }
+    }
+
+    fn check_bvh(&self, fail: &mut dyn FnMut(String)) {
+        let nodes = &self.bvh.nodes;
+        let refs = &self.bvh.refs;
+        if nodes.is_empty() {
+            return fail("the BVH is used but has no nodes".into());
+        }
+        let lens = [
+            (code::SHAPE_SPHERE, self.spheres.len()),
+            (code::SHAPE_TRIANGLE, self.triangles.len()),
+            (code::SHAPE_CUBOID, self.cuboids.len()),
+            (code::SHAPE_CYLINDER, self.cylinders.len()),
+            (code::SHAPE_CONE, self.cones.len()),
+        ];
+        let mut seen = std::collections::HashMap::new();
+        for (i, n) in nodes.iter().enumerate() {
+            let (lo, hi) = (glam::Vec3::from(n.min_corner), glam::Vec3::from(n.max_corner));
+            if !(lo.is_finite() && hi.is_finite() && lo.cmple(hi).all()) {
+                fail(format!("BVH node {i}: box {lo:?} {hi:?} not finite or not ordered"));
+            }
+            if n.count == 0 {
+                if n.first as usize + 1 >= nodes.len() || n.first as usize <= i {
+                    fail(format!("BVH node {i}: children {} and {} of {} nodes", n.first, n.first + 1, nodes.len()));
+                }
+                continue;
+            }
+            let Some(leaf) = refs.get(n.first as usize..n.first as usize + n.count as usize) else {
+                fail(format!("BVH node {i}: refs {}..+{} of {}", n.first, n.count, refs.len()));
+                continue;
+            };
+            for &r in leaf {
+                let (kind, index) = (r >> code::BVH_KIND_SHIFT, r & code::BVH_INDEX_MASK);
+                match lens.iter().find(|(k, _)| *k == kind) {
+                    Some((_, len)) if (index as usize) < *len => *seen.entry(r).or_insert(0) += 1,
+                    _ => fail(format!("BVH node {i}: reference {r:#x} (kind {kind}, index {index}) out of range")),
+                }
+            }
+        }
+        let bounded: usize = lens.iter().map(|(_, n)| n).sum();
+        if seen.len() != bounded || seen.values().any(|&n| n != 1) {
+            fail(format!("the BVH references {} distinct primitives (some more than once?) of {bounded}", seen.len()));
+        }
+    }
+}
