@@ -122,7 +122,7 @@ pub fn render_gpu_precision(ctx: &Arc<Context>, scene: &Scene, frame: u32, preci
 pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
     let mut phases = Phases::default();
     let mut source = Source::timed(scene, opts, &mut phases)?;
-    let (frame, finished_on_cpu) = phases.time("render", || source.render(opts.frame))?;
+    let (frame, finished_on_cpu) = phases.time("render", || source.render_or_fall_back(scene, opts, opts.frame))?;
     let Source { device, fallback, bvh, .. } = source;
     Ok(Rendered { frame, device, fallback, finished_on_cpu, phases, bvh })
 }
@@ -228,6 +228,20 @@ impl Source {
                 cpu(Some(e.to_string()), &mut Phases::default())
             }
             Err(e) => Err(e),
+        }
+    }
+
+    /// As `render`, but where the GPU is lost or hangs (`gpu::DeviceLost`) and the user did not
+    /// ask for the GPU (`--backend auto`), the CPU backend takes over from this frame on (the
+    /// scene is flattened again from `scene`) and `fallback` says why.
+    pub fn render_or_fall_back(&mut self, scene: &Scene, opts: &RenderOptions, n: u32) -> Result<(Frame, usize)> {
+        match self.render(n) {
+            Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<gpu::DeviceLost>().is_some() => {
+                let cpu = RenderOptions { backend: BackendChoice::Cpu, ..opts.clone() };
+                *self = Source { fallback: Some(format!("{e:#}")), ..Source::new(scene, &cpu)? };
+                self.render(n)
+            }
+            r => r,
         }
     }
 

@@ -11,6 +11,7 @@ pub mod cli;
 pub mod compare;
 pub mod flat;
 pub mod frame;
+pub mod fuzzing;
 pub mod gpu;
 pub mod hardcases;
 pub mod image_out;

@@ -372,3 +372,73 @@ fn bench_writes_table_csv_and_plot() {
     let plot = image::open(out.join("bench.png")).unwrap();
     assert!(plot.width() > 100 && plot.height() > 100);
 }
+
+/// A device that does not finish a submission in time counts as lost (forced here with a 1 ms
+/// timeout on a frame that takes seconds): `--backend gpu` fails with a message saying so and
+/// writes nothing; `auto` says so and renders on the CPU, the same image as `--backend cpu`;
+/// `animate` falls back from the frame where it happened. No crash from resources destroyed
+/// under a pending submission, and no validation error.
+#[test]
+fn a_hung_device_is_an_error_or_a_fallback() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let hung = [("VKRAY_GPU_TIMEOUT_MS", "1"), ("VKRAY_VALIDATION", "1")];
+    let args = |backend: &str, o: &str| {
+        [
+            "render",
+            "scenes/soft_grid.json",
+            "--soft-shadows",
+            "8",
+            "--width",
+            "320",
+            "--height",
+            "240",
+            "--backend",
+            backend,
+            "-o",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .chain([o.to_string()])
+        .collect::<Vec<_>>()
+    };
+    let run = |a: Vec<String>, env: &[(&str, &str)]| vkray(&a.iter().map(|s| s.as_str()).collect::<Vec<_>>(), env);
+    let o = run(args("gpu", &out("gpu.png")), &hung);
+    assert!(!o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("did not finish a submission within 0.001 s"), "{}", text(&o));
+    assert!(!dir.path().join("gpu.png").exists());
+    let o = run(args("auto", &out("auto.png")), &hung);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        text(&o).contains("falling back to the CPU backend") && !text(&o).contains("validation error"),
+        "{}",
+        text(&o)
+    );
+    let o = run(args("cpu", &out("cpu.png")), &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let (a, b) = (std::fs::read(out("auto.png")).unwrap(), std::fs::read(out("cpu.png")).unwrap());
+    assert!(a == b, "the fallback's image differs from the CPU backend's");
+    let o = vkray(
+        &[
+            "animate",
+            "scenes/soft_grid.json",
+            "--soft-shadows",
+            "8",
+            "--width",
+            "160",
+            "--height",
+            "120",
+            "--frames",
+            "0..3",
+            "-o",
+            &out("frames"),
+        ],
+        &hung,
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("falling back to the CPU backend from frame 0"), "{}", text(&o));
+    assert_eq!(std::fs::read_dir(dir.path().join("frames")).unwrap().count(), 3);
+}

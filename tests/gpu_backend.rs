@@ -204,3 +204,29 @@ fn the_pipeline_cache_is_kept_on_disk_per_device() {
     render(std::path::Path::new("off"));
     assert!(!std::path::Path::new("off").exists() && !off.exists());
 }
+
+/// Synchronisation validation is on in the tests: two copies through one buffer with no barrier
+/// between them (a read-after-write hazard) fail their submission, and the same copies with the
+/// barrier pass. So a broken barrier in the renderer would fail the GPU tests.
+#[test]
+fn a_missing_barrier_is_a_validation_error() {
+    use ash::vk;
+    use vkray::gpu::buffer::Buffer;
+    use vkray::gpu::submit::{submit, Stage};
+    let Some(ctx) = common::gpu() else { return };
+    let usage = vk::BufferUsageFlags::TRANSFER_SRC | vk::BufferUsageFlags::TRANSFER_DST;
+    let [a, b, c] = [0, 1, 2].map(|_| Buffer::new(&ctx, 1024, usage, true).unwrap());
+    let broken = submit(&ctx, |rec| {
+        rec.copy(&a, &b, 1024);
+        rec.copy(&b, &c, 1024);
+    });
+    assert!(broken.is_err(), "a read-after-write without a barrier must be reported");
+    let before = ctx.validation_errors();
+    submit(&ctx, |rec| {
+        rec.copy(&a, &b, 1024);
+        rec.barrier(Stage::Transfer, Stage::Transfer);
+        rec.copy(&b, &c, 1024);
+    })
+    .expect("with the barrier the same copies are valid");
+    assert_eq!(ctx.validation_errors(), before);
+}

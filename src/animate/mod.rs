@@ -163,7 +163,15 @@ pub fn animate(job: &Job, stop: &AtomicBool) -> Result<Report> {
                 break;
             }
             let t = Instant::now();
-            let (frame, finished) = source.render(n).with_context(|| format!("rendering frame {n}"))?;
+            let gpu_before = source.fallback.is_none();
+            let (frame, finished) = source
+                .render_or_fall_back(job.scene, &job.render, n)
+                .with_context(|| format!("rendering frame {n}"))?;
+            if gpu_before {
+                if let Some(why) = &source.fallback {
+                    bar.suspend(|| eprintln!("vkray: {why}\nvkray: falling back to the CPU backend from frame {n}"));
+                }
+            }
             busy += t.elapsed();
             cut += finished;
             if tx.send((n, frame.to_rgba8())).is_err() {

@@ -88,6 +88,7 @@ impl Buffer {
 
 impl Drop for Buffer {
     fn drop(&mut self) {
+        self.ctx.settle();
         unsafe {
             if self.mapped.is_some() {
                 self.ctx.device.unmap_memory(self.memory);

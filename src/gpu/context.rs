@@ -24,6 +24,22 @@ pub enum NoDevice {
     NoDevice,
 }
 
+/// The device can no longer run work: it was lost (a driver crash or reset) or a submission did
+/// not finish within the timeout. Every later submission on the context fails with this too;
+/// `--backend auto` renders on the CPU instead.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error(
+    "the Vulkan device {device} {why}; no further work can run on it (render with --backend cpu, or check the driver)"
+)]
+pub struct DeviceLost {
+    pub device: String,
+    pub why: String,
+}
+
+/// How long one submission may run before the device counts as hung (VKRAY_GPU_TIMEOUT_MS
+/// overrides): a band of a frame is sized to take well under a second on lavapipe.
+const DEFAULT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(300);
+
 #[derive(Debug, Clone, Default)]
 pub struct ContextOptions {
     /// Enable VK_LAYER_KHRONOS_validation and count its errors (also on with VKRAY_VALIDATION=1).
@@ -77,6 +93,15 @@ pub struct Context {
     pipelines: std::sync::Mutex<std::collections::HashMap<PipelineKey, Arc<Pipeline>>>,
     /// The driver's pipeline cache, loaded from and saved to disk (gpu/pipeline_cache.rs).
     pipeline_cache: PipelineCache,
+    /// Set once the device is lost or hung: every later submission fails with it.
+    lost: std::sync::Mutex<Option<DeviceLost>>,
+    /// Fences of submissions abandoned on a timeout, still pending: destroyed after the device
+    /// is idle (their command buffers go with the pool).
+    pub(crate) abandoned: std::sync::Mutex<Vec<vk::Fence>>,
+    /// Whether `settle` has waited for them.
+    settled: std::sync::atomic::AtomicBool,
+    /// The longest a submission may take.
+    pub timeout: std::time::Duration,
     pub force_staging: bool,
 }
 
@@ -138,11 +163,23 @@ fn create_instance(entry: &ash::Entry, validation: bool) -> Result<ash::Instance
         }
         layers.push(VALIDATION_LAYER.as_ptr());
         extensions.push(ash::ext::debug_utils::NAME.as_ptr());
+        // Synchronisation validation too: a missing or wrong barrier is an error like any other.
+        let layer_extensions = unsafe { entry.enumerate_instance_extension_properties(Some(VALIDATION_LAYER)) }
+            .context("vkEnumerateInstanceExtensionProperties")?;
+        if !layer_extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::ext::validation_features::NAME)) {
+            bail!("the validation layer lacks VK_EXT_validation_features, needed for synchronisation validation");
+        }
+        extensions.push(ash::ext::validation_features::NAME.as_ptr());
     }
-    let info = vk::InstanceCreateInfo::default()
+    let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+    let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
+    let mut info = vk::InstanceCreateInfo::default()
         .application_info(&app)
         .enabled_layer_names(&layers)
         .enabled_extension_names(&extensions);
+    if validation {
+        info = info.push_next(&mut features);
+    }
     match unsafe { entry.create_instance(&info, None) } {
         // The loader found no driver at all: the same situation as a machine without devices.
         Err(vk::Result::ERROR_INCOMPATIBLE_DRIVER) => Err(NoDevice::NoDevice.into()),
@@ -298,6 +335,13 @@ impl Context {
             submit_lock: std::sync::Mutex::new(()),
             pipelines: Default::default(),
             pipeline_cache,
+            lost: Default::default(),
+            abandoned: Default::default(),
+            settled: Default::default(),
+            timeout: std::env::var("VKRAY_GPU_TIMEOUT_MS")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .map_or(DEFAULT_TIMEOUT, std::time::Duration::from_millis),
             force_staging: options.force_staging || env_flag("VKRAY_FORCE_STAGING"),
         }))
     }
@@ -331,6 +375,27 @@ impl Context {
         // A panic while holding it leaves no Vulkan state half-changed that the next job relies on.
         let guard = self.submit_lock.lock().unwrap_or_else(|e| e.into_inner());
         Submission { _guard: guard, queue: self.queue, command_pool: self.command_pool }
+    }
+
+    /// The loss already recorded, if any.
+    pub fn lost(&self) -> Option<DeviceLost> {
+        self.lost.lock().unwrap_or_else(|e| e.into_inner()).clone()
+    }
+
+    /// Records that the device can no longer be used (the first reason stays) and returns it.
+    pub(crate) fn mark_lost(&self, why: String) -> DeviceLost {
+        let mut lost = self.lost.lock().unwrap_or_else(|e| e.into_inner());
+        lost.get_or_insert(DeviceLost { device: self.info.name.clone(), why }).clone()
+    }
+
+    /// Before a resource is destroyed: where a submission was abandoned still pending (a
+    /// timeout), waits once for the device to finish it, since nothing it uses may be destroyed
+    /// while it runs (on a truly hung device the driver ends the wait with VK_ERROR_DEVICE_LOST).
+    pub(crate) fn settle(&self) {
+        let abandoned = !self.abandoned.lock().unwrap_or_else(|e| e.into_inner()).is_empty();
+        if abandoned && !self.settled.swap(true, Ordering::SeqCst) {
+            let _ = unsafe { self.device.device_wait_idle() };
+        }
     }
 
     /// Validation errors reported since the context was created (0 without validation).
@@ -387,7 +452,11 @@ impl Drop for Context {
     fn drop(&mut self) {
         unsafe {
             let _ = self.device.device_wait_idle();
-            if !self.pipelines.get_mut().unwrap_or_else(|e| e.into_inner()).is_empty() {
+            for f in self.abandoned.get_mut().unwrap_or_else(|e| e.into_inner()).drain(..) {
+                self.device.destroy_fence(f, None);
+            }
+            let lost = self.lost.get_mut().unwrap_or_else(|e| e.into_inner()).is_some();
+            if !lost && !self.pipelines.get_mut().unwrap_or_else(|e| e.into_inner()).is_empty() {
                 self.pipeline_cache.save(&self.device);
             }
             self.pipeline_cache.destroy(&self.device);

@@ -94,6 +94,7 @@ impl DescriptorSet {
 
 impl Drop for DescriptorSet {
     fn drop(&mut self) {
+        self.ctx.settle();
         unsafe { self.ctx.device.destroy_descriptor_pool(self.pool, None) };
     }
 }

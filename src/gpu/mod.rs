@@ -12,5 +12,5 @@ pub mod renderer;
 pub mod submit;
 pub mod upload;
 
-pub use context::{list_devices, Context, ContextOptions, DeviceInfo, NoDevice};
+pub use context::{list_devices, Context, ContextOptions, DeviceInfo, DeviceLost, NoDevice};
 pub use renderer::{render_gpu, Renderer};

@@ -18,8 +18,11 @@ use ash::vk;
 use rayon::prelude::*;
 use std::sync::Arc;
 
-/// Rows per dispatch: keeps each dispatch short on GPUs that have a watchdog.
-const BAND_ROWS: u32 = 256;
+/// Camera samples per submission: a frame goes to the device in bands of whole rows holding at
+/// most this many (at least one row), each its own submission, so that no submission runs long
+/// enough to trip a display driver's watchdog or the context's timeout (a 1,048,576-sample band
+/// of scenes/default.json takes about 0.2 s on lavapipe with two cores).
+const BAND_SAMPLES: u64 = 1 << 20;
 
 pub struct Renderer<R: KernelReal> {
     ctx: Arc<Context>,
@@ -37,6 +40,7 @@ pub struct Renderer<R: KernelReal> {
     written: Vec<(u32, Output)>,
     width: u32,
     height: u32,
+    spp: u32,
 }
 
 /// Bytes per pixel of each target binding.
@@ -107,32 +111,40 @@ impl<R: KernelReal> Renderer<R> {
             written,
             width: w,
             height: h,
+            spp: data.spp.max(1),
         })
     }
 
     /// Renders animation frame `frame_number`.
     pub fn render(&self, frame_number: u32) -> Result<Frame> {
         let (w, h) = (self.width, self.height);
-        submit(&self.ctx, |rec| {
-            rec.bind(&self.pipeline, &[&self.scene, &self.targets]);
-            let mut row = 0;
-            while row < h {
-                let rows = BAND_ROWS.min(h - row);
+        // Whole workgroup rows, so that no band's dispatch spills into the next band's rows.
+        let fit = BAND_SAMPLES / (w as u64 * self.spp as u64) / WORKGROUP.1 as u64 * WORKGROUP.1 as u64;
+        let band = fit.clamp(WORKGROUP.1 as u64, h.max(1) as u64) as u32;
+        let mut row = 0;
+        while row < h {
+            let rows = band.min(h - row);
+            let last = row + rows == h;
+            submit(&self.ctx, |rec| {
+                rec.bind(&self.pipeline, &[&self.scene, &self.targets]);
                 let push = GpuPush { frame: frame_number, width: w, height: h, row_offset: row };
                 let groups = [w.div_ceil(WORKGROUP.0), rows.div_ceil(WORKGROUP.1), 1];
                 rec.push_and_dispatch(&self.pipeline, bytemuck::bytes_of(&push), groups);
-                row += rows;
-            }
-            if self.written.iter().any(|(_, o)| o.needs_copy()) {
-                rec.barrier(Stage::Shader, Stage::Transfer);
-                for (binding, out) in &self.written {
-                    out.record_readback(rec, self.targets.buffer(*binding));
+                // The last band's barriers also cover the earlier bands' writes (submission order).
+                if last {
+                    if self.written.iter().any(|(_, o)| o.needs_copy()) {
+                        rec.barrier(Stage::Shader, Stage::Transfer);
+                        for (binding, out) in &self.written {
+                            out.record_readback(rec, self.targets.buffer(*binding));
+                        }
+                        rec.barrier(Stage::Transfer, Stage::Host);
+                    } else {
+                        rec.barrier(Stage::Shader, Stage::Host);
+                    }
                 }
-                rec.barrier(Stage::Transfer, Stage::Host);
-            } else {
-                rec.barrier(Stage::Shader, Stage::Host);
-            }
-        })?;
+            })?;
+            row += rows;
+        }
         let read = |binding: u32| -> Vec<u8> {
             match self.written.iter().find(|(b, _)| *b == binding) {
                 Some((_, out)) => out.read(self.targets.buffer(binding)),

@@ -93,6 +93,9 @@ impl Recorder<'_> {
 pub fn submit(ctx: &Arc<Context>, record: impl FnOnce(&Recorder)) -> Result<()> {
     let device = &ctx.device;
     let submission = ctx.submission();
+    if let Some(lost) = ctx.lost() {
+        return Err(lost.into());
+    }
     let errors_before = ctx.validation_errors();
     let cmd_info = vk::CommandBufferAllocateInfo::default()
         .command_pool(submission.command_pool)
@@ -100,6 +103,8 @@ pub fn submit(ctx: &Arc<Context>, record: impl FnOnce(&Recorder)) -> Result<()> 
         .command_buffer_count(1);
     let cmd = unsafe { device.allocate_command_buffers(&cmd_info) }.context("vkAllocateCommandBuffers")?[0];
     let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) };
+    // Set when the submission is still pending on return: its fence and command buffer stay.
+    let mut pending = false;
     let result = (|| -> Result<()> {
         let fence = *fence.as_ref().map_err(|e| anyhow!("vkCreateFence: {e}"))?;
         unsafe {
@@ -109,16 +114,42 @@ pub fn submit(ctx: &Arc<Context>, record: impl FnOnce(&Recorder)) -> Result<()> 
             device.end_command_buffer(cmd).context("vkEndCommandBuffer")?;
             let cmds = [cmd];
             let info = vk::SubmitInfo::default().command_buffers(&cmds);
-            device.queue_submit(submission.queue, &[info], fence).context("vkQueueSubmit")?;
-            device.wait_for_fences(&[fence], true, u64::MAX).context("vkWaitForFences")?;
+            match device.queue_submit(submission.queue, &[info], fence) {
+                Err(vk::Result::ERROR_DEVICE_LOST) => {
+                    return Err(ctx.mark_lost("was lost (VK_ERROR_DEVICE_LOST at submission)".into()).into())
+                }
+                r => r.context("vkQueueSubmit")?,
+            }
+            let timeout = ctx.timeout.as_nanos().min(u64::MAX as u128) as u64;
+            match device.wait_for_fences(&[fence], true, timeout) {
+                Ok(()) => {}
+                Err(vk::Result::TIMEOUT) => {
+                    pending = true;
+                    let why = format!(
+                        "did not finish a submission within {:.3} s (VKRAY_GPU_TIMEOUT_MS)",
+                        ctx.timeout.as_secs_f64()
+                    );
+                    return Err(ctx.mark_lost(why).into());
+                }
+                Err(vk::Result::ERROR_DEVICE_LOST) => {
+                    return Err(ctx.mark_lost("was lost (VK_ERROR_DEVICE_LOST)".into()).into())
+                }
+                Err(e) => return Err(anyhow!(e).context("vkWaitForFences")),
+            }
         }
         Ok(())
     })();
     unsafe {
-        if let Ok(f) = fence {
-            device.destroy_fence(f, None);
+        match fence {
+            // A pending command buffer may not be freed, nor its fence destroyed: the context
+            // destroys the fence once the device is idle, the pool frees the buffer.
+            Ok(f) if pending => ctx.abandoned.lock().unwrap_or_else(|e| e.into_inner()).push(f),
+            Ok(f) => {
+                device.destroy_fence(f, None);
+                device.free_command_buffers(submission.command_pool, &[cmd]);
+            }
+            Err(_) => device.free_command_buffers(submission.command_pool, &[cmd]),
         }
-        device.free_command_buffers(submission.command_pool, &[cmd]);
     }
     result?;
     let errors = ctx.validation_errors() - errors_before;
