@@ -20,7 +20,8 @@ layout(std430, set = IO_SET, binding = RAY_BINDING_HITS) buffer ProbeHits { Prob
 #include "scene_hit.glsl"
 
 void main() {
-    uint i = gl_GlobalInvocationID.x;
+    // Dispatches of at most maxComputeWorkGroupCount groups each: row_offset is the first ray's.
+    uint i = gl_GlobalInvocationID.x + push.row_offset;
     if (i >= push.width) return;
     ProbeRay r = probe_rays[i];
     Ray ray = Ray(vec3r(r.origin), unit(vec3r(r.dir)));

@@ -224,7 +224,11 @@ impl Source {
             }
             // A scene or frame past the device's buffer limit renders on the CPU when the user
             // did not ask for the GPU.
-            Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<gpu::submit::TooLarge>().is_some() => {
+            Err(e)
+                if opts.backend == BackendChoice::Auto
+                    && (e.downcast_ref::<gpu::submit::TooLarge>().is_some()
+                        || e.downcast_ref::<gpu::buffer::OutOfMemory>().is_some()) =>
+            {
                 cpu(Some(e.to_string()), &mut Phases::default())
             }
             Err(e) => Err(e),

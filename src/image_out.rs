@@ -44,16 +44,33 @@ impl AtomicFile {
     pub fn commit(self) -> Result<()> {
         let path = self.path;
         self.tmp.as_file().sync_all().with_context(|| format!("cannot write {}", path.display()))?;
-        // tempfile creates 0600 files; an image should get the usual permissions (or keep the old file's).
+        // tempfile creates 0600 files; an image gets what a newly created file would (0666 less
+        // the umask), or keeps the permissions of the file it replaces.
         #[cfg(unix)]
         {
             use std::os::unix::fs::PermissionsExt;
-            let mode = std::fs::metadata(&path).map(|m| m.permissions().mode() & 0o777).unwrap_or(0o644);
-            self.tmp.as_file().set_permissions(std::fs::Permissions::from_mode(mode)).ok();
+            let fresh = 0o666 & !umask();
+            let mode = std::fs::metadata(&path).map(|m| m.permissions().mode() & 0o777).unwrap_or(fresh);
+            self.tmp
+                .as_file()
+                .set_permissions(std::fs::Permissions::from_mode(mode))
+                .with_context(|| format!("cannot set the permissions of {}", path.display()))?;
         }
         self.tmp.persist(&path).map_err(|e| e.error).with_context(|| format!("cannot write {}", path.display()))?;
         Ok(())
     }
+}
+
+/// The process's umask, read without changing it (`umask(2)` can only set it, which would race
+/// with other threads creating files): Linux reports it in /proc/self/status since 4.7. Elsewhere
+/// the common 022.
+#[cfg(unix)]
+pub fn umask() -> u32 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| s.lines().find_map(|l| l.strip_prefix("Umask:").map(|v| v.trim().to_string())))
+        .and_then(|v| u32::from_str_radix(&v, 8).ok())
+        .unwrap_or(0o022)
 }
 
 /// Commits several files together: none is renamed into place unless all can be. A rename within

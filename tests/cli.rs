@@ -442,3 +442,43 @@ fn a_hung_device_is_an_error_or_a_fallback() {
     assert!(text(&o).contains("falling back to the CPU backend from frame 0"), "{}", text(&o));
     assert_eq!(std::fs::read_dir(dir.path().join("frames")).unwrap().count(), 3);
 }
+
+/// A new output file gets 0666 less the umask, as any newly created file would (tempfile's own
+/// files are 0600); a replaced file keeps its permissions.
+#[test]
+#[cfg(unix)]
+fn new_files_follow_the_umask() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let bin = env!("CARGO_BIN_EXE_vkray");
+    for (umask, want) in [("077", 0o600), ("002", 0o664), ("022", 0o644)] {
+        let out = dir.path().join(format!("u{umask}.png"));
+        let cmd = format!(
+            "umask {umask} && exec {bin} render scenes/default.json --width 8 --height 6 --backend cpu -o {}",
+            out.display()
+        );
+        let o = Command::new("sh").args(["-c", &cmd]).current_dir(common::project()).output().unwrap();
+        assert!(o.status.success(), "{}", text(&o));
+        let mode = std::fs::metadata(&out).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, want, "umask {umask}");
+    }
+    let kept = dir.path().join("u077.png");
+    std::fs::set_permissions(&kept, std::fs::Permissions::from_mode(0o640)).unwrap();
+    let o = vkray(
+        &[
+            "render",
+            "scenes/default.json",
+            "--width",
+            "8",
+            "--height",
+            "6",
+            "--backend",
+            "cpu",
+            "-o",
+            kept.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(std::fs::metadata(&kept).unwrap().permissions().mode() & 0o777, 0o640);
+}

@@ -230,3 +230,28 @@ fn a_missing_barrier_is_a_validation_error() {
     .expect("with the barrier the same copies are valid");
     assert_eq!(ctx.validation_errors(), before);
 }
+
+/// An allocation beyond the device's heap is a clear error (typed, so `auto` can fall back),
+/// and the context stays usable for the next job.
+#[test]
+fn an_allocation_beyond_the_heap_is_a_clear_error() {
+    use ash::vk;
+    use vkray::gpu::buffer::{Buffer, OutOfMemory};
+    let Some(ctx) = common::gpu() else { return };
+    let heap = ctx.memory.memory_heaps[..ctx.memory.memory_heap_count as usize].iter().map(|h| h.size).max().unwrap();
+    let before = ctx.validation_errors();
+    let e = match Buffer::new(&ctx, heap * 2, vk::BufferUsageFlags::TRANSFER_DST, false) {
+        Ok(_) => panic!("a {heap}-byte heap gave a buffer twice its size"),
+        Err(e) => e,
+    };
+    let text = format!("{e:#}");
+    eprintln!("{text}");
+    assert!(e.downcast_ref::<OutOfMemory>().is_some() && text.contains("no memory left"), "{text}");
+    // The validation layer reports the oversized allocation itself (allocationSize over the heap,
+    // VUID-vkAllocateMemory-pAllocateInfo-01713): that is the one error this test causes.
+    assert!(ctx.validation_errors() - before <= 1);
+    let mut scene = vkray::scene::load_scene(&common::project().join("scenes/primitives.json")).unwrap();
+    scene.settings.width = 16;
+    scene.settings.height = 12;
+    vkray::backend::render_with_context(&ctx, &scene, 0).expect("a later job succeeds");
+}

@@ -275,7 +275,8 @@ fn info() -> Result<()> {
         println!("no Vulkan devices (install mesa-vulkan-drivers for lavapipe)");
     }
     for d in devices {
-        println!("{}: {} ({:?}), Vulkan {}, driver {}", d.index, d.name, d.kind, d.api, d.driver);
+        let unsupported = if d.supported { "" } else { " - unsupported: vkray needs Vulkan 1.1" };
+        println!("{}: {} ({:?}), Vulkan {}, driver {}{unsupported}", d.index, d.name, d.kind, d.api, d.driver);
         println!(
             "   shaderFloat64 {}, subgroup {}, maxStorageBufferRange {} MiB, push constants {} B, workgroup invocations {}, workgroup count {:?}, host-visible device-local memory {}",
             d.float64,

@@ -16,6 +16,17 @@ pub struct Buffer {
     size: u64,
     /// Host pointer when the memory is host-visible (kept mapped for the buffer's life).
     mapped: Option<*mut u8>,
+    cached: bool,
+}
+
+/// The device had no memory left for a buffer: `--backend auto` renders on the CPU instead.
+#[derive(Debug, thiserror::Error)]
+#[error("{device} has no memory left for a {size}-byte buffer ({:.1} MiB; its heap holds {:.1} MiB): {code}; render smaller, or with --backend cpu", *size as f64 / 1048576.0, *heap_size as f64 / 1048576.0)]
+pub struct OutOfMemory {
+    pub size: u64,
+    pub heap_size: u64,
+    pub device: String,
+    pub code: vk::Result,
 }
 
 // The mapped pointer is only used through &mut self / &self accessors below.
@@ -29,7 +40,19 @@ impl Buffer {
         let size = size.max(16);
         let device = &ctx.device;
         let info = vk::BufferCreateInfo::default().size(size).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
-        let buffer = unsafe { device.create_buffer(&info, None) }.context("vkCreateBuffer")?;
+        let out_of_memory = |code: vk::Result, heap: Option<u32>| {
+            let heaps = &ctx.memory.memory_heaps[..ctx.memory.memory_heap_count as usize];
+            let heap_size =
+                heap.map_or_else(|| heaps.iter().map(|h| h.size).max().unwrap_or(0), |i| heaps[i as usize].size);
+            anyhow::Error::from(OutOfMemory { size, heap_size, device: ctx.info.name.clone(), code })
+        };
+        let is_oom =
+            |e: vk::Result| matches!(e, vk::Result::ERROR_OUT_OF_DEVICE_MEMORY | vk::Result::ERROR_OUT_OF_HOST_MEMORY);
+        let buffer = match unsafe { device.create_buffer(&info, None) } {
+            Ok(b) => b,
+            Err(e) if is_oom(e) => return Err(out_of_memory(e, None)),
+            Err(e) => return Err(anyhow!(e).context("vkCreateBuffer")),
+        };
         let req = unsafe { device.get_buffer_memory_requirements(buffer) };
         let hv = vk::MemoryPropertyFlags::HOST_VISIBLE | vk::MemoryPropertyFlags::HOST_COHERENT;
         let (required, preferred) = if host {
@@ -46,18 +69,28 @@ impl Buffer {
             Ok(m) => m,
             Err(e) => {
                 unsafe { device.destroy_buffer(buffer, None) };
+                if is_oom(e) {
+                    return Err(out_of_memory(e, Some(ctx.memory.memory_types[type_index as usize].heap_index)));
+                }
                 return Err(anyhow!(e).context(format!("vkAllocateMemory ({size} bytes)")));
             }
         };
-        let mut this = Buffer { ctx: ctx.clone(), buffer, memory, size, mapped: None };
-        unsafe { device.bind_buffer_memory(buffer, memory, 0) }.context("vkBindBufferMemory")?;
         let flags = ctx.memory.memory_types[type_index as usize].property_flags;
+        let cached = flags.contains(vk::MemoryPropertyFlags::HOST_CACHED);
+        let mut this = Buffer { ctx: ctx.clone(), buffer, memory, size, mapped: None, cached };
+        unsafe { device.bind_buffer_memory(buffer, memory, 0) }.context("vkBindBufferMemory")?;
         if flags.contains(hv) && (host || !ctx.force_staging) {
             let ptr = unsafe { device.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty()) }
                 .context("vkMapMemory")?;
             this.mapped = Some(ptr as *mut u8);
         }
         Ok(this)
+    }
+
+    /// Whether its memory is host-cached: reads from uncached mapped memory (device-local memory
+    /// on APUs and through resizable BAR) are slow, so readback maps only cached memory.
+    pub fn is_cached(&self) -> bool {
+        self.cached
     }
 
     pub fn handle(&self) -> vk::Buffer {

@@ -69,6 +69,8 @@ pub struct DeviceInfo {
     pub host_visible_device_local: bool,
     /// Names the device's pipeline-cache data (its file on disk).
     pub pipeline_cache_uuid: [u8; 16],
+    /// Vulkan 1.1 or later (MIN_API): the only devices vkray renders on.
+    pub supported: bool,
 }
 
 pub struct Context {
@@ -187,12 +189,23 @@ fn create_instance(entry: &ash::Entry, validation: bool) -> Result<ash::Instance
     }
 }
 
+/// The kernels are SPIR-V 1.3, which needs Vulkan 1.1.
+pub const MIN_API: u32 = vk::API_VERSION_1_1;
+
 fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> DeviceInfo {
+    let mut p = unsafe { instance.get_physical_device_properties(pd) };
     let mut subgroup = vk::PhysicalDeviceSubgroupProperties::default();
     let mut driver = vk::PhysicalDeviceDriverProperties::default();
-    let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroup).push_next(&mut driver);
-    unsafe { instance.get_physical_device_properties2(pd, &mut props2) };
-    let p = props2.properties;
+    // Each properties struct only where the device's version defines it: subgroup properties are
+    // Vulkan 1.1, driver properties 1.2 (the query itself is 1.1).
+    if p.api_version >= MIN_API {
+        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroup);
+        if p.api_version >= vk::API_VERSION_1_2 {
+            props2 = props2.push_next(&mut driver);
+        }
+        unsafe { instance.get_physical_device_properties2(pd, &mut props2) };
+        p = props2.properties;
+    }
     let features = unsafe { instance.get_physical_device_features(pd) };
     let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
     let both = vk::MemoryPropertyFlags::DEVICE_LOCAL | vk::MemoryPropertyFlags::HOST_VISIBLE;
@@ -205,6 +218,7 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
         vk::api_version_patch(p.api_version)
     );
     let driver_name = driver.driver_info_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let driver_name = if driver_name.is_empty() { format!("version {:#x}", p.driver_version) } else { driver_name };
     DeviceInfo {
         index,
         name: p.device_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
@@ -219,6 +233,7 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
         max_workgroup_count: p.limits.max_compute_work_group_count,
         host_visible_device_local,
         pipeline_cache_uuid: p.pipeline_cache_uuid,
+        supported: p.api_version >= MIN_API,
     }
 }
 
@@ -286,7 +301,13 @@ impl Context {
             if candidates.is_empty() {
                 bail!("no Vulkan device matches --device {want:?}; devices: [{}]", all.join(", "));
             }
+            if let Some((old, _, _)) = candidates.iter().find(|c| !c.0.supported) {
+                if candidates.iter().all(|c| !c.0.supported) {
+                    bail!("{} supports Vulkan {} only; vkray's kernels need Vulkan 1.1", old.name, old.api);
+                }
+            }
         }
+        candidates.retain(|c| c.0.supported);
         candidates.sort_by_key(|c| (preference(c.0.kind), c.0.index));
         let (info, physical, queue_family) = candidates.into_iter().next().ok_or(NoDevice::NoDevice)?;
 

@@ -83,11 +83,38 @@ pub fn probe_rays(ctx: &Arc<Context>, scene: &SceneData<f32>, rays: &[GpuProbeRa
     let count = rays.len() as u32;
     submit(ctx, |rec| {
         rec.bind(&pipeline, &[&scene_set, &io]);
-        let push = GpuPush { frame: scene.frame, width: count, height: 1, row_offset: 0 };
-        rec.push_and_dispatch(&pipeline, bytemuck::bytes_of(&push), [count.div_ceil(PROBE_WORKGROUP), 1, 1]);
+        for (first, groups) in dispatches(count, PROBE_WORKGROUP, ctx.info.max_workgroup_count[0]) {
+            let push = GpuPush { frame: scene.frame, width: count, height: 1, row_offset: first };
+            rec.push_and_dispatch(&pipeline, bytemuck::bytes_of(&push), [groups, 1, 1]);
+        }
         rec.barrier(Stage::Shader, Stage::Transfer);
         hits.record_readback(rec, hits_buf);
         rec.barrier(Stage::Transfer, Stage::Host);
     })?;
     Ok(bytemuck::pod_collect_to_vec(&hits.read(hits_buf)))
+}
+
+/// `count` invocations in workgroups of `size` as dispatches of at most `max_groups` groups:
+/// (first invocation, groups) each.
+fn dispatches(count: u32, size: u32, max_groups: u32) -> Vec<(u32, u32)> {
+    let per = max_groups as u64 * size as u64;
+    (0..count as u64)
+        .step_by(per as usize)
+        .map(|first| (first as u32, ((count as u64 - first).min(per) as u32).div_ceil(size)))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn dispatches_stay_within_the_group_limit_and_cover_every_ray() {
+        use super::dispatches;
+        assert_eq!(dispatches(100, 64, 65535), [(0, 2)]);
+        assert_eq!(dispatches(0, 64, 65535), []);
+        let d = dispatches(10_000_001, 64, 65535);
+        assert!(d.iter().all(|&(_, g)| g <= 65535));
+        assert_eq!(d[1].0, 65535 * 64);
+        assert!(d.iter().map(|&(_, g)| g as u64 * 64).sum::<u64>() >= 10_000_001);
+        assert_eq!(dispatches(129, 64, 2), [(0, 2), (128, 1)]);
+    }
 }

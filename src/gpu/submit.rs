@@ -225,7 +225,8 @@ impl Output {
         check_size(ctx, size, what, "; render smaller, or with --backend cpu")?;
         let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC;
         let buf = Buffer::new(ctx, size, usage, false)?;
-        let readback = if buf.is_mapped() {
+        // Read in place only from cached memory; uncached (write-combined) memory is copied out.
+        let readback = if buf.is_mapped() && buf.is_cached() {
             None
         } else {
             Some(Buffer::new(ctx, size, vk::BufferUsageFlags::TRANSFER_DST, true)?)
