@@ -22,6 +22,7 @@ layout(push_constant) uniform Push {
     uint width;
     uint height;
     uint row_offset;
+    uint target_row;
 } push;
 
 // Per-scene specialisation: a pipeline only contains the loops and the triangle test its scene

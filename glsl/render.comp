@@ -52,9 +52,11 @@ void main() {
         if (s == 0u) first = primary;
     }
     vec3 c = vec3(color / real(spp));
-    out_rgba8[index] = pack_rgba8(c, loop_cut);
-    if (OUT_LINEAR) out_color[index] = vec4(c, loop_cut ? 0.0 : 1.0);
-    if (OUT_OBJECT) out_object[index] = first.object;
-    if (OUT_DEPTH) out_depth[index] = float(first.t);
-    if (OUT_NORMAL) out_normal[index] = vec4(vec3(first.normal), 0.0);
+    // The targets hold the tile from row push.target_row on.
+    uint at = index - push.target_row * push.width;
+    out_rgba8[at] = pack_rgba8(c, loop_cut);
+    if (OUT_LINEAR) out_color[at] = vec4(c, loop_cut ? 0.0 : 1.0);
+    if (OUT_OBJECT) out_object[at] = first.object;
+    if (OUT_DEPTH) out_depth[at] = float(first.t);
+    if (OUT_NORMAL) out_normal[at] = vec4(vec3(first.normal), 0.0);
 }

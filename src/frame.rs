@@ -86,9 +86,32 @@ impl Frame {
         }
     }
 
+    /// Host bytes a width x height frame of `outputs` holds.
+    pub fn bytes(width: u32, height: u32, outputs: Outputs) -> u64 {
+        let per_pixel = 4 + [(outputs.linear, 16), (outputs.object, 4), (outputs.depth, 4), (outputs.normal, 12)]
+            .iter()
+            .map(|&(on, b)| if on { b } else { 0 })
+            .sum::<u64>();
+        width as u64 * height as u64 * per_pixel
+    }
+
+    /// An empty frame with room for `height` rows of `outputs`, so appending never reallocates
+    /// (a growing 1 GiB vector would briefly be two).
+    pub fn with_room(width: u32, height: u32, outputs: Outputs) -> Frame {
+        let mut f = Frame::empty(width, 0, outputs);
+        let n = width as usize * height as usize;
+        let room = |on: bool| if on { n } else { 0 };
+        f.rgba8.reserve_exact(n * 4);
+        f.color.reserve_exact(room(outputs.linear));
+        f.object.reserve_exact(room(outputs.object));
+        f.depth.reserve_exact(room(outputs.depth));
+        f.normal.reserve_exact(room(outputs.normal));
+        f
+    }
+
     /// Appends `rows` (of the same width and outputs) below this frame.
     pub fn append(&mut self, rows: Frame) {
-        debug_assert!(rows.width == self.width && rows.outputs() == self.outputs());
+        debug_assert!(rows.width == self.width);
         self.height += rows.height;
         self.rgba8.extend(rows.rgba8);
         self.color.extend(rows.color);

@@ -95,14 +95,24 @@ pub fn write_png_atomic(img: &image::RgbaImage, path: &Path) -> Result<()> {
 
 /// Encodes `rgba` (8-bit RGBA, `width` x `height`) as PNG into a temporary beside `path`; `commit`
 /// puts it in place (so several files can be written, then committed only if all succeeded).
+/// Rows stream into the file in IDAT chunks as they are compressed, so a 16384 x 16384 frame is
+/// held once (the frame), not again as its compressed image.
 pub fn encode_png(rgba: &[u8], width: u32, height: u32, path: &Path) -> Result<AtomicFile> {
     let mut out = AtomicFile::new(path, ".png.tmp")?;
+    let cannot = || format!("cannot write {}", path.display());
     {
         let mut buf = std::io::BufWriter::new(out.file());
-        let encoder = image::codecs::png::PngEncoder::new(&mut buf);
-        image::ImageEncoder::write_image(encoder, rgba, width, height, image::ExtendedColorType::Rgba8)
-            .with_context(|| format!("cannot encode PNG for {}", path.display()))?;
-        buf.flush().with_context(|| format!("cannot write {}", path.display()))?;
+        let mut encoder = png::Encoder::new(&mut buf, width, height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        // What image's PngEncoder chooses by default.
+        encoder.set_compression(png::Compression::Balanced);
+        let mut writer = encoder.write_header().with_context(cannot)?;
+        let mut stream = writer.stream_writer().with_context(cannot)?;
+        stream.write_all(rgba).with_context(cannot)?;
+        stream.finish().with_context(cannot)?;
+        writer.finish().with_context(cannot)?;
+        buf.flush().with_context(cannot)?;
     }
     Ok(out)
 }

@@ -96,8 +96,11 @@ gpu_structs! {
         min_corner: [f32; 3], first: u32,
         max_corner: [f32; 3], count: u32,
     }
+    /// `row_offset`: the dispatch's first image row; `target_row`: the first row the render
+    /// targets hold (a tile of a frame too large for one buffer).
     struct GpuPush as "Push" {
         frame: u32, width: u32, height: u32, row_offset: u32,
+        target_row: u32,
     }
     /// A probe ray (direction need not be unit: the kernel normalises it).
     struct GpuProbeRay as "ProbeRay" {

@@ -223,3 +223,27 @@ fn render_aov_writes_the_same_files_on_both_backends() {
         .collect();
     assert!(stray.is_empty(), "temporaries left: {stray:?}");
 }
+
+/// A frame too large for one buffer renders in tiles (issue 12 item 3); tiles of 8 and 24 rows
+/// (the last one partial, an odd width) give the very frame an untiled render gives, every
+/// output, on scenes with textures, soft shadows, camera samples and motion.
+#[test]
+fn tiled_frames_equal_untiled_ones() {
+    let Some(ctx) = common::gpu() else { return };
+    for (scene, frame, spp) in [
+        ("scenes/primitives.json", 0, 1),
+        ("scenes/bounce.json", 7, 1),
+        ("scenes/checker.json", 0, 4),
+        ("scenes/soft_jittered.json", 0, 1),
+    ] {
+        let mut s = load(&common::project().join(scene), 37, 29);
+        s.settings.spp = spp;
+        let data = scene_data::<f32>(&s, frame);
+        let whole = Renderer::new(&ctx, &data).unwrap().render(frame).unwrap();
+        for rows in [8, 24] {
+            let tiled = Renderer::with_tile_rows(&ctx, &data, Outputs::ALL, rows).unwrap().render(frame).unwrap();
+            assert!(tiled == whole, "{scene}: tiles of {rows} rows give another frame");
+        }
+    }
+    assert_eq!(ctx.validation_errors(), 0);
+}

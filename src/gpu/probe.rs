@@ -44,10 +44,10 @@ fn vec4_probe(
         let push = GpuProbePush { count };
         rec.push_and_dispatch(&pipeline, bytemuck::bytes_of(&push), [count.div_ceil(PROBE_WORKGROUP), 1, 1]);
         rec.barrier(Stage::Shader, Stage::Transfer);
-        out.record_readback(rec, out_buf);
+        out.record_readback(rec, out_buf, out.size);
         rec.barrier(Stage::Transfer, Stage::Host);
     })?;
-    Ok(bytemuck::pod_collect_to_vec(&out.read(out_buf)))
+    Ok(bytemuck::pod_collect_to_vec(&out.read(out_buf, out.size)))
 }
 
 /// Per point (x, y, z, fractal frequency): [perlin_noise, perlin_factor with 4 octaves,
@@ -84,14 +84,14 @@ pub fn probe_rays(ctx: &Arc<Context>, scene: &SceneData<f32>, rays: &[GpuProbeRa
     submit(ctx, |rec| {
         rec.bind(&pipeline, &[&scene_set, &io]);
         for (first, groups) in dispatches(count, PROBE_WORKGROUP, ctx.info.max_workgroup_count[0]) {
-            let push = GpuPush { frame: scene.frame, width: count, height: 1, row_offset: first };
+            let push = GpuPush { frame: scene.frame, width: count, height: 1, row_offset: first, target_row: 0 };
             rec.push_and_dispatch(&pipeline, bytemuck::bytes_of(&push), [groups, 1, 1]);
         }
         rec.barrier(Stage::Shader, Stage::Transfer);
-        hits.record_readback(rec, hits_buf);
+        hits.record_readback(rec, hits_buf, hits.size);
         rec.barrier(Stage::Transfer, Stage::Host);
     })?;
-    Ok(bytemuck::pod_collect_to_vec(&hits.read(hits_buf)))
+    Ok(bytemuck::pod_collect_to_vec(&hits.read(hits_buf, hits.size)))
 }
 
 /// `count` invocations in workgroups of `size` as dispatches of at most `max_groups` groups:

@@ -41,6 +41,8 @@ pub struct Renderer<R: KernelReal> {
     width: u32,
     height: u32,
     spp: u32,
+    /// Rows per tile: the whole frame where its targets fit one buffer.
+    tile: u32,
 }
 
 /// Bytes per pixel of each target binding.
@@ -67,6 +69,23 @@ impl<R: KernelReal> Renderer<R> {
     /// wrong images. Only the test that shows the limit is real uses it.
     #[doc(hidden)]
     pub fn with_loop_cap(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs, loop_cap: u32) -> Result<Self> {
+        Self::build(ctx, data, outputs, loop_cap, None)
+    }
+
+    /// As `with_outputs`, in tiles of at most `rows` rows (whole workgroups; tests compare tiled
+    /// and untiled frames at sizes both can do).
+    #[doc(hidden)]
+    pub fn with_tile_rows(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs, rows: u32) -> Result<Self> {
+        Self::build(ctx, data, outputs, super::loop_budget::loop_cap(&ctx.info), Some(rows))
+    }
+
+    fn build(
+        ctx: &Arc<Context>,
+        data: &SceneData<R>,
+        outputs: Outputs,
+        loop_cap: u32,
+        tile_rows: Option<u32>,
+    ) -> Result<Self> {
         if R::NAME == "f64" && !ctx.info.float64 {
             bail!(
                 "{} has no shaderFloat64, so the f64 kernel cannot run on it; use --precision f32 or --backend cpu",
@@ -79,7 +98,23 @@ impl<R: KernelReal> Renderer<R> {
         let pipeline =
             ctx.pipeline(key, R::RENDER_SPV, &[&[R::SCENE_BINDINGS], &[RENDER_TARGET_BINDINGS]], push_size)?;
         let scene = scene_set::<R>(ctx, &pipeline, data)?;
-        let pixels = w as u64 * h as u64;
+        // A frame whose widest target passes the device's buffer range renders in tiles of whole
+        // workgroup rows, each target holding one tile.
+        let widest = if outputs.linear || outputs.normal { 16 } else { 4 };
+        let fit = ctx.info.max_storage_buffer_range as u64 / (w as u64 * widest);
+        let fit = tile_rows.map_or(fit, |r| fit.min(r as u64)) / WORKGROUP.1 as u64 * WORKGROUP.1 as u64;
+        if fit == 0 {
+            return Err(super::submit::TooLarge {
+                what: format!("one workgroup row of a {w}-pixel-wide frame"),
+                size: w as u64 * widest * WORKGROUP.1 as u64,
+                limit: ctx.info.max_storage_buffer_range as u64,
+                device: ctx.info.name.clone(),
+                hint: "; render narrower, or with --backend cpu",
+            }
+            .into());
+        }
+        let tile = fit.min(h as u64) as u32;
+        let pixels = w as u64 * tile as u64;
         let asked = [
             (target_binding::RGBA8_OUT, true, "colour"),
             (target_binding::COLOR_OUT, outputs.linear, "linear colour"),
@@ -91,7 +126,7 @@ impl<R: KernelReal> Renderer<R> {
         for (binding, on, name) in asked {
             if on {
                 let size = pixels * target_bytes(binding);
-                let (buf, out) = Output::new(ctx, size, &format!("a {w}x{h} {name} buffer"))?;
+                let (buf, out) = Output::new(ctx, size, &format!("a {w}x{tile} {name} buffer"))?;
                 bound.push((binding, buf));
                 written.push((binding, out));
             } else {
@@ -112,57 +147,38 @@ impl<R: KernelReal> Renderer<R> {
             width: w,
             height: h,
             spp: data.spp.max(1),
+            tile,
         })
     }
 
     /// Renders animation frame `frame_number`.
     pub fn render(&self, frame_number: u32) -> Result<Frame> {
         let (w, h) = (self.width, self.height);
-        // Whole workgroup rows, so that no band's dispatch spills into the next band's rows.
-        let fit = BAND_SAMPLES / (w as u64 * self.spp as u64) / WORKGROUP.1 as u64 * WORKGROUP.1 as u64;
-        let band = fit.clamp(WORKGROUP.1 as u64, h.max(1) as u64) as u32;
-        let mut row = 0;
-        while row < h {
-            let rows = band.min(h - row);
-            let last = row + rows == h;
-            submit(&self.ctx, |rec| {
-                rec.bind(&self.pipeline, &[&self.scene, &self.targets]);
-                let push = GpuPush { frame: frame_number, width: w, height: h, row_offset: row };
-                let groups = [w.div_ceil(WORKGROUP.0), rows.div_ceil(WORKGROUP.1), 1];
-                rec.push_and_dispatch(&self.pipeline, bytemuck::bytes_of(&push), groups);
-                // The last band's barriers also cover the earlier bands' writes (submission order).
-                if last {
-                    if self.written.iter().any(|(_, o)| o.needs_copy()) {
-                        rec.barrier(Stage::Shader, Stage::Transfer);
-                        for (binding, out) in &self.written {
-                            out.record_readback(rec, self.targets.buffer(*binding));
-                        }
-                        rec.barrier(Stage::Transfer, Stage::Host);
-                    } else {
-                        rec.barrier(Stage::Shader, Stage::Host);
+        let mut frame = Frame::with_room(w, if self.tile < h { h } else { 0 }, self.outputs);
+        let mut first = 0;
+        while first < h {
+            let rows = self.tile.min(h - first);
+            self.render_tile(frame_number, first, rows)?;
+            let len = |binding: u32| w as u64 * rows as u64 * target_bytes(binding);
+            for (binding, out) in &self.written {
+                let bytes = out.read(self.targets.buffer(*binding), len(*binding));
+                match *binding {
+                    target_binding::RGBA8_OUT if first == 0 && rows == h => frame.rgba8 = bytes,
+                    target_binding::RGBA8_OUT => frame.rgba8.extend_from_slice(&bytes),
+                    target_binding::COLOR_OUT => {
+                        frame.color.extend(bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(&bytes))
                     }
+                    target_binding::OBJECT_OUT => frame.object.extend(bytemuck::pod_collect_to_vec::<u8, u32>(&bytes)),
+                    target_binding::DEPTH_OUT => frame.depth.extend(bytemuck::pod_collect_to_vec::<u8, f32>(&bytes)),
+                    target_binding::NORMAL_OUT => frame.normal.extend(
+                        bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(&bytes).into_iter().map(|n| [n[0], n[1], n[2]]),
+                    ),
+                    _ => unreachable!("a target binding of src/layout.rs"),
                 }
-            })?;
-            row += rows;
-        }
-        let read = |binding: u32| -> Vec<u8> {
-            match self.written.iter().find(|(b, _)| *b == binding) {
-                Some((_, out)) => out.read(self.targets.buffer(binding)),
-                None => vec![],
             }
-        };
-        let mut frame = Frame {
-            width: w,
-            height: h,
-            rgba8: read(target_binding::RGBA8_OUT),
-            color: bytemuck::pod_collect_to_vec(&read(target_binding::COLOR_OUT)),
-            object: bytemuck::pod_collect_to_vec(&read(target_binding::OBJECT_OUT)),
-            depth: bytemuck::pod_collect_to_vec(&read(target_binding::DEPTH_OUT)),
-            normal: bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(&read(target_binding::NORMAL_OUT))
-                .into_iter()
-                .map(|n| [n[0], n[1], n[2]])
-                .collect(),
-        };
+            frame.height += rows;
+            first += rows;
+        }
         debug_assert_eq!(frame.outputs(), self.outputs);
         // Pixels the loop cap stopped (alpha 0): the reference twin finishes them.
         let cut: Vec<usize> = (0..frame.rgba8.len() / 4).filter(|&i| frame.rgba8[4 * i + 3] == 0).collect();
@@ -179,6 +195,43 @@ impl<R: KernelReal> Renderer<R> {
         }
         self.finished_on_cpu.set(cut.len());
         Ok(frame)
+    }
+
+    /// Rows first..first + rows into the targets: bands of at most BAND_SAMPLES camera samples,
+    /// one submission each, the last one reading the tile back.
+    fn render_tile(&self, frame_number: u32, first: u32, rows: u32) -> Result<()> {
+        let w = self.width;
+        // Whole workgroup rows, so that no band's dispatch spills into the next band's rows.
+        let fit = BAND_SAMPLES / (w as u64 * self.spp as u64) / WORKGROUP.1 as u64 * WORKGROUP.1 as u64;
+        let band = fit.max(WORKGROUP.1 as u64).min(rows.max(1) as u64) as u32;
+        let end = first + rows;
+        let mut row = first;
+        while row < end {
+            let n = band.min(end - row);
+            let last = row + n == end;
+            submit(&self.ctx, |rec| {
+                rec.bind(&self.pipeline, &[&self.scene, &self.targets]);
+                let push =
+                    GpuPush { frame: frame_number, width: w, height: self.height, row_offset: row, target_row: first };
+                let groups = [w.div_ceil(WORKGROUP.0), n.div_ceil(WORKGROUP.1), 1];
+                rec.push_and_dispatch(&self.pipeline, bytemuck::bytes_of(&push), groups);
+                // The last band's barriers also cover the earlier bands' writes (submission order).
+                if last {
+                    if self.written.iter().any(|(_, o)| o.needs_copy()) {
+                        rec.barrier(Stage::Shader, Stage::Transfer);
+                        for (binding, out) in &self.written {
+                            let len = w as u64 * rows as u64 * target_bytes(*binding);
+                            out.record_readback(rec, self.targets.buffer(*binding), len);
+                        }
+                        rec.barrier(Stage::Transfer, Stage::Host);
+                    } else {
+                        rec.barrier(Stage::Shader, Stage::Host);
+                    }
+                }
+            })?;
+            row += n;
+        }
+        Ok(())
     }
 
     /// Moves the camera to `data`'s (the rest of `data` must be the scene this renderer holds):

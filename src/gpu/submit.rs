@@ -238,15 +238,15 @@ impl Output {
         self.readback.is_some() && self.size > 0
     }
 
-    /// Records the copy from `device` (after a Shader → Transfer barrier).
-    pub fn record_readback(&self, rec: &Recorder, device: &Buffer) {
+    /// Records the copy of the first `len` bytes from `device` (after a Shader → Transfer barrier).
+    pub fn record_readback(&self, rec: &Recorder, device: &Buffer, len: u64) {
         if let Some(rb) = &self.readback {
-            rec.copy(device, rb, self.size);
+            rec.copy(device, rb, len.min(self.size));
         }
     }
 
-    /// The bytes, after the submission that wrote (and copied) them.
-    pub fn read(&self, device: &Buffer) -> Vec<u8> {
-        self.readback.as_ref().unwrap_or(device).read(self.size as usize)
+    /// The first `len` bytes, after the submission that wrote (and copied) them.
+    pub fn read(&self, device: &Buffer, len: u64) -> Vec<u8> {
+        self.readback.as_ref().unwrap_or(device).read(len.min(self.size) as usize)
     }
 }

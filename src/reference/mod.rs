@@ -61,22 +61,24 @@ pub fn render<R: Real>(scene: &SceneData<R>) -> Frame {
 }
 
 /// Renders every pixel (rows in parallel on the current rayon pool), keeping the outputs asked for.
+/// Rows go into the frame in bands of 64, so a huge frame is held once, not twice.
 pub fn render_outputs<R: Real>(scene: &SceneData<R>, outputs: Outputs) -> Frame {
     let (w, h) = (scene.width, scene.height);
-    let rows: Vec<Frame> = (0..h)
-        .into_par_iter()
-        .map(|y| {
-            let mut row = Frame::empty(w, 1, outputs);
-            for x in 0..w {
-                row.set(x as usize, &render_pixel(scene, x, y));
-            }
-            row
-        })
-        .collect();
-    let mut rows = rows.into_iter();
-    let mut frame = rows.next().unwrap_or_else(|| Frame::empty(w, 0, outputs));
-    for row in rows {
-        frame.append(row);
+    let mut frame = Frame::with_room(w, h, outputs);
+    for band in (0..h).step_by(64) {
+        let rows: Vec<Frame> = (band..(band + 64).min(h))
+            .into_par_iter()
+            .map(|y| {
+                let mut row = Frame::empty(w, 1, outputs);
+                for x in 0..w {
+                    row.set(x as usize, &render_pixel(scene, x, y));
+                }
+                row
+            })
+            .collect();
+        for row in rows {
+            frame.append(row);
+        }
     }
     frame
 }
