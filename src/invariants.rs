@@ -118,7 +118,7 @@ impl<R: Real> SceneData<R> {
                 fail(format!("BVH node {i}: box {lo:?} {hi:?} not finite or not ordered"));
             }
             if n.count == 0 {
-                if n.first as usize + 1 >= nodes.len() || n.first as usize <= i {
+                if n.first == 0 || n.first as usize + 1 >= nodes.len() {
                     fail(format!("BVH node {i}: children {} and {} of {} nodes", n.first, n.first + 1, nodes.len()));
                 }
                 continue;
@@ -134,6 +134,24 @@ impl<R: Real> SceneData<R> {
                     _ => fail(format!("BVH node {i}: reference {r:#x} (kind {kind}, index {index}) out of range")),
                 }
             }
+        }
+        // A tree: every node reached from the root exactly once (no cycle, no shared child), so
+        // the kernel's traversal ends and visits each primitive's leaf once.
+        let mut reached = vec![0u8; nodes.len()];
+        let mut stack = vec![0usize];
+        while let Some(i) = stack.pop() {
+            reached[i] = reached[i].saturating_add(1);
+            if reached[i] > 1 {
+                fail(format!("BVH node {i} is reached twice"));
+                break;
+            }
+            let n = &nodes[i];
+            if n.count == 0 && n.first != 0 && (n.first as usize + 1) < nodes.len() {
+                stack.extend([n.first as usize, n.first as usize + 1]);
+            }
+        }
+        if let Some(i) = reached.iter().position(|&r| r == 0) {
+            fail(format!("BVH node {i} is not reached from the root"));
         }
         let bounded: usize = lens.iter().map(|(_, n)| n).sum();
         if seen.len() != bounded || seen.values().any(|&n| n != 1) {

@@ -1,6 +1,7 @@
-//! Every input the fuzz targets (fuzz/, README "Fuzzing") once failed on, run again: each must
-//! now load or be refused with an error, and what loads must keep the kernel's invariants. Also
-//! the invariants themselves on every shipped scene, so the checker is known to pass good data.
+//! Every input the fuzz targets (fuzz/, README "Fuzzing") once failed on, and their seeds, run
+//! again through the same target bodies: each must load or be refused with an error, and what
+//! loads must keep the kernel's invariants. Also the invariants themselves on every shipped
+//! scene, so the checker is known to pass good data.
 
 mod common;
 
@@ -8,9 +9,16 @@ mod common;
 fn every_fuzz_finding_stays_fixed() {
     let mut ran = 0;
     for target in ["scene_json", "obj_mesh", "load_path"] {
-        let dir = vkray::fuzzing::regressions(&common::project(), target);
-        let Ok(entries) = std::fs::read_dir(&dir) else { continue };
-        let mut files: Vec<_> = entries.map(|e| e.unwrap().path()).collect();
+        let dirs = [
+            vkray::fuzzing::regressions(&common::project(), target),
+            common::project().join("fuzz/seeds").join(target),
+        ];
+        let mut files: Vec<_> = dirs
+            .iter()
+            .filter_map(|d| std::fs::read_dir(d).ok())
+            .flat_map(|entries| entries.map(|e| e.unwrap().path()))
+            .filter(|p| p.is_file())
+            .collect();
         files.sort();
         for f in files {
             let data = std::fs::read(&f).unwrap();
@@ -19,7 +27,7 @@ fn every_fuzz_finding_stays_fixed() {
             ran += 1;
         }
     }
-    assert!(ran > 0, "no regression inputs found under fuzz/regressions");
+    assert!(ran > 0, "no inputs found under fuzz/regressions or fuzz/seeds");
 }
 
 #[test]

@@ -52,10 +52,23 @@ pub fn load_mesh(
     for model in &models {
         let mesh = &model.mesh;
         let vertex = |i: u32| -> Result<DVec3, String> {
-            let i = i as usize * 3;
+            let at = i as usize * 3;
             let p =
-                mesh.positions.get(i..i + 3).ok_or_else(|| format!("{}: face index out of range", path.display()))?;
-            Ok(DVec3::new(p[0], p[1], p[2]) * scale + offset)
+                mesh.positions.get(at..at + 3).ok_or_else(|| format!("{}: face index out of range", path.display()))?;
+            let v = DVec3::new(p[0], p[1], p[2]) * scale + offset;
+            // Found by fuzzing: `v nan 0 0` and `v 1e39 0 0` parse, and the second is infinite
+            // in the f32 kernel. The bound is the scene file's (scene/json.rs MAX_MAGNITUDE).
+            let most = super::json::MAX_MAGNITUDE;
+            if !v.is_finite() || v.abs().max_element() > most {
+                return Err(format!(
+                    "{}: vertex {} of model {:?}, {:?}: after scale and offset its coordinates must be finite and at most {most:e} in magnitude",
+                    path.display(),
+                    i + 1,
+                    model.name,
+                    [p[0], p[1], p[2]]
+                ));
+            }
+            Ok(v)
         };
         for face in mesh.indices.chunks_exact(3) {
             triangles.push([vertex(face[0])?, vertex(face[1])?, vertex(face[2])?]);
