@@ -116,3 +116,15 @@ pub fn encode_png(rgba: &[u8], width: u32, height: u32, path: &Path) -> Result<A
     }
     Ok(out)
 }
+
+/// Reads an image as 8-bit RGBA, however large: the image crate's default decoding limit (512
+/// MiB) would refuse a 16384 x 16384 frame vkray itself wrote. What the host cannot hold is
+/// refused before decoding, with the memory it would need.
+pub fn read_rgba8(path: &Path) -> Result<image::RgbaImage> {
+    let mut reader = image::ImageReader::open(path)?.with_guessed_format()?;
+    let (w, h) = reader.into_dimensions()?;
+    crate::backend::check_host_memory(w, h, crate::frame::Outputs::IMAGE, crate::backend::host_memory_available())?;
+    reader = image::ImageReader::open(path)?.with_guessed_format()?;
+    reader.no_limits();
+    Ok(reader.decode()?.into_rgba8())
+}

@@ -77,7 +77,7 @@ pub fn parse_shard(text: &str) -> Result<(u32, u32), String> {
 /// Whether `path` is a complete PNG of the given size (frames are written atomically, so a file
 /// that exists is normally complete; this also catches one written by something else).
 fn complete_png(path: &Path, width: u32, height: u32) -> bool {
-    image::open(path).is_ok_and(|img| img.width() == width && img.height() == height)
+    crate::image_out::read_rgba8(path).is_ok_and(|img| img.width() == width && img.height() == height)
 }
 
 fn open_sink(
@@ -227,7 +227,7 @@ pub fn mux(
     }
     let read = |n: u32| -> Result<image::RgbaImage> {
         let p = pattern.path(n);
-        Ok(image::open(&p).with_context(|| format!("{}: cannot read frame {n}", p.display()))?.to_rgba8())
+        crate::image_out::read_rgba8(&p).with_context(|| format!("{}: cannot read frame {n}", p.display()))
     };
     let first_img = read(range.start)?;
     let (w, h) = first_img.dimensions();

@@ -165,7 +165,7 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Compare { a, b, diff } => {
             let open = |p: &PathBuf| -> Result<image::RgbaImage> {
-                Ok(image::open(p).with_context(|| format!("{}: cannot read image", p.display()))?.to_rgba8())
+                crate::image_out::read_rgba8(p).with_context(|| format!("{}: cannot read image", p.display()))
             };
             let (ia, ib) = (open(&a)?, open(&b)?);
             anyhow::ensure!(
