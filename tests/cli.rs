@@ -363,9 +363,9 @@ fn bench_writes_table_csv_and_plot() {
     let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
     let (times, trades) = (csv.matches(",time,").count(), csv.matches(",trade,").count());
     assert_eq!(times, backends, "{csv}");
-    // f32, f64, two triangle tests (primitives.json has triangles), no BVH; spp 1 and 4;
-    // 2 patterns × 2 k.
-    assert_eq!(trades, 11, "{csv}");
+    // f32, f64, two triangle tests (primitives.json has triangles), no BVH, and on a GPU the
+    // generic pipeline; spp 1 and 4; 2 patterns × 2 k.
+    assert_eq!(trades, 11 + usize::from(gpu.is_some()), "{csv}");
     assert_eq!(time_rows, times + trades, "{md}");
     let f32_row = md.lines().find(|l| l.contains("| exactness | f32 kernel |")).unwrap();
     assert!(f32_row.contains("| 0.000 % |"), "the f32 kernel agrees with f64 on primitives.json: {f32_row}");
