@@ -113,9 +113,14 @@ impl Buffer {
     }
 
     pub fn read(&self, len: usize) -> Vec<u8> {
+        self.bytes(len).to_vec()
+    }
+
+    /// The first `len` mapped bytes, in place (valid until the next submission writes them).
+    pub fn bytes(&self, len: usize) -> &[u8] {
         let ptr = self.mapped.expect("read from a mapped buffer");
         assert!(len as u64 <= self.size);
-        unsafe { std::slice::from_raw_parts(ptr, len) }.to_vec()
+        unsafe { std::slice::from_raw_parts(ptr, len) }
     }
 }
 

@@ -154,24 +154,24 @@ impl<R: KernelReal> Renderer<R> {
     /// Renders animation frame `frame_number`.
     pub fn render(&self, frame_number: u32) -> Result<Frame> {
         let (w, h) = (self.width, self.height);
-        let mut frame = Frame::with_room(w, if self.tile < h { h } else { 0 }, self.outputs);
+        let mut frame = Frame::with_room(w, h, self.outputs);
         let mut first = 0;
         while first < h {
             let rows = self.tile.min(h - first);
             self.render_tile(frame_number, first, rows)?;
             let len = |binding: u32| w as u64 * rows as u64 * target_bytes(binding);
             for (binding, out) in &self.written {
-                let bytes = out.read(self.targets.buffer(*binding), len(*binding));
+                // In place: a tile is copied once, into the frame.
+                let bytes = out.bytes(self.targets.buffer(*binding), len(*binding));
                 match *binding {
-                    target_binding::RGBA8_OUT if first == 0 && rows == h => frame.rgba8 = bytes,
-                    target_binding::RGBA8_OUT => frame.rgba8.extend_from_slice(&bytes),
+                    target_binding::RGBA8_OUT => frame.rgba8.extend_from_slice(bytes),
                     target_binding::COLOR_OUT => {
-                        frame.color.extend(bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(&bytes))
+                        frame.color.extend(bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(bytes))
                     }
-                    target_binding::OBJECT_OUT => frame.object.extend(bytemuck::pod_collect_to_vec::<u8, u32>(&bytes)),
-                    target_binding::DEPTH_OUT => frame.depth.extend(bytemuck::pod_collect_to_vec::<u8, f32>(&bytes)),
+                    target_binding::OBJECT_OUT => frame.object.extend(bytemuck::pod_collect_to_vec::<u8, u32>(bytes)),
+                    target_binding::DEPTH_OUT => frame.depth.extend(bytemuck::pod_collect_to_vec::<u8, f32>(bytes)),
                     target_binding::NORMAL_OUT => frame.normal.extend(
-                        bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(&bytes).into_iter().map(|n| [n[0], n[1], n[2]]),
+                        bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(bytes).into_iter().map(|n| [n[0], n[1], n[2]]),
                     ),
                     _ => unreachable!("a target binding of src/layout.rs"),
                 }

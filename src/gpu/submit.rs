@@ -247,6 +247,11 @@ impl Output {
 
     /// The first `len` bytes, after the submission that wrote (and copied) them.
     pub fn read(&self, device: &Buffer, len: u64) -> Vec<u8> {
-        self.readback.as_ref().unwrap_or(device).read(len.min(self.size) as usize)
+        self.bytes(device, len).to_vec()
+    }
+
+    /// As `read`, in place.
+    pub fn bytes<'a>(&'a self, device: &'a Buffer, len: u64) -> &'a [u8] {
+        self.readback.as_ref().unwrap_or(device).bytes(len.min(self.size) as usize)
     }
 }
