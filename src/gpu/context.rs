@@ -37,8 +37,11 @@ pub struct DeviceLost {
 }
 
 /// How long one submission may run before the device counts as hung (VKRAY_GPU_TIMEOUT_MS
-/// overrides): a band of a frame is sized to take well under a second on lavapipe.
+/// overrides). A band of 2²⁰ camera samples takes milliseconds on a GPU and about 0.2 s on
+/// lavapipe, but a band is at least one workgroup row (8 rows), which at 16384 pixels wide with
+/// --spp 4096 and soft shadows can run for many minutes on a CPU driver: there the bound is an hour.
 const DEFAULT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(300);
+const DEFAULT_TIMEOUT_CPU: std::time::Duration = std::time::Duration::from_secs(3600);
 
 #[derive(Debug, Clone, Default)]
 pub struct ContextOptions {
@@ -340,6 +343,7 @@ impl Context {
             }
         };
         let memory = unsafe { instance.get_physical_device_memory_properties(physical) };
+        let cpu_driver = info.kind == vk::PhysicalDeviceType::CPU;
         let (instance, debug) = partial.release();
         Ok(Arc::new(Context {
             _entry: entry,
@@ -359,10 +363,10 @@ impl Context {
             lost: Default::default(),
             abandoned: Default::default(),
             settled: Default::default(),
-            timeout: std::env::var("VKRAY_GPU_TIMEOUT_MS")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .map_or(DEFAULT_TIMEOUT, std::time::Duration::from_millis),
+            timeout: std::env::var("VKRAY_GPU_TIMEOUT_MS").ok().and_then(|v| v.parse().ok()).map_or(
+                if cpu_driver { DEFAULT_TIMEOUT_CPU } else { DEFAULT_TIMEOUT },
+                std::time::Duration::from_millis,
+            ),
             force_staging: options.force_staging || env_flag("VKRAY_FORCE_STAGING"),
         }))
     }
