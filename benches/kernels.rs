@@ -1,10 +1,12 @@
 //! `cargo bench`: the BVH build, the CPU intersectors, and one frame per backend (criterion).
 //! Speed across settings and against error is `vkray bench`; this tracks the building blocks.
 
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use criterion::measurement::WallTime;
+use criterion::{black_box, criterion_group, criterion_main, BenchmarkGroup, Criterion};
 use glam::Vec3;
 use std::path::Path;
 use vkray::backend::{BackendChoice, Precision, RenderOptions, Source};
+use vkray::frame::Outputs;
 use vkray::gpu::ContextOptions;
 use vkray::reference::shapes::{self, Ray};
 use vkray::scene::{load_scene, PipelineChoice};
@@ -14,6 +16,22 @@ fn scene(path: &str, w: u32, h: u32) -> vkray::scene::Scene {
     s.settings.width = w;
     s.settings.height = h;
     s
+}
+
+/// f32 on `backend` with `threads`, keeping `outputs`.
+fn options(backend: BackendChoice, threads: Option<usize>, outputs: Outputs) -> RenderOptions {
+    RenderOptions { backend, precision: Precision::F32, frame: 0, threads, gpu: ContextOptions::default(), outputs }
+}
+
+/// Frame 0 of `s` through a running `Source` as benchmark `name` (skipped, with why, where the
+/// backend is missing).
+fn bench_frames(group: &mut BenchmarkGroup<WallTime>, name: &str, s: &vkray::scene::Scene, o: &RenderOptions) {
+    match Source::new(s, o) {
+        Ok(mut source) => {
+            group.bench_function(name, |b| b.iter(|| black_box(source.render(0).expect("a frame"))));
+        }
+        Err(e) => eprintln!("{name}: skipped ({e})"),
+    }
 }
 
 fn bvh_build(c: &mut Criterion) {
@@ -60,25 +78,12 @@ fn frames(c: &mut Criterion) {
     let s = scene("scenes/default.json", 160, 120);
     let mut group = c.benchmark_group("one 160x120 frame of scenes/default.json");
     group.sample_size(20);
-    let opts = |backend, threads| RenderOptions {
-        backend,
-        precision: Precision::F32,
-        frame: 0,
-        threads,
-        gpu: ContextOptions::default(),
-        outputs: vkray::frame::Outputs::IMAGE,
-    };
-    for (name, o) in
-        [("cpu, 1 thread", opts(BackendChoice::Cpu, Some(1))), ("cpu, all threads", opts(BackendChoice::Cpu, None))]
-            .into_iter()
-            .chain(std::iter::once(("gpu", opts(BackendChoice::Gpu, None))))
-    {
-        match Source::new(&s, &o) {
-            Ok(mut source) => {
-                group.bench_function(name, |b| b.iter(|| black_box(source.render(0).expect("a frame"))));
-            }
-            Err(e) => eprintln!("{name}: skipped ({e})"),
-        }
+    for (name, o) in [
+        ("cpu, 1 thread", options(BackendChoice::Cpu, Some(1), Outputs::IMAGE)),
+        ("cpu, all threads", options(BackendChoice::Cpu, None, Outputs::IMAGE)),
+        ("gpu", options(BackendChoice::Gpu, None, Outputs::IMAGE)),
+    ] {
+        bench_frames(&mut group, name, &s, &o);
     }
     group.finish();
 }
@@ -86,26 +91,12 @@ fn frames(c: &mut Criterion) {
 /// What the kernel writes and the host reads back (issue 10 item 4): the 8-bit image alone (4 B a
 /// pixel), the path before it (linear f32 colour and the object id, 20 B), and every output (44 B).
 fn outputs(c: &mut Criterion) {
-    use vkray::frame::Outputs;
     let s = scene("scenes/default.json", 1280, 720);
     let mut group = c.benchmark_group("one 1280x720 frame of scenes/default.json on the GPU, by outputs");
     group.sample_size(10);
     let old = Outputs { linear: true, object: true, ..Outputs::IMAGE };
     for (name, outputs) in [("image only", Outputs::IMAGE), ("linear + object", old), ("all outputs", Outputs::ALL)] {
-        let o = RenderOptions {
-            backend: BackendChoice::Gpu,
-            precision: Precision::F32,
-            frame: 0,
-            threads: None,
-            gpu: ContextOptions::default(),
-            outputs,
-        };
-        match Source::new(&s, &o) {
-            Ok(mut source) => {
-                group.bench_function(name, |b| b.iter(|| black_box(source.render(0).expect("a frame"))));
-            }
-            Err(e) => eprintln!("{name}: skipped ({e})"),
-        }
+        bench_frames(&mut group, name, &s, &options(BackendChoice::Gpu, None, outputs));
     }
     group.finish();
 }
@@ -128,22 +119,12 @@ fn specialisation(c: &mut Criterion) {
         let name = path.file_stem().expect("a file").to_string_lossy().to_string();
         for (label, choice) in [("specialised", PipelineChoice::Specialised), ("generic", PipelineChoice::Generic)] {
             s.settings.pipeline = choice;
-            let o = RenderOptions {
-                backend: BackendChoice::Gpu,
-                precision: Precision::F32,
-                frame: 0,
-                threads: None,
-                gpu: ContextOptions::default(),
-                outputs: vkray::frame::Outputs::IMAGE,
-            };
-            match Source::new(&s, &o) {
-                Ok(mut source) => {
-                    group.bench_function(format!("{name}/{label}"), |b| {
-                        b.iter(|| black_box(source.render(0).expect("a frame")))
-                    });
-                }
-                Err(e) => eprintln!("{name}/{label}: skipped ({e})"),
-            }
+            bench_frames(
+                &mut group,
+                &format!("{name}/{label}"),
+                &s,
+                &options(BackendChoice::Gpu, None, Outputs::IMAGE),
+            );
         }
     }
     group.finish();
@@ -173,7 +154,7 @@ fn start_up(c: &mut Criterion) {
             group.bench_function(format!("context + {label} pipeline of {path}"), |b| {
                 b.iter(|| {
                     let ctx = Context::new(&ContextOptions::default()).expect("a device");
-                    black_box(Renderer::with_outputs(&ctx, &data, vkray::frame::Outputs::IMAGE).expect("a renderer"));
+                    black_box(Renderer::with_outputs(&ctx, &data, Outputs::IMAGE).expect("a renderer"));
                 })
             });
         }

@@ -2,6 +2,7 @@
 
 mod common;
 
+use common::text;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
@@ -11,13 +12,8 @@ fn vkray(args: &[&str]) -> Output {
 }
 
 fn vkray_env(args: &[&str], envs: &[(&str, &str)]) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_vkray"));
-    c.args(args).current_dir(common::project()).env("VKRAY_VALIDATION", "1");
-    c.envs(envs.iter().copied()).output().expect("run vkray")
-}
-
-fn text(o: &Output) -> String {
-    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+    let envs: Vec<(&str, &str)> = [("VKRAY_VALIDATION", "1")].into_iter().chain(envs.iter().copied()).collect();
+    common::vkray(args, &envs)
 }
 
 fn s(p: &Path) -> &str {

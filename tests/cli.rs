@@ -2,21 +2,9 @@
 
 mod common;
 
+use common::{text, vkray};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn vkray(args: &[&str], envs: &[(&str, &str)]) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_vkray"));
-    c.args(args).current_dir(common::project());
-    for (k, v) in envs {
-        c.env(k, v);
-    }
-    c.output().expect("run vkray")
-}
-
-fn text(o: &Output) -> String {
-    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
-}
+use std::process::Command;
 
 fn leftovers(dir: &Path) -> Vec<String> {
     std::fs::read_dir(dir)

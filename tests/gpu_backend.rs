@@ -3,6 +3,7 @@
 
 mod common;
 
+use std::path::Path;
 use vkray::backend::{render_cpu, render_with_context, Precision};
 use vkray::reference::scene_hit::NO_OBJECT;
 use vkray::scene::parse_scene;
@@ -175,16 +176,12 @@ fn the_pipeline_cache_is_kept_on_disk_per_device() {
     let dir = common::out_dir("pipeline-cache");
     let file = vkray::gpu::pipeline_cache::cache_file(&dir, &uuid);
     let _ = std::fs::remove_file(&file);
+    let out = dir.join("out.png");
     let render = |cache: &std::path::Path| {
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_vkray"))
-            .args(["render", "scenes/default.json", "--width", "16", "--height", "12", "--backend", "gpu", "-o"])
-            .arg(dir.join("out.png"))
-            .env("VKRAY_CACHE_DIR", cache)
-            .env("VKRAY_VALIDATION", "1")
-            .current_dir(common::project())
-            .output()
-            .unwrap();
-        let text = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+        let args = ["render", "scenes/default.json", "--width", "16", "--height", "12", "--backend", "gpu", "-o"];
+        let args: Vec<&str> = args.into_iter().chain([out.to_str().unwrap()]).collect();
+        let o = common::vkray(&args, &[("VKRAY_CACHE_DIR", cache.to_str().unwrap()), ("VKRAY_VALIDATION", "1")]);
+        let text = common::text(&o);
         assert!(o.status.success() && !text.contains("validation error"), "{text}");
     };
     let header_ok = |bytes: &[u8]| {
@@ -250,8 +247,6 @@ fn an_allocation_beyond_the_heap_is_a_clear_error() {
     // The validation layer reports the oversized allocation itself (allocationSize over the heap,
     // VUID-vkAllocateMemory-pAllocateInfo-01713): that is the one error this test causes.
     assert!(ctx.validation_errors() - before <= 1);
-    let mut scene = vkray::scene::load_scene(&common::project().join("scenes/primitives.json")).unwrap();
-    scene.settings.width = 16;
-    scene.settings.height = 12;
+    let scene = common::scene_at(Path::new("scenes/primitives.json"), 16, 12);
     vkray::backend::render_with_context(&ctx, &scene, 0).expect("a later job succeeds");
 }

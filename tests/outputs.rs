@@ -18,12 +18,7 @@ fn small_scenes() -> Vec<std::path::PathBuf> {
     v
 }
 
-fn load(path: &Path, w: u32, h: u32) -> vkray::scene::Scene {
-    let mut s = vkray::scene::load_scene(path).unwrap();
-    s.settings.width = w;
-    s.settings.height = h;
-    s
-}
+use common::scene_at as load;
 
 /// Pixels where two frames' `what` differ, as "(x, y) a vs b" for the first few.
 fn differ<T: PartialEq + std::fmt::Debug>(a: &[T], b: &[T], w: u32) -> (usize, Vec<String>) {
@@ -107,7 +102,7 @@ fn gpu_colour_bytes_are_the_quantised_linear_colour_and_aovs_match_the_cpu() {
 /// The CPU backend keeps only what it is asked for, and the same values as with everything.
 #[test]
 fn cpu_outputs_are_opt_in() {
-    let scene = load(&common::project().join("scenes/primitives.json"), 32, 24);
+    let scene = load(Path::new("scenes/primitives.json"), 32, 24);
     let data = scene_data::<f32>(&scene, 0);
     let all = vkray::reference::render(&data);
     let some = Outputs { depth: true, ..Outputs::IMAGE };
@@ -145,7 +140,6 @@ fn exr_channel(path: &Path, name: &str) -> Vec<f64> {
 #[test]
 fn render_aov_writes_the_same_files_on_both_backends() {
     let dir = common::out_dir("aov");
-    let bin = env!("CARGO_BIN_EXE_vkray");
     // Sky around a sphere, a tilted cone and a mirror box: misses, curved and flat normals, and
     // depth through a reflection that must not leak into the primary's.
     let scene = dir.join("scene.json");
@@ -160,25 +154,10 @@ fn render_aov_writes_the_same_files_on_both_backends() {
     )
     .unwrap();
     let run = |backend: &str, out: &Path| {
-        let o = std::process::Command::new(bin)
-            .args([
-                "render",
-                scene.to_str().unwrap(),
-                "--width",
-                "48",
-                "--height",
-                "36",
-                "--aov",
-                "object,depth,normal",
-                "--backend",
-                backend,
-                "-o",
-            ])
-            .arg(out)
-            .current_dir(common::project())
-            .output()
-            .unwrap();
-        let text = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+        let (scene, out) = (scene.to_str().unwrap(), out.to_str().unwrap());
+        let args = ["render", scene, "--width", "48", "--height", "36", "--aov", "object,depth,normal", "--backend"];
+        let o = common::vkray(&[&args[..], &[backend, "-o", out]].concat(), &[]);
+        let text = common::text(&o);
         (o.status.success(), text)
     };
     let cpu = dir.join("cpu.png");
@@ -236,7 +215,7 @@ fn tiled_frames_equal_untiled_ones() {
         ("scenes/checker.json", 0, 4),
         ("scenes/soft_jittered.json", 0, 1),
     ] {
-        let mut s = load(&common::project().join(scene), 37, 29);
+        let mut s = load(Path::new(scene), 37, 29);
         s.settings.spp = spp;
         let data = scene_data::<f32>(&s, frame);
         let whole = Renderer::new(&ctx, &data).unwrap().render(frame).unwrap();

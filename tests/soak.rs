@@ -23,9 +23,7 @@ fn frames() -> u32 {
 fn resident_memory_stays_flat_over_many_frames() {
     use vkray::gpu::Renderer;
     let Some(ctx) = common::gpu() else { return };
-    let mut scene = vkray::scene::load_scene(&common::project().join("scenes/bounce.json")).unwrap();
-    scene.settings.width = 96;
-    scene.settings.height = 72;
+    let scene = common::scene_at(std::path::Path::new("scenes/bounce.json"), 96, 72);
     let data = vkray::backend::scene_data::<f32>(&scene, 0);
     let n = frames();
     let mut renderer = Renderer::with_outputs(&ctx, &data, Outputs::IMAGE).unwrap();
@@ -62,26 +60,10 @@ fn a_long_animation_ends_validation_clean() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("soak.gif");
     let frames = format!("0..{}", frames());
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_vkray"))
-        .args([
-            "animate",
-            "scenes/bounce.json",
-            "--width",
-            "48",
-            "--height",
-            "36",
-            "--backend",
-            "gpu",
-            "--frames",
-            &frames,
-            "-o",
-        ])
-        .arg(&out)
-        .env("VKRAY_VALIDATION", "1")
-        .current_dir(common::project())
-        .output()
-        .unwrap();
-    let text = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    let args = ["animate", "scenes/bounce.json", "--width", "48", "--height", "36", "--backend", "gpu", "--frames"];
+    let args: Vec<&str> = args.into_iter().chain([frames.as_str(), "-o", out.to_str().unwrap()]).collect();
+    let o = common::vkray(&args, &[("VKRAY_VALIDATION", "1")]);
+    let text = common::text(&o);
     assert!(o.status.success(), "{text}");
     assert!(!text.contains("validation error"), "{text}");
     assert!(out.exists());

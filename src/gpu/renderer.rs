@@ -100,7 +100,14 @@ impl<R: KernelReal> Renderer<R> {
         let scene = scene_set::<R>(ctx, &pipeline, data)?;
         // A frame whose widest target passes the device's buffer range renders in tiles of whole
         // workgroup rows, each target holding one tile.
-        let widest = if outputs.linear || outputs.normal { 16 } else { 4 };
+        let written_bindings = [
+            (target_binding::RGBA8_OUT, true),
+            (target_binding::COLOR_OUT, outputs.linear),
+            (target_binding::OBJECT_OUT, outputs.object),
+            (target_binding::DEPTH_OUT, outputs.depth),
+            (target_binding::NORMAL_OUT, outputs.normal),
+        ];
+        let widest = written_bindings.iter().filter(|(_, on)| *on).map(|(b, _)| target_bytes(*b)).max().unwrap_or(4);
         let fit = ctx.info.max_storage_buffer_range as u64 / (w as u64 * widest);
         let fit = tile_rows.map_or(fit, |r| fit.min(r as u64)) / WORKGROUP.1 as u64 * WORKGROUP.1 as u64;
         if fit == 0 {
@@ -115,15 +122,9 @@ impl<R: KernelReal> Renderer<R> {
         }
         let tile = fit.min(h as u64) as u32;
         let pixels = w as u64 * tile as u64;
-        let asked = [
-            (target_binding::RGBA8_OUT, true, "colour"),
-            (target_binding::COLOR_OUT, outputs.linear, "linear colour"),
-            (target_binding::OBJECT_OUT, outputs.object, "object"),
-            (target_binding::DEPTH_OUT, outputs.depth, "depth"),
-            (target_binding::NORMAL_OUT, outputs.normal, "normal"),
-        ];
+        let names = ["colour", "linear colour", "object", "depth", "normal"];
         let (mut bound, mut written) = (vec![], vec![]);
-        for (binding, on, name) in asked {
+        for ((binding, on), name) in written_bindings.into_iter().zip(names) {
             if on {
                 let size = pixels * target_bytes(binding);
                 let (buf, out) = Output::new(ctx, size, &format!("a {w}x{tile} {name} buffer"))?;

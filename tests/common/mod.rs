@@ -113,3 +113,26 @@ pub fn out_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// The vkray binary run in the project folder with `envs` added; its output.
+pub fn vkray(args: &[&str], envs: &[(&str, &str)]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_vkray"))
+        .args(args)
+        .current_dir(project())
+        .envs(envs.iter().copied())
+        .output()
+        .expect("run vkray")
+}
+
+/// Its stdout and stderr, for messages.
+pub fn text(o: &std::process::Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+/// A scene file (absolute, or relative to the project) loaded at width x height.
+pub fn scene_at(path: &Path, width: u32, height: u32) -> vkray::scene::Scene {
+    let mut s = vkray::scene::load_scene(&project().join(path)).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    s.settings.width = width;
+    s.settings.height = height;
+    s
+}
