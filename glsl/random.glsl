@@ -11,6 +11,10 @@ uint hash4(uint a, uint b, uint c, uint d) {
     return pcg_hash(a + pcg_hash(b + pcg_hash(c + pcg_hash(d))));
 }
 
+// The keys of a stream of random numbers, the three random01 takes before a draw's index: the
+// pixel, the animation frame and the stream's purpose (a light and bounce; the camera samples).
+struct RandomKey { uint pixel; uint frame; uint stream; };
+
 // A uniform number in [0, 1) with 24 bits, exact in both float and double.
 real random01(uint a, uint b, uint c, uint d) {
     return real(hash4(a, b, c, d) >> 8u) * real(1.0 / 16777216.0);

@@ -39,14 +39,14 @@ void main() {
     uint spp = max(globals.spp, 1u);
     Primary first = Primary(NO_OBJECT, INF, vec3r(0.0));
     vec3r color = vec3r(0.0);
+    Camera cam = Camera(vec3r(globals.eye), vec3r(globals.forward), vec3r(globals.right), vec3r(globals.up));
     // Camera samples average; the per-pixel outputs are sample 0's. Sample s keys its soft
     // shadows by index + s * pixels (wrapping), so sample 0 draws what a one-sample render draws.
     for (uint s = 0u; s < spp; s++) {
         if (!loop_step(1u)) break;
         real ox, oy;
         pixel_sample(index, push.frame, s, spp, globals.spp_columns, ox, oy);
-        Ray ray = camera_ray(vec3r(globals.eye), vec3r(globals.forward), vec3r(globals.right),
-                             vec3r(globals.up), x, y, push.width, push.height, ox, oy);
+        Ray ray = camera_ray(cam, uvec2(x, y), uvec2(push.width, push.height), ox, oy);
         Primary primary;
         color += trace_ray(ray, index + s * push.width * push.height, primary);
         if (s == 0u) first = primary;

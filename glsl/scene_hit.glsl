@@ -4,15 +4,14 @@
 // Keep the nearer hit; an exact tie goes to the object earlier in the file, and within one
 // object (a mesh's triangles) to the primitive earlier in its buffer: a total order on
 // (t, object, primitive), so the winner does not depend on the order primitives are visited.
-void consider_hit(inout Hit best, real t, vec3r normal, vec3r point, uint object, uint primitive,
-                  uint material, uint shape) {
-    bool nearer = t < best.t;
+void consider_hit(inout Hit best, SurfaceHit h, uint object, uint primitive, uint material, uint shape) {
+    bool nearer = h.t < best.t;
     bool earlier = object < best.object || (object == best.object && primitive < best.primitive);
-    bool tie_earlier = t == best.t && best.object != NO_OBJECT && earlier;
+    bool tie_earlier = h.t == best.t && best.object != NO_OBJECT && earlier;
     if (nearer || tie_earlier) {
-        best.t = t;
-        best.normal = normal;
-        best.point = point;
+        best.t = h.t;
+        best.normal = h.normal;
+        best.point = h.point;
         best.object = object;
         best.primitive = primitive;
         best.material = material;
@@ -48,66 +47,56 @@ vec3r hit_magnitude(Hit h) {
 
 // One primitive of each kind, by its index in its buffer, considered for the closest hit.
 void hit_sphere(Ray ray, real t_min, uint i, inout Hit best) {
-    real t;
-    vec3r n;
-    vec3r p;
+    SurfaceHit h;
     Sphere s = spheres[i];
     vec3r center = animated_center(vec3r(s.center), real(s.bounce_k1), real(s.bounce_k2), push.frame);
-    bool hit = SPHERE_STABLE ? intersect_sphere_stable(ray, center, real(s.radius), t_min, t, n, p)
-                             : intersect_sphere_naive(ray, center, real(s.radius), t_min, t, n, p);
-    if (hit) consider_hit(best, t, n, p, s.object, i, s.material, SHAPE_SPHERE);
+    bool hit = SPHERE_STABLE ? intersect_sphere_stable(ray, center, real(s.radius), t_min, h)
+                             : intersect_sphere_naive(ray, center, real(s.radius), t_min, h);
+    if (hit) consider_hit(best, h, s.object, i, s.material, SHAPE_SPHERE);
 }
 
 void hit_triangle(Ray ray, real t_min, uint i, inout Hit best) {
-    real t;
-    vec3r n;
-    vec3r p;
+    SurfaceHit h;
     Triangle tri = triangles[i];
     bool hit;
     vec3r v0 = vec3r(tri.v0);
     vec3r v1 = vec3r(tri.v1);
     vec3r v2 = vec3r(tri.v2);
     if (TRIANGLE_WATERTIGHT) {
-        hit = intersect_triangle_watertight(ray, v0, v1, v2, t_min, t, n, p);
+        hit = intersect_triangle_watertight(ray, v0, v1, v2, t_min, h);
     } else if (TRIANGLE_GEOMETRIC) {
-        hit = intersect_triangle_geometric(ray, v0, v1, v2, t_min, t, n, p);
+        hit = intersect_triangle_geometric(ray, v0, v1, v2, t_min, h);
     } else {
-        hit = intersect_triangle_algebraic(ray, v0, v1, v2, t_min, t, n, p);
+        hit = intersect_triangle_algebraic(ray, v0, v1, v2, t_min, h);
     }
-    if (hit) consider_hit(best, t, n, p, tri.object, i, tri.material, SHAPE_TRIANGLE);
+    if (hit) consider_hit(best, h, tri.object, i, tri.material, SHAPE_TRIANGLE);
 }
 
 void hit_cuboid(Ray ray, real t_min, uint i, inout Hit best) {
-    real t;
-    vec3r n;
-    vec3r p;
+    SurfaceHit h;
     Cuboid b = cuboids[i];
-    if (intersect_cuboid(ray, vec3r(b.min_corner), vec3r(b.max_corner), t_min, t, n, p))
-        consider_hit(best, t, n, p, b.object, i, b.material, SHAPE_CUBOID);
+    if (intersect_cuboid(ray, vec3r(b.min_corner), vec3r(b.max_corner), t_min, h))
+        consider_hit(best, h, b.object, i, b.material, SHAPE_CUBOID);
 }
 
 void hit_cylinder(Ray ray, real t_min, uint i, inout Hit best) {
-    real t;
-    vec3r n;
-    vec3r p;
+    SurfaceHit h;
     Capped c = cylinders[i];
     vec3r b0 = vec3r(c.bottom);
     vec3r b1 = vec3r(c.top);
-    bool hit = QUADRIC_SHIFT ? intersect_cylinder_shifted(ray, b0, b1, real(c.radius), t_min, t, n, p)
-                             : intersect_cylinder(ray, b0, b1, real(c.radius), t_min, t, n, p);
-    if (hit) consider_hit(best, t, n, p, c.object, i, c.material, SHAPE_CYLINDER);
+    bool hit = QUADRIC_SHIFT ? intersect_cylinder_shifted(ray, b0, b1, real(c.radius), t_min, h)
+                             : intersect_cylinder(ray, b0, b1, real(c.radius), t_min, h);
+    if (hit) consider_hit(best, h, c.object, i, c.material, SHAPE_CYLINDER);
 }
 
 void hit_cone(Ray ray, real t_min, uint i, inout Hit best) {
-    real t;
-    vec3r n;
-    vec3r p;
+    SurfaceHit h;
     Capped c = cones[i];
     vec3r b0 = vec3r(c.bottom);
     vec3r b1 = vec3r(c.top);
-    bool hit = QUADRIC_SHIFT ? intersect_cone_shifted(ray, b0, b1, real(c.radius), t_min, t, n, p)
-                             : intersect_cone(ray, b0, b1, real(c.radius), t_min, t, n, p);
-    if (hit) consider_hit(best, t, n, p, c.object, i, c.material, SHAPE_CONE);
+    bool hit = QUADRIC_SHIFT ? intersect_cone_shifted(ray, b0, b1, real(c.radius), t_min, h)
+                             : intersect_cone(ray, b0, b1, real(c.radius), t_min, h);
+    if (hit) consider_hit(best, h, c.object, i, c.material, SHAPE_CONE);
 }
 
 // Whether the ray's [t_min, t_max] meets the node's box: slabs one axis at a time with explicit
@@ -176,15 +165,13 @@ void traverse_bvh(Ray ray, real t_min, bool any, inout Hit best) {
 // shadow rays, which only ask whether there is one), without its spawn error.
 Hit find_hit(Ray ray, real t_min, real t_max, bool any) {
     Hit best = no_hit(t_max);
-    real t;
-    vec3r n;
-    vec3r p;
+    SurfaceHit h;
     if (HAS_PLANES) {
         for (uint i = 0u; i < globals.num_planes; i++) {
             if (!loop_step(1u)) return best;
             Plane pl = planes[i];
-            if (intersect_plane(ray, vec3r(pl.normal), real(pl.dist), t_min, t, n, p))
-                consider_hit(best, t, n, p, pl.object, i, pl.material, SHAPE_PLANE);
+            if (intersect_plane(ray, vec3r(pl.normal), real(pl.dist), t_min, h))
+                consider_hit(best, h, pl.object, i, pl.material, SHAPE_PLANE);
             if (any && best.object != NO_OBJECT) return best;
         }
     }

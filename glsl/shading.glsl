@@ -16,9 +16,11 @@ vec3r material_color(Material m, vec3r p, vec3r n, uint shape) {
     return c;
 }
 
-vec3r light_contribution(Material m, Light light, vec3r base_color, vec3r n, vec3r l, real dist,
-                         vec3r view, bool phong_only) {
+// One light's direct contribution at a point of normal n, the light at unit direction l and
+// distance dist. Mirror and glass surfaces only get the specular term.
+vec3r light_contribution(Material m, Light light, vec3r base_color, vec3r n, vec3r l, real dist, vec3r view) {
     if (m.kind == KIND_BASIC) return base_color;
+    bool phong_only = m.reflect_type != REFLECT_NONE;
     real attenuation = real(light.attenuate) * dist;
     vec3r radiance = real(light.intensity) * vec3r(light.color) / attenuation;
     vec3r c = vec3r(0.0);
@@ -35,24 +37,22 @@ vec3r light_contribution(Material m, Light light, vec3r base_color, vec3r n, vec
     return c;
 }
 
-// Sum over all lights; mirror and glass surfaces only get the specular term. N·L and the
-// attenuation use the light's centre; soft shadows change only its visibility.
-vec3r shade_local(Material m, vec3r p, vec3r n, real err, vec3r geometric_n, uint shape, vec3r view,
-                  real eps, uint pixel, uint depth) {
-    vec3r base_color = material_color(m, p, geometric_n, shape);
-    bool phong_only = m.reflect_type != REFLECT_NONE;
+// Sum over all lights at surface s seen along `view` by path segment `depth` of `pixel`'s path.
+// N·L and the attenuation use the light's centre; soft shadows change only its visibility.
+vec3r shade_local(Material m, Surface s, vec3r view, uint pixel, uint depth) {
+    vec3r base_color = material_color(m, s.point, s.geometric_normal, s.shape);
     vec3r color = vec3r(0.0);
     for (uint i = 0u; i < globals.num_lights; i++) {
         if (!loop_step(1u)) break;
         Light light = lights[i];
-        vec3r to_light = vec3r(light.pos) - p;
+        vec3r to_light = vec3r(light.pos) - s.point;
         real dist = length(to_light);
         // A light exactly at p has no direction to shade with: it adds nothing (never NaN).
         if (dist == real(0.0)) continue;
         vec3r l = to_light / dist;
-        real visibility = light_visibility(p, n, err, vec3r(light.pos), eps, pixel, i | (depth << 16u));
+        real visibility = light_visibility(s, vec3r(light.pos), RandomKey(pixel, push.frame, i | (depth << 16u)));
         if (visibility == real(0.0)) continue;
-        color += visibility * light_contribution(m, light, base_color, n, l, dist, view, phong_only);
+        color += visibility * light_contribution(m, light, base_color, s.normal, l, dist, view);
     }
     return color;
 }

@@ -1,22 +1,25 @@
 // Hard and soft shadows (scene-format.md §2 "Soft shadows"); mirrored in src/reference/shadows.rs.
 
+// A scene's soft-shadow settings (twin: src/reference/shadows.rs `SoftShadows`): k x k samples
+// (k = 0: hard shadows) on a light of this radius, in this pattern.
+struct SoftShadows { real radius; uint pattern; uint k; };
+
 // Shadow sample s (of k x k) around a light centred at `center`, seen along `axis` (unit, from the
 // shaded point to the light). grid/jittered: a square of side 2·radius facing the point, cell
 // centres or one uniform point per cell. sphereAngles: θ, φ stratified on k x k cells (denser at
 // the poles, on purpose). sphereSolidAngle: u = cos φ and θ stratified, uniform on the sphere.
-// Random numbers are keyed by (pixel, frame, light_key, 2s or 2s + 1).
-vec3r light_sample_point(vec3r center, vec3r axis, real radius, uint pattern, uint k, uint s,
-                         uint pixel, uint frame, uint light_key) {
-    uint i = s % k;
-    uint j = s / k;
-    real kf = real(k);
-    real r1 = random01(pixel, frame, light_key, 2u * s);
-    real r2 = random01(pixel, frame, light_key, 2u * s + 1u);
-    if (pattern == PATTERN_GRID || pattern == PATTERN_JITTERED) {
-        real a = pattern == PATTERN_GRID ? real(0.5) : r1;
-        real b = pattern == PATTERN_GRID ? real(0.5) : r2;
-        real u = ((real(i) + a) / kf * real(2.0) - real(1.0)) * radius;
-        real v = ((real(j) + b) / kf * real(2.0) - real(1.0)) * radius;
+// Random numbers are drawn from `key` at indices 2s and 2s + 1.
+vec3r light_sample_point(vec3r center, vec3r axis, SoftShadows soft, uint s, RandomKey key) {
+    uint i = s % soft.k;
+    uint j = s / soft.k;
+    real kf = real(soft.k);
+    real r1 = random01(key.pixel, key.frame, key.stream, 2u * s);
+    real r2 = random01(key.pixel, key.frame, key.stream, 2u * s + 1u);
+    if (soft.pattern == PATTERN_GRID || soft.pattern == PATTERN_JITTERED) {
+        real a = soft.pattern == PATTERN_GRID ? real(0.5) : r1;
+        real b = soft.pattern == PATTERN_GRID ? real(0.5) : r2;
+        real u = ((real(i) + a) / kf * real(2.0) - real(1.0)) * soft.radius;
+        real v = ((real(j) + b) / kf * real(2.0) - real(1.0)) * soft.radius;
         vec3r ax = plane_axis(axis);
         vec3r ay = cross(axis, ax);
         return center + u * ax + v * ay;
@@ -26,7 +29,7 @@ vec3r light_sample_point(vec3r center, vec3r axis, real radius, uint pattern, ui
     real ct = real(cos(float(theta)));
     real st = real(sin(float(theta)));
     vec3r offset;
-    if (pattern == PATTERN_SPHERE_ANGLES) {
+    if (soft.pattern == PATTERN_SPHERE_ANGLES) {
         real phi = PI * (real(j) + r2) / kf;
         real sp = real(sin(float(phi)));
         offset = vec3r(sp * ct, sp * st, real(cos(float(phi))));
@@ -35,7 +38,7 @@ vec3r light_sample_point(vec3r center, vec3r axis, real radius, uint pattern, ui
         real rho = sqrt(select_max(real(1.0) - u * u, real(0.0)));
         offset = vec3r(rho * ct, rho * st, u);
     }
-    return center + radius * offset;
+    return center + soft.radius * offset;
 }
 
 // Whether nothing lies between origin and (1 − SHADOW_EPSILON) of the way to target, so a light
@@ -48,25 +51,23 @@ bool sample_unblocked(vec3r origin, vec3r target, real t_min) {
     return !occluded(Ray(origin, to_target / dist), t_min, reach);
 }
 
-// The unblocked fraction of the light seen from the surface point p with normal n (facing the
-// viewer): one ray to its centre for hard shadows, k x k rays to its samples for soft ones.
-real light_visibility(vec3r p, vec3r n, real err, vec3r light_pos, real eps, uint pixel, uint light_key) {
-    uint k = globals.shadow_samples;
-    vec3r side = dot(n, light_pos - p) >= real(0.0) ? n : -n;
-    vec3r origin = spawn_origin(p, side, err);
-    real t_min = spawn_t_min(eps);
+// The unblocked fraction of the light seen from surface s (its normal facing the viewer): one ray
+// to its centre for hard shadows, k x k rays to its samples (drawn from `key`) for soft ones.
+real light_visibility(Surface s, vec3r light_pos, RandomKey key) {
+    SoftShadows soft = SoftShadows(real(globals.shadow_radius), globals.shadow_pattern, globals.shadow_samples);
+    vec3r side = dot(s.normal, light_pos - s.point) >= real(0.0) ? s.normal : -s.normal;
+    vec3r origin = spawn_origin(s.point, side, s.err);
+    real t_min = spawn_t_min(real(globals.eps));
     // Specialisation constants only as plain conditions: naga 31 cannot parse `!HAS_...`.
-    bool soft = false;
-    if (HAS_SOFT_SHADOWS) soft = k != 0u;
-    if (!soft) return sample_unblocked(origin, light_pos, t_min) ? real(1.0) : real(0.0);
+    bool is_soft = false;
+    if (HAS_SOFT_SHADOWS) is_soft = soft.k != 0u;
+    if (!is_soft) return sample_unblocked(origin, light_pos, t_min) ? real(1.0) : real(0.0);
     // A light at p itself has no direction: any axis serves, n is at hand.
-    vec3r axis = safe_normalize(light_pos - p, n);
+    vec3r axis = safe_normalize(light_pos - s.point, s.normal);
     uint unblocked = 0u;
-    for (uint s = 0u; s < k * k; s++) {
+    for (uint i = 0u; i < soft.k * soft.k; i++) {
         if (!loop_step(1u)) break;
-        vec3r q = light_sample_point(light_pos, axis, real(globals.shadow_radius), globals.shadow_pattern,
-                                     k, s, pixel, push.frame, light_key);
-        if (sample_unblocked(origin, q, t_min)) unblocked++;
+        if (sample_unblocked(origin, light_sample_point(light_pos, axis, soft, i, key), t_min)) unblocked++;
     }
-    return real(unblocked) / real(k * k);
+    return real(unblocked) / real(soft.k * soft.k);
 }

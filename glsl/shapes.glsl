@@ -1,9 +1,16 @@
 // Ray-primitive intersectors. Pure functions of the ray and the primitive's parameters, shared by
 // the render and probe kernels; mirrored one-to-one in src/reference/shapes.rs.
-// Each returns the nearest valid hit with t > t_min (scene-format.md §2) through `t`, the outward
-// geometric normal through `normal` (never turned towards the ray here), and through `point` the
-// hit point recomputed from the surface (projected onto it) rather than o + t·d, whose rounding
-// grows with t: secondary rays start from it (numerics.md, "Self-intersection").
+// Each returns whether there is a hit with t > t_min (scene-format.md §2) and, through `hit`, the
+// nearest one (a SurfaceHit, as the twin's Option<SurfaceHit>): its t, the outward geometric normal
+// (never turned towards the ray here), and the hit point recomputed from the surface (projected
+// onto it) rather than o + t·d, whose rounding grows with t: secondary rays start from it
+// (numerics.md, "Self-intersection").
+
+// +1 for x >= 0 (zero included), else -1: GLSL's sign() gives 0 at 0, which the q forms of the
+// quadratics below cannot use.
+real sign_of(real x) {
+    return x >= real(0.0) ? real(1.0) : real(-1.0);
+}
 
 // normalize(v), or `fallback` where v is zero (or too small to square): never NaN. A sphere
 // smaller than the coordinates' ulp, or a needle triangle, can produce such a v.
@@ -26,16 +33,13 @@ real plane_t(vec3r n, vec3r anchor, Ray ray) {
     return dot(n, anchor - ray.origin) / dot(n, ray.dir);
 }
 
-bool intersect_plane(Ray ray, vec3r plane_normal, real dist, real t_min,
-                     out real t, out vec3r normal, out vec3r point) {
-    normal = plane_normal;
-    t = INF;
-    point = vec3r(0.0);
+bool intersect_plane(Ray ray, vec3r plane_normal, real dist, real t_min, out SurfaceHit hit) {
+    hit = SurfaceHit(INF, plane_normal, vec3r(0.0));
     real denom = dot(plane_normal, ray.dir);
     if (denom == real(0.0)) return false;
-    t = plane_t(plane_normal, dist * plane_normal, ray);
-    if (!(t > t_min)) return false;
-    point = project_to_plane(ray.origin + t * ray.dir, dist * plane_normal, plane_normal);
+    hit.t = plane_t(plane_normal, dist * plane_normal, ray);
+    if (!(hit.t > t_min)) return false;
+    hit.point = project_to_plane(ray.origin + hit.t * ray.dir, dist * plane_normal, plane_normal);
     return true;
 }
 
@@ -45,19 +49,15 @@ bool pick_root(real t_near, real t_far, real t_min, out real t) {
     return t > t_min;
 }
 
-// The sphere's hit point and normal from t: re-projected onto the sphere.
-void sphere_surface(Ray ray, vec3r center, real radius, real t, out vec3r normal,
-                    out vec3r point) {
-    normal = safe_normalize(ray.origin + t * ray.dir - center, -ray.dir);
-    point = center + radius * normal;
+// The sphere's hit at t: normal and point re-projected onto the sphere.
+SurfaceHit sphere_surface(Ray ray, vec3r center, real radius, real t) {
+    vec3r normal = safe_normalize(ray.origin + t * ray.dir - center, -ray.dir);
+    return SurfaceHit(t, normal, center + radius * normal);
 }
 
 // Textbook quadratic: t = -b ± sqrt(b² - ac) with b = f·d (kept to measure the stable form).
-bool intersect_sphere_naive(Ray ray, vec3r center, real radius, real t_min,
-                            out real t, out vec3r normal, out vec3r point) {
-    normal = vec3r(0.0);
-    point = vec3r(0.0);
-    t = INF;
+bool intersect_sphere_naive(Ray ray, vec3r center, real radius, real t_min, out SurfaceHit hit) {
+    hit = SurfaceHit(INF, vec3r(0.0), vec3r(0.0));
     vec3r f = ray.origin - center;
     real a = dot(ray.dir, ray.dir);
     real b = dot(f, ray.dir);
@@ -65,18 +65,15 @@ bool intersect_sphere_naive(Ray ray, vec3r center, real radius, real t_min,
     precise real disc = b * b - a * c;
     if (disc < real(0.0)) return false;
     real s = sqrt(disc);
-    if (!pick_root((-b - s) / a, (-b + s) / a, t_min, t)) return false;
-    sphere_surface(ray, center, radius, t, normal, point);
+    if (!pick_root((-b - s) / a, (-b + s) / a, t_min, hit.t)) return false;
+    hit = sphere_surface(ray, center, radius, hit.t);
     return true;
 }
 
 // Haines et al., Ray Tracing Gems ch. 7: the discriminant from the perpendicular distance keeps
 // r's bits for far spheres, and q = b' + sign(b')·sqrt(aΔ) avoids cancellation in the near root.
-bool intersect_sphere_stable(Ray ray, vec3r center, real radius, real t_min,
-                             out real t, out vec3r normal, out vec3r point) {
-    normal = vec3r(0.0);
-    point = vec3r(0.0);
-    t = INF;
+bool intersect_sphere_stable(Ray ray, vec3r center, real radius, real t_min, out SurfaceHit hit) {
+    hit = SurfaceHit(INF, vec3r(0.0), vec3r(0.0));
     vec3r f = ray.origin - center;
     real a = dot(ray.dir, ray.dir);
     real b = -dot(f, ray.dir);
@@ -84,7 +81,7 @@ bool intersect_sphere_stable(Ray ray, vec3r center, real radius, real t_min,
     precise real delta = radius * radius - dot(perp, perp);
     if (delta < real(0.0)) return false;
     real c = dot(f, f) - radius * radius;
-    real q = b + (b >= real(0.0) ? real(1.0) : real(-1.0)) * sqrt(a * delta);
+    real q = b + sign_of(b) * sqrt(a * delta);
     real t0;
     real t1;
     if (q == real(0.0)) {
@@ -95,19 +92,17 @@ bool intersect_sphere_stable(Ray ray, vec3r center, real radius, real t_min,
         t0 = c / q;
         t1 = q / a;
     }
-    if (!pick_root(select_min(t0, t1), select_max(t0, t1), t_min, t)) return false;
-    sphere_surface(ray, center, radius, t, normal, point);
+    if (!pick_root(select_min(t0, t1), select_max(t0, t1), t_min, hit.t)) return false;
+    hit = sphere_surface(ray, center, radius, hit.t);
     return true;
 }
 
 // Möller–Trumbore: t, u, v by Cramer's rule.
-bool intersect_triangle_algebraic(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_min,
-                                  out real t, out vec3r normal, out vec3r point) {
-    t = INF;
-    point = vec3r(0.0);
+bool intersect_triangle_algebraic(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_min, out SurfaceHit hit) {
+    hit = SurfaceHit(INF, vec3r(0.0), vec3r(0.0));
     vec3r e1 = v1 - v0;
     vec3r e2 = v2 - v0;
-    normal = safe_normalize(cross(e1, e2), -ray.dir);
+    hit.normal = safe_normalize(cross(e1, e2), -ray.dir);
     vec3r p = cross(ray.dir, e2);
     precise real det = dot(e1, p);
     if (det == real(0.0)) return false;
@@ -118,28 +113,26 @@ bool intersect_triangle_algebraic(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_
     vec3r q = cross(s, e1);
     real v = dot(ray.dir, q) * inv_det;
     if (v < real(0.0) || u + v > real(1.0)) return false;
-    t = plane_t(normal, v0, ray);
-    if (!(t > t_min)) return false;
-    point = project_to_plane(ray.origin + t * ray.dir, v0, normal);
+    hit.t = plane_t(hit.normal, v0, ray);
+    if (!(hit.t > t_min)) return false;
+    hit.point = project_to_plane(ray.origin + hit.t * ray.dir, v0, hit.normal);
     return true;
 }
 
 // Plane first, then the inside test by the signs of the three signed areas.
-bool intersect_triangle_geometric(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_min,
-                                  out real t, out vec3r normal, out vec3r point) {
-    t = INF;
-    point = vec3r(0.0);
+bool intersect_triangle_geometric(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_min, out SurfaceHit hit) {
+    hit = SurfaceHit(INF, vec3r(0.0), vec3r(0.0));
     vec3r n = cross(v1 - v0, v2 - v0);
-    normal = safe_normalize(n, -ray.dir);
+    hit.normal = safe_normalize(n, -ray.dir);
     real denom = dot(n, ray.dir);
     if (denom == real(0.0)) return false;
-    t = plane_t(normal, v0, ray);
-    if (!(t > t_min)) return false;
-    vec3r p = ray.origin + t * ray.dir;
+    hit.t = plane_t(hit.normal, v0, ray);
+    if (!(hit.t > t_min)) return false;
+    vec3r p = ray.origin + hit.t * ray.dir;
     if (dot(cross(v1 - v0, p - v0), n) < real(0.0)) return false;
     if (dot(cross(v2 - v1, p - v1), n) < real(0.0)) return false;
     if (dot(cross(v0 - v2, p - v2), n) < real(0.0)) return false;
-    point = project_to_plane(p, v0, normal);
+    hit.point = project_to_plane(p, v0, hit.normal);
     return true;
 }
 
@@ -148,11 +141,9 @@ bool intersect_triangle_geometric(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_
 // on a shared edge gets e = 0 in both triangles and is inside both, so no ray escapes a closed
 // mesh. (pbrt re-evaluates zero edges in double; not every Vulkan device has doubles, and the
 // zero-inclusive test is already watertight.)
-bool intersect_triangle_watertight(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_min,
-                                   out real t, out vec3r normal, out vec3r point) {
-    t = INF;
-    point = vec3r(0.0);
-    normal = safe_normalize(cross(v1 - v0, v2 - v0), -ray.dir);
+bool intersect_triangle_watertight(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_min, out SurfaceHit hit) {
+    hit = SurfaceHit(INF, vec3r(0.0), vec3r(0.0));
+    hit.normal = safe_normalize(cross(v1 - v0, v2 - v0), -ray.dir);
     vec3r ad = abs(ray.dir);
     int kz = ad.x > ad.y ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);
     int kx = kz == 2 ? 0 : kz + 1;
@@ -179,18 +170,15 @@ bool intersect_triangle_watertight(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t
         (e0 > real(0.0) || e1 > real(0.0) || e2 > real(0.0))) return false;
     real det = e0 + e1 + e2;
     if (det == real(0.0)) return false;
-    t = plane_t(normal, v0, ray);
-    if (!(t > t_min)) return false;
-    point = (e0 * v0 + e1 * v1 + e2 * v2) / det;
+    hit.t = plane_t(hit.normal, v0, ray);
+    if (!(hit.t > t_min)) return false;
+    hit.point = (e0 * v0 + e1 * v1 + e2 * v2) / det;
     return true;
 }
 
 // Slabs, one axis at a time; an axis the ray runs parallel to only tests the origin.
-bool intersect_cuboid(Ray ray, vec3r lo, vec3r hi, real t_min,
-                   out real t, out vec3r normal, out vec3r point) {
-    t = INF;
-    normal = vec3r(0.0);
-    point = vec3r(0.0);
+bool intersect_cuboid(Ray ray, vec3r lo, vec3r hi, real t_min, out SurfaceHit hit) {
+    hit = SurfaceHit(INF, vec3r(0.0), vec3r(0.0));
     real t_near = -INF;
     real t_far = INF;
     int near_axis = 0;
@@ -221,33 +209,32 @@ bool intersect_cuboid(Ray ray, vec3r lo, vec3r hi, real t_min,
     // Entering through the near face its normal opposes the ray; leaving, it follows the ray.
     int axis;
     if (t_near > t_min) {
-        t = t_near;
+        hit.t = t_near;
         axis = near_axis;
-        normal[axis] = ray.dir[axis] > real(0.0) ? real(-1.0) : real(1.0);
+        hit.normal[axis] = ray.dir[axis] > real(0.0) ? real(-1.0) : real(1.0);
     } else if (t_far > t_min) {
-        t = t_far;
+        hit.t = t_far;
         axis = far_axis;
-        normal[axis] = ray.dir[axis] > real(0.0) ? real(1.0) : real(-1.0);
+        hit.normal[axis] = ray.dir[axis] > real(0.0) ? real(1.0) : real(-1.0);
     } else {
         return false;
     }
     // On the face, the face's coordinate exactly.
-    point = ray.origin + t * ray.dir;
-    point[axis] = normal[axis] > real(0.0) ? hi[axis] : lo[axis];
+    hit.point = ray.origin + hit.t * ray.dir;
+    hit.point[axis] = hit.normal[axis] > real(0.0) ? hi[axis] : lo[axis];
     return true;
 }
 
 // A disc (a cap) of the given centre, normal and radius.
 bool intersect_disc(Ray ray, vec3r center, vec3r disc_normal, real radius, real t_min,
-                    out real t, out vec3r point) {
-    t = INF;
-    point = vec3r(0.0);
+                    out SurfaceHit hit) {
+    hit = SurfaceHit(INF, disc_normal, vec3r(0.0));
     real denom = dot(disc_normal, ray.dir);
     if (denom == real(0.0)) return false;
-    t = plane_t(disc_normal, center, ray);
-    if (!(t > t_min)) return false;
-    point = project_to_plane(ray.origin + t * ray.dir, center, disc_normal);
-    vec3r r = point - center;
+    hit.t = plane_t(disc_normal, center, ray);
+    if (!(hit.t > t_min)) return false;
+    hit.point = project_to_plane(ray.origin + hit.t * ray.dir, center, disc_normal);
+    vec3r r = hit.point - center;
     real d2 = dot(r, r);
     if (d2 <= radius * radius) return true;
     // The cap reaches past its rim by CAP_OVERLAP_ULPS units of roundoff of the coordinates along
@@ -256,8 +243,15 @@ bool intersect_disc(Ray ray, vec3r center, vec3r disc_normal, real radius, real 
     // both neighbours of a watertight mesh; in f32 the two tests left a gap there. The lip is a
     // quarter of the spawn offset a side hit there gets, so rays leaving the side miss it.
     real len = sqrt(d2);
-    real lip = CAP_OVERLAP_ULPS * UNIT_ROUNDOFF * dot(abs(r / len), abs(point) + abs(center));
+    real lip = CAP_OVERLAP_ULPS * UNIT_ROUNDOFF * dot(abs(r / len), abs(hit.point) + abs(center));
     return len <= radius + lip;
+}
+
+// Roots of a t² + 2 b t + c = 0 given disc = b² − ac ≥ 0, in the q form: no cancellation in the
+// smaller root, nor when a is tiny (a ray nearly parallel to the axis or a generator).
+real[2] q_roots(real a, real b, real disc, real c) {
+    real q = -b - sign_of(b) * sqrt(disc);
+    return real[2](q / a, q != real(0.0) ? c / q : real(0.0));
 }
 
 // A ray in a cylinder's or cone's own frame: the unit axis from `start` to `end` and its
@@ -284,11 +278,8 @@ AxialRay axial_ray(Ray ray, vec3r start, vec3r end) {
 // with ℓ the distance of the ray's projected line from the axis, and c = (|o⊥| − r)(|o⊥| + r), so
 // neither loses r's bits for a far ray nor the sign of c for an origin just off the wall. Both
 // roots are tested against the height range; a ray parallel to the axis (a = 0) only hits caps.
-bool intersect_cylinder(Ray ray, vec3r bottom, vec3r top, real radius, real t_min,
-                        out real t, out vec3r normal, out vec3r point) {
-    t = INF;
-    normal = vec3r(0.0);
-    point = vec3r(0.0);
+bool intersect_cylinder(Ray ray, vec3r bottom, vec3r top, real radius, real t_min, out SurfaceHit hit) {
+    hit = SurfaceHit(INF, vec3r(0.0), vec3r(0.0));
     bool found = false;
     AxialRay f = axial_ray(ray, bottom, top);
     real a = dot(f.d_p, f.d_p);
@@ -300,34 +291,27 @@ bool intersect_cylinder(Ray ray, vec3r bottom, vec3r top, real radius, real t_mi
         if (disc >= real(0.0)) {
             real rho = length(f.o_p);
             precise real c = (rho - radius) * (rho + radius);
-            // The q form: no cancellation in the smaller root, nor when a is tiny (nearly parallel).
-            real q = -b - (b >= real(0.0) ? real(1.0) : real(-1.0)) * sqrt(disc);
-            real roots[2] = real[2](q / a, q != real(0.0) ? c / q : real(0.0));
+            real roots[2] = q_roots(a, b, disc, c);
             for (int k = 0; k < 2; k++) {
                 real tc = roots[k];
                 real h = f.o_a + tc * f.d_a;
-                if (tc > t_min && tc < t && h >= real(0.0) && h <= f.height) {
-                    t = tc;
-                    normal = safe_normalize(f.o_p + tc * f.d_p, -f.d_p);
+                if (tc > t_min && tc < hit.t && h >= real(0.0) && h <= f.height) {
+                    hit.t = tc;
+                    hit.normal = safe_normalize(f.o_p + tc * f.d_p, -f.d_p);
                     // On the side: at f.height h on the f.axis, exactly radius away from it.
-                    point = bottom + h * f.axis + radius * normal;
+                    hit.point = bottom + h * f.axis + radius * hit.normal;
                     found = true;
                 }
             }
         }
     }
-    real tc;
-    vec3r pc;
-    if (intersect_disc(ray, bottom, -f.axis, radius, t_min, tc, pc) && tc < t) {
-        t = tc;
-        normal = -f.axis;
-        point = pc;
+    SurfaceHit cap;
+    if (intersect_disc(ray, bottom, -f.axis, radius, t_min, cap) && cap.t < hit.t) {
+        hit = cap;
         found = true;
     }
-    if (intersect_disc(ray, top, f.axis, radius, t_min, tc, pc) && tc < t) {
-        t = tc;
-        normal = f.axis;
-        point = pc;
+    if (intersect_disc(ray, top, f.axis, radius, t_min, cap) && cap.t < hit.t) {
+        hit = cap;
         found = true;
     }
     return found;
@@ -354,11 +338,8 @@ void cone_surface(vec3r radial, real h, vec3r apex, vec3r axis, real slope, out 
 // the apex), b² − ac = k²|w⊥|² − w_a² (Lagrange's identity), factored again, so a ray passing
 // near the apex, whose two nappe crossings nearly coincide, keeps its hit. Both roots are tested
 // against the height range, which also rejects the mirrored nappe.
-bool intersect_cone(Ray ray, vec3r base, vec3r apex, real radius, real t_min,
-                    out real t, out vec3r normal, out vec3r point) {
-    t = INF;
-    normal = vec3r(0.0);
-    point = vec3r(0.0);
+bool intersect_cone(Ray ray, vec3r base, vec3r apex, real radius, real t_min, out SurfaceHit hit) {
+    hit = SurfaceHit(INF, vec3r(0.0), vec3r(0.0));
     bool found = false;
     AxialRay f = axial_ray(ray, apex, base);
     real slope = radius / f.height;
@@ -375,10 +356,7 @@ bool intersect_cone(Ray ray, vec3r base, vec3r apex, real radius, real t_min,
         real w_p = slope * length(w - dot(w, f.axis) * f.axis);
         precise real disc = (w_p - w_a) * (w_p + w_a);
         if (disc >= real(0.0)) {
-            // The q form: no cancellation in the smaller root, nor when a is tiny.
-            real q = -b - (b >= real(0.0) ? real(1.0) : real(-1.0)) * sqrt(disc);
-            roots[0] = q / a;
-            roots[1] = q != real(0.0) ? c / q : real(0.0);
+            roots = q_roots(a, b, disc, c);
         }
     } else if (b != real(0.0)) {
         // The ray runs parallel to a generator: the quadratic is linear.
@@ -387,18 +365,15 @@ bool intersect_cone(Ray ray, vec3r base, vec3r apex, real radius, real t_min,
     for (int k = 0; k < 2; k++) {
         real tc = roots[k];
         real h = f.o_a + tc * f.d_a;
-        if (tc > t_min && tc < t && h >= real(0.0) && h <= f.height) {
-            t = tc;
-            cone_surface(f.o_p + tc * f.d_p, h, apex, f.axis, slope, normal, point);
+        if (tc > t_min && tc < hit.t && h >= real(0.0) && h <= f.height) {
+            hit.t = tc;
+            cone_surface(f.o_p + tc * f.d_p, h, apex, f.axis, slope, hit.normal, hit.point);
             found = true;
         }
     }
-    real tc;
-    vec3r pc;
-    if (intersect_disc(ray, base, f.axis, radius, t_min, tc, pc) && tc < t) {
-        t = tc;
-        normal = f.axis;
-        point = pc;
+    SurfaceHit cap;
+    if (intersect_disc(ray, base, f.axis, radius, t_min, cap) && cap.t < hit.t) {
+        hit = cap;
         found = true;
     }
     return found;
@@ -424,13 +399,12 @@ real capped_reach2(vec3r axis_v, real radius) {
     return dot(axis_v, axis_v) + real(4.0) * radius * radius;
 }
 
-bool intersect_cylinder_shifted(Ray ray, vec3r bottom, vec3r top, real radius, real t_min,
-                                out real t, out vec3r normal, out vec3r point) {
+bool intersect_cylinder_shifted(Ray ray, vec3r bottom, vec3r top, real radius, real t_min, out SurfaceHit hit) {
     real t_shift;
     Ray solve_ray = near_ray(ray, real(0.5) * (bottom + top), capped_reach2(top - bottom, radius), t_shift);
-    bool hit = intersect_cylinder(solve_ray, bottom, top, radius, t_min - t_shift, t, normal, point);
-    t += t_shift;
-    return hit;
+    bool found = intersect_cylinder(solve_ray, bottom, top, radius, t_min - t_shift, hit);
+    hit.t += t_shift;
+    return found;
 }
 
 // Where a far ray is restarted for the cone solve: the point of its line closest to the axis,
@@ -452,13 +426,12 @@ real cone_shift(Ray ray, vec3r base, vec3r apex) {
 // Origins within reach are solved where they are, as for the cylinder: a spawned ray's
 // self-intersection root would otherwise carry the shift's rounding, which on a slender cone
 // grows with |t_shift| along the axis, beyond what the spawn offset along the normal covers.
-bool intersect_cone_shifted(Ray ray, vec3r base, vec3r apex, real radius, real t_min,
-                            out real t, out vec3r normal, out vec3r point) {
+bool intersect_cone_shifted(Ray ray, vec3r base, vec3r apex, real radius, real t_min, out SurfaceHit hit) {
     real t_shift = real(0.0);
     vec3r f = real(0.5) * (base + apex) - ray.origin;
     if (dot(f, f) > capped_reach2(apex - base, radius)) t_shift = cone_shift(ray, base, apex);
     Ray solve_ray = Ray(ray.origin + t_shift * ray.dir, ray.dir);
-    bool hit = intersect_cone(solve_ray, base, apex, radius, t_min - t_shift, t, normal, point);
-    t += t_shift;
-    return hit;
+    bool found = intersect_cone(solve_ray, base, apex, radius, t_min - t_shift, hit);
+    hit.t += t_shift;
+    return found;
 }

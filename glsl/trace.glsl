@@ -1,12 +1,10 @@
 // Camera rays and the Whitted bounce loop; mirrored in src/reference/trace.rs.
 
-// The point (px + ox, py + oy) of a width x height image through the camera basis; `right` and
-// `up` already carry the field-of-view and aspect scale.
-Ray camera_ray(vec3r eye, vec3r forward, vec3r right, vec3r up, uint px, uint py,
-               uint width, uint height, real ox, real oy) {
-    real u = (real(px) + ox) / real(width) * real(2.0) - real(1.0);
-    real v = real(1.0) - (real(py) + oy) / real(height) * real(2.0);
-    return Ray(eye, unit(forward + u * right + v * up));
+// The point (pixel + (ox, oy)) of an image of `size` pixels through the camera.
+Ray camera_ray(Camera cam, uvec2 pixel, uvec2 size, real ox, real oy) {
+    real u = (real(pixel.x) + ox) / real(size.x) * real(2.0) - real(1.0);
+    real v = real(1.0) - (real(pixel.y) + oy) / real(size.y) * real(2.0);
+    return Ray(cam.eye, unit(cam.forward + u * cam.right + v * cam.up));
 }
 
 // Where camera sample s of spp falls in its pixel: the centre for one sample, else a random
@@ -20,31 +18,30 @@ void pixel_sample(uint pixel, uint frame, uint s, uint spp, uint columns, out re
     oy = (real(s / columns) + random01(pixel, frame, PIXEL_SAMPLE_KEY, 2u * s + 1u)) / real(rows);
 }
 
-// The ray that continues from a mirror or glass surface at p (n facing the incoming ray,
-// `inside` when it had to be turned): reflected, or refracted with eta = ratio entering and
-// 1/ratio leaving, started on the side it leaves to. False when the path ends (not mirror or
-// glass, reflectivity below eps, or total internal reflection in `black` mode).
-bool continue_ray(Ray ray, vec3r p, vec3r n, real err, bool inside, Material m, real eps,
-                  bool tir_reflect, out Ray next) {
+// The ray that continues from a mirror or glass surface s: reflected, or refracted with
+// eta = ratio entering and 1/ratio leaving (s.inside), started on the side it leaves to. False
+// when the path ends (not mirror or glass, reflectivity below eps, or total internal reflection
+// in `black` mode).
+bool continue_ray(Ray ray, Surface s, Material m, out Ray next) {
     next = ray;
     bool reflects = false;
     if (HAS_REFLECT) reflects = m.reflect_type != REFLECT_NONE;
-    if (!reflects || real(m.reflectivity) < eps) return false;
+    if (!reflects || real(m.reflectivity) < real(globals.eps)) return false;
     vec3r dir;
-    vec3r side = n;
+    vec3r side = s.normal;
     if (m.reflect_type == REFLECT_MIRROR) {
-        dir = reflect_dir(ray.dir, n);
+        dir = reflect_dir(ray.dir, s.normal);
     } else {
         real ratio = real(m.refraction_ratio);
-        real eta = inside ? real(1.0) / ratio : ratio;
-        side = -n;
-        if (!refract_dir(ray.dir, n, eta, dir)) {
-            if (!tir_reflect) return false;
-            dir = reflect_dir(ray.dir, n);
-            side = n;
+        real eta = s.inside ? real(1.0) / ratio : ratio;
+        side = -s.normal;
+        if (!refract_dir(ray.dir, s.normal, eta, dir)) {
+            if (globals.tir_reflect == 0u) return false;
+            dir = reflect_dir(ray.dir, s.normal);
+            side = s.normal;
         }
     }
-    next = Ray(spawn_origin(p, side, err), dir);
+    next = Ray(spawn_origin(s.point, side, s.err), dir);
     return true;
 }
 
@@ -61,15 +58,14 @@ vec3r trace_ray(Ray ray, uint pixel, out Primary primary) {
         Hit hit = intersect_scene(ray, depth == 0u ? eps : spawn_t_min(eps), INF);
         if (hit.object == NO_OBJECT) break;
         vec3r p = SPAWN_OFFSET ? hit.point : ray.origin + hit.t * ray.dir;
-        vec3r n = hit.normal;
         // A normal that had to be turned towards the ray means the ray was inside.
-        bool inside = dot(n, ray.dir) > real(0.0);
-        if (inside) n = -n;
-        if (depth == 0u) primary = Primary(hit.object, hit.t, n);
+        bool inside = dot(hit.normal, ray.dir) > real(0.0);
+        Surface s = Surface(p, inside ? -hit.normal : hit.normal, inside, hit.normal, hit.shape, hit.err);
+        if (depth == 0u) primary = Primary(hit.object, hit.t, s.normal);
         Material m = materials[hit.material];
-        color += weight * shade_local(m, p, n, hit.err, hit.normal, hit.shape, -ray.dir, eps, pixel, depth);
+        color += weight * shade_local(m, s, -ray.dir, pixel, depth);
         Ray next;
-        if (!continue_ray(ray, p, n, hit.err, inside, m, eps, globals.tir_reflect != 0u, next)) break;
+        if (!continue_ray(ray, s, m, next)) break;
         weight *= real(m.reflectivity);
         ray = next;
     }

@@ -50,6 +50,18 @@ struct BvhNode { vec3 min_corner; uint first; vec3 max_corner; uint count; };
 struct Capped { vec3r bottom; real radius; vec3r top; uint material; uint object; };
 
 struct Ray { vec3r origin; vec3r dir; };
+// What an intersector returns for a primitive (twin: src/reference/shapes.rs `SurfaceHit`): its
+// t, outward geometric normal and the hit point recomputed from the surface.
+struct SurfaceHit { real t; vec3r normal; vec3r point; };
+
+// The camera basis in the kernel's precision (twin: src/reference/trace.rs `Camera`): `right` and
+// `up` carry the field-of-view and aspect scale (src/scene/camera.rs).
+struct Camera { vec3r eye; vec3r forward; vec3r right; vec3r up; };
+
+// Where a path segment shades and continues from (twin: src/reference/trace.rs `Surface`): the
+// point, the normal turned towards the incoming ray, whether it had to be turned (the ray was
+// inside), the geometric normal as the intersector gave it, the shape and the point's spawn error.
+struct Surface { vec3r point; vec3r normal; bool inside; vec3r geometric_normal; uint shape; real err; };
 
 // Explicit selects instead of min/max/clamp, which GLSL leaves undefined for NaN while Rust's
 // return the other operand: with these a NaN takes the same branch in the kernel and the

@@ -27,9 +27,10 @@ pub fn render_pixel<R: Real>(scene: &SceneData<R>, x: u32, y: u32) -> Pixel {
     let spp = scene.spp.max(1);
     let mut color = R::V::splat(R::ZERO);
     let mut first = trace::Primary::<R>::none();
+    let cam = trace::Camera { eye: scene.eye, forward: scene.forward, right: scene.right, up: scene.up };
     for s in 0..spp {
         let (ox, oy) = trace::pixel_sample::<R>(index, scene.frame, s, spp, scene.spp_columns);
-        let ray = trace::camera_ray(scene.eye, scene.forward, scene.right, scene.up, x, y, w, h, ox, oy);
+        let ray = trace::camera_ray(&cam, [x, y], [w, h], ox, oy);
         let (c, primary) = trace::trace_ray(scene, ray, index.wrapping_add(s.wrapping_mul(w.wrapping_mul(h))));
         color += c;
         if s == 0 {

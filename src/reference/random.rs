@@ -12,6 +12,15 @@ pub fn hash4(a: u32, b: u32, c: u32, d: u32) -> u32 {
     pcg_hash(a.wrapping_add(pcg_hash(b.wrapping_add(pcg_hash(c.wrapping_add(pcg_hash(d)))))))
 }
 
+/// The keys of a stream of random numbers (glsl/random.glsl `RandomKey`): pixel, animation frame
+/// and the stream's purpose, the three keys random01 takes before a draw's index.
+#[derive(Debug, Clone, Copy)]
+pub struct RandomKey {
+    pub pixel: u32,
+    pub frame: u32,
+    pub stream: u32,
+}
+
 /// Uniform in [0, 1) with 24 bits: exact in f32 and f64 alike.
 pub fn random01<R: Real>(a: u32, b: u32, c: u32, d: u32) -> R {
     R::from_u32(hash4(a, b, c, d) >> 8) * R::from_f64(1.0 / 16777216.0)

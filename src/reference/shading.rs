@@ -1,9 +1,11 @@
 //! Local shading (surface colour and direct light), mirroring glsl/shading.glsl.
 
 use super::optics::reflect_dir;
+use super::random::RandomKey;
 use super::scene_hit::ShapeKind;
 use super::shadows::light_visibility;
 use super::textures::{checker_factor, perlin_factor};
+use super::trace::Surface;
 use crate::flat::{Light, Material, SceneData};
 use crate::real::{select_max, Real, Vector};
 use crate::scene::{MaterialKind, ReflectType, Special};
@@ -17,7 +19,8 @@ pub fn material_color<R: Real>(m: &Material<R>, p: R::V, n: R::V, shape: ShapeKi
     }
 }
 
-#[allow(clippy::too_many_arguments)]
+/// One light's direct contribution at a point of normal n, the light at unit direction l and
+/// distance dist. Mirror and glass surfaces only get the specular term.
 pub fn light_contribution<R: Real>(
     m: &Material<R>,
     light: &Light<R>,
@@ -26,11 +29,11 @@ pub fn light_contribution<R: Real>(
     l: R::V,
     dist: R,
     view: R::V,
-    phong_only: bool,
 ) -> R::V {
     if m.kind == MaterialKind::Basic {
         return base_color;
     }
+    let phong_only = m.reflect_type != ReflectType::None;
     let attenuation = light.attenuate * dist;
     let radiance = light.color * light.intensity / attenuation;
     let mut c = R::V::splat(R::ZERO);
@@ -47,38 +50,32 @@ pub fn light_contribution<R: Real>(
     c
 }
 
-/// Sum over all lights; mirror and glass surfaces only get the specular term. N·L and the
-/// attenuation use the light's centre; soft shadows change only its visibility.
-#[allow(clippy::too_many_arguments)]
+/// Sum over all lights at surface s seen along `view` by path segment `depth` of `pixel`'s path.
+/// N·L and the attenuation use the light's centre; soft shadows change only its visibility.
 pub fn shade_local<R: Real>(
     scene: &SceneData<R>,
     m: &Material<R>,
-    p: R::V,
-    n: R::V,
-    err: R,
-    geometric_n: R::V,
-    shape: ShapeKind,
+    s: &Surface<R>,
     view: R::V,
-    eps: R,
     pixel: u32,
     depth: u32,
 ) -> R::V {
-    let base_color = material_color(m, p, geometric_n, shape);
-    let phong_only = m.reflect_type != ReflectType::None;
+    let base_color = material_color(m, s.point, s.geometric_normal, s.shape);
     let mut color = R::V::splat(R::ZERO);
     for (i, light) in scene.lights.iter().enumerate() {
-        let to_light = light.pos - p;
+        let to_light = light.pos - s.point;
         let dist = to_light.length();
         // A light exactly at p has no direction to shade with: it adds nothing (never NaN).
         if dist == R::ZERO {
             continue;
         }
         let l = to_light / dist;
-        let visibility = light_visibility(scene, p, n, err, light.pos, eps, pixel, i as u32 | (depth << 16));
+        let key = RandomKey { pixel, frame: scene.frame, stream: i as u32 | (depth << 16) };
+        let visibility = light_visibility(scene, s, light.pos, key);
         if visibility == R::ZERO {
             continue;
         }
-        color += light_contribution(m, light, base_color, n, l, dist, view, phong_only) * visibility;
+        color += light_contribution(m, light, base_color, s.normal, l, dist, view) * visibility;
     }
     color
 }

@@ -12,7 +12,8 @@ pub struct Ray<R: Real> {
     pub dir: R::V,
 }
 
-/// A primitive's hit: the kernel's (t, normal, point) out parameters.
+/// A primitive's hit (glsl/types.glsl `SurfaceHit`): t, the outward geometric normal and the
+/// point recomputed from the surface.
 #[derive(Debug, Clone, Copy)]
 pub struct SurfaceHit<R: Real> {
     pub t: R,
@@ -20,7 +21,8 @@ pub struct SurfaceHit<R: Real> {
     pub point: R::V,
 }
 
-fn sign<R: Real>(x: R) -> R {
+/// +1 for x >= 0 (zero included), else -1 (GLSL's sign() gives 0 at 0).
+pub fn sign_of<R: Real>(x: R) -> R {
     if x >= R::ZERO {
         R::ONE
     } else {
@@ -100,7 +102,7 @@ pub fn intersect_sphere_stable<R: Real>(ray: &Ray<R>, center: R::V, radius: R, t
         return None;
     }
     let c = f.dot(f) - radius * radius;
-    let q = b + sign(b) * (a * delta).sqrt();
+    let q = b + sign_of(b) * (a * delta).sqrt();
     let (t0, t1) = if q == R::ZERO { (R::ZERO, R::ZERO) } else { (c / q, q / a) };
     let t = pick_root(select_min(t0, t1), select_max(t0, t1), t_min)?;
     Some(sphere_surface(ray, center, radius, t))
@@ -275,7 +277,7 @@ pub fn intersect_disc<R: Real>(
     disc_normal: R::V,
     radius: R,
     t_min: R,
-) -> Option<(R, R::V)> {
+) -> Option<SurfaceHit<R>> {
     let denom = disc_normal.dot(ray.dir);
     if denom == R::ZERO {
         return None;
@@ -288,18 +290,19 @@ pub fn intersect_disc<R: Real>(
     let r = point - center;
     let d2 = r.dot(r);
     if d2 <= radius * radius {
-        return Some((t, point));
+        return Some(SurfaceHit { t, normal: disc_normal, point });
     }
     // The cap overlaps the side past its rim by the coordinates' rounding (see glsl/shapes.glsl).
     let len = d2.sqrt();
     let overlap = R::from_f64(crate::layout::real_constant("CAP_OVERLAP_ULPS"));
     let lip = overlap * R::UNIT_ROUNDOFF * abs3::<R>(r / len).dot(abs3::<R>(point) + abs3::<R>(center));
-    (len <= radius + lip).then_some((t, point))
+    (len <= radius + lip).then_some(SurfaceHit { t, normal: disc_normal, point })
 }
 
-/// Roots of a t² + 2 b t + c = 0 in the q form (no cancellation in the smaller root).
-fn q_roots<R: Real>(a: R, b: R, disc: R, c: R) -> [R; 2] {
-    let q = -b - sign(b) * disc.sqrt();
+/// Roots of a t² + 2 b t + c = 0 given disc = b² − ac ≥ 0, in the q form (no cancellation in
+/// the smaller root).
+pub fn q_roots<R: Real>(a: R, b: R, disc: R, c: R) -> [R; 2] {
+    let q = -b - sign_of(b) * disc.sqrt();
     [q / a, if q != R::ZERO { c / q } else { R::ZERO }]
 }
 
@@ -356,15 +359,15 @@ pub fn intersect_cylinder<R: Real>(
             }
         }
     }
-    if let Some((tc, point)) = intersect_disc(ray, bottom, -axis, radius, t_min) {
-        if tc < t {
-            t = tc;
-            best = Some(SurfaceHit { t: tc, normal: -axis, point });
+    if let Some(cap) = intersect_disc(ray, bottom, -axis, radius, t_min) {
+        if cap.t < t {
+            t = cap.t;
+            best = Some(cap);
         }
     }
-    if let Some((tc, point)) = intersect_disc(ray, top, axis, radius, t_min) {
-        if tc < t {
-            best = Some(SurfaceHit { t: tc, normal: axis, point });
+    if let Some(cap) = intersect_disc(ray, top, axis, radius, t_min) {
+        if cap.t < t {
+            best = Some(cap);
         }
     }
     best
@@ -414,9 +417,9 @@ pub fn intersect_cone<R: Real>(ray: &Ray<R>, base: R::V, apex: R::V, radius: R, 
             best = Some(SurfaceHit { t: tc, normal, point });
         }
     }
-    if let Some((tc, point)) = intersect_disc(ray, base, axis, radius, t_min) {
-        if tc < t {
-            best = Some(SurfaceHit { t: tc, normal: axis, point });
+    if let Some(cap) = intersect_disc(ray, base, axis, radius, t_min) {
+        if cap.t < t {
+            best = Some(cap);
         }
     }
     best

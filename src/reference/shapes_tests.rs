@@ -52,7 +52,7 @@ fn intersect_cone<R: Real>(ray: &Ray<R>, b: R::V, t: R::V, r: R, t_min: R) -> Op
 }
 
 fn intersect_disc<R: Real>(ray: &Ray<R>, c: R::V, n: R::V, r: R, t_min: R) -> Option<R> {
-    super::intersect_disc(ray, c, n, r, t_min).map(|(t, _)| t)
+    super::intersect_disc(ray, c, n, r, t_min).map(|h| h.t)
 }
 
 type TriangleTest<R> = fn(&Ray<R>, <R as Real>::V, <R as Real>::V, <R as Real>::V, R) -> Option<SurfaceHit<R>>;

@@ -2,6 +2,7 @@
 
 use super::optics::{reflect_dir, refract_dir};
 use super::random::random01;
+use super::scene_hit::ShapeKind;
 use super::scene_hit::{intersect_scene, NO_OBJECT};
 use super::shading::shade_local;
 use super::shapes::Ray;
@@ -10,23 +11,36 @@ use crate::flat::{Material, SceneData};
 use crate::real::{Real, Vector};
 use crate::scene::{ReflectType, TirMode};
 
-/// The point (px + ox, py + oy) through the camera basis; `right` and `up` carry fov and aspect.
-#[allow(clippy::too_many_arguments)]
-pub fn camera_ray<R: Real>(
-    eye: R::V,
-    forward: R::V,
-    right: R::V,
-    up: R::V,
-    px: u32,
-    py: u32,
-    width: u32,
-    height: u32,
-    ox: R,
-    oy: R,
-) -> Ray<R> {
-    let u = (R::from_u32(px) + ox) / R::from_u32(width) * R::TWO - R::ONE;
-    let v = R::ONE - (R::from_u32(py) + oy) / R::from_u32(height) * R::TWO;
-    Ray { origin: eye, dir: (forward + right * u + up * v).unit() }
+/// The camera basis in the reference's precision (glsl/types.glsl `Camera`): `right` and `up`
+/// carry the field-of-view and aspect scale (src/scene/camera.rs).
+#[derive(Debug, Clone, Copy)]
+pub struct Camera<R: Real> {
+    pub eye: R::V,
+    pub forward: R::V,
+    pub right: R::V,
+    pub up: R::V,
+}
+
+/// Where a path segment shades and continues from (glsl/types.glsl `Surface`).
+#[derive(Debug, Clone, Copy)]
+pub struct Surface<R: Real> {
+    pub point: R::V,
+    /// Turned towards the incoming ray.
+    pub normal: R::V,
+    /// Whether the normal had to be turned: the ray was inside.
+    pub inside: bool,
+    /// As the intersector gave it (textures use it, so both sides of a plane match).
+    pub geometric_normal: R::V,
+    pub shape: ShapeKind,
+    /// spawn_error of the point.
+    pub err: R,
+}
+
+/// The point (pixel + (ox, oy)) of an image of `size` pixels through the camera.
+pub fn camera_ray<R: Real>(cam: &Camera<R>, pixel: [u32; 2], size: [u32; 2], ox: R, oy: R) -> Ray<R> {
+    let u = (R::from_u32(pixel[0]) + ox) / R::from_u32(size[0]) * R::TWO - R::ONE;
+    let v = R::ONE - (R::from_u32(pixel[1]) + oy) / R::from_u32(size[1]) * R::TWO;
+    Ray { origin: cam.eye, dir: (cam.forward + cam.right * u + cam.up * v).unit() }
 }
 
 /// Where camera sample s of spp falls in its pixel: the centre for one sample, else a random
@@ -42,35 +56,25 @@ pub fn pixel_sample<R: Real>(pixel: u32, frame: u32, s: u32, spp: u32, columns: 
     (ox, oy)
 }
 
-/// The ray that continues from a mirror or glass surface at p (n facing the incoming ray,
-/// `inside` when it had to be turned); None when the path ends.
-#[allow(clippy::too_many_arguments)]
-pub fn continue_ray<R: Real>(
-    ray: &Ray<R>,
-    p: R::V,
-    n: R::V,
-    err: R,
-    inside: bool,
-    m: &Material<R>,
-    eps: R,
-    tir_reflect: bool,
-    offset: bool,
-) -> Option<Ray<R>> {
-    if m.reflect_type == ReflectType::None || m.reflectivity < eps {
+/// The ray that continues from a mirror or glass surface s (reflected, or refracted with eta =
+/// ratio entering and 1/ratio leaving), started on the side it leaves to; None when the path ends.
+pub fn continue_ray<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, s: &Surface<R>, m: &Material<R>) -> Option<Ray<R>> {
+    if m.reflect_type == ReflectType::None || m.reflectivity < scene.eps {
         return None;
     }
+    let n = s.normal;
     let (dir, side) = if m.reflect_type == ReflectType::Mirror {
         (reflect_dir::<R>(ray.dir, n), n)
     } else {
         let ratio = m.refraction_ratio;
-        let eta = if inside { R::ONE / ratio } else { ratio };
+        let eta = if s.inside { R::ONE / ratio } else { ratio };
         match refract_dir(ray.dir, n, eta) {
             Some(d) => (d, -n),
-            None if !tir_reflect => return None,
+            None if scene.tir != TirMode::Reflect => return None,
             None => (reflect_dir::<R>(ray.dir, n), n),
         }
     };
-    Some(Ray { origin: spawn_origin::<R>(p, side, err, offset), dir })
+    Some(Ray { origin: spawn_origin::<R>(s.point, side, s.err, scene.numerics.spawn_offset), dir })
 }
 
 /// What the primary ray met, for the per-pixel outputs (glsl/types.glsl `Primary`): its object
@@ -104,20 +108,17 @@ pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> 
         if hit.object == NO_OBJECT {
             break;
         }
-        let p = if offset { hit.point } else { ray.origin + ray.dir * hit.t };
-        let mut n = hit.normal;
+        let point = if offset { hit.point } else { ray.origin + ray.dir * hit.t };
         // A normal that had to be turned towards the ray means the ray was inside.
-        let inside = n.dot(ray.dir) > R::ZERO;
-        if inside {
-            n = -n;
-        }
+        let inside = hit.normal.dot(ray.dir) > R::ZERO;
+        let normal = if inside { -hit.normal } else { hit.normal };
+        let s = Surface { point, normal, inside, geometric_normal: hit.normal, shape: hit.shape, err: hit.err };
         if depth == 0 {
-            primary = Primary { object: hit.object, t: hit.t, normal: n };
+            primary = Primary { object: hit.object, t: hit.t, normal };
         }
         let m = &scene.materials[hit.material as usize];
-        color += shade_local(scene, m, p, n, hit.err, hit.normal, hit.shape, -ray.dir, eps, pixel, depth) * weight;
-        let Some(next) = continue_ray(&ray, p, n, hit.err, inside, m, eps, scene.tir == TirMode::Reflect, offset)
-        else {
+        color += shade_local(scene, m, &s, -ray.dir, pixel, depth) * weight;
+        let Some(next) = continue_ray(scene, &ray, &s, m) else {
             break;
         };
         weight *= m.reflectivity;
