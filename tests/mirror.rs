@@ -16,6 +16,18 @@ const ELSEWHERE: &[(&str, &str, &str, &str)] = &[
     ("loop_cap.glsl", "loop_step", "", "kernel-only: lavapipe's loop limit has no CPU counterpart"),
 ];
 
+/// Functions of a twin file with no GLSL function of that name, by nature: (Rust file, function,
+/// why). Test modules (after `#[cfg(test)]`) are not read.
+const RUST_ONLY: &[(&str, &str, &str)] = &[
+    ("src/reference/scene_hit.rs", "no_hit", "the Hit record's constructor; its GLSL twin is in types.glsl"),
+    ("src/reference/trace.rs", "none", "Primary::none, what GLSL writes as Primary(NO_OBJECT, INF, vec3r(0.0))"),
+];
+
+/// GLSL structs checked elsewhere: the uploaded ones (build.rs compares them with src/layout.rs).
+const UPLOADED: &[&str] = &[
+    "Globals", "Material", "Light", "Plane", "Sphere", "Triangle", "Cuboid", "Capped", "BvhNode", "ProbeRay", "ProbeHit",
+];
+
 fn project() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
@@ -46,6 +58,46 @@ fn rust_functions(text: &str) -> Vec<String> {
             Some(rest.split(|c: char| !(c.is_alphanumeric() || c == '_')).next()?.to_string())
         })
         .collect()
+}
+
+/// The part of a Rust file before its test module.
+fn before_tests(text: &str) -> &str {
+    text.split("#[cfg(test)]").next().unwrap_or(text)
+}
+
+/// GLSL structs (one per `struct Name { ... };`, on one line or several): name and member names.
+fn glsl_structs(text: &str) -> Vec<(String, Vec<String>)> {
+    let mut out = vec![];
+    let mut rest = text;
+    while let Some(at) = rest.find("\nstruct ").or_else(|| rest.strip_prefix("struct ").map(|_| 0)) {
+        let body = &rest[at..];
+        let body = body.trim_start_matches('\n');
+        let name = body["struct ".len()..].split(|c: char| !(c.is_alphanumeric() || c == '_')).next().unwrap();
+        let (open, close) = (body.find('{').unwrap(), body.find("};").unwrap());
+        let members = body[open + 1..close]
+            .split(';')
+            .map(|m| m.lines().map(|l| l.split("//").next().unwrap()).collect::<Vec<_>>().join(" "))
+            .filter_map(|m| m.split_whitespace().last().map(|w| w.split('[').next().unwrap().to_string()))
+            .collect();
+        out.push((name.to_string(), members));
+        rest = &body[close..];
+    }
+    out
+}
+
+/// The fields of Rust struct `name` in `text`, if it is defined there.
+fn rust_struct(text: &str, name: &str) -> Option<Vec<String>> {
+    let at = text.find(&format!("pub struct {name}<")).or_else(|| text.find(&format!("pub struct {name} {{")))?;
+    let body = &text[at..];
+    let (open, close) = (body.find('{')?, body.find("\n}")?);
+    Some(
+        body[open + 1..close]
+            .lines()
+            .map(str::trim)
+            .filter(|l| l.starts_with("pub "))
+            .map(|l| l["pub ".len()..].split(':').next().unwrap().to_string())
+            .collect(),
+    )
 }
 
 fn read(rel: &str) -> String {
@@ -99,4 +151,81 @@ fn every_glsl_function_has_its_twin_in_order() {
     }
     assert!(checked > 60, "too few GLSL functions found ({checked}): is the parser still right?");
     assert!(problems.is_empty(), "{} mirror problems:\n{}", problems.len(), problems.join("\n"));
+}
+
+#[test]
+fn every_reference_function_has_a_glsl_twin() {
+    let mut problems = vec![];
+    for entry in std::fs::read_dir(project().join("src/reference")).unwrap() {
+        let path = entry.unwrap().path();
+        let file = path.file_name().unwrap().to_string_lossy().to_string();
+        let glsl = project().join("glsl").join(file.replace(".rs", ".glsl"));
+        if !glsl.exists() {
+            continue;
+        }
+        let rel = format!("src/reference/{file}");
+        let glsl_fns = glsl_functions(&std::fs::read_to_string(&glsl).unwrap());
+        for f in rust_functions(before_tests(&read(&rel))) {
+            let allowed = RUST_ONLY.iter().any(|(r, n, _)| *r == rel && *n == f);
+            if !glsl_fns.contains(&f) && !allowed {
+                problems.push(format!("{rel}: fn {f} has no twin in glsl/{}", file.replace(".rs", ".glsl")));
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{} Rust-only functions:\n{}", problems.len(), problems.join("\n"));
+}
+
+/// Every record the kernel passes between functions has a Rust twin of the same name with the
+/// same members in the same order, so a field added on one side is missed on the other by no one.
+#[test]
+fn every_glsl_struct_has_its_twin() {
+    let sources: Vec<String> = std::fs::read_dir(project().join("src/reference"))
+        .unwrap()
+        .map(|e| std::fs::read_to_string(e.unwrap().path()).unwrap())
+        .collect();
+    let mut problems = vec![];
+    let mut checked = 0;
+    for entry in std::fs::read_dir(project().join("glsl")).unwrap() {
+        let path = entry.unwrap().path();
+        for (name, members) in glsl_structs(&std::fs::read_to_string(&path).unwrap()) {
+            if UPLOADED.contains(&name.as_str()) {
+                continue;
+            }
+            checked += 1;
+            match sources.iter().find_map(|s| rust_struct(s, &name)) {
+                None => problems.push(format!("{}: struct {name} has no Rust twin", path.display())),
+                Some(fields) if fields != members => {
+                    problems.push(format!("struct {name}: GLSL members {members:?}, Rust fields {fields:?}"))
+                }
+                Some(_) => {}
+            }
+        }
+    }
+    assert!(checked >= 9, "too few GLSL structs found ({checked}): is the parser still right?");
+    assert!(problems.is_empty(), "{} struct problems:\n{}", problems.len(), problems.join("\n"));
+}
+
+/// Intersectors return one SurfaceHit on both sides: `out SurfaceHit hit` in GLSL, the twin's
+/// `Option<SurfaceHit<R>>`.
+#[test]
+fn intersectors_return_a_surface_hit() {
+    let glsl = read("glsl/shapes.glsl");
+    let rust = read("src/reference/shapes.rs");
+    let mut problems = vec![];
+    let mut count = 0;
+    for f in glsl_functions(&glsl).into_iter().filter(|f| f.starts_with("intersect_")) {
+        count += 1;
+        let sig = &glsl[glsl.find(&format!("bool {f}(")).unwrap()..];
+        let sig = &sig[..sig.find('{').unwrap()];
+        if !sig.trim_end().ends_with("out SurfaceHit hit)") {
+            problems.push(format!("glsl/shapes.glsl {f}: not `bool {f}(..., out SurfaceHit hit)`"));
+        }
+        let r = &rust[rust.find(&format!("pub fn {f}<")).unwrap()..];
+        let r = &r[..r.find('{').unwrap()];
+        if !r.contains("-> Option<SurfaceHit<R>>") {
+            problems.push(format!("src/reference/shapes.rs {f}: does not return Option<SurfaceHit<R>>"));
+        }
+    }
+    assert!(count >= 12, "too few intersectors found ({count})");
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
