@@ -41,11 +41,21 @@ vec3r hit_magnitude(Hit h) {
         Cuboid b = cuboids[h.primitive];
         return m + max_abs3(vec3r(b.min_corner), vec3r(b.max_corner), vec3r(0.0));
     }
-    Capped c = h.shape == SHAPE_CYLINDER ? cylinders[h.primitive] : cones[h.primitive];
-    return m + abs(vec3r(c.bottom)) + abs(vec3r(c.top)) + vec3r(real(c.radius));
+    if (h.shape == SHAPE_CYLINDER || h.shape == SHAPE_CONE) {
+        Capped c = h.shape == SHAPE_CYLINDER ? cylinders[h.primitive] : cones[h.primitive];
+        return m + abs(vec3r(c.bottom)) + abs(vec3r(c.top)) + vec3r(real(c.radius));
+    }
+    return m;  // not reached: every SHAPE_* returns above (tests/shape_table.rs)
 }
 
 // One primitive of each kind, by its index in its buffer, considered for the closest hit.
+void hit_plane(Ray ray, real t_min, uint i, inout Hit best) {
+    SurfaceHit h;
+    Plane pl = planes[i];
+    if (intersect_plane(ray, vec3r(pl.normal), real(pl.dist), t_min, h))
+        consider_hit(best, h, pl.object, i, pl.material, SHAPE_PLANE);
+}
+
 void hit_sphere(Ray ray, real t_min, uint i, inout Hit best) {
     SurfaceHit h;
     Sphere s = spheres[i];
@@ -99,6 +109,18 @@ void hit_cone(Ray ray, real t_min, uint i, inout Hit best) {
     if (hit) consider_hit(best, h, c.object, i, c.material, SHAPE_CONE);
 }
 
+// Primitive i of `kind`, considered for the closest hit: the one dispatch on a kind (the BVH's
+// leaves; the linear loops below keep one loop per kind, each removed by specialisation when the
+// scene has none).
+void hit_kind(uint kind, Ray ray, real t_min, uint i, inout Hit best) {
+    if (kind == SHAPE_PLANE) hit_plane(ray, t_min, i, best);
+    else if (kind == SHAPE_SPHERE) hit_sphere(ray, t_min, i, best);
+    else if (kind == SHAPE_TRIANGLE) hit_triangle(ray, t_min, i, best);
+    else if (kind == SHAPE_CUBOID) hit_cuboid(ray, t_min, i, best);
+    else if (kind == SHAPE_CYLINDER) hit_cylinder(ray, t_min, i, best);
+    else if (kind == SHAPE_CONE) hit_cone(ray, t_min, i, best);
+}
+
 // Whether the ray's [t_min, t_max] meets the node's box: slabs one axis at a time with explicit
 // compares (no min/max, which GLSL leaves undefined for NaN); an axis the ray runs parallel to
 // only tests the origin. The boxes are rounded outward on the host (src/bvh.rs), so no hit the
@@ -149,13 +171,7 @@ void traverse_bvh(Ray ray, real t_min, bool any, inout Hit best) {
             // A primitive and the fixed loops of its test (a cuboid's 3 slabs at most).
             if (!loop_step(4u)) return;
             uint ref = bvh_refs[node.first + k];
-            uint kind = ref >> BVH_KIND_SHIFT;
-            uint i = ref & BVH_INDEX_MASK;
-            if (kind == SHAPE_SPHERE) hit_sphere(ray, t_min, i, best);
-            else if (kind == SHAPE_TRIANGLE) hit_triangle(ray, t_min, i, best);
-            else if (kind == SHAPE_CUBOID) hit_cuboid(ray, t_min, i, best);
-            else if (kind == SHAPE_CYLINDER) hit_cylinder(ray, t_min, i, best);
-            else hit_cone(ray, t_min, i, best);
+            hit_kind(ref >> BVH_KIND_SHIFT, ray, t_min, ref & BVH_INDEX_MASK, best);
             if (any && best.object != NO_OBJECT) return;
         }
     }
@@ -165,13 +181,10 @@ void traverse_bvh(Ray ray, real t_min, bool any, inout Hit best) {
 // shadow rays, which only ask whether there is one), without its spawn error.
 Hit find_hit(Ray ray, real t_min, real t_max, bool any) {
     Hit best = no_hit(t_max);
-    SurfaceHit h;
     if (HAS_PLANES) {
         for (uint i = 0u; i < globals.num_planes; i++) {
             if (!loop_step(1u)) return best;
-            Plane pl = planes[i];
-            if (intersect_plane(ray, vec3r(pl.normal), real(pl.dist), t_min, h))
-                consider_hit(best, h, pl.object, i, pl.material, SHAPE_PLANE);
+            hit_plane(ray, t_min, i, best);
             if (any && best.object != NO_OBJECT) return best;
         }
     }

@@ -1,15 +1,15 @@
 // Hard and soft shadows (scene-format.md §2 "Soft shadows"); mirrored in src/reference/shadows.rs.
 
-// A scene's soft-shadow settings (twin: src/reference/shadows.rs `SoftShadows`): k x k samples
+// A scene's soft-shadow settings (twin: src/reference/shadows.rs `LightSampling`): k x k samples
 // (k = 0: hard shadows) on a light of this radius, in this pattern.
-struct SoftShadows { real radius; uint pattern; uint k; };
+struct LightSampling { real radius; uint pattern; uint k; };
 
 // Shadow sample s (of k x k) around a light centred at `center`, seen along `axis` (unit, from the
 // shaded point to the light). grid/jittered: a square of side 2·radius facing the point, cell
 // centres or one uniform point per cell. sphereAngles: θ, φ stratified on k x k cells (denser at
 // the poles, on purpose). sphereSolidAngle: u = cos φ and θ stratified, uniform on the sphere.
 // Random numbers are drawn from `key` at indices 2s and 2s + 1.
-vec3r light_sample_point(vec3r center, vec3r axis, SoftShadows soft, uint s, RandomKey key) {
+vec3r light_sample_point(vec3r center, vec3r axis, LightSampling soft, uint s, RandomKey key) {
     uint i = s % soft.k;
     uint j = s / soft.k;
     real kf = real(soft.k);
@@ -54,7 +54,7 @@ bool sample_unblocked(vec3r origin, vec3r target, real t_min) {
 // The unblocked fraction of the light seen from surface s (its normal facing the viewer): one ray
 // to its centre for hard shadows, k x k rays to its samples (drawn from `key`) for soft ones.
 real light_visibility(Surface s, vec3r light_pos, RandomKey key) {
-    SoftShadows soft = SoftShadows(real(globals.shadow_radius), globals.shadow_pattern, globals.shadow_samples);
+    LightSampling soft = LightSampling(real(globals.shadow_radius), globals.shadow_pattern, globals.shadow_samples);
     vec3r side = dot(s.normal, light_pos - s.point) >= real(0.0) ? s.normal : -s.normal;
     vec3r origin = spawn_origin(s.point, side, s.err);
     real t_min = spawn_t_min(real(globals.eps));

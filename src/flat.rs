@@ -9,6 +9,7 @@ use crate::scene::{
     Accel, Bounce, MaterialKind, Numerics, PipelineChoice, ReflectType, Scene, ShadowPattern, Shape, Special, TirMode,
     TriangleTest,
 };
+use crate::shape_kind::ShapeKind;
 
 #[derive(Debug, Clone, Copy)]
 pub struct Material<R: Real> {
@@ -112,6 +113,18 @@ pub struct SceneData<R: Real> {
 }
 
 impl<R: Real> SceneData<R> {
+    /// How many primitives of `kind` the scene has (a mesh's triangles included).
+    pub fn count(&self, kind: ShapeKind) -> usize {
+        match kind {
+            ShapeKind::Plane => self.planes.len(),
+            ShapeKind::Sphere => self.spheres.len(),
+            ShapeKind::Triangle => self.triangles.len(),
+            ShapeKind::Cuboid => self.cuboids.len(),
+            ShapeKind::Cylinder => self.cylinders.len(),
+            ShapeKind::Cone => self.cones.len(),
+        }
+    }
+
     /// Flattens `scene` for a width x height image at animation frame 0 (the scene's own settings
     /// give the rest).
     /// Points the camera at `b` (an animated camera's frame).

@@ -7,6 +7,7 @@
 use crate::flat::SceneData;
 use crate::layout::code;
 use crate::real::{Real, Vector};
+use crate::shape_kind::ShapeKind;
 
 impl<R: Real> SceneData<R> {
     /// The first few broken promises, or Ok.
@@ -104,13 +105,7 @@ impl<R: Real> SceneData<R> {
         if nodes.is_empty() {
             return fail("the BVH is used but has no nodes".into());
         }
-        let lens = [
-            (code::SHAPE_SPHERE, self.spheres.len()),
-            (code::SHAPE_TRIANGLE, self.triangles.len()),
-            (code::SHAPE_CUBOID, self.cuboids.len()),
-            (code::SHAPE_CYLINDER, self.cylinders.len()),
-            (code::SHAPE_CONE, self.cones.len()),
-        ];
+        let lens = ShapeKind::BOUNDED.map(|k| (k.code(), self.count(k)));
         let mut seen = std::collections::HashMap::new();
         for (i, n) in nodes.iter().enumerate() {
             let (lo, hi) = (glam::Vec3::from(n.min_corner), glam::Vec3::from(n.max_corner));

@@ -25,7 +25,8 @@ const RUST_ONLY: &[(&str, &str, &str)] = &[
 
 /// GLSL structs checked elsewhere: the uploaded ones (build.rs compares them with src/layout.rs).
 const UPLOADED: &[&str] = &[
-    "Globals", "Material", "Light", "Plane", "Sphere", "Triangle", "Cuboid", "Capped", "BvhNode", "ProbeRay", "ProbeHit",
+    "Globals", "Material", "Light", "Plane", "Sphere", "Triangle", "Cuboid", "Capped", "BvhNode", "ProbeRay",
+    "ProbeHit",
 ];
 
 fn project() -> &'static Path {

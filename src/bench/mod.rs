@@ -11,6 +11,7 @@ use crate::compare::{compare_frames, Stats};
 use crate::frame::{Frame, Outputs};
 use crate::gpu::{Context, ContextOptions};
 use crate::scene::{load_scene, Accel, Scene, ShadowPattern, SoftShadows, TriangleTest};
+use crate::shape_kind::ShapeKind;
 use anyhow::{Context as _, Result};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -142,8 +143,7 @@ fn variants(scene: &Scene, quick: bool, gpu: bool) -> Vec<Variant> {
         }
     }
     // The linear loop costs primitives × rays: measured only where it ends in reasonable time.
-    let bounded =
-        data.spheres.len() + data.triangles.len() + data.cuboids.len() + data.cylinders.len() + data.cones.len();
+    let bounded: usize = ShapeKind::BOUNDED.iter().map(|&k| data.count(k)).sum();
     if bounded <= 2000 {
         let f = |s: &mut Scene| {
             s.settings.soft_shadows = None;

@@ -26,16 +26,7 @@ pub struct Hit<R: Real> {
     pub err: R,
 }
 
-/// Which kind of primitive was hit (the kernel's SHAPE_* codes).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ShapeKind {
-    Plane,
-    Sphere,
-    Triangle,
-    Cuboid,
-    Cylinder,
-    Cone,
-}
+pub use crate::shape_kind::ShapeKind;
 
 pub fn no_hit<R: Real>(t_max: R) -> Hit<R> {
     Hit {
@@ -101,6 +92,13 @@ pub fn hit_magnitude<R: Real>(scene: &SceneData<R>, h: &Hit<R>) -> R::V {
 }
 
 /// One primitive of each kind, by its index in its buffer, considered for the closest hit.
+pub fn hit_plane<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, i: usize, best: &mut Hit<R>) {
+    let p = &scene.planes[i];
+    if let Some(h) = intersect_plane(ray, p.geom.normal, p.geom.dist, t_min) {
+        consider_hit(best, h, p.object, i as u32, p.material, ShapeKind::Plane);
+    }
+}
+
 pub fn hit_sphere<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, i: usize, best: &mut Hit<R>) {
     let s = &scene.spheres[i];
     let center = animated_center(s.geom.center, s.geom.bounce_k1, s.geom.bounce_k2, scene.frame);
@@ -160,6 +158,18 @@ pub fn hit_cone<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, i: usize,
     }
 }
 
+/// Primitive i of `kind`, considered for the closest hit: the one dispatch on a kind.
+pub fn hit_kind<R: Real>(scene: &SceneData<R>, kind: ShapeKind, ray: &Ray<R>, t_min: R, i: usize, best: &mut Hit<R>) {
+    match kind {
+        ShapeKind::Plane => hit_plane(scene, ray, t_min, i, best),
+        ShapeKind::Sphere => hit_sphere(scene, ray, t_min, i, best),
+        ShapeKind::Triangle => hit_triangle(scene, ray, t_min, i, best),
+        ShapeKind::Cuboid => hit_cuboid(scene, ray, t_min, i, best),
+        ShapeKind::Cylinder => hit_cylinder(scene, ray, t_min, i, best),
+        ShapeKind::Cone => hit_cone(scene, ray, t_min, i, best),
+    }
+}
+
 /// Whether the ray's [t_min, t_max] meets the node's box (see glsl/scene_hit.glsl).
 pub fn node_reached<R: Real>(ray: &Ray<R>, node: &GpuBvhNode, t_min: R, t_max: R) -> bool {
     let mut t_near = t_min;
@@ -208,13 +218,8 @@ pub fn traverse_bvh<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, any: 
         }
         for &r in &refs[node.first as usize..(node.first + node.count) as usize] {
             let (kind, i) = (r >> code::BVH_KIND_SHIFT, (r & code::BVH_INDEX_MASK) as usize);
-            match kind {
-                code::SHAPE_SPHERE => hit_sphere(scene, ray, t_min, i, best),
-                code::SHAPE_TRIANGLE => hit_triangle(scene, ray, t_min, i, best),
-                code::SHAPE_CUBOID => hit_cuboid(scene, ray, t_min, i, best),
-                code::SHAPE_CYLINDER => hit_cylinder(scene, ray, t_min, i, best),
-                _ => hit_cone(scene, ray, t_min, i, best),
-            }
+            let kind = ShapeKind::from_code(kind).expect("a BVH reference's kind is a SHAPE_* code");
+            hit_kind(scene, kind, ray, t_min, i, best);
             if any && best.object != NO_OBJECT {
                 return;
             }
@@ -226,10 +231,8 @@ pub fn traverse_bvh<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, any: 
 /// its spawn error (see glsl/scene_hit.glsl).
 pub fn find_hit<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_max: R, any: bool) -> Hit<R> {
     let mut best = no_hit(t_max);
-    for (i, p) in scene.planes.iter().enumerate() {
-        if let Some(h) = intersect_plane(ray, p.geom.normal, p.geom.dist, t_min) {
-            consider_hit(&mut best, h, p.object, i as u32, p.material, ShapeKind::Plane);
-        }
+    for i in 0..scene.count(ShapeKind::Plane) {
+        hit_plane(scene, ray, t_min, i, &mut best);
         if any && best.object != NO_OBJECT {
             return best;
         }
@@ -238,17 +241,9 @@ pub fn find_hit<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_max: R,
         traverse_bvh(scene, ray, t_min, any, &mut best);
         return best;
     }
-    type HitFn<R> = fn(&SceneData<R>, &Ray<R>, R, usize, &mut Hit<R>);
-    let kinds: [(usize, HitFn<R>); 5] = [
-        (scene.spheres.len(), hit_sphere),
-        (scene.triangles.len(), hit_triangle),
-        (scene.cuboids.len(), hit_cuboid),
-        (scene.cylinders.len(), hit_cylinder),
-        (scene.cones.len(), hit_cone),
-    ];
-    for (count, hit) in kinds {
-        for i in 0..count {
-            hit(scene, ray, t_min, i, &mut best);
+    for kind in ShapeKind::BOUNDED {
+        for i in 0..scene.count(kind) {
+            hit_kind(scene, kind, ray, t_min, i, &mut best);
             if any && best.object != NO_OBJECT {
                 return best;
             }

@@ -11,10 +11,10 @@ use crate::layout::real_constant;
 use crate::real::{select_max, Real, Vector};
 use crate::scene::ShadowPattern;
 
-/// A scene's soft-shadow settings (glsl/shadows.glsl `SoftShadows`): k x k samples (k = 0: hard
+/// A scene's soft-shadow settings (glsl/shadows.glsl `LightSampling`): k x k samples (k = 0: hard
 /// shadows) on a light of this radius, in this pattern.
 #[derive(Debug, Clone, Copy)]
-pub struct SoftShadows<R: Real> {
+pub struct LightSampling<R: Real> {
     pub radius: R,
     pub pattern: ShadowPattern,
     pub k: u32,
@@ -22,8 +22,8 @@ pub struct SoftShadows<R: Real> {
 
 /// Shadow sample s (of k x k) around a light centred at `center`, seen along `axis`; random
 /// numbers drawn from `key` at indices 2s and 2s + 1.
-pub fn light_sample_point<R: Real>(center: R::V, axis: R::V, soft: &SoftShadows<R>, s: u32, key: RandomKey) -> R::V {
-    let SoftShadows { radius, pattern, k } = *soft;
+pub fn light_sample_point<R: Real>(center: R::V, axis: R::V, soft: &LightSampling<R>, s: u32, key: RandomKey) -> R::V {
+    let LightSampling { radius, pattern, k } = *soft;
     let (i, j) = (s % k, s / k);
     let kf = R::from_u32(k);
     let r1: R = random01(key.pixel, key.frame, key.stream, 2 * s);
@@ -65,7 +65,7 @@ pub fn sample_unblocked<R: Real>(scene: &SceneData<R>, origin: R::V, target: R::
 /// The unblocked fraction of the light seen from surface s (its normal facing the viewer): one
 /// ray to its centre for hard shadows, k x k rays to its samples (drawn from `key`) for soft ones.
 pub fn light_visibility<R: Real>(scene: &SceneData<R>, s: &Surface<R>, light_pos: R::V, key: RandomKey) -> R {
-    let soft = SoftShadows { radius: scene.shadow_radius, pattern: scene.shadow_pattern, k: scene.shadow_samples };
+    let soft = LightSampling { radius: scene.shadow_radius, pattern: scene.shadow_pattern, k: scene.shadow_samples };
     let offset = scene.numerics.spawn_offset;
     let (p, n) = (s.point, s.normal);
     let side = if n.dot(light_pos - p) >= R::ZERO { n } else { -n };

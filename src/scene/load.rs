@@ -7,6 +7,7 @@ use super::error::SceneError;
 use super::json::{Node, Reader};
 use super::model::*;
 use super::obj::load_mesh;
+use crate::shape_kind::ShapeKind;
 use glam::DVec3;
 use serde_json::Value;
 use std::path::Path;
@@ -205,8 +206,9 @@ fn colour(r: &Reader, n: &Node) -> Result<DVec3, SceneError> {
 fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, SceneError> {
     let pre = n.value.as_object().ok_or_else(|| r.error(&n.path, "expected an object"))?;
     let ty_node = r.required(n, pre, "type")?;
-    let kinds = ["plane", "sphere", "triangle", "box", "cylinder", "cone", "mesh"];
-    let ty = r.choice(&ty_node, &kinds.map(|k| (k, k)))?;
+    let kinds: Vec<(&str, &str)> =
+        ShapeKind::ALL.iter().map(|k| k.json_type()).chain(["mesh"]).map(|k| (k, k)).collect();
+    let ty = r.choice(&ty_node, &kinds)?;
     let shape_keys: &[&str] = match ty {
         "plane" => &["normal", "dist"],
         "sphere" => &["center", "radius", "bounce"],
