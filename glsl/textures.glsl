@@ -54,8 +54,9 @@ real grad(uint hash, real x, real y, real z) {
     return ((h & 1u) == 0u ? u : -u) + ((h & 2u) == 0u ? v : -v);
 }
 
-// x mod 256 in [0, 256): the noise has period 256, and wrapping first keeps the fraction exact
-// far from the origin (the subtraction is exact in binary floating point).
+// x mod 256 in [0, 256] (closed: a tiny negative x rounds up to 256 exactly; the lattice lookup
+// wraps it): the noise has period 256, and wrapping first keeps the fraction exact far from the
+// origin (the subtraction is exact in binary floating point).
 real wrap256(real x) {
     return x - real(256.0) * floor(x / real(256.0));
 }

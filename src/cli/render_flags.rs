@@ -118,11 +118,7 @@ impl RenderFlags {
         }
         if let Some((k, pattern)) = self.soft_shadows {
             s.settings.soft_shadows = (k > 0).then(|| {
-                let base = s.settings.soft_shadows.unwrap_or(SoftShadows {
-                    samples: k,
-                    radius: 1.0,
-                    pattern: ShadowPattern::Jittered,
-                });
+                let base = s.settings.soft_shadows.unwrap_or(SoftShadows::DEFAULT);
                 SoftShadows { samples: k, pattern: pattern.unwrap_or(base.pattern), ..base }
             });
         }
@@ -147,8 +143,8 @@ fn parse_soft_shadows(arg: &str) -> Result<(u32, Option<ShadowPattern>), String>
         None => (arg, None),
     };
     let k: u32 = k.parse().map_err(|_| format!("K must be a whole number, got {k:?}"))?;
-    if k > 64 {
-        return Err(format!("K must be at most 64 (K x K rays per light), got {k}"));
+    if k > SoftShadows::MAX_SAMPLES {
+        return Err(format!("K must be at most {} (K x K rays per light), got {k}", SoftShadows::MAX_SAMPLES));
     }
     let pattern = match pattern {
         None => None,

@@ -8,7 +8,7 @@ use std::ffi::{c_void, CStr};
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::Arc;
 
-use super::pipeline::{Pipeline, PipelineKey};
+use super::pipeline::{Pipeline, PipelineDesc, PipelineKey};
 use super::pipeline_cache::PipelineCache;
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
@@ -385,7 +385,8 @@ impl Context {
             return Ok(p.clone());
         }
         let spirv = ash::util::read_spv(&mut std::io::Cursor::new(spv)).context("embedded SPIR-V")?;
-        let p = Arc::new(Pipeline::new(&self.device, self.pipeline_cache.handle, &spirv, sets, push_size, &key.spec)?);
+        let desc = PipelineDesc { spirv: &spirv, sets, push_size, spec: &key.spec };
+        let p = Arc::new(Pipeline::new(&self.device, self.pipeline_cache.handle, &desc)?);
         cache.insert(key, p.clone());
         Ok(p)
     }

@@ -23,16 +23,18 @@ pub struct PipelineKey {
     pub spec: Vec<(u32, u32)>,
 }
 
+/// What a pipeline is made from.
+pub(crate) struct PipelineDesc<'a> {
+    pub spirv: &'a [u32],
+    /// `sets[i]`: the binding tables of set i.
+    pub sets: &'a [&'a [&'a [(u32, BindingKind)]]],
+    pub push_size: u32,
+    /// (constant id, 32-bit value).
+    pub spec: &'a [(u32, u32)],
+}
+
 impl Pipeline {
-    /// `sets[i]`: the binding tables of set i; `spec`: (constant id, 32-bit value).
-    pub(crate) fn new(
-        device: &ash::Device,
-        cache: vk::PipelineCache,
-        spirv: &[u32],
-        sets: &[&[&[(u32, BindingKind)]]],
-        push_size: u32,
-        spec: &[(u32, u32)],
-    ) -> Result<Self> {
+    pub(crate) fn new(device: &ash::Device, cache: vk::PipelineCache, desc: &PipelineDesc) -> Result<Self> {
         // Created empty and filled step by step, so `destroy` releases whatever a failure left.
         let mut this = Pipeline {
             module: vk::ShaderModule::null(),
@@ -40,7 +42,7 @@ impl Pipeline {
             layout: vk::PipelineLayout::null(),
             pipeline: vk::Pipeline::null(),
         };
-        let result = this.build(device, cache, spirv, sets, push_size, spec);
+        let result = this.build(device, cache, desc);
         if let Err(e) = result {
             this.destroy(device);
             return Err(e);
@@ -48,15 +50,8 @@ impl Pipeline {
         Ok(this)
     }
 
-    fn build(
-        &mut self,
-        device: &ash::Device,
-        cache: vk::PipelineCache,
-        spirv: &[u32],
-        sets: &[&[&[(u32, BindingKind)]]],
-        push_size: u32,
-        spec: &[(u32, u32)],
-    ) -> Result<()> {
+    fn build(&mut self, device: &ash::Device, cache: vk::PipelineCache, desc: &PipelineDesc) -> Result<()> {
+        let PipelineDesc { spirv, sets, push_size, spec } = *desc;
         self.module = unsafe { device.create_shader_module(&vk::ShaderModuleCreateInfo::default().code(spirv), None) }
             .context("vkCreateShaderModule")?;
         for tables in sets {

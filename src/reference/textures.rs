@@ -80,7 +80,7 @@ pub fn grad<R: Real>(hash: u32, x: R, y: R, z: R) -> R {
     (if h & 1 == 0 { u } else { -u }) + (if h & 2 == 0 { v } else { -v })
 }
 
-/// x mod 256 in [0, 256]: exact, so the fraction survives far from the origin.
+/// x mod 256 in [0, 256] (closed: a tiny negative x rounds up to 256; see glsl/textures.glsl).
 pub fn wrap256<R: Real>(x: R) -> R {
     let n = R::from_f64(256.0);
     x - n * (x / n).floor()

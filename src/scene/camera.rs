@@ -14,6 +14,9 @@ pub struct CameraBasis {
     pub up: DVec3,
 }
 
+/// Where the assignment's fixed camera stands before its rotation, and a look-at camera's default.
+pub const DEFAULT_EYE: DVec3 = DVec3::new(0.0, 0.0, -25.0);
+
 /// tan(fovY/2) of the assignment's fixed camera.
 const FIXED_SCALE: f64 = 0.8;
 
@@ -26,7 +29,7 @@ impl CameraSpec {
                     * DMat3::from_rotation_y(PI * angle.y)
                     * DMat3::from_rotation_z(PI * angle.z);
                 CameraBasis {
-                    eye: m * DVec3::new(0.0, 0.0, -25.0),
+                    eye: m * DEFAULT_EYE,
                     forward: m * DVec3::Z,
                     right: m * DVec3::new(FIXED_SCALE * aspect, 0.0, 0.0),
                     up: m * DVec3::new(0.0, FIXED_SCALE, 0.0),

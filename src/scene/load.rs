@@ -364,9 +364,9 @@ fn read_settings(r: &mut Reader, n: &Node) -> Result<SettingsRead, SceneError> {
     }
     if let Some(v) = r.field(n, m, "softShadows") {
         let sm = r.object(&v, &["samples", "radius", "pattern"])?;
-        let mut soft = SoftShadows { samples: 5, radius: 1.0, pattern: ShadowPattern::Jittered };
+        let mut soft = SoftShadows::DEFAULT;
         if let Some(x) = r.field(&v, sm, "samples") {
-            soft.samples = r.integer(&x, 1, 64)?;
+            soft.samples = r.integer(&x, 1, SoftShadows::MAX_SAMPLES as _)?;
         }
         if let Some(x) = r.field(&v, sm, "radius") {
             soft.radius = r.non_negative(&x)?;
@@ -479,7 +479,7 @@ fn read_look_at(r: &mut Reader, n: &Node) -> Result<CameraSpec, SceneError> {
     let m = r.object(n, &["position", "lookAt", "up", "fovY"])?;
     let position = match r.field(n, m, "position") {
         Some(v) => r.vec3(&v)?,
-        None => DVec3::new(0.0, 0.0, -25.0),
+        None => super::camera::DEFAULT_EYE,
     };
     let look_at = match r.field(n, m, "lookAt") {
         Some(v) => r.vec3(&v)?,

@@ -220,6 +220,13 @@ pub struct SoftShadows {
     pub pattern: ShadowPattern,
 }
 
+impl SoftShadows {
+    /// K's bound (K x K shadow rays per light and shaded point), in scenes and on the command line.
+    pub const MAX_SAMPLES: u32 = 64;
+    /// What `"softShadows": {}` means; a key or `--soft-shadows K[:PATTERN]` overrides its part.
+    pub const DEFAULT: SoftShadows = SoftShadows { samples: 5, radius: 1.0, pattern: ShadowPattern::Jittered };
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Animation {
     pub k1: f64,
