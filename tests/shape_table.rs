@@ -81,12 +81,6 @@ fn missing_places(kind: ShapeKind, files: &dyn Fn(&str) -> String) -> Vec<String
             );
         }
     }
-    let shapes = files("glsl/shapes.glsl");
-    want(
-        "glsl/shapes.glsl",
-        shapes.contains(&format!("\nbool intersect_{n}")),
-        format!("no intersector `bool intersect_{n}...`"),
-    );
     let bindings = files("glsl/bindings.glsl");
     want(
         "glsl/bindings.glsl",
@@ -95,11 +89,6 @@ fn missing_places(kind: ShapeKind, files: &dyn Fn(&str) -> String) -> Vec<String
             .any(|l| l.contains(&format!("binding = BINDING_{up}S)")) && l.contains(&format!(" {n}s[]; }};"))),
         format!("no storage buffer `{n}s[]` at BINDING_{up}S"),
     );
-    want(
-        "glsl/bindings.glsl",
-        bindings.contains(&format!("(constant_id = SPEC_ID_HAS_{up}S) const bool HAS_{up}S = true;")),
-        format!("no specialisation constant HAS_{up}S"),
-    );
     let globals = glsl_struct(&files("glsl/types.glsl"), "Globals");
     want(
         "glsl/types.glsl",
@@ -107,46 +96,34 @@ fn missing_places(kind: ShapeKind, files: &dyn Fn(&str) -> String) -> Vec<String
         format!("struct Globals has no `uint num_{n}s`"),
     );
     let layout = files("src/layout.rs");
-    want(
-        "src/layout.rs",
-        layout.matches(&format!("num_{n}s: u32")).count() == 2,
-        format!("GpuGlobals (f32 and f64) lack `num_{n}s: u32`"),
-    );
-    want("src/layout.rs", layout.contains(&format!("        {up}S = ")), format!("no binding::{up}S"));
-    want(
-        "src/layout.rs",
-        layout.contains(&format!("(binding::{up}S, BindingKind::Array(")),
-        format!("binding::{up}S is not in the scene set's binding table"),
-    );
-    want("src/layout.rs", layout.contains(&format!("        HAS_{up}S = ")), format!("no spec::HAS_{up}S"));
-    let upload = files("src/gpu/upload.rs");
-    want(
-        "src/gpu/upload.rs",
-        upload.contains(&format!("num_{n}s: s.{n}s.len() as u32")),
-        format!("Globals' num_{n}s is not filled"),
-    );
-    want(
-        "src/gpu/upload.rs",
-        upload.contains(&format!("(binding::{up}S, ")),
-        format!("binding::{up}S is not uploaded"),
-    );
-    want(
-        "src/gpu/upload.rs",
-        upload.contains(&format!("(spec::HAS_{up}S, uses(")),
-        format!("spec::HAS_{up}S is not set from the scene"),
-    );
+    let both = layout.matches(&format!("num_{n}s: u32")).count() == 2;
+    want("src/layout.rs", both, format!("GpuGlobals (f32 and f64) lack `num_{n}s: u32`"));
+    // The places found by one piece of text each: (file, text, what its absence means).
+    let mut texts = vec![
+        ("glsl/shapes.glsl", format!("\nbool intersect_{n}"), format!("no intersector `bool intersect_{n}...`")),
+        (
+            "glsl/bindings.glsl",
+            format!("(constant_id = SPEC_ID_HAS_{up}S) const bool HAS_{up}S = true;"),
+            format!("no specialisation constant HAS_{up}S"),
+        ),
+        ("src/layout.rs", format!("        {up}S = "), format!("no binding::{up}S")),
+        (
+            "src/layout.rs",
+            format!("(binding::{up}S, BindingKind::Array("),
+            format!("binding::{up}S is not in the scene set's binding table"),
+        ),
+        ("src/layout.rs", format!("        HAS_{up}S = "), format!("no spec::HAS_{up}S")),
+        ("src/gpu/upload.rs", format!("num_{n}s: s.{n}s.len() as u32"), format!("Globals' num_{n}s is not filled")),
+        ("src/gpu/upload.rs", format!("(binding::{up}S, "), format!("binding::{up}S is not uploaded")),
+        ("src/gpu/upload.rs", format!("(spec::HAS_{up}S, uses("), format!("spec::HAS_{up}S is not set from the scene")),
+        ("src/reference/scene_hit.rs", format!("pub fn hit_{n}<"), format!("no twin `pub fn hit_{n}`")),
+    ];
     if kind != ShapeKind::Plane {
-        want(
-            "src/bvh.rs",
-            files("src/bvh.rs").contains(&format!("code::SHAPE_{up}")),
-            format!("no bounding box for SHAPE_{up} references"),
-        );
+        texts.push(("src/bvh.rs", format!("code::SHAPE_{up}"), format!("no bounding box for SHAPE_{up} references")));
     }
-    want(
-        "src/reference/scene_hit.rs",
-        files("src/reference/scene_hit.rs").contains(&format!("pub fn hit_{n}<")),
-        format!("no twin `pub fn hit_{n}`"),
-    );
+    for (file, text, what) in texts {
+        want(file, files(file).contains(&text), what);
+    }
     problems
 }
 
