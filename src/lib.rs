@@ -22,3 +22,4 @@ pub mod progress;
 pub mod real;
 pub mod reference;
 pub mod scene;
+pub mod view;

@@ -8,6 +8,7 @@ use render_flags::RenderFlags;
 
 mod animate;
 mod render_flags;
+mod view;
 use anyhow::{Context as _, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -79,6 +80,9 @@ enum Command {
         #[arg(long)]
         diff: Option<PathBuf>,
     },
+    /// Open a window on the scene: drag to orbit, wheel to zoom, right-drag to pan, space to play,
+    /// s to save the frame, c to print the camera; the scene file is watched and reloaded.
+    View(view::ViewArgs),
     /// Render a frame range to a video (ffmpeg), GIF, APNG or PNG files; or mux finished frames.
     Animate(animate::AnimateArgs),
     /// Speed against error: time per frame per backend, and every setting's time and error
@@ -124,6 +128,7 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Info => info(),
         Command::Animate(a) => animate::run(a),
+        Command::View(a) => view::run(a),
         Command::Bench { scenes, out, quick, width, height, device, quiet } => {
             let max = crate::scene::load::MAX_SIDE as u32;
             anyhow::ensure!(

@@ -1,5 +1,6 @@
-//! The Vulkan device context: loader, instance, optional validation messenger, one compute queue.
-//! It owns its handles and destroys them in `Drop`; buffers and pipelines hold an `Arc` to it so
+//! The Vulkan device context: loader, instance, optional validation messenger, one compute queue
+//! and, for `vkray view`, the window's surface (its queue can also present to it). It owns its
+//! handles and destroys them in `Drop`; buffers, pipelines and swapchains hold an `Arc` to it so
 //! they are always released first.
 
 use anyhow::{anyhow, bail, Context as _, Result};
@@ -53,6 +54,28 @@ pub struct ContextOptions {
     /// where device-local memory is host-visible, so that path is tested on lavapipe too
     /// (also on with VKRAY_FORCE_STAGING=1).
     pub force_staging: bool,
+    /// A window to present to (`vkray view`): the instance then also enables the surface
+    /// extensions it needs, the device VK_KHR_swapchain, and the queue family chosen can present to
+    /// it. None (the default): no surface extensions at all.
+    pub present: Option<PresentTarget>,
+}
+
+/// The native display and window `vkray view` presents to.
+#[derive(Debug, Clone, Copy)]
+pub struct PresentTarget {
+    pub display: raw_window_handle::RawDisplayHandle,
+    pub window: raw_window_handle::RawWindowHandle,
+}
+
+// SAFETY: the handles are identifiers of a display connection and a window, only read to create
+// the surface (in `Context::new`); the viewer keeps the window alive for as long as the context.
+unsafe impl Send for PresentTarget {}
+unsafe impl Sync for PresentTarget {}
+
+/// The window's surface, owned by the context (destroyed after the device, before the instance).
+pub struct Surface {
+    pub loader: ash::khr::surface::Instance,
+    pub handle: vk::SurfaceKHR,
 }
 
 /// What `vkray info` prints about one device.
@@ -108,6 +131,8 @@ pub struct Context {
     /// The longest a submission may take.
     pub timeout: std::time::Duration,
     pub force_staging: bool,
+    /// The window's surface, when made with `ContextOptions::present`.
+    pub surface: Option<Surface>,
 }
 
 /// Whether `--device want` selects the device at `index` named `name`: a number is an index
@@ -153,13 +178,19 @@ fn load_entry() -> Result<ash::Entry, NoDevice> {
     unsafe { ash::Entry::load() }.map_err(|e| NoDevice::NoLoader(e.to_string()))
 }
 
-fn create_instance(entry: &ash::Entry, validation: bool) -> Result<ash::Instance> {
+/// `surface_extensions`: what `ash_window::enumerate_required_extensions` asks for (none when not
+/// presenting).
+fn create_instance(
+    entry: &ash::Entry,
+    validation: bool,
+    surface_extensions: &[*const std::ffi::c_char],
+) -> Result<ash::Instance> {
     let app = vk::ApplicationInfo::default()
         .application_name(c"vkray")
         .engine_name(c"vkray")
         .api_version(vk::API_VERSION_1_1);
     let mut layers = vec![];
-    let mut extensions = vec![];
+    let mut extensions = surface_extensions.to_vec();
     if validation {
         let available =
             unsafe { entry.enumerate_instance_layer_properties() }.context("vkEnumerateInstanceLayerProperties")?;
@@ -240,9 +271,23 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
     }
 }
 
-fn compute_family(instance: &ash::Instance, pd: vk::PhysicalDevice) -> Option<u32> {
+/// A compute queue family of `pd`; with a surface, one that can also present to it (and only on a
+/// device with VK_KHR_swapchain), so that one queue does both.
+fn compute_family(instance: &ash::Instance, pd: vk::PhysicalDevice, surface: Option<&Surface>) -> Option<u32> {
     let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
-    families.iter().position(|f| f.queue_flags.contains(vk::QueueFlags::COMPUTE)).map(|i| i as u32)
+    if surface.is_some() {
+        let extensions = unsafe { instance.enumerate_device_extension_properties(pd) }.ok()?;
+        if !extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::khr::swapchain::NAME)) {
+            return None;
+        }
+    }
+    let presents = |i: usize| match surface {
+        Some(s) => unsafe { s.loader.get_physical_device_surface_support(pd, i as u32, s.handle) }.unwrap_or(false),
+        None => true,
+    };
+    (0..families.len())
+        .find(|&i| families[i].queue_flags.contains(vk::QueueFlags::COMPUTE) && presents(i))
+        .map(|i| i as u32)
 }
 
 /// Discrete, then integrated, then virtual GPUs, then CPU drivers such as lavapipe.
@@ -259,7 +304,7 @@ fn preference(kind: vk::PhysicalDeviceType) -> u32 {
 /// Lists the devices the loader sees, without creating a logical device.
 pub fn list_devices() -> Result<Vec<DeviceInfo>> {
     let entry = load_entry()?;
-    let instance = create_instance(&entry, false)?;
+    let instance = create_instance(&entry, false, &[])?;
     let result = unsafe { instance.enumerate_physical_devices() }
         .context("vkEnumeratePhysicalDevices")
         .map(|pds| pds.iter().enumerate().map(|(i, pd)| describe(&instance, i, *pd)).collect());
@@ -271,9 +316,14 @@ impl Context {
     pub fn new(options: &ContextOptions) -> Result<Arc<Context>> {
         let validation = options.validation || env_flag("VKRAY_VALIDATION");
         let entry = load_entry()?;
-        let instance = create_instance(&entry, validation)?;
+        let surface_extensions = match &options.present {
+            Some(t) => ash_window::enumerate_required_extensions(t.display)
+                .context("this display has no Vulkan surface support")?,
+            None => &[],
+        };
+        let instance = create_instance(&entry, validation, surface_extensions)?;
         // From here on, `Partial` destroys what exists if a later step fails.
-        let mut partial = Partial { instance: Some(instance.clone()), debug: None };
+        let mut partial = Partial { instance: Some(instance.clone()), debug: None, surface: None };
         let errors = Box::new(AtomicU32::new(0));
         if validation {
             let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
@@ -292,12 +342,28 @@ impl Context {
                 .context("vkCreateDebugUtilsMessengerEXT")?;
             partial.debug = Some((loader, messenger));
         }
+        if let Some(t) = &options.present {
+            // SAFETY: the viewer's window outlives the context (PresentTarget).
+            let handle = unsafe { ash_window::create_surface(&entry, &instance, t.display, t.window, None) }
+                .context("cannot create a Vulkan surface for the window")?;
+            partial.surface = Some(Surface { loader: ash::khr::surface::Instance::new(&entry, &instance), handle });
+        }
         let pds = unsafe { instance.enumerate_physical_devices() }.context("vkEnumeratePhysicalDevices")?;
+        let surface = partial.surface.as_ref();
         let mut candidates: Vec<(DeviceInfo, vk::PhysicalDevice, u32)> = pds
             .iter()
             .enumerate()
-            .filter_map(|(i, pd)| compute_family(&instance, *pd).map(|q| (describe(&instance, i, *pd), *pd, q)))
+            .filter_map(|(i, pd)| {
+                compute_family(&instance, *pd, surface).map(|q| (describe(&instance, i, *pd), *pd, q))
+            })
             .collect();
+        if surface.is_some() && candidates.is_empty() && !pds.is_empty() {
+            let names: Vec<String> = pds.iter().enumerate().map(|(i, pd)| describe(&instance, i, *pd).name).collect();
+            bail!(
+                "no Vulkan device can present to this window (none of [{}] has a compute queue that presents to its surface); use `vkray render SCENE -o OUT.png` instead",
+                names.join(", ")
+            );
+        }
         if let Some(want) = &options.device {
             let all: Vec<String> = candidates.iter().map(|c| format!("{}: {}", c.0.index, c.0.name)).collect();
             candidates.retain(|(info, _, _)| device_matches(want, info.index, &info.name));
@@ -319,7 +385,14 @@ impl Context {
             [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         // shaderFloat64 must be enabled to be legal in an f64 kernel; enable it wherever offered.
         let features = vk::PhysicalDeviceFeatures::default().shader_float64(info.float64);
-        let device_info = vk::DeviceCreateInfo::default().queue_create_infos(&queues).enabled_features(&features);
+        let device_extensions = match options.present {
+            Some(_) => vec![ash::khr::swapchain::NAME.as_ptr()],
+            None => vec![],
+        };
+        let device_info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queues)
+            .enabled_features(&features)
+            .enabled_extension_names(&device_extensions);
         let device = unsafe { instance.create_device(physical, &device_info, None) }.context("vkCreateDevice")?;
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
         let pool_info = vk::CommandPoolCreateInfo::default()
@@ -344,7 +417,7 @@ impl Context {
         };
         let memory = unsafe { instance.get_physical_device_memory_properties(physical) };
         let cpu_driver = info.kind == vk::PhysicalDeviceType::CPU;
-        let (instance, debug) = partial.release();
+        let (instance, debug, surface) = partial.release();
         Ok(Arc::new(Context {
             _entry: entry,
             instance,
@@ -368,6 +441,7 @@ impl Context {
                 std::time::Duration::from_millis,
             ),
             force_staging: options.force_staging || env_flag("VKRAY_FORCE_STAGING"),
+            surface,
         }))
     }
 
@@ -448,21 +522,27 @@ impl Context {
     }
 }
 
-/// The instance and messenger while `Context::new` is still failing-prone.
+type Messenger = (ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT);
+
+/// The instance, messenger and surface while `Context::new` is still failing-prone.
 struct Partial {
     instance: Option<ash::Instance>,
-    debug: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
+    debug: Option<Messenger>,
+    surface: Option<Surface>,
 }
 
 impl Partial {
-    fn release(&mut self) -> (ash::Instance, Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>) {
-        (self.instance.take().expect("instance present"), self.debug.take())
+    fn release(&mut self) -> (ash::Instance, Option<Messenger>, Option<Surface>) {
+        (self.instance.take().expect("instance present"), self.debug.take(), self.surface.take())
     }
 }
 
 impl Drop for Partial {
     fn drop(&mut self) {
         unsafe {
+            if let Some(s) = self.surface.take() {
+                s.loader.destroy_surface(s.handle, None);
+            }
             if let Some((loader, m)) = self.debug.take() {
                 loader.destroy_debug_utils_messenger(m, None);
             }
@@ -490,6 +570,9 @@ impl Drop for Context {
             }
             self.device.destroy_command_pool(self.command_pool, None);
             self.device.destroy_device(None);
+            if let Some(s) = self.surface.take() {
+                s.loader.destroy_surface(s.handle, None);
+            }
             if let Some((loader, m)) = self.debug.take() {
                 loader.destroy_debug_utils_messenger(m, None);
             }

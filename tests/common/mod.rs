@@ -17,7 +17,12 @@ pub fn gpu() -> Option<Arc<Context>> {
 
 /// As `gpu`, optionally forcing staging copies (the discrete-GPU memory path).
 pub fn gpu_with(force_staging: bool) -> Option<Arc<Context>> {
-    let opts = ContextOptions { validation: true, device: std::env::var("VKRAY_TEST_DEVICE").ok(), force_staging };
+    let opts = ContextOptions {
+        validation: true,
+        device: std::env::var("VKRAY_TEST_DEVICE").ok(),
+        force_staging,
+        ..Default::default()
+    };
     match Context::new(&opts) {
         Ok(ctx) => {
             if let Ok(want) = std::env::var(EXPECT_DRIVER) {

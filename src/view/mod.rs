@@ -1,0 +1,62 @@
+//! `vkray view SCENE`: a window that shows the scene through the render kernel, with an orbiting
+//! camera, animation playback, live reload and saving of the exact frame `vkray render` gives.
+//!
+//! - `app`: the window, its events and what each request does;
+//! - `presenter`: the swapchain the frames are copied into (same device, same queue);
+//! - `kernel`: the full-size and preview renderers;
+//! - `orbit`: the camera's orbit, zoom and pan, and its `vkray.camera` block;
+//! - `input`: the requests, and the keys that make them;
+//! - `script`: `--script` files of requests (tests, demos);
+//! - `reload`: watching the scene and its OBJ files.
+
+mod app;
+pub mod input;
+mod kernel;
+pub mod orbit;
+mod presenter;
+mod reload;
+pub mod script;
+
+use crate::backend::Precision;
+use crate::scene::Scene;
+use anyhow::{anyhow, Context as _, Result};
+use std::path::PathBuf;
+
+/// What `vkray view` was asked for.
+pub struct ViewOptions {
+    pub scene: PathBuf,
+    /// Applies the command line's render flags to a freshly loaded scene, with a soft-shadow K
+    /// (keys 1-4; None: as the flags and the scene say) as `--soft-shadows K` would.
+    pub apply: Box<dyn Fn(&mut Scene, Option<u32>) -> Result<()>>,
+    pub precision: Precision,
+    /// Vulkan device: an index from `vkray info` or part of its name.
+    pub device: Option<String>,
+    pub script: Option<PathBuf>,
+    /// Where `s` saves view-NNNN.png.
+    pub save_dir: PathBuf,
+    /// The animation frame shown first.
+    pub frame: u32,
+}
+
+/// The message without a display; the test suite checks it.
+pub const NO_DISPLAY: &str = "vkray view needs a display, and DISPLAY and WAYLAND_DISPLAY are unset; use 'vkray render SCENE -o OUT.png' to write an image";
+
+fn has_display() -> bool {
+    ["DISPLAY", "WAYLAND_DISPLAY", "WAYLAND_SOCKET"].iter().any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()))
+}
+
+pub fn run(opts: ViewOptions) -> Result<()> {
+    if !has_display() {
+        anyhow::bail!(NO_DISPLAY);
+    }
+    let steps = opts.script.as_deref().map(script::read).transpose()?;
+    // Bad input fails before a window opens.
+    let loaded = app::load(&opts.scene)?;
+    let mut scene = loaded.clone();
+    (opts.apply)(&mut scene, None)?;
+    let event_loop = winit::event_loop::EventLoop::new()
+        .map_err(|e| anyhow!("cannot open the display: {e}; use 'vkray render SCENE -o OUT.png' to write an image"))?;
+    let mut viewer = app::Viewer::new(opts, loaded, scene, steps);
+    event_loop.run_app(&mut viewer).context("the window's event loop")?;
+    viewer.finish()
+}
