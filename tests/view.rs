@@ -1,0 +1,341 @@
+//! `vkray view` under Xvfb: the window opens on lavapipe with validation on, a `--script` drives the
+//! real input handlers, and what it saves is what `vkray render` writes for the same camera.
+//! Each test starts its own Xvfb; without Xvfb they skip (outside CI) or fail (CI=true).
+
+mod common;
+
+use common::{in_ci, project, text, vkray};
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+/// The test window: small, so lavapipe renders it in milliseconds.
+const SIZE: [&str; 4] = ["--width", "160", "--height", "120"];
+const WIDTH: usize = 160;
+const HEIGHT: usize = 120;
+const TIMEOUT: Duration = Duration::from_secs(60);
+
+/// An Xvfb server, killed when dropped (a failing test included).
+struct Xvfb {
+    child: Child,
+    display: String,
+}
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+static NEXT_DISPLAY: AtomicU32 = AtomicU32::new(0);
+
+/// A fresh Xvfb on a display number of its own; None (a skip) without Xvfb outside CI.
+fn xvfb() -> Option<Xvfb> {
+    let found = Command::new("Xvfb").arg("-help").stdout(Stdio::null()).stderr(Stdio::null()).status().is_ok();
+    if !found {
+        assert!(!in_ci(), "Xvfb not found (apt-get install xvfb; .ci/run installs it)");
+        eprintln!("SKIPPED: Xvfb not found (apt-get install xvfb); CI=true would fail");
+        return None;
+    }
+    // Numbers from the process id, so that parallel test binaries and runs do not collide.
+    let base = 200 + (std::process::id() % 500) * 8;
+    loop {
+        let n = base + NEXT_DISPLAY.fetch_add(1, Ordering::SeqCst);
+        if Path::new(&format!("/tmp/.X{n}-lock")).exists() {
+            continue;
+        }
+        let child = Command::new("Xvfb")
+            .args([format!(":{n}").as_str(), "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("start Xvfb");
+        let server = Xvfb { child, display: format!(":{n}") };
+        let socket = PathBuf::from(format!("/tmp/.X11-unix/X{n}"));
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(10) {
+            if socket.exists() {
+                return Some(server);
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        panic!("Xvfb {} did not start", server.display);
+    }
+}
+
+/// A running viewer: its stderr collected on a thread, so the test can read it while it runs.
+struct Viewer {
+    child: Child,
+    stdout: std::thread::JoinHandle<String>,
+    stderr: Arc<Mutex<String>>,
+    stderr_reader: std::thread::JoinHandle<()>,
+}
+
+impl Viewer {
+    fn start(x: &Xvfb, scene: &Path, script: &str, dir: &Path) -> Viewer {
+        let script_path = dir.join("script.txt");
+        std::fs::write(&script_path, script).unwrap();
+        let mut args: Vec<String> = vec!["view".into(), scene.display().to_string()];
+        args.extend(SIZE.iter().map(|s| s.to_string()));
+        args.extend(["--backend".into(), "gpu".into()]);
+        args.extend(["--script".into(), script_path.display().to_string()]);
+        args.extend(["--save-dir".into(), dir.display().to_string()]);
+        let mut child = Command::new(env!("CARGO_BIN_EXE_vkray"))
+            .args(&args)
+            .current_dir(project())
+            .env("DISPLAY", &x.display)
+            .env_remove("WAYLAND_DISPLAY")
+            .env("VKRAY_VALIDATION", "1")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("run vkray view");
+        let mut out = child.stdout.take().unwrap();
+        let stdout = std::thread::spawn(move || {
+            let mut s = String::new();
+            let _ = out.read_to_string(&mut s);
+            s
+        });
+        let stderr = Arc::new(Mutex::new(String::new()));
+        let mut err = child.stderr.take().unwrap();
+        let collected = stderr.clone();
+        let stderr_reader = std::thread::spawn(move || {
+            let mut buf = [0u8; 4096];
+            while let Ok(n) = err.read(&mut buf) {
+                if n == 0 {
+                    break;
+                }
+                collected.lock().unwrap().push_str(&String::from_utf8_lossy(&buf[..n]));
+            }
+        });
+        Viewer { child, stdout, stderr, stderr_reader }
+    }
+
+    fn stderr(&self) -> String {
+        self.stderr.lock().unwrap().clone()
+    }
+
+    fn running(&mut self) -> bool {
+        self.child.try_wait().unwrap().is_none()
+    }
+
+    /// Waits until `ready` holds, failing with the viewer's stderr after TIMEOUT or if it exits.
+    fn wait_for(&mut self, what: &str, ready: impl Fn(&Viewer) -> bool) {
+        let start = Instant::now();
+        while !ready(self) {
+            assert!(self.running(), "vkray view exited while waiting for {what}:\n{}", self.stderr());
+            assert!(start.elapsed() < TIMEOUT, "timed out waiting for {what}:\n{}", self.stderr());
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+
+    /// Waits for it to exit; asserts success with no validation error (the layer is on, close
+    /// included); returns its stdout and stderr.
+    fn finish(mut self) -> (String, String) {
+        let start = Instant::now();
+        while self.running() {
+            if start.elapsed() > TIMEOUT {
+                let _ = self.child.kill();
+                panic!("vkray view did not quit:\n{}", self.stderr());
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        let status = self.child.wait().unwrap();
+        let stdout = self.stdout.join().unwrap();
+        self.stderr_reader.join().unwrap();
+        let stderr = self.stderr.lock().unwrap().clone();
+        assert!(status.success(), "vkray view failed ({status}):\n{stdout}{stderr}");
+        assert!(!stderr.contains("validation error"), "validation errors:\n{stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        (stdout, stderr)
+    }
+}
+
+fn pixels(path: &Path) -> image::RgbaImage {
+    vkray::image_out::read_rgba8(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()))
+}
+
+/// `vkray render SCENE` at the test size on the GPU: its pixels.
+fn render(scene: &Path, out: &Path) -> image::RgbaImage {
+    let mut args = vec!["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--backend", "gpu"];
+    args.extend(SIZE);
+    let o = vkray(&args, &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    pixels(out)
+}
+
+/// A fresh folder for one test, holding a copy of scenes/default.json.
+fn workspace(name: &str) -> (PathBuf, PathBuf) {
+    let dir = common::out_dir(&format!("view/{name}"));
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let _ = std::fs::remove_file(e.unwrap().path());
+    }
+    let scene = dir.join("scene.json");
+    std::fs::copy(project().join("scenes/default.json"), &scene).unwrap();
+    (dir, scene)
+}
+
+/// Replaces the file in one step (a rename), as the viewer should see one edit, not a half-written
+/// file; the new modification time is what the viewer polls for.
+fn write_atomically(path: &Path, text: &str) {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text).unwrap();
+    std::fs::rename(&tmp, path).unwrap();
+}
+
+/// The scene text with its first coloured object's colour changed.
+fn recoloured(scene: &str) -> String {
+    let mut v: serde_json::Value = serde_json::from_str(scene).unwrap();
+    let objects = v["objects"].as_array_mut().unwrap();
+    let material = objects
+        .iter_mut()
+        .map(|o| &mut o["material"])
+        .find(|m| m.get("color").is_some())
+        .expect("an object with a colour");
+    material["color"] = serde_json::json!([0.1, 0.9, 0.2]);
+    serde_json::to_string_pretty(&v).unwrap()
+}
+
+fn saved(dir: &Path, i: u32) -> PathBuf {
+    dir.join(format!("view-{i:04}.png"))
+}
+
+#[test]
+fn the_saved_frame_is_what_render_gives_for_the_printed_camera() {
+    let Some(x) = xvfb() else { return };
+    let (dir, scene) = workspace("camera");
+    let script = "orbit 40 -15\nzoom 2\npan 12 -7\norbit -5 25\nkey c\nkey s\n";
+    let (stdout, _) = Viewer::start(&x, &scene, script, &dir).finish();
+    let block = stdout.lines().find(|l| l.starts_with("\"camera\":")).unwrap_or_else(|| panic!("no camera:\n{stdout}"));
+    // Pasted into the scene's vkray block.
+    let camera: serde_json::Value = serde_json::from_str(&format!("{{{block}}}")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
+    let vkray_block = v.as_object_mut().unwrap().entry("vkray").or_insert(serde_json::json!({}));
+    vkray_block["camera"] = camera["camera"].clone();
+    let pasted = dir.join("pasted.json");
+    std::fs::write(&pasted, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+
+    let viewed = pixels(&saved(&dir, 0));
+    let rendered = render(&pasted, &dir.join("render.png"));
+    assert_eq!(viewed.dimensions(), (WIDTH as u32, HEIGHT as u32));
+    assert!(viewed.as_raw() == rendered.as_raw(), "the saved frame differs from vkray render of the printed camera");
+    let unmoved = render(&scene, &dir.join("unmoved.png"));
+    assert!(viewed.as_raw() != unmoved.as_raw(), "the script's moves did not move the camera");
+}
+
+/// An X window dump (xwd's format: a big-endian header, a colour map, then rows of pixels) as
+/// RGB rows of `width` x `height` from the top-left corner.
+fn xwd_corner(dump: &[u8], width: usize, height: usize) -> Vec<[u8; 3]> {
+    let field = |i: usize| u32::from_be_bytes(dump[4 * i..4 * i + 4].try_into().unwrap()) as usize;
+    let (header, bits_per_pixel, bytes_per_line, ncolors) = (field(0), field(11), field(12), field(19));
+    let (byte_order, masks) = (field(7), [field(14), field(15), field(16)]);
+    assert_eq!(bits_per_pixel, 32, "a 24-bit screen stores 32 bits a pixel");
+    let data = &dump[header + 12 * ncolors..];
+    let mut out = vec![];
+    for y in 0..height {
+        for x in 0..width {
+            let b: [u8; 4] = data[y * bytes_per_line + 4 * x..][..4].try_into().unwrap();
+            let p = if byte_order == 0 { u32::from_le_bytes(b) } else { u32::from_be_bytes(b) } as usize;
+            out.push(masks.map(|m| ((p & m) >> m.trailing_zeros()) as u8));
+        }
+    }
+    out
+}
+
+#[test]
+fn a_screenshot_of_the_window_shows_the_scene() {
+    let Some(x) = xvfb() else { return };
+    let (dir, scene) = workspace("screenshot");
+    // The script holds the window open until the test has its screenshot and touches the scene.
+    let mut viewer = Viewer::start(&x, &scene, "key s\nwait-reload\n", &dir);
+    viewer.wait_for("the first saved frame", |_| saved(&dir, 0).exists());
+    let dump = Command::new("xwd").args(["-root", "-silent", "-display", &x.display]).output();
+    let dump = match dump {
+        Ok(d) => d,
+        Err(_) if !in_ci() => {
+            eprintln!("SKIPPED: xwd not found (apt-get install x11-apps); CI=true would fail");
+            let _ = viewer.child.kill();
+            return;
+        }
+        Err(e) => panic!("xwd (x11-apps) is needed: {e}"),
+    };
+    assert!(dump.status.success(), "xwd: {}", String::from_utf8_lossy(&dump.stderr));
+    write_atomically(&scene, &std::fs::read_to_string(&scene).unwrap());
+    viewer.finish();
+
+    let shot = xwd_corner(&dump.stdout, WIDTH, HEIGHT);
+    let flat: Vec<u8> = shot.iter().flat_map(|p| [p[0], p[1], p[2], 255]).collect();
+    let crop = image::RgbaImage::from_raw(WIDTH as u32, HEIGHT as u32, flat).unwrap();
+    vkray::image_out::write_png_atomic(&crop, &dir.join("screenshot.png")).unwrap();
+    let frame = pixels(&saved(&dir, 0));
+    let off = shot.iter().zip(frame.pixels()).filter(|(s, f)| (0..3).any(|c| s[c].abs_diff(f.0[c]) > 2)).count();
+    let distinct: std::collections::HashSet<[u8; 3]> = shot.iter().copied().collect();
+    assert!(distinct.len() > 50, "the window looks blank: {} colours", distinct.len());
+    assert!(off * 100 < shot.len(), "{off} of {} window pixels differ from the saved frame", shot.len());
+}
+
+#[test]
+fn an_edit_to_the_scene_is_rendered() {
+    let Some(x) = xvfb() else { return };
+    let (dir, scene) = workspace("reload");
+    let mut viewer = Viewer::start(&x, &scene, "key s\nwait-reload\nkey s\n", &dir);
+    viewer.wait_for("the first saved frame", |_| saved(&dir, 0).exists());
+    let edited = recoloured(&std::fs::read_to_string(&scene).unwrap());
+    write_atomically(&scene, &edited);
+    let (_, stderr) = viewer.finish();
+    assert!(stderr.contains("reloaded"), "{stderr}");
+
+    let (before, after) = (pixels(&saved(&dir, 0)), pixels(&saved(&dir, 1)));
+    assert!(before.as_raw() != after.as_raw(), "the edit did not change the frame");
+    let expected = dir.join("edited.json");
+    std::fs::write(&expected, &edited).unwrap();
+    assert!(after.as_raw() == render(&expected, &dir.join("render.png")).as_raw(), "differs from vkray render");
+}
+
+#[test]
+fn a_broken_edit_keeps_the_window_open_and_names_the_error() {
+    let Some(x) = xvfb() else { return };
+    let (dir, scene) = workspace("broken");
+    let mut viewer = Viewer::start(&x, &scene, "key s\nwait-reload\nwait-reload\nkey s\n", &dir);
+    viewer.wait_for("the first saved frame", |_| saved(&dir, 0).exists());
+    let broken = "{\n  \"lights\": [\n    {\"pos\": [0, 1, 2],, }\n  ],\n  \"objects\": []\n}\n";
+    let e = serde_json::from_str::<serde_json::Value>(broken).unwrap_err();
+    write_atomically(&scene, broken);
+    viewer.wait_for("the error", |v| v.stderr().contains("showing last good image"));
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(viewer.running(), "the viewer closed on a broken edit:\n{}", viewer.stderr());
+    let at = format!("{}:{}:{}", scene.display(), e.line(), e.column());
+    assert!(viewer.stderr().contains(&at), "expected {at} in:\n{}", viewer.stderr());
+
+    // Fixed (and recoloured, so that the recovery shows): the viewer renders the new scene.
+    let fixed = recoloured(&std::fs::read_to_string(project().join("scenes/default.json")).unwrap());
+    write_atomically(&scene, &fixed);
+    let (_, stderr) = viewer.finish();
+    assert_eq!(stderr.matches("showing last good image").count(), 1, "the error is printed once:\n{stderr}");
+    let expected = dir.join("fixed.json");
+    std::fs::write(&expected, &fixed).unwrap();
+    let after = pixels(&saved(&dir, 1));
+    assert!(after.as_raw() != pixels(&saved(&dir, 0)).as_raw(), "the fix did not re-render");
+    assert!(after.as_raw() == render(&expected, &dir.join("render.png")).as_raw(), "differs from vkray render");
+}
+
+#[test]
+fn without_a_display_view_says_so_and_suggests_render() {
+    let o = Command::new(env!("CARGO_BIN_EXE_vkray"))
+        .args(["view", "scenes/default.json"])
+        .current_dir(project())
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .unwrap();
+    let t = text(&o);
+    assert!(!o.status.success(), "{t}");
+    assert!(t.contains("needs a display") && t.contains("vkray render SCENE -o OUT.png"), "{t}");
+    assert!(!t.contains("panicked"), "{t}");
+    assert_eq!(t.lines().count(), 1, "one line: {t}");
+}
