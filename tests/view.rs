@@ -155,6 +155,15 @@ impl Viewer {
     }
 }
 
+/// The titles of the display's windows (xwininfo, from x11-utils).
+fn titles(x: &Xvfb) -> String {
+    let o = Command::new("xwininfo").args(["-root", "-tree", "-display", &x.display]).output();
+    match o {
+        Ok(o) => String::from_utf8_lossy(&o.stdout).into_owned(),
+        Err(e) => panic!("xwininfo (x11-utils) is needed: {e}"),
+    }
+}
+
 fn pixels(path: &Path) -> image::RgbaImage {
     vkray::image_out::read_rgba8(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()))
 }
@@ -264,6 +273,8 @@ fn a_screenshot_of_the_window_shows_the_scene() {
         Err(e) => panic!("xwd (x11-apps) is needed: {e}"),
     };
     assert!(dump.status.success(), "xwd: {}", String::from_utf8_lossy(&dump.stderr));
+    let title = titles(&x);
+    assert!(title.contains("vkray — scene.json — ") && title.contains(" ms — 160×120 (full) — f32 — "), "{title}");
     write_atomically(&scene, &std::fs::read_to_string(&scene).unwrap());
     viewer.finish();
 
@@ -310,6 +321,8 @@ fn a_broken_edit_keeps_the_window_open_and_names_the_error() {
     assert!(viewer.running(), "the viewer closed on a broken edit:\n{}", viewer.stderr());
     let at = format!("{}:{}:{}", scene.display(), e.line(), e.column());
     assert!(viewer.stderr().contains(&at), "expected {at} in:\n{}", viewer.stderr());
+    let title = titles(&x);
+    assert!(title.contains(&at) && title.contains("showing last good image"), "{title}");
 
     // Fixed (and recoloured, so that the recovery shows): the viewer renders the new scene.
     let fixed = recoloured(&std::fs::read_to_string(project().join("scenes/default.json")).unwrap());
@@ -338,4 +351,33 @@ fn without_a_display_view_says_so_and_suggests_render() {
     assert!(t.contains("needs a display") && t.contains("vkray render SCENE -o OUT.png"), "{t}");
     assert!(!t.contains("panicked"), "{t}");
     assert_eq!(t.lines().count(), 1, "one line: {t}");
+}
+
+#[test]
+fn frame_precision_and_shadow_keys_give_what_render_gives_for_those_flags() {
+    let Some(x) = xvfb() else { return };
+    let dir = common::out_dir("view/keys");
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let _ = std::fs::remove_file(e.unwrap().path());
+    }
+    let scene = project().join("scenes/bounce.json");
+    // → steps past frame 59 back to 0 in a 60-frame animation: frame 7, then 8.
+    let script = "frame 7\nkey right\nkey f\nkey 3\nkey s\nkey 1\nkey f\nkey left\nkey s\n";
+    Viewer::start(&x, &scene, script, &dir).finish();
+    let mut args = vec!["render", scene.to_str().unwrap(), "-o", "", "--backend", "gpu"];
+    args.extend(SIZE);
+    let out = dir.join("render.png");
+    let flags = |extra: &[&'static str]| {
+        let mut a = args.clone();
+        a[3] = out.to_str().unwrap();
+        a.extend(extra);
+        let o = vkray(&a, &[]);
+        assert!(o.status.success(), "{}", text(&o));
+        pixels(&out)
+    };
+    let f64_soft = flags(&["--frame", "8", "--precision", "f64", "--soft-shadows", "3"]);
+    assert!(pixels(&saved(&dir, 0)).as_raw() == f64_soft.as_raw(), "frame 8, f64, 3x3 shadows differs");
+    let plain = flags(&["--frame", "7"]);
+    assert!(pixels(&saved(&dir, 1)).as_raw() == plain.as_raw(), "frame 7 (f32, the scene's shadows) differs");
+    assert!(f64_soft.as_raw() != plain.as_raw());
 }
