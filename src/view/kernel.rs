@@ -65,8 +65,8 @@ impl<R: KernelReal> Pair<R> {
 }
 
 enum Pairs {
-    F32(Pair<f32>),
-    F64(Pair<f64>),
+    F32(Box<Pair<f32>>),
+    F64(Box<Pair<f64>>),
 }
 
 /// One scene's renderers in one precision.
@@ -78,8 +78,8 @@ impl Kernels {
     /// Flattens `scene` (its settings final: size, soft shadows) and uploads it twice.
     pub fn new(ctx: &Arc<Context>, scene: &Scene, precision: Precision) -> Result<Kernels> {
         let pairs = match precision {
-            Precision::F32 => Pairs::F32(Pair::new(ctx, scene)?),
-            Precision::F64 => Pairs::F64(Pair::new(ctx, scene)?),
+            Precision::F32 => Pairs::F32(Box::new(Pair::new(ctx, scene)?)),
+            Precision::F64 => Pairs::F64(Box::new(Pair::new(ctx, scene)?)),
         };
         Ok(Kernels { pairs })
     }

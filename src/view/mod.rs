@@ -22,12 +22,14 @@ use crate::scene::Scene;
 use anyhow::{anyhow, Context as _, Result};
 use std::path::PathBuf;
 
+/// Applies the command line's render flags to a freshly loaded scene, with a soft-shadow K (keys
+/// 1-4; None: as the flags and the scene say) as `--soft-shadows K` would.
+pub type ApplyFlags = Box<dyn Fn(&mut Scene, Option<u32>) -> Result<()>>;
+
 /// What `vkray view` was asked for.
 pub struct ViewOptions {
     pub scene: PathBuf,
-    /// Applies the command line's render flags to a freshly loaded scene, with a soft-shadow K
-    /// (keys 1-4; None: as the flags and the scene say) as `--soft-shadows K` would.
-    pub apply: Box<dyn Fn(&mut Scene, Option<u32>) -> Result<()>>,
+    pub apply: ApplyFlags,
     pub precision: Precision,
     /// Vulkan device: an index from `vkray info` or part of its name.
     pub device: Option<String>,
