@@ -56,8 +56,16 @@ pub fn run(opts: ViewOptions) -> Result<()> {
     let loaded = app::load(&opts.scene)?;
     let mut scene = loaded.clone();
     (opts.apply)(&mut scene, None)?;
-    let event_loop = winit::event_loop::EventLoop::new()
-        .map_err(|e| anyhow!("cannot open the display: {e}; use 'vkray render SCENE -o OUT.png' to write an image"))?;
+    let event_loop = winit::event_loop::EventLoop::new().map_err(|e| {
+        // winit's text starts with the source location of its error; the reason follows it.
+        let text = e.to_string();
+        let reason = match text.split_once(": ") {
+            Some((at, reason)) if at.starts_with("os error at ") => reason.to_string(),
+            _ => text,
+        };
+        let display = std::env::var("WAYLAND_DISPLAY").or_else(|_| std::env::var("DISPLAY")).unwrap_or_default();
+        anyhow!("cannot open the display {display}: {reason}; use 'vkray render SCENE -o OUT.png' to write an image")
+    })?;
     let mut viewer = app::Viewer::new(opts, loaded, scene, steps);
     event_loop.run_app(&mut viewer).context("the window's event loop")?;
     viewer.finish()
