@@ -381,3 +381,53 @@ fn frame_precision_and_shadow_keys_give_what_render_gives_for_those_flags() {
     assert!(pixels(&saved(&dir, 1)).as_raw() == plain.as_raw(), "frame 7 (f32, the scene's shadows) differs");
     assert!(f64_soft.as_raw() != plain.as_raw());
 }
+
+/// xdotool with `args` on the test display; None (a skip) without it outside CI.
+fn xdotool(x: &Xvfb, args: &[&str]) -> Option<String> {
+    match Command::new("xdotool").args(args).env("DISPLAY", &x.display).output() {
+        Ok(o) => {
+            assert!(o.status.success(), "xdotool {args:?}: {}", String::from_utf8_lossy(&o.stderr));
+            Some(String::from_utf8_lossy(&o.stdout).into_owned())
+        }
+        Err(e) => {
+            assert!(!in_ci(), "xdotool is needed (apt-get install xdotool; .ci/run installs it): {e}");
+            eprintln!("SKIPPED: xdotool not found (apt-get install xdotool); CI=true would fail");
+            None
+        }
+    }
+}
+
+#[test]
+fn real_mouse_and_key_events_move_the_camera_and_save_it() {
+    let Some(x) = xvfb() else { return };
+    let (dir, scene) = workspace("events");
+    // No script steps but a wait: the X events (XTEST, as a user's) drive it, `q` ends it.
+    let mut viewer = Viewer::start(&x, &scene, "wait-reload\n", &dir);
+    viewer.wait_for("the full frame in the window", |_| titles(&x).contains("(full)"));
+    let Some(found) = xdotool(&x, &["search", "--name", "^vkray"]) else {
+        let _ = viewer.child.kill();
+        return;
+    };
+    let window = found.lines().next().expect("the viewer's window").to_string();
+    // Without a window manager nothing gives the window the keyboard focus.
+    xdotool(&x, &["windowfocus", "--sync", &window]);
+    xdotool(&x, &["mousemove", "--window", &window, "80", "60", "mousedown", "1"]);
+    for _ in 0..5 {
+        xdotool(&x, &["mousemove_relative", "--", "8", "-3"]);
+    }
+    xdotool(&x, &["mouseup", "1", "click", "4", "mousedown", "3", "mousemove_relative", "6", "4", "mouseup", "3"]);
+    xdotool(&x, &["key", "c", "key", "s"]);
+    viewer.wait_for("the saved frame", |_| saved(&dir, 0).exists());
+    xdotool(&x, &["key", "q"]);
+    let (stdout, _) = viewer.finish();
+
+    let block = stdout.lines().find(|l| l.starts_with("\"camera\":")).unwrap_or_else(|| panic!("no camera:\n{stdout}"));
+    let camera: serde_json::Value = serde_json::from_str(&format!("{{{block}}}")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
+    v.as_object_mut().unwrap().entry("vkray").or_insert(serde_json::json!({}))["camera"] = camera["camera"].clone();
+    let pasted = dir.join("pasted.json");
+    std::fs::write(&pasted, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let viewed = pixels(&saved(&dir, 0));
+    assert!(viewed.as_raw() == render(&pasted, &dir.join("render.png")).as_raw(), "differs from render");
+    assert!(viewed.as_raw() != render(&scene, &dir.join("unmoved.png")).as_raw(), "the events did not move the camera");
+}
