@@ -1,8 +1,9 @@
 //! The viewer: a winit window, its mouse and keyboard (and `--script`) requests, and when to
 //! render at which quality. Everything runs on the event-loop thread: a preview frame (a quarter
-//! of the pixels) is rendered per batch of input events while the camera moves, and the
-//! full-quality frame once input has stopped for REFINE_AFTER, so a drag never waits on a full
-//! frame.
+//! of the pixels or fewer, kernel.rs) is rendered per batch of input events while the camera
+//! moves, and the full-quality frame once input has stopped for REFINE_AFTER, so a drag never
+//! waits on a full frame. (A worker thread would also keep the loop free during the refine; one
+//! thread keeps the device, the window and the swapchain simple.)
 
 use super::input::{Action, ShadowSetting};
 use super::kernel::{Kernels, Quality};

@@ -9,17 +9,35 @@ use crate::gpu::{Context, Renderer};
 use crate::scene::{CameraSpec, Scene};
 use anyhow::Result;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Quality {
-    /// Half the width and height (a quarter of the pixels): while the camera moves.
+    /// A reduced size (half the width and height, smaller where that is slow): while the camera
+    /// moves.
     Preview,
     Full,
 }
 
-/// The preview's size for a full size: half each side, at least one pixel.
-pub fn preview_size(width: u32, height: u32) -> (u32, u32) {
-    ((width / 2).max(1), (height / 2).max(1))
+/// A preview slower than this is made smaller next time (to a quarter, then an eighth of each
+/// side), one much faster larger again (up to half): a drag should get several frames a second.
+const PREVIEW_BUDGET: Duration = Duration::from_millis(60);
+const SMALLEST_PREVIEW: u32 = 8;
+
+/// The preview's size for a full size and a divisor: at least one pixel a side.
+pub fn preview_size(width: u32, height: u32, divisor: u32) -> (u32, u32) {
+    ((width / divisor).max(1), (height / divisor).max(1))
+}
+
+/// The divisor after a preview that took `took` at `divisor`.
+fn next_divisor(divisor: u32, took: Duration) -> u32 {
+    if took > PREVIEW_BUDGET && divisor < SMALLEST_PREVIEW {
+        divisor * 2
+    } else if took * 5 < PREVIEW_BUDGET && divisor > 2 {
+        divisor / 2
+    } else {
+        divisor
+    }
 }
 
 /// A renderer of one size and the scene data its camera is set from.
@@ -42,24 +60,40 @@ impl<R: KernelReal> Sized<R> {
 }
 
 struct Pair<R: KernelReal> {
+    ctx: Arc<Context>,
     full: Sized<R>,
     preview: Sized<R>,
+    divisor: u32,
 }
 
 impl<R: KernelReal> Pair<R> {
     fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<Self> {
         let (w, h) = (scene.settings.width, scene.settings.height);
-        let full = SceneData::<R>::new(scene, w, h);
+        let full = Sized::new(ctx, SceneData::<R>::new(scene, w, h))?;
+        let preview = Self::preview(ctx, &full, 2)?;
+        Ok(Pair { ctx: ctx.clone(), full, preview, divisor: 2 })
+    }
+
+    fn preview(ctx: &Arc<Context>, full: &Sized<R>, divisor: u32) -> Result<Sized<R>> {
         // Only the camera depends on the size (SceneData::new), and it is set at each render.
-        let mut preview = full.clone();
-        (preview.width, preview.height) = preview_size(w, h);
-        Ok(Pair { preview: Sized::new(ctx, preview)?, full: Sized::new(ctx, full)? })
+        let mut data = full.data.clone();
+        (data.width, data.height) = preview_size(full.data.width, full.data.height, divisor);
+        Sized::new(ctx, data)
     }
 
     fn render(&mut self, quality: Quality, camera: &CameraSpec, frame: u32) -> Result<Frame> {
         match quality {
             Quality::Full => self.full.render(camera, frame),
-            Quality::Preview => self.preview.render(camera, frame),
+            Quality::Preview => {
+                let start = Instant::now();
+                let image = self.preview.render(camera, frame)?;
+                let divisor = next_divisor(self.divisor, start.elapsed());
+                if divisor != self.divisor {
+                    self.preview = Self::preview(&self.ctx, &self.full, divisor)?;
+                    self.divisor = divisor;
+                }
+                Ok(image)
+            }
         }
     }
 }
@@ -89,5 +123,22 @@ impl Kernels {
             Pairs::F32(p) => p.render(quality, camera, frame),
             Pairs::F64(p) => p.render(quality, camera, frame),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_slow_preview_gets_smaller_and_a_fast_one_larger() {
+        let ms = Duration::from_millis;
+        assert_eq!(next_divisor(2, ms(100)), 4);
+        assert_eq!(next_divisor(8, ms(100)), 8, "an eighth of each side at most");
+        assert_eq!(next_divisor(4, ms(30)), 4);
+        assert_eq!(next_divisor(4, ms(5)), 2);
+        assert_eq!(next_divisor(2, ms(1)), 2, "half of each side at least");
+        assert_eq!(preview_size(801, 601, 8), (100, 75));
+        assert_eq!(preview_size(3, 1, 2), (1, 1));
     }
 }
