@@ -217,7 +217,7 @@ fn saved(dir: &Path, i: u32) -> PathBuf {
 fn the_saved_frame_is_what_render_gives_for_the_printed_camera() {
     let Some(x) = xvfb() else { return };
     let (dir, scene) = workspace("camera");
-    let script = "orbit 40 -15\nzoom 2\npan 12 -7\norbit -5 25\nkey c\nkey s\n";
+    let script = "orbit 40 -15\nzoom 2\npan 12 -7\norbit -5 25\nkey c\nkey s\nkey r\nkey s\n";
     let (stdout, _) = Viewer::start(&x, &scene, script, &dir).finish();
     let block = stdout.lines().find(|l| l.starts_with("\"camera\":")).unwrap_or_else(|| panic!("no camera:\n{stdout}"));
     // Pasted into the scene's vkray block.
@@ -234,6 +234,7 @@ fn the_saved_frame_is_what_render_gives_for_the_printed_camera() {
     assert!(viewed.as_raw() == rendered.as_raw(), "the saved frame differs from vkray render of the printed camera");
     let unmoved = render(&scene, &dir.join("unmoved.png"));
     assert!(viewed.as_raw() != unmoved.as_raw(), "the script's moves did not move the camera");
+    assert!(pixels(&saved(&dir, 1)).as_raw() == unmoved.as_raw(), "r did not restore the scene's camera");
 }
 
 /// An X window dump (xwd's format: a big-endian header, a colour map, then rows of pixels) as
@@ -418,6 +419,16 @@ fn real_mouse_and_key_events_move_the_camera_and_save_it() {
     xdotool(&x, &["mouseup", "1", "click", "4", "mousedown", "3", "mousemove_relative", "6", "4", "mouseup", "3"]);
     xdotool(&x, &["key", "c", "key", "s"]);
     viewer.wait_for("the saved frame", |_| saved(&dir, 0).exists());
+    // A wider window: the swapchain is made again, the frame scaled to its height, centred.
+    xdotool(&x, &["windowsize", "--sync", &window, "400", "200"]);
+    std::thread::sleep(Duration::from_millis(500));
+    let dump = Command::new("xwd").args(["-root", "-silent", "-display", &x.display]).output().expect("xwd");
+    let shot = xwd_corner(&dump.stdout, 400, 200);
+    let at = |x: usize, y: usize| shot[y * 400 + x];
+    assert_eq!(at(10, 100), [31, 31, 31], "the margin is the clear colour (0.12 grey)");
+    assert_eq!(at(390, 100), [31, 31, 31], "the margin is the clear colour (0.12 grey)");
+    let middle: std::collections::HashSet<[u8; 3]> = (67..333).map(|x| at(x, 100)).collect();
+    assert!(middle.len() > 20, "the scaled frame is not in the middle: {} colours", middle.len());
     xdotool(&x, &["key", "q"]);
     let (stdout, _) = viewer.finish();
 
@@ -430,4 +441,61 @@ fn real_mouse_and_key_events_move_the_camera_and_save_it() {
     let viewed = pixels(&saved(&dir, 0));
     assert!(viewed.as_raw() == render(&pasted, &dir.join("render.png")).as_raw(), "differs from render");
     assert!(viewed.as_raw() != render(&scene, &dir.join("unmoved.png")).as_raw(), "the events did not move the camera");
+}
+
+#[test]
+fn playing_advances_frames_and_an_obj_edit_reloads() {
+    let Some(x) = xvfb() else { return };
+    let dir = common::out_dir("view/play");
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_file() {
+            let _ = std::fs::remove_file(p);
+        }
+    }
+    // bounce.json's spheres move; its plane becomes meshes.json's prism, read from an OBJ file.
+    std::fs::create_dir_all(dir.join("objects")).unwrap();
+    let obj = dir.join("objects/prism.obj");
+    std::fs::copy(project().join("scenes/objects/prism.obj"), &obj).unwrap();
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(project().join("scenes/bounce.json")).unwrap()).unwrap();
+    v["objects"].as_array_mut().unwrap().push(serde_json::json!(
+        {"type": "mesh", "objFile": "objects/prism.obj", "scale": 4, "offset": [0, 4, 20], "material": {"color": [0.9, 0.9, 0.2]}}
+    ));
+    let scene = dir.join("scene.json");
+    std::fs::write(&scene, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let script = "key space\nsleep 400\nkey space\nkey s\nwait-reload\nkey s\n";
+    let mut viewer = Viewer::start(&x, &scene, script, &dir);
+    viewer.wait_for("the first saved frame", |_| saved(&dir, 0).exists());
+    let frame: u32 = viewer
+        .stderr()
+        .lines()
+        .find_map(|l| l.split("frame ").nth(1))
+        .and_then(|f| f.trim_end_matches(')').parse().ok())
+        .unwrap_or_else(|| panic!("no saved frame number in:\n{}", viewer.stderr()));
+    assert!(frame > 0, "400 ms of playing did not advance the frame");
+    let at = |f: u32, out: &str| {
+        let f = f.to_string();
+        let out = dir.join(out);
+        let mut args = vec!["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--backend", "gpu"];
+        args.extend(["--frame", &f]);
+        args.extend(SIZE);
+        let o = vkray(&args, &[]);
+        assert!(o.status.success(), "{}", text(&o));
+        pixels(&out)
+    };
+    assert!(pixels(&saved(&dir, 0)).as_raw() == at(frame, "played.png").as_raw(), "frame {frame} differs");
+    let text = std::fs::read_to_string(&obj).unwrap();
+    // The OBJ's first vertex moved: the prism changes shape.
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let first = lines.iter().position(|l| l.starts_with("v ")).expect("a vertex");
+    let mut xyz: Vec<f64> = lines[first][2..].split_whitespace().map(|w| w.parse().unwrap()).collect();
+    xyz[1] += 0.5;
+    lines[first] = format!("v {} {} {}", xyz[0], xyz[1], xyz[2]);
+    write_atomically(&obj, &(lines.join("\n") + "\n"));
+    let (_, stderr) = viewer.finish();
+    assert!(stderr.contains("reloaded"), "{stderr}");
+    let after = pixels(&saved(&dir, 1));
+    assert!(after.as_raw() == at(frame, "edited.png").as_raw(), "the OBJ edit: differs from render");
+    assert!(after.as_raw() != pixels(&saved(&dir, 0)).as_raw(), "the OBJ edit did not re-render");
 }
