@@ -252,11 +252,13 @@ impl Viewer {
         gfx.window.set_title(&title);
     }
 
-    /// The renderers for the current scene and precision, made again.
-    fn rebuild(&mut self) -> Result<()> {
+    /// Renderers for `scene` in `precision`; on success they, the scene and the precision are the
+    /// viewer's, on failure nothing changes.
+    fn rebuild(&mut self, scene: Scene, precision: Precision) -> Result<()> {
         if let Some(gfx) = &mut self.gfx {
-            gfx.kernels = Kernels::new(&gfx.ctx, &self.scene, self.precision)?;
+            gfx.kernels = Kernels::new(&gfx.ctx, &scene, precision)?;
         }
+        (self.scene, self.precision) = (scene, precision);
         self.full_due = true;
         Ok(())
     }
@@ -276,19 +278,12 @@ impl Viewer {
             let scene = self.applied(&loaded)?;
             Ok((loaded, scene))
         })();
-        let result = attempt.and_then(|(loaded, scene)| {
-            if let Some(gfx) = &mut self.gfx {
-                gfx.kernels = Kernels::new(&gfx.ctx, &scene, self.precision)?;
-            }
-            Ok((loaded, scene))
-        });
+        let result = attempt.and_then(|(loaded, scene)| self.rebuild(scene, self.precision).map(|()| loaded));
         match result {
-            Ok((loaded, scene)) => {
+            Ok(loaded) => {
                 self.watcher.follow(&self.opts.scene, &loaded);
                 self.loaded = loaded;
-                self.scene = scene;
                 self.reload_error = None;
-                self.full_due = true;
                 eprintln!("vkray view: reloaded {}", self.opts.scene.display());
             }
             Err(e) => {
@@ -369,22 +364,13 @@ impl Viewer {
                 writeln!(out, "{block}").and_then(|_| out.flush()).context("writing the camera to stdout")
             }
             Action::TogglePrecision => {
-                let before = self.precision;
-                self.precision = if before == Precision::F32 { Precision::F64 } else { Precision::F32 };
-                let r = self.rebuild();
-                if r.is_err() {
-                    self.precision = before;
-                }
-                r
+                let other = if self.precision == Precision::F32 { Precision::F64 } else { Precision::F32 };
+                self.rebuild(self.scene.clone(), other)
             }
             Action::Shadows(k) => match ShadowSetting::from_key(k) {
                 Some(setting) => {
-                    let before = self.shadows;
-                    self.shadows = setting;
-                    let r = self.applied(&self.loaded.clone()).and_then(|s| {
-                        self.scene = s;
-                        self.rebuild()
-                    });
+                    let before = std::mem::replace(&mut self.shadows, setting);
+                    let r = self.applied(&self.loaded).and_then(|s| self.rebuild(s, self.precision));
                     if r.is_err() {
                         self.shadows = before;
                     }

@@ -47,11 +47,6 @@ impl Action {
             _ => return None,
         })
     }
-
-    /// Whether it moves the camera (a preview render follows, full quality once moves stop).
-    pub fn moves_camera(&self) -> bool {
-        matches!(self, Action::Orbit { .. } | Action::Pan { .. } | Action::Zoom(_))
-    }
 }
 
 /// The soft-shadow setting keys 1-4 choose, each what `--soft-shadows` would give.
