@@ -160,6 +160,12 @@ impl Presenter {
         self.stale = true;
     }
 
+    /// vkDeviceWaitIdle, holding the queue (which it needs to own, as the renderer may use it).
+    fn device_wait_idle(&self) -> ash::prelude::VkResult<()> {
+        let _queue = self.ctx.submission();
+        unsafe { self.ctx.device.device_wait_idle() }
+    }
+
     fn wait_idle(&self) -> Result<()> {
         unsafe { self.ctx.device.wait_for_fences(&[self.idle], true, u64::MAX) }.context("vkWaitForFences")
     }
@@ -203,7 +209,7 @@ impl Presenter {
         .unwrap_or(vk::CompositeAlphaFlagsKHR::OPAQUE);
         // The old swapchain's images may still be in use by the last submission and present.
         self.wait_idle()?;
-        unsafe { self.ctx.device.device_wait_idle() }.context("vkDeviceWaitIdle")?;
+        self.device_wait_idle().context("vkDeviceWaitIdle")?;
         let old = self.chain.take();
         let info = vk::SwapchainCreateInfoKHR::default()
             .surface(surface.handle)
@@ -483,9 +489,7 @@ impl Presenter {
 
 impl Drop for Presenter {
     fn drop(&mut self) {
-        unsafe {
-            let _ = self.ctx.device.device_wait_idle();
-        }
+        let _ = self.device_wait_idle();
         if let Some(c) = self.chain.take() {
             self.destroy_chain(c);
         }
