@@ -8,7 +8,6 @@ use common::{in_ci, project, text, vkray};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
-use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -26,45 +25,47 @@ struct Xvfb {
 
 impl Drop for Xvfb {
     fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
+        // SIGTERM, so that it removes its lock file and socket; SIGKILL if it lingers.
+        let _ = Command::new("kill").args(["-TERM", &self.child.id().to_string()]).status();
+        let start = Instant::now();
+        while self.child.try_wait().ok().flatten().is_none() {
+            if start.elapsed() > Duration::from_secs(5) {
+                let _ = self.child.kill();
+                let _ = self.child.wait();
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
     }
 }
 
-static NEXT_DISPLAY: AtomicU32 = AtomicU32::new(0);
-
-/// A fresh Xvfb on a display number of its own; None (a skip) without Xvfb outside CI.
+/// A fresh Xvfb; None (a skip) without Xvfb outside CI. `-displayfd 1` has the server choose a
+/// free display number itself (taking its lock file, so parallel tests and runs cannot collide)
+/// and write it to stdout once it accepts connections.
 fn xvfb() -> Option<Xvfb> {
-    let found = Command::new("Xvfb").arg("-help").stdout(Stdio::null()).stderr(Stdio::null()).status().is_ok();
-    if !found {
-        assert!(!in_ci(), "Xvfb not found (apt-get install xvfb; .ci/run installs it)");
-        eprintln!("SKIPPED: Xvfb not found (apt-get install xvfb); CI=true would fail");
-        return None;
-    }
-    // Numbers from the process id, so that parallel test binaries and runs do not collide.
-    let base = 200 + (std::process::id() % 500) * 8;
-    loop {
-        let n = base + NEXT_DISPLAY.fetch_add(1, Ordering::SeqCst);
-        if Path::new(&format!("/tmp/.X{n}-lock")).exists() {
-            continue;
+    let spawned = Command::new("Xvfb")
+        .args(["-displayfd", "1", "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn();
+    let mut child = match spawned {
+        Ok(c) => c,
+        Err(e) => {
+            assert!(!in_ci(), "Xvfb not found (apt-get install xvfb; .ci/run installs it): {e}");
+            eprintln!("SKIPPED: Xvfb not found (apt-get install xvfb); CI=true would fail");
+            return None;
         }
-        let child = Command::new("Xvfb")
-            .args([format!(":{n}").as_str(), "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("start Xvfb");
-        let server = Xvfb { child, display: format!(":{n}") };
-        let socket = PathBuf::from(format!("/tmp/.X11-unix/X{n}"));
-        let start = Instant::now();
-        while start.elapsed() < Duration::from_secs(10) {
-            if socket.exists() {
-                return Some(server);
-            }
-            std::thread::sleep(Duration::from_millis(20));
-        }
-        panic!("Xvfb {} did not start", server.display);
+    };
+    let mut out = child.stdout.take().unwrap();
+    let mut server = Xvfb { child, display: String::new() };
+    let mut number = String::new();
+    let mut byte = [0u8; 1];
+    while out.read(&mut byte).unwrap_or(0) == 1 && byte[0] != b'\n' {
+        number.push(byte[0] as char);
     }
+    assert!(!number.is_empty() && number.chars().all(|c| c.is_ascii_digit()), "Xvfb gave no display: {number:?}");
+    server.display = format!(":{number}");
+    Some(server)
 }
 
 /// A running viewer: its stderr collected on a thread, so the test can read it while it runs.
