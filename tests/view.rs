@@ -257,6 +257,28 @@ fn xwd_corner(dump: &[u8], width: usize, height: usize) -> Vec<[u8; 3]> {
     out
 }
 
+/// The display's top-left `size` pixels (xwd -root), taken again for up to 10 s until `ready`
+/// holds; the last one either way. None (a skip) without xwd outside CI.
+fn screenshot_until(x: &Xvfb, size: (usize, usize), ready: impl Fn(&[[u8; 3]]) -> bool) -> Option<Vec<[u8; 3]>> {
+    let start = Instant::now();
+    loop {
+        let dump = match Command::new("xwd").args(["-root", "-silent", "-display", &x.display]).output() {
+            Ok(d) => d,
+            Err(e) => {
+                assert!(!in_ci(), "xwd (x11-apps) is needed: {e}");
+                eprintln!("SKIPPED: xwd not found (apt-get install x11-apps); CI=true would fail");
+                return None;
+            }
+        };
+        assert!(dump.status.success(), "xwd: {}", String::from_utf8_lossy(&dump.stderr));
+        let shot = xwd_corner(&dump.stdout, size.0, size.1);
+        if ready(&shot) || start.elapsed() > Duration::from_secs(10) {
+            return Some(shot);
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
 #[test]
 fn a_screenshot_of_the_window_shows_the_scene() {
     let Some(x) = xvfb() else { return };
@@ -264,28 +286,24 @@ fn a_screenshot_of_the_window_shows_the_scene() {
     // The script holds the window open until the test has its screenshot and touches the scene.
     let mut viewer = Viewer::start(&x, &scene, "key s\nwait-reload\n", &dir);
     viewer.wait_for("the first saved frame", |_| saved(&dir, 0).exists());
-    let dump = Command::new("xwd").args(["-root", "-silent", "-display", &x.display]).output();
-    let dump = match dump {
-        Ok(d) => d,
-        Err(_) if !in_ci() => {
-            eprintln!("SKIPPED: xwd not found (apt-get install x11-apps); CI=true would fail");
-            let _ = viewer.child.kill();
-            return;
-        }
-        Err(e) => panic!("xwd (x11-apps) is needed: {e}"),
+    let frame = pixels(&saved(&dir, 0));
+    let off = |shot: &[[u8; 3]]| {
+        shot.iter().zip(frame.pixels()).filter(|(s, f)| (0..3).any(|c| s[c].abs_diff(f.0[c]) > 2)).count()
     };
-    assert!(dump.status.success(), "xwd: {}", String::from_utf8_lossy(&dump.stderr));
+    // The present may reach the X server a moment after the file is written.
+    let Some(shot) = screenshot_until(&x, (WIDTH, HEIGHT), |shot| off(shot) * 100 < shot.len()) else {
+        let _ = viewer.child.kill();
+        return;
+    };
     let title = titles(&x);
     assert!(title.contains("vkray — scene.json — ") && title.contains(" ms — 160×120 (full) — f32 — "), "{title}");
     write_atomically(&scene, &std::fs::read_to_string(&scene).unwrap());
     viewer.finish();
 
-    let shot = xwd_corner(&dump.stdout, WIDTH, HEIGHT);
     let flat: Vec<u8> = shot.iter().flat_map(|p| [p[0], p[1], p[2], 255]).collect();
     let crop = image::RgbaImage::from_raw(WIDTH as u32, HEIGHT as u32, flat).unwrap();
     vkray::image_out::write_png_atomic(&crop, &dir.join("screenshot.png")).unwrap();
-    let frame = pixels(&saved(&dir, 0));
-    let off = shot.iter().zip(frame.pixels()).filter(|(s, f)| (0..3).any(|c| s[c].abs_diff(f.0[c]) > 2)).count();
+    let off = off(&shot);
     let distinct: std::collections::HashSet<[u8; 3]> = shot.iter().copied().collect();
     assert!(distinct.len() > 50, "the window looks blank: {} colours", distinct.len());
     assert!(off * 100 < shot.len(), "{off} of {} window pixels differ from the saved frame", shot.len());
@@ -422,9 +440,8 @@ fn real_mouse_and_key_events_move_the_camera_and_save_it() {
     viewer.wait_for("the saved frame", |_| saved(&dir, 0).exists());
     // A wider window: the swapchain is made again, the frame scaled to its height, centred.
     xdotool(&x, &["windowsize", "--sync", &window, "400", "200"]);
-    std::thread::sleep(Duration::from_millis(500));
-    let dump = Command::new("xwd").args(["-root", "-silent", "-display", &x.display]).output().expect("xwd");
-    let shot = xwd_corner(&dump.stdout, 400, 200);
+    let grey = |shot: &[[u8; 3]]| shot[100 * 400 + 10] == [31, 31, 31];
+    let shot = screenshot_until(&x, (400, 200), grey).expect("xwd");
     let at = |x: usize, y: usize| shot[y * 400 + x];
     assert_eq!(at(10, 100), [31, 31, 31], "the margin is the clear colour (0.12 grey)");
     assert_eq!(at(390, 100), [31, 31, 31], "the margin is the clear colour (0.12 grey)");
