@@ -26,21 +26,20 @@ pub struct LookAt {
 }
 
 impl LookAt {
-    /// The look-at form of a scene's camera. The assignment's fixed camera (the eye at (0, 0, -25)
-    /// rotated by M) looks at the origin with up M·y and tan(fovY/2) = 0.8, the same rays to
-    /// within rounding (camera.rs tests the unrotated case).
+    /// The look-at form of a scene's camera. The assignment's fixed camera is read off its own
+    /// basis (camera.rs): its eye, looking at the origin, its up, and the fovY whose tan(fovY/2)
+    /// is the length of its up vector; the same rays to within rounding.
     pub fn from_spec(spec: &CameraSpec) -> LookAt {
         match *spec {
             CameraSpec::LookAt { position, look_at, up, fov_y_deg } => LookAt { position, look_at, up, fov_y_deg },
-            CameraSpec::Fixed { angle } => {
-                let m = DMat3::from_rotation_x(PI * angle.x)
-                    * DMat3::from_rotation_y(PI * angle.y)
-                    * DMat3::from_rotation_z(PI * angle.z);
+            CameraSpec::Fixed { .. } => {
+                // The up vector does not depend on the aspect; any size will do.
+                let b = spec.basis(1, 1);
                 LookAt {
-                    position: m * DVec3::new(0.0, 0.0, -25.0),
+                    position: b.eye,
                     look_at: DVec3::ZERO,
-                    up: m * DVec3::Y,
-                    fov_y_deg: 2.0 * 0.8f64.atan().to_degrees(),
+                    up: b.up.normalize(),
+                    fov_y_deg: 2.0 * b.up.length().atan().to_degrees(),
                 }
             }
         }
