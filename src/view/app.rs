@@ -191,6 +191,13 @@ impl Viewer {
         self.camera.unwrap_or_else(|| LookAt::from_spec(&self.scene.camera_at(self.frame)))
     }
 
+    /// Takes the moved camera, unless the move broke it (zoomed or panned to infinity).
+    fn move_to(&mut self, camera: LookAt) {
+        if camera.is_usable() {
+            self.camera = Some(camera);
+        }
+    }
+
     fn changed(&mut self) {
         self.preview_due = true;
         self.last_change = Instant::now();
@@ -304,7 +311,7 @@ impl Viewer {
             self.preview_due = false;
             self.full_due = false;
         }
-        Ok(&self.shown.as_ref().expect("just drawn").frame)
+        self.shown.as_ref().map(|s| &s.frame).context("no frame to save yet: the window is not open")
     }
 
     fn save(&mut self) -> Result<()> {
@@ -324,19 +331,19 @@ impl Viewer {
             Action::Orbit { dx, dy } => {
                 let mut c = self.look_at();
                 c.orbit(dx, dy);
-                self.camera = Some(c);
+                self.move_to(c);
                 Ok(())
             }
             Action::Pan { dx, dy } => {
                 let mut c = self.look_at();
                 c.pan(dx, dy, height);
-                self.camera = Some(c);
+                self.move_to(c);
                 Ok(())
             }
             Action::Zoom(steps) => {
                 let mut c = self.look_at();
                 c.zoom(steps);
-                self.camera = Some(c);
+                self.move_to(c);
                 Ok(())
             }
             Action::Frame(n) => {

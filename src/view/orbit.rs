@@ -45,6 +45,14 @@ impl LookAt {
         }
     }
 
+    /// Whether it still forms an image: finite, the eye off lookAt, up off the view direction
+    /// (what the scene loader checks of a pasted camera). A move that would break it is dropped.
+    pub fn is_usable(&self) -> bool {
+        let forward = self.look_at - self.position;
+        let finite = self.position.is_finite() && self.look_at.is_finite() && forward.is_finite();
+        finite && forward.length_squared() > 0.0 && self.up.cross(forward.normalize()).length() > 1e-9
+    }
+
     pub fn spec(&self) -> CameraSpec {
         CameraSpec::LookAt { position: self.position, look_at: self.look_at, up: self.up, fov_y_deg: self.fov_y_deg }
     }
@@ -140,6 +148,17 @@ mod tests {
         c.pan(10.0, 5.0, 120);
         assert!(((c.position - before.position) - (c.look_at - before.look_at)).length() < 1e-12);
         assert!((c.position - before.position).length() > 0.0);
+    }
+
+    #[test]
+    fn a_move_too_far_leaves_an_unusable_camera() {
+        let mut c = camera();
+        assert!(c.is_usable());
+        c.zoom(-1e6);
+        assert!(!c.is_usable(), "{c:?}");
+        let mut c = camera();
+        c.pan(1e308, 0.0, 1);
+        assert!(!c.is_usable(), "{c:?}");
     }
 
     #[test]
