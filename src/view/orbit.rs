@@ -58,11 +58,12 @@ impl LookAt {
     }
 
     /// Turns the eye about lookAt: `dx` pixels about the up vector, `dy` about the camera's
-    /// right vector, stopping short of looking along up.
+    /// right vector, stopping short of looking along up. The scene turns the way the cursor
+    /// moves (a drag to the right takes the eye to the left), as the pan moves it with the cursor.
     pub fn orbit(&mut self, dx: f64, dy: f64) {
         let up = self.up.normalize();
         let offset = self.position - self.look_at;
-        let yawed = DMat3::from_axis_angle(up, -dx * RADIANS_PER_PIXEL) * offset;
+        let yawed = DMat3::from_axis_angle(up, dx * RADIANS_PER_PIXEL) * offset;
         let right = up.cross(-yawed).normalize();
         let pitched = DMat3::from_axis_angle(right, dy * RADIANS_PER_PIXEL) * yawed;
         let from_up = pitched.angle_between(up);
@@ -128,6 +129,22 @@ mod tests {
         assert!(((c.position - c.look_at).length() - d).abs() < 1e-9);
         assert_eq!(c.look_at, camera().look_at);
         assert_ne!(c.position, camera().position);
+    }
+
+    #[test]
+    fn the_scene_follows_the_cursor() {
+        let mut c =
+            LookAt { position: DVec3::new(0.0, 0.0, -25.0), look_at: DVec3::ZERO, up: DVec3::Y, fov_y_deg: 60.0 };
+        // The screen's right is +x here (camera.rs: right = up × forward).
+        c.orbit(10.0, 0.0);
+        assert!(c.position.x < 0.0, "a drag to the right takes the eye left: {}", c.position);
+        c.orbit(-10.0, 10.0);
+        assert!(c.position.y > 0.0, "a drag down takes the eye up: {}", c.position);
+        let mut p = camera();
+        let before = p.position;
+        p.pan(10.0, 10.0, 100);
+        let right = p.up.cross(p.look_at - p.position).normalize();
+        assert!((p.position - before).dot(right) < 0.0 && (p.position - before).y > 0.0);
     }
 
     #[test]
