@@ -8,6 +8,7 @@ use common::{in_ci, project, text, vkray};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -39,33 +40,42 @@ impl Drop for Xvfb {
     }
 }
 
-/// A fresh Xvfb; None (a skip) without Xvfb outside CI. `-displayfd 1` has the server choose a
-/// free display number itself (taking its lock file, so parallel tests and runs cannot collide)
-/// and write it to stdout once it accepts connections.
+static NEXT_DISPLAY: AtomicU32 = AtomicU32::new(0);
+
+/// A fresh Xvfb; None (a skip) without Xvfb outside CI. Each server gets a display number never
+/// used before in this process (from the process id, then counting), since a number handed
+/// back by a server just stopped can race with its cleanup; one another process holds makes Xvfb
+/// exit, and the next number is tried. `-displayfd 1` has it write its number to stdout once it
+/// accepts connections.
 fn xvfb() -> Option<Xvfb> {
-    let spawned = Command::new("Xvfb")
-        .args(["-displayfd", "1", "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn();
-    let mut child = match spawned {
-        Ok(c) => c,
-        Err(e) => {
-            assert!(!in_ci(), "Xvfb not found (apt-get install xvfb; .ci/run installs it): {e}");
-            eprintln!("SKIPPED: Xvfb not found (apt-get install xvfb); CI=true would fail");
-            return None;
+    let base = 100 + (std::process::id() % 1000) * 32;
+    for _ in 0..64 {
+        let n = base + NEXT_DISPLAY.fetch_add(1, Ordering::SeqCst);
+        let spawned = Command::new("Xvfb")
+            .args([&format!(":{n}"), "-displayfd", "1", "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn();
+        let mut child = match spawned {
+            Ok(c) => c,
+            Err(e) => {
+                assert!(!in_ci(), "Xvfb not found (apt-get install xvfb; .ci/run installs it): {e}");
+                eprintln!("SKIPPED: Xvfb not found (apt-get install xvfb); CI=true would fail");
+                return None;
+            }
+        };
+        let mut out = child.stdout.take().unwrap();
+        let server = Xvfb { child, display: format!(":{n}") };
+        let mut ready = String::new();
+        let mut byte = [0u8; 1];
+        while out.read(&mut byte).unwrap_or(0) == 1 && byte[0] != b'\n' {
+            ready.push(byte[0] as char);
         }
-    };
-    let mut out = child.stdout.take().unwrap();
-    let mut server = Xvfb { child, display: String::new() };
-    let mut number = String::new();
-    let mut byte = [0u8; 1];
-    while out.read(&mut byte).unwrap_or(0) == 1 && byte[0] != b'\n' {
-        number.push(byte[0] as char);
+        if ready.trim() == n.to_string() {
+            return Some(server);
+        }
     }
-    assert!(!number.is_empty() && number.chars().all(|c| c.is_ascii_digit()), "Xvfb gave no display: {number:?}");
-    server.display = format!(":{number}");
-    Some(server)
+    panic!("no Xvfb display could be started from :{base}");
 }
 
 /// A running viewer: its stderr collected on a thread, so the test can read it while it runs.
