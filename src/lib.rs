@@ -23,3 +23,4 @@ pub mod real;
 pub mod reference;
 pub mod scene;
 pub mod shape_kind;
+pub mod view;

@@ -1,0 +1,144 @@
+//! The renderers the viewer draws with: `vkray render`'s GPU renderer (the same kernel, the same
+//! scene data), once at the full size and once at the preview size shown while the camera moves.
+
+use crate::backend::Precision;
+use crate::flat::SceneData;
+use crate::frame::{Frame, Outputs};
+use crate::gpu::upload::KernelReal;
+use crate::gpu::{Context, Renderer};
+use crate::scene::{CameraSpec, Scene};
+use anyhow::Result;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quality {
+    /// A reduced size (half the width and height, smaller where that is slow): while the camera
+    /// moves.
+    Preview,
+    Full,
+}
+
+/// A preview slower than this is made smaller next time (to a quarter, then an eighth of each
+/// side), one much faster larger again (up to half): a drag should get several frames a second.
+const PREVIEW_BUDGET: Duration = Duration::from_millis(60);
+const SMALLEST_PREVIEW: u32 = 8;
+
+/// The preview's size for a full size and a divisor: at least one pixel a side.
+pub fn preview_size(width: u32, height: u32, divisor: u32) -> (u32, u32) {
+    ((width / divisor).max(1), (height / divisor).max(1))
+}
+
+/// The divisor after a preview that took `took` at `divisor`.
+fn next_divisor(divisor: u32, took: Duration) -> u32 {
+    if took > PREVIEW_BUDGET && divisor < SMALLEST_PREVIEW {
+        divisor * 2
+    } else if took * 5 < PREVIEW_BUDGET && divisor > 2 {
+        divisor / 2
+    } else {
+        divisor
+    }
+}
+
+/// A renderer of one size and the scene data its camera is set from.
+struct Sized<R: KernelReal> {
+    renderer: Renderer<R>,
+    data: SceneData<R>,
+}
+
+impl<R: KernelReal> Sized<R> {
+    fn new(ctx: &Arc<Context>, data: SceneData<R>) -> Result<Self> {
+        Ok(Sized { renderer: Renderer::with_outputs(ctx, &data, Outputs::IMAGE)?, data })
+    }
+
+    fn render(&mut self, camera: &CameraSpec, frame: u32) -> Result<Frame> {
+        // As `vkray render` sets a frame's camera (backend::scene_data): the basis at this size.
+        self.data.set_camera(&camera.basis(self.data.width, self.data.height));
+        self.renderer.set_camera(&self.data)?;
+        self.renderer.render(frame)
+    }
+}
+
+struct Pair<R: KernelReal> {
+    ctx: Arc<Context>,
+    full: Sized<R>,
+    preview: Sized<R>,
+    divisor: u32,
+}
+
+impl<R: KernelReal> Pair<R> {
+    fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<Self> {
+        let (w, h) = (scene.settings.width, scene.settings.height);
+        let full = Sized::new(ctx, SceneData::<R>::new(scene, w, h))?;
+        let preview = Self::preview(ctx, &full, 2)?;
+        Ok(Pair { ctx: ctx.clone(), full, preview, divisor: 2 })
+    }
+
+    fn preview(ctx: &Arc<Context>, full: &Sized<R>, divisor: u32) -> Result<Sized<R>> {
+        // Only the camera depends on the size (SceneData::new), and it is set at each render.
+        let mut data = full.data.clone();
+        (data.width, data.height) = preview_size(full.data.width, full.data.height, divisor);
+        Sized::new(ctx, data)
+    }
+
+    fn render(&mut self, quality: Quality, camera: &CameraSpec, frame: u32) -> Result<Frame> {
+        match quality {
+            Quality::Full => self.full.render(camera, frame),
+            Quality::Preview => {
+                let start = Instant::now();
+                let image = self.preview.render(camera, frame)?;
+                let divisor = next_divisor(self.divisor, start.elapsed());
+                if divisor != self.divisor {
+                    self.preview = Self::preview(&self.ctx, &self.full, divisor)?;
+                    self.divisor = divisor;
+                }
+                Ok(image)
+            }
+        }
+    }
+}
+
+enum Pairs {
+    F32(Box<Pair<f32>>),
+    F64(Box<Pair<f64>>),
+}
+
+/// One scene's renderers in one precision.
+pub struct Kernels {
+    pairs: Pairs,
+}
+
+impl Kernels {
+    /// Flattens `scene` (its settings final: size, soft shadows) and uploads it twice.
+    pub fn new(ctx: &Arc<Context>, scene: &Scene, precision: Precision) -> Result<Kernels> {
+        let pairs = match precision {
+            Precision::F32 => Pairs::F32(Box::new(Pair::new(ctx, scene)?)),
+            Precision::F64 => Pairs::F64(Box::new(Pair::new(ctx, scene)?)),
+        };
+        Ok(Kernels { pairs })
+    }
+
+    pub fn render(&mut self, quality: Quality, camera: &CameraSpec, frame: u32) -> Result<Frame> {
+        match &mut self.pairs {
+            Pairs::F32(p) => p.render(quality, camera, frame),
+            Pairs::F64(p) => p.render(quality, camera, frame),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_slow_preview_gets_smaller_and_a_fast_one_larger() {
+        let ms = Duration::from_millis;
+        assert_eq!(next_divisor(2, ms(100)), 4);
+        assert_eq!(next_divisor(8, ms(100)), 8, "an eighth of each side at most");
+        assert_eq!(next_divisor(4, ms(30)), 4);
+        assert_eq!(next_divisor(4, ms(5)), 2);
+        assert_eq!(next_divisor(2, ms(1)), 2, "half of each side at least");
+        assert_eq!(preview_size(801, 601, 8), (100, 75));
+        assert_eq!(preview_size(3, 1, 2), (1, 1));
+    }
+}
