@@ -226,3 +226,35 @@ fn tiled_frames_equal_untiled_ones() {
     }
     assert_eq!(ctx.validation_errors(), 0);
 }
+
+/// `render_rows` in steps (the viewer's refine) builds the frame `render` gives, tiled or not,
+/// whatever the steps' sizes: steps that are not whole workgroup rows included.
+#[test]
+fn frames_rendered_in_steps_equal_whole_ones() {
+    let Some(ctx) = common::gpu() else { return };
+    for scene in ["scenes/primitives.json", "scenes/soft_jittered.json"] {
+        let s = load(Path::new(scene), 37, 29);
+        let data = scene_data::<f32>(&s, 3);
+        for renderer in [
+            Renderer::with_outputs(&ctx, &data, Outputs::ALL).unwrap(),
+            Renderer::with_tile_rows(&ctx, &data, Outputs::ALL, 8).unwrap(),
+        ] {
+            let whole = renderer.render(3).unwrap();
+            for step in [5, 13, 64] {
+                let mut frame = vkray::frame::Frame::with_room(37, 29, Outputs::ALL);
+                let mut steps = 0;
+                while !renderer.render_rows(3, &mut frame, step).unwrap() {
+                    steps += 1;
+                    assert!(
+                        frame.height == steps * step,
+                        "{scene}: {} rows after {steps} steps of {step}",
+                        frame.height
+                    );
+                }
+                renderer.finish(3, &mut frame);
+                assert!(frame == whole, "{scene}: steps of {step} rows give another frame");
+            }
+        }
+    }
+    assert_eq!(ctx.validation_errors(), 0);
+}

@@ -154,11 +154,23 @@ impl<R: KernelReal> Renderer<R> {
 
     /// Renders animation frame `frame_number`.
     pub fn render(&self, frame_number: u32) -> Result<Frame> {
+        let mut frame = Frame::with_room(self.width, self.height, self.outputs);
+        self.render_rows(frame_number, &mut frame, self.height)?;
+        self.finish(frame_number, &mut frame);
+        Ok(frame)
+    }
+
+    /// The next `rows` rows (at most the rest) of animation frame `frame_number` into `frame`, a
+    /// frame of this renderer's size and outputs being built top to bottom: what `render` does in
+    /// one call, in steps a caller can stop between (`vkray view` refines a frame this way so input
+    /// never waits on a whole frame). Returns whether the frame now has all its rows; then
+    /// `finish` completes it.
+    pub fn render_rows(&self, frame_number: u32, frame: &mut Frame, rows: u32) -> Result<bool> {
         let (w, h) = (self.width, self.height);
-        let mut frame = Frame::with_room(w, h, self.outputs);
-        let mut first = 0;
-        while first < h {
-            let rows = self.tile.min(h - first);
+        let end = (frame.height + rows).min(h);
+        while frame.height < end {
+            let first = frame.height;
+            let rows = self.tile.min(end - first);
             self.render_tile(frame_number, first, rows)?;
             let len = |binding: u32| w as u64 * rows as u64 * target_bytes(binding);
             for (binding, out) in &self.written {
@@ -178,10 +190,16 @@ impl<R: KernelReal> Renderer<R> {
                 }
             }
             frame.height += rows;
-            first += rows;
         }
+        Ok(frame.height == h)
+    }
+
+    /// Completes a frame `render_rows` filled: the pixels the loop cap stopped (alpha 0) are
+    /// finished by the reference twin.
+    pub fn finish(&self, frame_number: u32, frame: &mut Frame) {
         debug_assert_eq!(frame.outputs(), self.outputs);
-        // Pixels the loop cap stopped (alpha 0): the reference twin finishes them.
+        debug_assert_eq!(frame.height, self.height, "finish wants every row");
+        let w = self.width;
         let cut: Vec<usize> = (0..frame.rgba8.len() / 4).filter(|&i| frame.rgba8[4 * i + 3] == 0).collect();
         if !cut.is_empty() {
             let lock = self.data.as_ref().expect("pixels are cut only under a loop cap, which keeps the scene");
@@ -195,7 +213,6 @@ impl<R: KernelReal> Renderer<R> {
             }
         }
         self.finished_on_cpu.set(cut.len());
-        Ok(frame)
     }
 
     /// Rows first..first + rows into the targets: bands of at most BAND_SAMPLES camera samples,

@@ -1,9 +1,10 @@
 //! The viewer: a winit window, its mouse and keyboard (and `--script`) requests, and when to
 //! render at which quality. Everything runs on the event-loop thread: a preview frame (a quarter
 //! of the pixels or fewer, kernel.rs) is rendered per batch of input events while the camera
-//! moves, and the full-quality frame once input has stopped for REFINE_AFTER, so a drag never
-//! waits on a full frame. (A worker thread would also keep the loop free during the refine; one
-//! thread keeps the device, the window and the swapchain simple.)
+//! moves, and the full-quality frame once input has stopped for REFINE_AFTER, a band of rows per
+//! turn of the loop (kernel.rs REFINE_STEP), so neither a drag nor a key waits on a full frame:
+//! input cancels the refine after at most one band. (A worker thread would not help: the device's
+//! one queue runs a submission at a time, and one thread keeps the window and swapchain simple.)
 
 use super::input::{Action, ShadowSetting};
 use super::kernel::{Kernels, Quality};
@@ -201,6 +202,28 @@ impl Viewer {
     fn changed(&mut self) {
         self.preview_due = true;
         self.last_change = Instant::now();
+        // A refine under way is of the old camera or frame.
+        if let Some(gfx) = &mut self.gfx {
+            gfx.kernels.cancel_refine();
+        }
+    }
+
+    /// One step of the full frame; shown once complete.
+    fn refine(&mut self) -> Result<()> {
+        let camera = self.camera_spec();
+        let frame = self.frame;
+        let Some(gfx) = &mut self.gfx else { return Ok(()) };
+        if let Some((image, took)) = gfx.kernels.refine(&camera, frame)? {
+            let size = gfx.window.inner_size();
+            gfx.presenter.present(&image, (size.width, size.height))?;
+            self.shown = Some(Shown { frame: image, quality: Quality::Full, took });
+            self.update_title();
+        }
+        Ok(())
+    }
+
+    fn refining(&self) -> bool {
+        self.gfx.as_ref().is_some_and(|g| g.kernels.refining())
     }
 
     /// Renders at `quality` and shows it.
@@ -306,7 +329,8 @@ impl Viewer {
 
     /// The full-quality frame, rendered first where the window shows a preview.
     fn full_frame(&mut self) -> Result<&Frame> {
-        if self.shown.as_ref().is_none_or(|s| s.quality != Quality::Full) || self.preview_due || self.full_due {
+        let stale = self.preview_due || self.full_due || self.refining();
+        if self.shown.as_ref().is_none_or(|s| s.quality != Quality::Full) || stale {
             self.draw(Quality::Full)?;
             self.preview_due = false;
             self.full_due = false;
@@ -470,24 +494,30 @@ impl Viewer {
             self.frame = self.stepped(1);
             self.changed();
         }
+        // The full frame comes a band of rows per turn (kernel.rs REFINE_STEP), so input that
+        // arrives meanwhile is handled after one band, not a whole frame.
         if self.full_due {
             self.full_due = false;
             self.preview_due = false;
-            self.draw(Quality::Full)?;
+            if let Some(gfx) = &mut self.gfx {
+                gfx.kernels.cancel_refine();
+            }
+            self.refine()?;
         } else if self.preview_due {
             self.preview_due = false;
             self.draw(Quality::Preview)?;
-        } else if self.shown.as_ref().is_some_and(|s| s.quality == Quality::Preview)
-            && now.duration_since(self.last_change) >= REFINE_AFTER
+        } else if self.refining()
+            || (self.shown.as_ref().is_some_and(|s| s.quality == Quality::Preview)
+                && now.duration_since(self.last_change) >= REFINE_AFTER)
         {
-            self.draw(Quality::Full)?;
+            self.refine()?;
         }
         Ok(())
     }
 
     /// When the loop must wake next, with nothing happening.
     fn wake_at(&self) -> Option<Instant> {
-        if self.preview_due || self.full_due {
+        if self.preview_due || self.full_due || self.refining() {
             return None;
         }
         let mut at = self.watcher.deadline();

@@ -24,6 +24,27 @@ pub enum Quality {
 const PREVIEW_BUDGET: Duration = Duration::from_millis(60);
 const SMALLEST_PREVIEW: u32 = 8;
 
+/// How long one step of a refine may take: the full frame is rendered a band of rows per turn of
+/// the event loop, so input that arrives meanwhile waits at most one step, never a whole frame.
+pub const REFINE_STEP: Duration = Duration::from_millis(40);
+
+/// The rows of the next refine step after `rows` took `took`: as many as fit REFINE_STEP at that
+/// pace, whole workgroup rows (8), at least 8.
+fn next_step_rows(rows: u32, took: Duration, height: u32) -> u32 {
+    let pace = took.as_secs_f64().max(1e-6) / rows as f64;
+    let fit = (REFINE_STEP.as_secs_f64() / pace) as u32 / 8 * 8;
+    fit.clamp(8, height.max(8))
+}
+
+/// A full frame being refined: its rows so far, the animation frame they are of, their time and
+/// the size of the next step.
+struct Refine {
+    image: Frame,
+    frame: u32,
+    took: Duration,
+    rows: u32,
+}
+
 /// The preview's size for a full size and a divisor: at least one pixel a side.
 pub fn preview_size(width: u32, height: u32, divisor: u32) -> (u32, u32) {
     ((width / divisor).max(1), (height / divisor).max(1))
@@ -52,10 +73,14 @@ impl<R: KernelReal> Sized<R> {
     }
 
     fn render(&mut self, camera: &CameraSpec, frame: u32) -> Result<Frame> {
+        self.aim(camera)?;
+        self.renderer.render(frame)
+    }
+
+    fn aim(&mut self, camera: &CameraSpec) -> Result<()> {
         // As `vkray render` sets a frame's camera (backend::scene_data): the basis at this size.
         self.data.set_camera(&camera.basis(self.data.width, self.data.height));
-        self.renderer.set_camera(&self.data)?;
-        self.renderer.render(frame)
+        self.renderer.set_camera(&self.data)
     }
 }
 
@@ -64,6 +89,7 @@ struct Pair<R: KernelReal> {
     full: Sized<R>,
     preview: Sized<R>,
     divisor: u32,
+    refining: Option<Refine>,
 }
 
 impl<R: KernelReal> Pair<R> {
@@ -71,7 +97,7 @@ impl<R: KernelReal> Pair<R> {
         let (w, h) = (scene.settings.width, scene.settings.height);
         let full = Sized::new(ctx, SceneData::<R>::new(scene, w, h))?;
         let preview = Self::preview(ctx, &full, 2)?;
-        Ok(Pair { ctx: ctx.clone(), full, preview, divisor: 2 })
+        Ok(Pair { ctx: ctx.clone(), full, preview, divisor: 2, refining: None })
     }
 
     fn preview(ctx: &Arc<Context>, full: &Sized<R>, divisor: u32) -> Result<Sized<R>> {
@@ -81,7 +107,40 @@ impl<R: KernelReal> Pair<R> {
         Sized::new(ctx, data)
     }
 
+    /// One step of the full frame of `camera` and animation frame `frame`: a band of rows, started
+    /// afresh when no refine is under way. The frame and its total time once it is complete.
+    fn refine(&mut self, camera: &CameraSpec, frame: u32) -> Result<Option<(Frame, Duration)>> {
+        let (w, h) = (self.full.data.width, self.full.data.height);
+        let mut r = match self.refining.take() {
+            Some(r) if r.frame == frame => r,
+            _ => {
+                self.full.aim(camera)?;
+                Refine {
+                    image: Frame::with_room(w, h, Outputs::IMAGE),
+                    frame,
+                    took: Duration::ZERO,
+                    rows: (h / 8).max(8),
+                }
+            }
+        };
+        let start = Instant::now();
+        let complete = self.full.renderer.render_rows(frame, &mut r.image, r.rows)?;
+        if complete {
+            self.full.renderer.finish(frame, &mut r.image);
+        }
+        let took = start.elapsed();
+        r.took += took;
+        if complete {
+            return Ok(Some((r.image, r.took)));
+        }
+        r.rows = next_step_rows(r.rows, took, h);
+        self.refining = Some(r);
+        Ok(None)
+    }
+
     fn render(&mut self, quality: Quality, camera: &CameraSpec, frame: u32) -> Result<Frame> {
+        // A whole frame now replaces any refine under way (its camera may be another).
+        self.refining = None;
         match quality {
             Quality::Full => self.full.render(camera, frame),
             Quality::Preview => {
@@ -124,11 +183,45 @@ impl Kernels {
             Pairs::F64(p) => p.render(quality, camera, frame),
         }
     }
+
+    /// One step (about REFINE_STEP) of refining the full frame; `Some` with the frame and its
+    /// time once it is complete. The camera is read when a refine starts: a caller whose camera
+    /// changes calls `cancel_refine` (or `render`) first.
+    pub fn refine(&mut self, camera: &CameraSpec, frame: u32) -> Result<Option<(Frame, Duration)>> {
+        match &mut self.pairs {
+            Pairs::F32(p) => p.refine(camera, frame),
+            Pairs::F64(p) => p.refine(camera, frame),
+        }
+    }
+
+    pub fn refining(&self) -> bool {
+        match &self.pairs {
+            Pairs::F32(p) => p.refining.is_some(),
+            Pairs::F64(p) => p.refining.is_some(),
+        }
+    }
+
+    pub fn cancel_refine(&mut self) {
+        match &mut self.pairs {
+            Pairs::F32(p) => p.refining = None,
+            Pairs::F64(p) => p.refining = None,
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_refine_step_takes_what_fits_its_time() {
+        let ms = Duration::from_millis;
+        assert_eq!(next_step_rows(80, ms(80), 600), 40, "half the rows at twice the time");
+        assert_eq!(next_step_rows(80, ms(10), 600), 320);
+        assert_eq!(next_step_rows(80, ms(10), 100), 100, "never more than the frame");
+        assert_eq!(next_step_rows(8, ms(500), 600), 8, "at least a workgroup row");
+        assert_eq!(next_step_rows(64, ms(30), 600) % 8, 0, "whole workgroup rows");
+    }
 
     #[test]
     fn a_slow_preview_gets_smaller_and_a_fast_one_larger() {
