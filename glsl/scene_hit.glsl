@@ -182,7 +182,7 @@ void traverse_bvh(Ray ray, real t_min, bool any, inout Hit best) {
 Hit find_hit(Ray ray, real t_min, real t_max, bool any) {
     Hit best = no_hit(t_max);
     if (HAS_PLANES) {
-        for (uint i = 0u; i < globals.num_planes; i++) {
+        for (uint i = 0u; i < globals.counts[SHAPE_PLANE]; i++) {
             if (!loop_step(1u)) return best;
             hit_plane(ray, t_min, i, best);
             if (any && best.object != NO_OBJECT) return best;
@@ -193,35 +193,35 @@ Hit find_hit(Ray ray, real t_min, real t_max, bool any) {
         return best;
     }
     if (HAS_SPHERES) {
-        for (uint i = 0u; i < globals.num_spheres; i++) {
+        for (uint i = 0u; i < globals.counts[SHAPE_SPHERE]; i++) {
             if (!loop_step(1u)) return best;
             hit_sphere(ray, t_min, i, best);
             if (any && best.object != NO_OBJECT) return best;
         }
     }
     if (HAS_TRIANGLES) {
-        for (uint i = 0u; i < globals.num_triangles; i++) {
+        for (uint i = 0u; i < globals.counts[SHAPE_TRIANGLE]; i++) {
             if (!loop_step(1u)) return best;
             hit_triangle(ray, t_min, i, best);
             if (any && best.object != NO_OBJECT) return best;
         }
     }
     if (HAS_CUBOIDS) {
-        for (uint i = 0u; i < globals.num_cuboids; i++) {
+        for (uint i = 0u; i < globals.counts[SHAPE_CUBOID]; i++) {
             if (!loop_step(4u)) return best;
             hit_cuboid(ray, t_min, i, best);
             if (any && best.object != NO_OBJECT) return best;
         }
     }
     if (HAS_CYLINDERS) {
-        for (uint i = 0u; i < globals.num_cylinders; i++) {
+        for (uint i = 0u; i < globals.counts[SHAPE_CYLINDER]; i++) {
             if (!loop_step(3u)) return best;
             hit_cylinder(ray, t_min, i, best);
             if (any && best.object != NO_OBJECT) return best;
         }
     }
     if (HAS_CONES) {
-        for (uint i = 0u; i < globals.num_cones; i++) {
+        for (uint i = 0u; i < globals.counts[SHAPE_CONE]; i++) {
             if (!loop_step(3u)) return best;
             hit_cone(ray, t_min, i, best);
             if (any && best.object != NO_OBJECT) return best;

@@ -21,8 +21,8 @@ struct Globals {
     vec3r forward; uint max_depth;
     vec3r right; uint num_lights;
     vec3r up; uint tir_reflect;
-    uint num_planes; uint num_spheres; uint num_triangles; uint num_cuboids;
-    uint num_cylinders; uint num_cones; uint shadow_samples; uint shadow_pattern;
+    uint counts[SHAPE_KINDS];  // primitives of each kind, by SHAPE_* code
+    uint shadow_samples; uint shadow_pattern;
     real shadow_radius; uint spp; uint spp_columns;
 };
 

@@ -45,14 +45,14 @@ macro_rules! named_u32s {
 }
 
 gpu_structs! {
-    /// Per-scene constants: camera basis, counts, tolerances.
+    /// Per-scene constants: camera basis, counts (`counts[SHAPE_*]`: primitives of each kind),
+    /// tolerances.
     struct GpuGlobals as "Globals" {
         eye: [f32; 3], eps: f32,
         forward: [f32; 3], max_depth: u32,
         right: [f32; 3], num_lights: u32,
         up: [f32; 3], tir_reflect: u32,
-        num_planes: u32, num_spheres: u32, num_triangles: u32, num_cuboids: u32,
-        num_cylinders: u32, num_cones: u32, shadow_samples: u32, shadow_pattern: u32,
+        counts: [u32; code::SHAPE_KINDS as usize], shadow_samples: u32, shadow_pattern: u32,
         shadow_radius: f32, spp: u32, spp_columns: u32, _pad2: u32,
     }
     struct GpuMaterial as "Material" {
@@ -132,8 +132,7 @@ pub mod f64_layout {
             forward: [f64; 3], max_depth: u32, _pad0: u32,
             right: [f64; 3], num_lights: u32, _pad1: u32,
             up: [f64; 3], tir_reflect: u32,
-            num_planes: u32, num_spheres: u32, num_triangles: u32, num_cuboids: u32,
-            num_cylinders: u32, num_cones: u32, shadow_samples: u32, shadow_pattern: u32, _pad2: u32,
+            counts: [u32; super::code::SHAPE_KINDS as usize], shadow_samples: u32, shadow_pattern: u32, _pad2: u32,
             shadow_radius: f64, spp: u32, spp_columns: u32, _pad3: [f64; 2],
         }
         struct GpuMaterial as "Material" {
@@ -361,6 +360,9 @@ pub mod code {
         SHAPE_CUBOID = 3,
         SHAPE_CYLINDER = 4,
         SHAPE_CONE = 5,
+        /// How many kinds there are (src/shape_kind.rs): the length of Globals.counts, the
+        /// primitives of each kind indexed by its SHAPE_* code.
+        SHAPE_KINDS = 6,
         PATTERN_GRID = 0,
         PATTERN_JITTERED = 1,
         PATTERN_SPHERE_ANGLES = 2,

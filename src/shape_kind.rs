@@ -19,7 +19,7 @@ pub enum ShapeKind {
 
 impl ShapeKind {
     /// Every kind, in SHAPE_* code order.
-    pub const ALL: [ShapeKind; 6] =
+    pub const ALL: [ShapeKind; code::SHAPE_KINDS as usize] =
         [Self::Plane, Self::Sphere, Self::Triangle, Self::Cuboid, Self::Cylinder, Self::Cone];
     /// The kinds with a bounding box (in the BVH), in the order the linear loops visit them.
     pub const BOUNDED: [ShapeKind; 5] = [Self::Sphere, Self::Triangle, Self::Cuboid, Self::Cylinder, Self::Cone];
@@ -40,7 +40,7 @@ impl ShapeKind {
     }
 
     /// The kind's name in the kernel and the host: `hit_NAME`, `SHAPE_NAME`, the buffer `NAMEs`,
-    /// `HAS_NAMEs`, `num_NAMEs`.
+    /// `HAS_NAMEs`.
     pub const fn name(self) -> &'static str {
         match self {
             Self::Plane => "plane",

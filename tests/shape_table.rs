@@ -66,8 +66,8 @@ fn missing_places(kind: ShapeKind, files: &dyn Fn(&str) -> String) -> Vec<String
         Some(b) => {
             want(
                 f,
-                b.contains(&format!("i < globals.num_{n}s;")),
-                format!("find_hit's HAS_{up}S loop does not run to globals.num_{n}s"),
+                b.contains(&format!("i < globals.counts[SHAPE_{up}];")),
+                format!("find_hit's HAS_{up}S loop does not run to globals.counts[SHAPE_{up}]"),
             );
             want(
                 f,
@@ -89,15 +89,6 @@ fn missing_places(kind: ShapeKind, files: &dyn Fn(&str) -> String) -> Vec<String
             .any(|l| l.contains(&format!("binding = BINDING_{up}S)")) && l.contains(&format!(" {n}s[]; }};"))),
         format!("no storage buffer `{n}s[]` at BINDING_{up}S"),
     );
-    let globals = glsl_struct(&files("glsl/types.glsl"), "Globals");
-    want(
-        "glsl/types.glsl",
-        globals.contains(&format!("uint num_{n}s;")),
-        format!("struct Globals has no `uint num_{n}s`"),
-    );
-    let layout = files("src/layout.rs");
-    let both = layout.matches(&format!("num_{n}s: u32")).count() == 2;
-    want("src/layout.rs", both, format!("GpuGlobals (f32 and f64) lack `num_{n}s: u32`"));
     // The places found by one piece of text each: (file, text, what its absence means).
     let mut texts = vec![
         ("glsl/shapes.glsl", format!("\nbool intersect_{n}"), format!("no intersector `bool intersect_{n}...`")),
@@ -113,7 +104,6 @@ fn missing_places(kind: ShapeKind, files: &dyn Fn(&str) -> String) -> Vec<String
             format!("binding::{up}S is not in the scene set's binding table"),
         ),
         ("src/layout.rs", format!("        HAS_{up}S = "), format!("no spec::HAS_{up}S")),
-        ("src/gpu/upload.rs", format!("num_{n}s: s.{n}s.len() as u32"), format!("Globals' num_{n}s is not filled")),
         ("src/gpu/upload.rs", format!("(binding::{up}S, "), format!("binding::{up}S is not uploaded")),
         ("src/gpu/upload.rs", format!("(spec::HAS_{up}S, uses("), format!("spec::HAS_{up}S is not set from the scene")),
         ("src/reference/scene_hit.rs", format!("pub fn hit_{n}<"), format!("no twin `pub fn hit_{n}`")),
@@ -125,13 +115,6 @@ fn missing_places(kind: ShapeKind, files: &dyn Fn(&str) -> String) -> Vec<String
         want(file, files(file).contains(&text), what);
     }
     problems
-}
-
-/// The text of GLSL struct `name`'s body.
-fn glsl_struct(text: &str, name: &str) -> String {
-    let at = text.find(&format!("struct {name} {{")).unwrap_or_else(|| panic!("no struct {name}"));
-    let body = &text[at..];
-    body[..body.find("};").unwrap()].to_string()
 }
 
 #[test]

@@ -6,6 +6,7 @@ use crate::frame::Outputs;
 use crate::layout::*;
 use crate::real::Real;
 use crate::scene::{MaterialKind, ReflectType, ShadowPattern, Special, TirMode, TriangleTest};
+use crate::shape_kind::ShapeKind;
 
 /// A precision the render kernel is built in: its SPIR-V, its bindings and its scene upload.
 pub trait KernelReal: Real {
@@ -39,12 +40,7 @@ macro_rules! kernel_real {
                     num_lights: s.lights.len() as u32,
                     up: arr(s.up),
                     tir_reflect: u32::from(s.tir == TirMode::Reflect),
-                    num_planes: s.planes.len() as u32,
-                    num_spheres: s.spheres.len() as u32,
-                    num_triangles: s.triangles.len() as u32,
-                    num_cuboids: s.cuboids.len() as u32,
-                    num_cylinders: s.cylinders.len() as u32,
-                    num_cones: s.cones.len() as u32,
+                    counts: ShapeKind::ALL.map(|k| s.count(k) as u32),
                     shadow_samples: s.shadow_samples,
                     shadow_pattern: match s.shadow_pattern {
                         ShadowPattern::Grid => code::PATTERN_GRID,
