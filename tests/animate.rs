@@ -312,8 +312,12 @@ fn an_interrupted_video_is_finished_not_corrupt() {
     }
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("v.mp4");
+    // Far more frames than can be rendered before the interrupt: the CPU reference renders this
+    // size at ~800 frames/s on two idle cores, which finished 400 frames before the signal came.
+    let total = 20_000;
+    let frames = format!("0..{total}");
     let child = Command::new(env!("CARGO_BIN_EXE_vkray"))
-        .args(["animate", &bounce(), "-o", s(&out), "--frames", "0..400", "--width", "96", "--height", "72"])
+        .args(["animate", &bounce(), "-o", s(&out), "--frames", &frames, "--width", "96", "--height", "72"])
         .args(["--backend", "cpu", "--threads", "1"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -336,7 +340,7 @@ fn an_interrupted_video_is_finished_not_corrupt() {
         .and_then(|r| r.split_whitespace().next())
         .and_then(|n| n.parse().ok())
         .unwrap_or_else(|| panic!("{msg}"));
-    assert!(done > 0 && done < 400, "{msg}");
+    assert!(done > 0 && done < total, "{msg}");
     assert_eq!(probe(&out).0, done, "the video holds exactly the frames done");
     assert_eq!(files(dir.path()), ["v.mp4"]);
 }
