@@ -45,6 +45,15 @@ bool continue_ray(Ray ray, Surface s, Material m, out Ray next) {
     return true;
 }
 
+// The hit as the surface a path segment shades and continues from: its point (the hit point
+// recomputed from the surface; o + t·d without SPAWN_OFFSET) and its normal turned towards the
+// ray. A normal that had to be turned means the ray was inside.
+Surface surface_facing(Ray ray, Hit hit) {
+    vec3r p = SPAWN_OFFSET ? hit.point : ray.origin + hit.t * ray.dir;
+    bool inside = dot(hit.normal, ray.dir) > real(0.0);
+    return Surface(p, inside ? -hit.normal : hit.normal, inside, hit.normal, hit.shape, hit.err);
+}
+
 // Up to max_depth segments; each adds weight * local colour, mirrors and glass continue.
 // `pixel` keys the random numbers of soft shadows; `primary` is what the first segment met.
 vec3r trace_ray(Ray ray, uint pixel, out Primary primary) {
@@ -57,10 +66,7 @@ vec3r trace_ray(Ray ray, uint pixel, out Primary primary) {
         // Primary rays reject t <= eps (the assignment's rule); spawned rays as spawn_origin says.
         Hit hit = intersect_scene(ray, depth == 0u ? eps : spawn_t_min(eps), INF);
         if (hit.object == NO_OBJECT) break;
-        vec3r p = SPAWN_OFFSET ? hit.point : ray.origin + hit.t * ray.dir;
-        // A normal that had to be turned towards the ray means the ray was inside.
-        bool inside = dot(hit.normal, ray.dir) > real(0.0);
-        Surface s = Surface(p, inside ? -hit.normal : hit.normal, inside, hit.normal, hit.shape, hit.err);
+        Surface s = surface_facing(ray, hit);
         if (depth == 0u) primary = Primary(hit.object, hit.t, s.normal);
         Material m = materials[hit.material];
         color += weight * shade_local(m, s, -ray.dir, pixel, depth);

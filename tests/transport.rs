@@ -11,7 +11,7 @@ use vkray::frame::Frame;
 use vkray::real::{Real, Vector};
 use vkray::reference::scene_hit::intersect_scene;
 use vkray::reference::shapes::Ray;
-use vkray::reference::trace::{continue_ray, Surface};
+use vkray::reference::trace::{continue_ray, surface_facing};
 use vkray::scene::{parse_scene, Bounce, Scene, ShadowPattern, SoftShadows};
 
 fn scene(text: &str) -> Scene {
@@ -120,11 +120,7 @@ fn slab_exit<R: Real>(ratio: f64, dir: [f64; 3]) -> (R::V, R::V) {
         let t_min = if dirs.is_empty() { d.eps } else { R::ZERO };
         let hit = intersect_scene(&d, &ray, t_min, R::INF);
         assert_eq!(hit.object, 0, "the slab must be hit");
-        let inside = hit.normal.dot(ray.dir) > R::ZERO;
-        let normal = if inside { -hit.normal } else { hit.normal };
-        let (point, geometric_normal, shape, err) = (hit.point, hit.normal, hit.shape, hit.err);
-        let surface = Surface { point, normal, inside, geometric_normal, shape, err };
-        ray = continue_ray(&d, &ray, &surface, m).expect("no TIR through a slab");
+        ray = continue_ray(&d, &ray, &surface_facing(&d, &ray, &hit), m).expect("no TIR through a slab");
         dirs.push(ray.dir);
     }
     (dirs[0], dirs[1])

@@ -3,7 +3,7 @@
 use super::optics::{reflect_dir, refract_dir};
 use super::random::random01;
 use super::scene_hit::ShapeKind;
-use super::scene_hit::{intersect_scene, NO_OBJECT};
+use super::scene_hit::{intersect_scene, Hit, NO_OBJECT};
 use super::shading::shade_local;
 use super::shapes::Ray;
 use super::spawn::{spawn_origin, spawn_t_min};
@@ -93,6 +93,16 @@ impl<R: Real> Primary<R> {
     }
 }
 
+/// The hit as the surface a path segment shades and continues from: its point (recomputed from
+/// the surface; o + t·d without the spawn offset) and its normal turned towards the ray, `inside`
+/// when it had to be turned.
+pub fn surface_facing<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, hit: &Hit<R>) -> Surface<R> {
+    let point = if scene.numerics.spawn_offset { hit.point } else { ray.origin + ray.dir * hit.t };
+    let inside = hit.normal.dot(ray.dir) > R::ZERO;
+    let normal = if inside { -hit.normal } else { hit.normal };
+    Surface { point, normal, inside, geometric_normal: hit.normal, shape: hit.shape, err: hit.err }
+}
+
 /// Up to max_depth segments; returns the colour and what the first segment met. `pixel` keys the
 /// random numbers of soft shadows.
 pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> (R::V, Primary<R>) {
@@ -108,13 +118,9 @@ pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> 
         if hit.object == NO_OBJECT {
             break;
         }
-        let point = if offset { hit.point } else { ray.origin + ray.dir * hit.t };
-        // A normal that had to be turned towards the ray means the ray was inside.
-        let inside = hit.normal.dot(ray.dir) > R::ZERO;
-        let normal = if inside { -hit.normal } else { hit.normal };
-        let s = Surface { point, normal, inside, geometric_normal: hit.normal, shape: hit.shape, err: hit.err };
+        let s = surface_facing(scene, &ray, &hit);
         if depth == 0 {
-            primary = Primary { object: hit.object, t: hit.t, normal };
+            primary = Primary { object: hit.object, t: hit.t, normal: s.normal };
         }
         let m = &scene.materials[hit.material as usize];
         color += shade_local(scene, m, &s, -ray.dir, pixel, depth) * weight;

@@ -497,11 +497,9 @@ impl Viewer {
         // The full frame comes a band of rows per turn (kernel.rs REFINE_STEP), so input that
         // arrives meanwhile is handled after one band, not a whole frame.
         if self.full_due {
+            // A rebuild made new renderers: no refine is under way.
             self.full_due = false;
             self.preview_due = false;
-            if let Some(gfx) = &mut self.gfx {
-                gfx.kernels.cancel_refine();
-            }
             self.refine()?;
         } else if self.preview_due {
             self.preview_due = false;

@@ -157,55 +157,61 @@ impl<R: KernelReal> Pair<R> {
     }
 }
 
-enum Pairs {
-    F32(Box<Pair<f32>>),
-    F64(Box<Pair<f64>>),
+/// What the viewer asks of one precision's pair of renderers (Pair<f32> or Pair<f64>).
+trait Draw {
+    fn render(&mut self, quality: Quality, camera: &CameraSpec, frame: u32) -> Result<Frame>;
+    fn refine(&mut self, camera: &CameraSpec, frame: u32) -> Result<Option<(Frame, Duration)>>;
+    fn refining(&self) -> bool;
+    fn cancel_refine(&mut self);
+}
+
+impl<R: KernelReal> Draw for Pair<R> {
+    fn render(&mut self, quality: Quality, camera: &CameraSpec, frame: u32) -> Result<Frame> {
+        Pair::render(self, quality, camera, frame)
+    }
+    fn refine(&mut self, camera: &CameraSpec, frame: u32) -> Result<Option<(Frame, Duration)>> {
+        Pair::refine(self, camera, frame)
+    }
+    fn refining(&self) -> bool {
+        self.refining.is_some()
+    }
+    fn cancel_refine(&mut self) {
+        self.refining = None;
+    }
 }
 
 /// One scene's renderers in one precision.
 pub struct Kernels {
-    pairs: Pairs,
+    pair: Box<dyn Draw>,
 }
 
 impl Kernels {
     /// Flattens `scene` (its settings final: size, soft shadows) and uploads it twice.
     pub fn new(ctx: &Arc<Context>, scene: &Scene, precision: Precision) -> Result<Kernels> {
-        let pairs = match precision {
-            Precision::F32 => Pairs::F32(Box::new(Pair::new(ctx, scene)?)),
-            Precision::F64 => Pairs::F64(Box::new(Pair::new(ctx, scene)?)),
+        let pair: Box<dyn Draw> = match precision {
+            Precision::F32 => Box::new(Pair::<f32>::new(ctx, scene)?),
+            Precision::F64 => Box::new(Pair::<f64>::new(ctx, scene)?),
         };
-        Ok(Kernels { pairs })
+        Ok(Kernels { pair })
     }
 
     pub fn render(&mut self, quality: Quality, camera: &CameraSpec, frame: u32) -> Result<Frame> {
-        match &mut self.pairs {
-            Pairs::F32(p) => p.render(quality, camera, frame),
-            Pairs::F64(p) => p.render(quality, camera, frame),
-        }
+        self.pair.render(quality, camera, frame)
     }
 
     /// One step (about REFINE_STEP) of refining the full frame; `Some` with the frame and its
     /// time once it is complete. The camera is read when a refine starts: a caller whose camera
     /// changes calls `cancel_refine` (or `render`) first.
     pub fn refine(&mut self, camera: &CameraSpec, frame: u32) -> Result<Option<(Frame, Duration)>> {
-        match &mut self.pairs {
-            Pairs::F32(p) => p.refine(camera, frame),
-            Pairs::F64(p) => p.refine(camera, frame),
-        }
+        self.pair.refine(camera, frame)
     }
 
     pub fn refining(&self) -> bool {
-        match &self.pairs {
-            Pairs::F32(p) => p.refining.is_some(),
-            Pairs::F64(p) => p.refining.is_some(),
-        }
+        self.pair.refining()
     }
 
     pub fn cancel_refine(&mut self) {
-        match &mut self.pairs {
-            Pairs::F32(p) => p.refining = None,
-            Pairs::F64(p) => p.refining = None,
-        }
+        self.pair.cancel_refine()
     }
 }
 
