@@ -230,14 +230,13 @@ Hit find_hit(Ray ray, real t_min, real t_max, bool any) {
     return best;
 }
 
-// The closest hit, with the spawn error of its point.
-Hit intersect_scene(Ray ray, real t_min, real t_max) {
-    Hit best = find_hit(ray, t_min, t_max, false);
-    if (best.object != NO_OBJECT) best.err = spawn_error(dot(abs(best.normal), hit_magnitude(best)));
-    return best;
+// The hit with the spawn error of its point (none for no hit).
+Hit with_spawn_error(Hit h) {
+    if (h.object != NO_OBJECT) h.err = spawn_error(dot(abs(h.normal), hit_magnitude(h)));
+    return h;
 }
 
-// Whether anything lies on the ray with t in (t_min, t_max).
-bool occluded(Ray ray, real t_min, real t_max) {
-    return find_hit(ray, t_min, t_max, true).object != NO_OBJECT;
+// The closest hit, with the spawn error of its point.
+Hit intersect_scene(Ray ray, real t_min, real t_max) {
+    return with_spawn_error(find_hit(ray, t_min, t_max, false));
 }

@@ -36,23 +36,3 @@ vec3r light_contribution(Material m, Light light, vec3r base_color, vec3r n, vec
     }
     return c;
 }
-
-// Sum over all lights at surface s seen along `view` by path segment `depth` of `pixel`'s path.
-// N·L and the attenuation use the light's centre; soft shadows change only its visibility.
-vec3r shade_local(Material m, Surface s, vec3r view, uint pixel, uint depth) {
-    vec3r base_color = material_color(m, s.point, s.geometric_normal, s.shape);
-    vec3r color = vec3r(0.0);
-    for (uint i = 0u; i < globals.num_lights; i++) {
-        if (!loop_step(1u)) break;
-        Light light = lights[i];
-        vec3r to_light = vec3r(light.pos) - s.point;
-        real dist = length(to_light);
-        // A light exactly at p has no direction to shade with: it adds nothing (never NaN).
-        if (dist == real(0.0)) continue;
-        vec3r l = to_light / dist;
-        real visibility = light_visibility(s, vec3r(light.pos), RandomKey(pixel, push.frame, i | (depth << 16u)));
-        if (visibility == real(0.0)) continue;
-        color += visibility * light_contribution(m, light, base_color, s.normal, l, dist, view);
-    }
-    return color;
-}

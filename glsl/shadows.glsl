@@ -41,33 +41,46 @@ vec3r light_sample_point(vec3r center, vec3r axis, LightSampling soft, uint s, R
     return center + soft.radius * offset;
 }
 
-// Whether nothing lies between origin and (1 − SHADOW_EPSILON) of the way to target, so a light
-// on a surface is not hidden by that surface; a target at the origin itself is unblocked.
-bool sample_unblocked(vec3r origin, vec3r target, real t_min) {
-    vec3r to_target = target - origin;
-    real dist = length(to_target);
-    if (dist == real(0.0)) return true;
-    real reach = dist * (real(1.0) - SHADOW_EPSILON);
-    return !occluded(Ray(origin, to_target / dist), t_min, reach);
+// The scene's soft-shadow settings (k = 0 where the pipeline has no soft shadows).
+LightSampling scene_light_sampling() {
+    // Specialisation constants only as plain conditions: naga 31 cannot parse `!HAS_...`.
+    uint k = 0u;
+    if (HAS_SOFT_SHADOWS) k = globals.shadow_samples;
+    return LightSampling(real(globals.shadow_radius), globals.shadow_pattern, k);
 }
 
-// The unblocked fraction of the light seen from surface s (its normal facing the viewer): one ray
-// to its centre for hard shadows, k x k rays to its samples (drawn from `key`) for soft ones.
-real light_visibility(Surface s, vec3r light_pos, RandomKey key) {
-    LightSampling soft = LightSampling(real(globals.shadow_radius), globals.shadow_pattern, globals.shadow_samples);
+// Shadow rays per light: one to its centre for hard shadows, k x k for soft ones.
+uint shadow_samples(LightSampling soft) {
+    return soft.k == 0u ? 1u : soft.k * soft.k;
+}
+
+// Where shadow rays from surface s towards a light at light_pos start: off the side that faces
+// the light (s.normal faces the viewer).
+vec3r shadow_origin(Surface s, vec3r light_pos) {
     vec3r side = dot(s.normal, light_pos - s.point) >= real(0.0) ? s.normal : -s.normal;
-    vec3r origin = spawn_origin(s.point, side, s.err);
-    real t_min = spawn_t_min(real(globals.eps));
-    // Specialisation constants only as plain conditions: naga 31 cannot parse `!HAS_...`.
-    bool is_soft = false;
-    if (HAS_SOFT_SHADOWS) is_soft = soft.k != 0u;
-    if (!is_soft) return sample_unblocked(origin, light_pos, t_min) ? real(1.0) : real(0.0);
-    // A light at p itself has no direction: any axis serves, n is at hand.
-    vec3r axis = safe_normalize(light_pos - s.point, s.normal);
-    uint unblocked = 0u;
-    for (uint i = 0u; i < soft.k * soft.k; i++) {
-        if (!loop_step(1u)) break;
-        if (sample_unblocked(origin, light_sample_point(light_pos, axis, soft, i, key), t_min)) unblocked++;
-    }
-    return real(unblocked) / real(soft.k * soft.k);
+    return spawn_origin(s.point, side, s.err);
+}
+
+// The point shadow ray s aims at: the light's centre for hard shadows, else light_sample_point
+// (drawn from `key`; `axis` points from the surface to the light).
+vec3r shadow_target(vec3r light_pos, vec3r axis, LightSampling soft, uint s, RandomKey key) {
+    if (soft.k == 0u) return light_pos;
+    return light_sample_point(light_pos, axis, soft, s, key);
+}
+
+// The shadow query from origin towards target: anything with t in (t_min, (1 − SHADOW_EPSILON)
+// of the way there blocks it, so a light on a surface is not hidden by that surface. False when
+// the target is at the origin itself: unblocked, nothing to ask.
+bool shadow_query(vec3r origin, vec3r target, real t_min, out Query q) {
+    vec3r to_target = target - origin;
+    real dist = length(to_target);
+    q = Query(Ray(origin, to_target), t_min, real(0.0), true);
+    if (dist == real(0.0)) return false;
+    q = Query(Ray(origin, to_target / dist), t_min, dist * (real(1.0) - SHADOW_EPSILON), true);
+    return true;
+}
+
+// The unblocked fraction of a light whose `unblocked` of `samples` shadow rays met nothing.
+real light_visibility(uint unblocked, uint samples) {
+    return real(unblocked) / real(samples);
 }

@@ -54,26 +54,123 @@ Surface surface_facing(Ray ray, Hit hit) {
     return Surface(p, inside ? -hit.normal : hit.normal, inside, hit.normal, hit.shape, hit.err);
 }
 
-// Up to max_depth segments; each adds weight * local colour, mirrors and glass continue.
-// `pixel` keys the random numbers of soft shadows; `primary` is what the first segment met.
-vec3r trace_ray(Ray ray, uint pixel, out Primary primary) {
+// A path between two queries of its one traversal (twin: src/reference/trace.rs `PathState`):
+// the segment being traced (ray, depth, weight), the colour gathered so far, and how far the
+// shading of the surface the segment met has got: its surface and material, the surface colour,
+// the lights summed so far (`local`), the light being sampled, its next shadow sample, how many
+// of its samples were unblocked, and where its shadow rays start and look.
+struct PathState {
+    Ray ray;
+    uint depth;
+    real weight;
+    vec3r color;
+    Surface s;
+    uint material;
+    vec3r base_color;
+    vec3r local;
+    uint light;
+    uint shadow_sample;
+    uint unblocked;
+    vec3r shadow_origin;
+    vec3r axis;
+};
+
+// A path that starts along `ray` (the camera's) with nothing gathered.
+PathState path_start(Ray ray) {
+    Surface none = Surface(vec3r(0.0), vec3r(0.0), false, vec3r(0.0), SHAPE_PLANE, real(0.0));
+    return PathState(ray, 0u, real(1.0), vec3r(0.0), none, 0u, vec3r(0.0), vec3r(0.0), 0u, 0u, 0u, vec3r(0.0),
+                     vec3r(0.0));
+}
+
+// The path's segment met `hit` (its closest): the surface to shade, whose lights start at 0.
+void path_meets(inout PathState p, Hit hit) {
+    p.s = surface_facing(p.ray, with_spawn_error(hit));
+    p.material = hit.material;
+    p.base_color = material_color(materials[hit.material], p.s.point, p.s.geometric_normal, p.s.shape);
+    p.local = vec3r(0.0);
+    p.light = 0u;
+    p.shadow_sample = 0u;
+    p.unblocked = 0u;
+}
+
+// The path's next query: the next shadow ray of the light being sampled, skipping lights exactly
+// at the point (no direction to shade with: they add nothing, never NaN) and shadow rays whose
+// target is their origin (unblocked); once every light is summed, N·L and the attenuation taken
+// from each light's centre and soft shadows changing only its visibility, weight × local joins
+// the colour and the ray that continues from a mirror or glass surface comes next. False when
+// the path ends. `pixel` keys the random numbers of soft shadows.
+bool next_query(inout PathState p, uint pixel, out Query q) {
+    q = Query(p.ray, real(0.0), INF, false);
+    LightSampling soft = scene_light_sampling();
+    uint samples = shadow_samples(soft);
     real eps = real(globals.eps);
-    vec3r color = vec3r(0.0);
-    real weight = real(1.0);
-    primary = Primary(NO_OBJECT, INF, vec3r(0.0));
-    for (uint depth = 0u; depth < globals.max_depth; depth++) {
-        if (!loop_step(1u)) break;
-        // Primary rays reject t <= eps (the assignment's rule); spawned rays as spawn_origin says.
-        Hit hit = intersect_scene(ray, depth == 0u ? eps : spawn_t_min(eps), INF);
-        if (hit.object == NO_OBJECT) break;
-        Surface s = surface_facing(ray, hit);
-        if (depth == 0u) primary = Primary(hit.object, hit.t, s.normal);
-        Material m = materials[hit.material];
-        color += weight * shade_local(m, s, -ray.dir, pixel, depth);
-        Ray next;
-        if (!continue_ray(ray, s, m, next)) break;
-        weight *= real(m.reflectivity);
-        ray = next;
+    while (p.light < globals.num_lights) {
+        // One shadow sample or one light's sum; the loop's own exit is the main loop's.
+        if (!loop_step(1u)) return false;
+        Light light = lights[p.light];
+        vec3r to_light = vec3r(light.pos) - p.s.point;
+        real dist = length(to_light);
+        if (dist != real(0.0)) {
+            if (p.shadow_sample < samples) {
+                if (p.shadow_sample == 0u) {
+                    p.shadow_origin = shadow_origin(p.s, vec3r(light.pos));
+                    // A light at p itself has no direction: any axis serves, n is at hand.
+                    if (soft.k != 0u) p.axis = safe_normalize(to_light, p.s.normal);
+                }
+                RandomKey key = RandomKey(pixel, push.frame, p.light | (p.depth << 16u));
+                vec3r target = shadow_target(vec3r(light.pos), p.axis, soft, p.shadow_sample, key);
+                p.shadow_sample++;
+                if (shadow_query(p.shadow_origin, target, spawn_t_min(eps), q)) return true;
+                p.unblocked++;
+                continue;
+            }
+            real visibility = light_visibility(p.unblocked, samples);
+            if (visibility != real(0.0)) {
+                Material m = materials[p.material];
+                vec3r l = to_light / dist;
+                p.local += visibility * light_contribution(m, light, p.base_color, p.s.normal, l, dist, -p.ray.dir);
+            }
+        }
+        p.light++;
+        p.shadow_sample = 0u;
+        p.unblocked = 0u;
     }
-    return color;
+    p.color += p.weight * p.local;
+    Material m = materials[p.material];
+    Ray next;
+    if (!continue_ray(p.ray, p.s, m, next)) return false;
+    p.weight *= real(m.reflectivity);
+    p.ray = next;
+    p.depth++;
+    if (p.depth >= globals.max_depth) return false;
+    // Spawned rays accept t as spawn_origin says.
+    q = Query(next, spawn_t_min(eps), INF, false);
+    return true;
+}
+
+// Up to max_depth segments; each adds weight × its surface's local colour, mirrors and glass
+// continue. Every query a path makes, its segments' closest hits and its shadow rays alike, goes
+// through the one find_hit below, so the kernel holds one inlined traversal and lanes tracing
+// different kinds of ray run the same instructions. `pixel` keys the random numbers of soft
+// shadows; `primary` is what the first segment met.
+vec3r trace_ray(Ray ray, uint pixel, out Primary primary) {
+    primary = Primary(NO_OBJECT, INF, vec3r(0.0));
+    PathState p = path_start(ray);
+    // Primary rays reject t <= eps (the assignment's rule).
+    Query q = Query(ray, real(globals.eps), INF, false);
+    bool more = globals.max_depth > 0u;
+    while (more) {
+        // A query, and the exits of find_hit's and next_query's loops, which loop_step does not see.
+        if (!loop_step(4u)) break;
+        Hit hit = find_hit(q.ray, q.t_min, q.t_max, q.any);
+        if (q.any) {
+            if (hit.object == NO_OBJECT) p.unblocked++;
+        } else {
+            if (hit.object == NO_OBJECT) break;
+            path_meets(p, hit);
+            if (p.depth == 0u) primary = Primary(hit.object, hit.t, p.s.normal);
+        }
+        more = next_query(p, pixel, q);
+    }
+    return p.color;
 }

@@ -50,6 +50,9 @@ struct BvhNode { vec3 min_corner; uint first; vec3 max_corner; uint count; };
 struct Capped { vec3r bottom; real radius; vec3r top; uint material; uint object; };
 
 struct Ray { vec3r origin; vec3r dir; };
+// One traversal of the scene (twin: src/reference/scene_hit.rs `Query`): the hit with t in
+// (t_min, t_max) that consider_hit keeps, or with `any` (a shadow ray) the first one found.
+struct Query { Ray ray; real t_min; real t_max; bool any; };
 // What an intersector returns for a primitive (twin: src/reference/shapes.rs `SurfaceHit`): its
 // t, outward geometric normal and the hit point recomputed from the surface.
 struct SurfaceHit { real t; vec3r normal; vec3r point; };

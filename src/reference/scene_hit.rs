@@ -28,6 +28,16 @@ pub struct Hit<R: Real> {
 
 pub use crate::shape_kind::ShapeKind;
 
+/// One traversal of the scene (glsl/types.glsl `Query`): the hit with t in (t_min, t_max) that
+/// consider_hit keeps, or with `any` (a shadow ray) the first one found.
+#[derive(Debug, Clone, Copy)]
+pub struct Query<R: Real> {
+    pub ray: Ray<R>,
+    pub t_min: R,
+    pub t_max: R,
+    pub any: bool,
+}
+
 pub fn no_hit<R: Real>(t_max: R) -> Hit<R> {
     Hit {
         t: t_max,
@@ -252,18 +262,17 @@ pub fn find_hit<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_max: R,
     best
 }
 
-/// The closest hit, with the spawn error of its point.
-pub fn intersect_scene<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_max: R) -> Hit<R> {
-    let mut best = find_hit(scene, ray, t_min, t_max, false);
-    if best.object != NO_OBJECT {
-        best.err = spawn_error(abs3::<R>(best.normal).dot(hit_magnitude(scene, &best)));
+/// The hit with the spawn error of its point (none for no hit).
+pub fn with_spawn_error<R: Real>(scene: &SceneData<R>, mut h: Hit<R>) -> Hit<R> {
+    if h.object != NO_OBJECT {
+        h.err = spawn_error(abs3::<R>(h.normal).dot(hit_magnitude(scene, &h)));
     }
-    best
+    h
 }
 
-/// Whether anything lies on the ray with t in (t_min, t_max).
-pub fn occluded<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_max: R) -> bool {
-    find_hit(scene, ray, t_min, t_max, true).object != NO_OBJECT
+/// The closest hit, with the spawn error of its point.
+pub fn intersect_scene<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_max: R) -> Hit<R> {
+    with_spawn_error(scene, find_hit(scene, ray, t_min, t_max, false))
 }
 
 #[cfg(test)]

@@ -1,12 +1,9 @@
 //! Local shading (surface colour and direct light), mirroring glsl/shading.glsl.
 
 use super::optics::reflect_dir;
-use super::random::RandomKey;
 use super::scene_hit::ShapeKind;
-use super::shadows::light_visibility;
 use super::textures::{checker_factor, perlin_factor};
-use super::trace::Surface;
-use crate::flat::{Light, Material, SceneData};
+use crate::flat::{Light, Material};
 use crate::real::{select_max, Real, Vector};
 use crate::scene::{MaterialKind, ReflectType, Special};
 
@@ -48,34 +45,4 @@ pub fn light_contribution<R: Real>(
         c += m.specular * highlight * radiance;
     }
     c
-}
-
-/// Sum over all lights at surface s seen along `view` by path segment `depth` of `pixel`'s path.
-/// N·L and the attenuation use the light's centre; soft shadows change only its visibility.
-pub fn shade_local<R: Real>(
-    scene: &SceneData<R>,
-    m: &Material<R>,
-    s: &Surface<R>,
-    view: R::V,
-    pixel: u32,
-    depth: u32,
-) -> R::V {
-    let base_color = material_color(m, s.point, s.geometric_normal, s.shape);
-    let mut color = R::V::splat(R::ZERO);
-    for (i, light) in scene.lights.iter().enumerate() {
-        let to_light = light.pos - s.point;
-        let dist = to_light.length();
-        // A light exactly at p has no direction to shade with: it adds nothing (never NaN).
-        if dist == R::ZERO {
-            continue;
-        }
-        let l = to_light / dist;
-        let key = RandomKey { pixel, frame: scene.frame, stream: i as u32 | (depth << 16) };
-        let visibility = light_visibility(scene, s, light.pos, key);
-        if visibility == R::ZERO {
-            continue;
-        }
-        color += light_contribution(m, light, base_color, s.normal, l, dist, view) * visibility;
-    }
-    color
 }

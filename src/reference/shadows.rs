@@ -1,9 +1,9 @@
 //! Hard and soft shadows, mirroring glsl/shadows.glsl.
 
 use super::random::{random01, RandomKey};
-use super::scene_hit::occluded;
-use super::shapes::{safe_normalize, Ray};
-use super::spawn::{spawn_origin, spawn_t_min};
+use super::scene_hit::Query;
+use super::shapes::Ray;
+use super::spawn::spawn_origin;
 use super::textures::plane_axis;
 use super::trace::Surface;
 use crate::flat::SceneData;
@@ -51,36 +51,48 @@ pub fn light_sample_point<R: Real>(center: R::V, axis: R::V, soft: &LightSamplin
     center + offset * radius
 }
 
-/// Whether nothing lies between origin and (1 − SHADOW_EPSILON) of the way to target.
-pub fn sample_unblocked<R: Real>(scene: &SceneData<R>, origin: R::V, target: R::V, t_min: R) -> bool {
+/// The scene's soft-shadow settings (k = 0: hard shadows).
+pub fn scene_light_sampling<R: Real>(scene: &SceneData<R>) -> LightSampling<R> {
+    LightSampling { radius: scene.shadow_radius, pattern: scene.shadow_pattern, k: scene.shadow_samples }
+}
+
+/// Shadow rays per light: one to its centre for hard shadows, k x k for soft ones.
+pub fn shadow_samples<R: Real>(soft: &LightSampling<R>) -> u32 {
+    if soft.k == 0 {
+        1
+    } else {
+        soft.k * soft.k
+    }
+}
+
+/// Where shadow rays from surface s towards a light at light_pos start: off the side that faces
+/// the light.
+pub fn shadow_origin<R: Real>(scene: &SceneData<R>, s: &Surface<R>, light_pos: R::V) -> R::V {
+    let side = if s.normal.dot(light_pos - s.point) >= R::ZERO { s.normal } else { -s.normal };
+    spawn_origin::<R>(s.point, side, s.err, scene.numerics.spawn_offset)
+}
+
+/// The point shadow ray s aims at: the light's centre for hard shadows, else light_sample_point.
+pub fn shadow_target<R: Real>(light_pos: R::V, axis: R::V, soft: &LightSampling<R>, s: u32, key: RandomKey) -> R::V {
+    if soft.k == 0 {
+        return light_pos;
+    }
+    light_sample_point(light_pos, axis, soft, s, key)
+}
+
+/// The shadow query from origin towards target, ending (1 − SHADOW_EPSILON) of the way there;
+/// None when the target is at the origin itself (unblocked, nothing to ask).
+pub fn shadow_query<R: Real>(origin: R::V, target: R::V, t_min: R) -> Option<Query<R>> {
     let to_target = target - origin;
     let dist = to_target.length();
     if dist == R::ZERO {
-        return true;
+        return None;
     }
     let reach = dist * (R::ONE - R::from_f64(real_constant("SHADOW_EPSILON")));
-    !occluded(scene, &Ray { origin, dir: to_target / dist }, t_min, reach)
+    Some(Query { ray: Ray { origin, dir: to_target / dist }, t_min, t_max: reach, any: true })
 }
 
-/// The unblocked fraction of the light seen from surface s (its normal facing the viewer): one
-/// ray to its centre for hard shadows, k x k rays to its samples (drawn from `key`) for soft ones.
-pub fn light_visibility<R: Real>(scene: &SceneData<R>, s: &Surface<R>, light_pos: R::V, key: RandomKey) -> R {
-    let soft = LightSampling { radius: scene.shadow_radius, pattern: scene.shadow_pattern, k: scene.shadow_samples };
-    let offset = scene.numerics.spawn_offset;
-    let (p, n) = (s.point, s.normal);
-    let side = if n.dot(light_pos - p) >= R::ZERO { n } else { -n };
-    let origin = spawn_origin::<R>(p, side, s.err, offset);
-    let t_min = spawn_t_min(scene.eps, offset);
-    if soft.k == 0 {
-        return if sample_unblocked(scene, origin, light_pos, t_min) { R::ONE } else { R::ZERO };
-    }
-    // A light at p itself has no direction: any axis serves, n is at hand.
-    let axis = safe_normalize::<R>(light_pos - p, n);
-    let mut unblocked = 0u32;
-    for i in 0..soft.k * soft.k {
-        if sample_unblocked(scene, origin, light_sample_point(light_pos, axis, &soft, i, key), t_min) {
-            unblocked += 1;
-        }
-    }
-    R::from_u32(unblocked) / R::from_u32(soft.k * soft.k)
+/// The unblocked fraction of a light whose `unblocked` of `samples` shadow rays met nothing.
+pub fn light_visibility<R: Real>(unblocked: u32, samples: u32) -> R {
+    R::from_u32(unblocked) / R::from_u32(samples)
 }

@@ -1,11 +1,14 @@
 //! Camera rays and the Whitted bounce loop, mirroring glsl/trace.glsl.
 
 use super::optics::{reflect_dir, refract_dir};
-use super::random::random01;
+use super::random::{random01, RandomKey};
 use super::scene_hit::ShapeKind;
-use super::scene_hit::{intersect_scene, Hit, NO_OBJECT};
-use super::shading::shade_local;
-use super::shapes::Ray;
+use super::scene_hit::{find_hit, with_spawn_error, Hit, Query, NO_OBJECT};
+use super::shading::{light_contribution, material_color};
+use super::shadows::{
+    light_visibility, scene_light_sampling, shadow_origin, shadow_query, shadow_samples, shadow_target,
+};
+use super::shapes::{safe_normalize, Ray};
 use super::spawn::{spawn_origin, spawn_t_min};
 use crate::flat::{Material, SceneData};
 use crate::real::{Real, Vector};
@@ -103,32 +106,150 @@ pub fn surface_facing<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, hit: &Hit<R>)
     Surface { point, normal, inside, geometric_normal: hit.normal, shape: hit.shape, err: hit.err }
 }
 
-/// Up to max_depth segments; returns the colour and what the first segment met. `pixel` keys the
-/// random numbers of soft shadows.
-pub fn trace_ray<R: Real>(scene: &SceneData<R>, mut ray: Ray<R>, pixel: u32) -> (R::V, Primary<R>) {
-    let eps = scene.eps;
-    let mut color = R::V::splat(R::ZERO);
-    let mut weight = R::ONE;
-    let mut primary = Primary::none();
-    for depth in 0..scene.max_depth {
-        let offset = scene.numerics.spawn_offset;
-        // Primary rays reject t <= eps (the assignment's rule); spawned rays as spawn_origin says.
-        let t_min = if depth == 0 { eps } else { spawn_t_min(eps, offset) };
-        let hit = intersect_scene(scene, &ray, t_min, R::INF);
-        if hit.object == NO_OBJECT {
-            break;
-        }
-        let s = surface_facing(scene, &ray, &hit);
-        if depth == 0 {
-            primary = Primary { object: hit.object, t: hit.t, normal: s.normal };
-        }
-        let m = &scene.materials[hit.material as usize];
-        color += shade_local(scene, m, &s, -ray.dir, pixel, depth) * weight;
-        let Some(next) = continue_ray(scene, &ray, &s, m) else {
-            break;
-        };
-        weight *= m.reflectivity;
-        ray = next;
+/// A path between two queries of its one traversal (glsl/trace.glsl `PathState`): the segment
+/// being traced, the colour gathered so far, and how far the shading of the surface the segment
+/// met has got.
+#[derive(Debug, Clone, Copy)]
+pub struct PathState<R: Real> {
+    pub ray: Ray<R>,
+    pub depth: u32,
+    pub weight: R,
+    pub color: R::V,
+    pub s: Surface<R>,
+    pub material: u32,
+    pub base_color: R::V,
+    /// This surface's lights summed so far.
+    pub local: R::V,
+    /// The light being sampled, its next shadow sample, and how many of its samples were unblocked.
+    pub light: u32,
+    pub shadow_sample: u32,
+    pub unblocked: u32,
+    /// Where the light's shadow rays start, and the axis its soft-shadow samples are drawn around.
+    pub shadow_origin: R::V,
+    pub axis: R::V,
+}
+
+/// A path that starts along `ray` (the camera's) with nothing gathered.
+pub fn path_start<R: Real>(ray: Ray<R>) -> PathState<R> {
+    let zero = R::V::splat(R::ZERO);
+    let none = Surface {
+        point: zero,
+        normal: zero,
+        inside: false,
+        geometric_normal: zero,
+        shape: ShapeKind::Plane,
+        err: R::ZERO,
+    };
+    PathState {
+        ray,
+        depth: 0,
+        weight: R::ONE,
+        color: zero,
+        s: none,
+        material: 0,
+        base_color: zero,
+        local: zero,
+        light: 0,
+        shadow_sample: 0,
+        unblocked: 0,
+        shadow_origin: zero,
+        axis: zero,
     }
-    (color, primary)
+}
+
+/// The path's segment met `hit` (its closest): the surface to shade, whose lights start at 0.
+pub fn path_meets<R: Real>(scene: &SceneData<R>, p: &mut PathState<R>, hit: &Hit<R>) {
+    p.s = surface_facing(scene, &p.ray, &with_spawn_error(scene, *hit));
+    p.material = hit.material;
+    let m = &scene.materials[hit.material as usize];
+    p.base_color = material_color(m, p.s.point, p.s.geometric_normal, p.s.shape);
+    p.local = R::V::splat(R::ZERO);
+    p.light = 0;
+    p.shadow_sample = 0;
+    p.unblocked = 0;
+}
+
+/// The path's next query: the next shadow ray of the light being sampled, or once every light
+/// is summed, the ray that continues the path; None when the path ends (see glsl/trace.glsl).
+pub fn next_query<R: Real>(scene: &SceneData<R>, p: &mut PathState<R>, pixel: u32) -> Option<Query<R>> {
+    let soft = scene_light_sampling(scene);
+    let samples = shadow_samples(&soft);
+    let eps = scene.eps;
+    let offset = scene.numerics.spawn_offset;
+    while (p.light as usize) < scene.lights.len() {
+        let light = &scene.lights[p.light as usize];
+        let to_light = light.pos - p.s.point;
+        let dist = to_light.length();
+        if dist != R::ZERO {
+            if p.shadow_sample < samples {
+                if p.shadow_sample == 0 {
+                    p.shadow_origin = shadow_origin(scene, &p.s, light.pos);
+                    // A light at p itself has no direction: any axis serves, n is at hand.
+                    if soft.k != 0 {
+                        p.axis = safe_normalize::<R>(to_light, p.s.normal);
+                    }
+                }
+                let key = RandomKey { pixel, frame: scene.frame, stream: p.light | (p.depth << 16) };
+                let target = shadow_target(light.pos, p.axis, &soft, p.shadow_sample, key);
+                p.shadow_sample += 1;
+                if let Some(q) = shadow_query(p.shadow_origin, target, spawn_t_min(eps, offset)) {
+                    return Some(q);
+                }
+                p.unblocked += 1;
+                continue;
+            }
+            let visibility = light_visibility::<R>(p.unblocked, samples);
+            if visibility != R::ZERO {
+                let m = &scene.materials[p.material as usize];
+                let l = to_light / dist;
+                p.local += light_contribution(m, light, p.base_color, p.s.normal, l, dist, -p.ray.dir) * visibility;
+            }
+        }
+        p.light += 1;
+        p.shadow_sample = 0;
+        p.unblocked = 0;
+    }
+    p.color += p.local * p.weight;
+    let m = &scene.materials[p.material as usize];
+    let next = continue_ray(scene, &p.ray, &p.s, m)?;
+    p.weight *= m.reflectivity;
+    p.ray = next;
+    p.depth += 1;
+    if p.depth >= scene.max_depth {
+        return None;
+    }
+    // Spawned rays accept t as spawn_origin says.
+    Some(Query { ray: next, t_min: spawn_t_min(eps, offset), t_max: R::INF, any: false })
+}
+
+/// Up to max_depth segments; returns the colour and what the first segment met. Every query goes
+/// through the one find_hit below, as in the kernel. `pixel` keys the random numbers of soft
+/// shadows.
+pub fn trace_ray<R: Real>(scene: &SceneData<R>, ray: Ray<R>, pixel: u32) -> (R::V, Primary<R>) {
+    let mut primary = Primary::none();
+    let mut p = path_start(ray);
+    // Primary rays reject t <= eps (the assignment's rule).
+    let mut q = Query { ray, t_min: scene.eps, t_max: R::INF, any: false };
+    let mut more = scene.max_depth > 0;
+    while more {
+        let hit = find_hit(scene, &q.ray, q.t_min, q.t_max, q.any);
+        if q.any {
+            if hit.object == NO_OBJECT {
+                p.unblocked += 1;
+            }
+        } else {
+            if hit.object == NO_OBJECT {
+                break;
+            }
+            path_meets(scene, &mut p, &hit);
+            if p.depth == 0 {
+                primary = Primary { object: hit.object, t: hit.t, normal: p.s.normal };
+            }
+        }
+        match next_query(scene, &mut p, pixel) {
+            Some(next) => q = next,
+            None => more = false,
+        }
+    }
+    (p.color, primary)
 }
