@@ -121,12 +121,12 @@ void hit_kind(uint kind, Ray ray, real t_min, uint i, inout Hit best) {
     else if (kind == SHAPE_CONE) hit_cone(ray, t_min, i, best);
 }
 
-// Whether the ray's [t_min, t_max] meets the node's box: slabs one axis at a time with explicit
-// compares (no min/max, which GLSL leaves undefined for NaN); an axis the ray runs parallel to
-// only tests the origin. The boxes are rounded outward on the host (src/bvh.rs), so no hit the
-// linear loop would find is culled.
-bool node_reached(Ray ray, BvhNode node, real t_min, real t_max) {
-    real t_near = t_min;
+// Whether the ray's [t_min, t_max] meets the node's box, and where it enters it (t_near): slabs
+// one axis at a time with explicit compares (no min/max, which GLSL leaves undefined for NaN); an
+// axis the ray runs parallel to only tests the origin. The boxes are rounded outward on the host
+// (src/bvh.rs), so no hit the linear loop would find is culled.
+bool node_reached(Ray ray, BvhNode node, real t_min, real t_max, out real t_near) {
+    t_near = t_min;
     real t_far = t_max;
     vec3r lo = vec3r(node.min_corner);
     vec3r hi = vec3r(node.max_corner);
@@ -148,32 +148,60 @@ bool node_reached(Ray ray, BvhNode node, real t_min, real t_max) {
     return t_near <= t_far;
 }
 
-// The closest hit among the bounded primitives through the BVH: a node is skipped only when the
-// ray cannot reach it before the best hit so far (t_near > best.t, so equal-t ties are still
-// seen and resolved by consider_hit's total order). With `any` it stops at the first hit (a
-// shadow ray needs no more). The stack is sized from the tree's depth, checked on the host
-// (BVH_STACK).
+// The closest hit among the bounded primitives through the BVH, nearer child first (Aila and
+// Laine 2009): an inner node tests both children's boxes, descends into the one the ray enters
+// first and keeps the other on the stack with its t_near. A kept node is skipped when the ray
+// cannot reach it before the best hit found since (t_near > best.t: the very test node_reached
+// would make with t_max = best.t, so the same nodes are seen as in any order; equal-t ties are
+// still seen and resolved by consider_hit's total order, so the hit does not depend on the
+// order). With `any` it stops at the first hit (a shadow ray needs no more). A node keeps at
+// most one child on the stack, so depth − 1 entries suffice: sized from the tree's depth,
+// checked on the host (BVH_STACK).
 void traverse_bvh(Ray ray, real t_min, bool any, inout Hit best) {
     uint stack[BVH_STACK];
+    real stack_t[BVH_STACK];
     uint top = 0u;
-    stack[top++] = 0u;
-    while (top > 0u) {
-        // A node: its pop and node_reached's 3-axis loop.
-        if (!loop_step(4u)) return;
-        BvhNode node = bvh_nodes[stack[--top]];
-        if (!node_reached(ray, node, t_min, best.t)) continue;
+    real t_root;
+    if (!node_reached(ray, bvh_nodes[0], t_min, best.t, t_root)) return;
+    uint index = 0u;
+    while (true) {
+        // A node: both children's 3-axis tests, or a leaf's loop exit.
+        if (!loop_step(8u)) return;
+        BvhNode node = bvh_nodes[index];
         if (node.count == 0u) {
-            stack[top++] = node.first + 1u;
-            stack[top++] = node.first;
-            continue;
+            real t0, t1;
+            bool hit0 = node_reached(ray, bvh_nodes[node.first], t_min, best.t, t0);
+            bool hit1 = node_reached(ray, bvh_nodes[node.first + 1u], t_min, best.t, t1);
+            if (hit0 && hit1) {
+                bool second_first = t1 < t0;
+                stack[top] = second_first ? node.first : node.first + 1u;
+                stack_t[top] = second_first ? t0 : t1;
+                top++;
+                index = second_first ? node.first + 1u : node.first;
+                continue;
+            }
+            if (hit0 || hit1) {
+                index = hit0 ? node.first : node.first + 1u;
+                continue;
+            }
+        } else {
+            for (uint k = 0u; k < node.count; k++) {
+                // A primitive and the fixed loops of its test (a cuboid's 3 slabs at most).
+                if (!loop_step(4u)) return;
+                uint ref = bvh_refs[node.first + k];
+                hit_kind(ref >> BVH_KIND_SHIFT, ray, t_min, ref & BVH_INDEX_MASK, best);
+                if (any && best.object != NO_OBJECT) return;
+            }
         }
-        for (uint k = 0u; k < node.count; k++) {
-            // A primitive and the fixed loops of its test (a cuboid's 3 slabs at most).
-            if (!loop_step(4u)) return;
-            uint ref = bvh_refs[node.first + k];
-            hit_kind(ref >> BVH_KIND_SHIFT, ray, t_min, ref & BVH_INDEX_MASK, best);
-            if (any && best.object != NO_OBJECT) return;
+        // The nearest kept node the ray still reaches before the best hit.
+        bool found = false;
+        while (top > 0u && !found) {
+            if (!loop_step(1u)) return;
+            top--;
+            found = stack_t[top] <= best.t;
         }
+        if (!found) return;
+        index = stack[top];
     }
 }
 

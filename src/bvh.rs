@@ -138,8 +138,8 @@ impl Bvh {
         self.nodes.len() * std::mem::size_of::<GpuBvhNode>() + self.refs.len() * 4
     }
 
-    /// Whether the kernel's traversal stack (BVH_STACK entries; a node pushes both children, so
-    /// depth + 1 entries at most) holds this tree.
+    /// Whether the kernel's traversal stack (BVH_STACK entries; an inner node keeps at most one
+    /// child there, the farther, so depth − 1 entries at most) holds this tree.
     pub fn fits_the_stack(&self) -> bool {
         self.depth < code::BVH_STACK
     }

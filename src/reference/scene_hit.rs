@@ -180,8 +180,9 @@ pub fn hit_kind<R: Real>(scene: &SceneData<R>, kind: ShapeKind, ray: &Ray<R>, t_
     }
 }
 
-/// Whether the ray's [t_min, t_max] meets the node's box (see glsl/scene_hit.glsl).
-pub fn node_reached<R: Real>(ray: &Ray<R>, node: &GpuBvhNode, t_min: R, t_max: R) -> bool {
+/// Whether the ray's [t_min, t_max] meets the node's box, and where it enters it: Some(t_near)
+/// (see glsl/scene_hit.glsl).
+pub fn node_reached<R: Real>(ray: &Ray<R>, node: &GpuBvhNode, t_min: R, t_max: R) -> Option<R> {
     let mut t_near = t_min;
     let mut t_far = t_max;
     for a in 0..3 {
@@ -189,7 +190,7 @@ pub fn node_reached<R: Real>(ray: &Ray<R>, node: &GpuBvhNode, t_min: R, t_max: R
         let (o, d) = (ray.origin.get(a), ray.dir.get(a));
         if d == R::ZERO {
             if o < lo || o > hi {
-                return false;
+                return None;
             }
             continue;
         }
@@ -205,35 +206,65 @@ pub fn node_reached<R: Real>(ray: &Ray<R>, node: &GpuBvhNode, t_min: R, t_max: R
             t_far = t1;
         }
     }
-    t_near <= t_far
+    (t_near <= t_far).then_some(t_near)
 }
 
-/// The closest hit among the bounded primitives through the BVH, or with `any` the first hit
-/// found (see glsl/scene_hit.glsl).
+/// The closest hit among the bounded primitives through the BVH, nearer child first, or with
+/// `any` the first hit found (see glsl/scene_hit.glsl).
 pub fn traverse_bvh<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, any: bool, best: &mut Hit<R>) {
     let (nodes, refs) = (&scene.bvh.nodes, &scene.bvh.refs);
     let mut stack = [0u32; code::BVH_STACK as usize];
-    let mut top = 1;
-    while top > 0 {
-        top -= 1;
-        let node = &nodes[stack[top] as usize];
-        if !node_reached(ray, node, t_min, best.t) {
-            continue;
-        }
+    let mut stack_t = [R::ZERO; code::BVH_STACK as usize];
+    let mut top = 0;
+    if node_reached(ray, &nodes[0], t_min, best.t).is_none() {
+        return;
+    }
+    let mut index = 0u32;
+    loop {
+        let node = &nodes[index as usize];
         if node.count == 0 {
-            stack[top] = node.first + 1;
-            stack[top + 1] = node.first;
-            top += 2;
-            continue;
-        }
-        for &r in &refs[node.first as usize..(node.first + node.count) as usize] {
-            let (kind, i) = (r >> code::BVH_KIND_SHIFT, (r & code::BVH_INDEX_MASK) as usize);
-            let kind = ShapeKind::from_code(kind).expect("a BVH reference's kind is a SHAPE_* code");
-            hit_kind(scene, kind, ray, t_min, i, best);
-            if any && best.object != NO_OBJECT {
-                return;
+            let (first, second) = (node.first, node.first + 1);
+            let hit0 = node_reached(ray, &nodes[first as usize], t_min, best.t);
+            let hit1 = node_reached(ray, &nodes[second as usize], t_min, best.t);
+            match (hit0, hit1) {
+                (Some(t0), Some(t1)) => {
+                    let second_first = t1 < t0;
+                    stack[top] = if second_first { first } else { second };
+                    stack_t[top] = if second_first { t0 } else { t1 };
+                    top += 1;
+                    index = if second_first { second } else { first };
+                    continue;
+                }
+                (Some(_), None) => {
+                    index = first;
+                    continue;
+                }
+                (None, Some(_)) => {
+                    index = second;
+                    continue;
+                }
+                (None, None) => {}
+            }
+        } else {
+            for &r in &refs[node.first as usize..(node.first + node.count) as usize] {
+                let (kind, i) = (r >> code::BVH_KIND_SHIFT, (r & code::BVH_INDEX_MASK) as usize);
+                let kind = ShapeKind::from_code(kind).expect("a BVH reference's kind is a SHAPE_* code");
+                hit_kind(scene, kind, ray, t_min, i, best);
+                if any && best.object != NO_OBJECT {
+                    return;
+                }
             }
         }
+        // The nearest kept node the ray still reaches before the best hit.
+        let mut found = false;
+        while top > 0 && !found {
+            top -= 1;
+            found = stack_t[top] <= best.t;
+        }
+        if !found {
+            return;
+        }
+        index = stack[top];
     }
 }
 

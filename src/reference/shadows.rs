@@ -36,7 +36,7 @@ pub fn light_sample_point<R: Real>(center: R::V, axis: R::V, soft: &LightSamplin
         let ay = axis.cross(ax);
         return center + ax * u + ay * v;
     }
-    let pi = R::from_f64(crate::layout::real_constant("PI"));
+    let pi = R::from_f64(const { crate::layout::real_constant("PI") });
     let theta = R::TWO * pi * (R::from_u32(i) + r1) / kf;
     let (ct, st) = (theta.cos_f32(), theta.sin_f32());
     let offset = if pattern == ShadowPattern::SphereAngles {
@@ -88,7 +88,7 @@ pub fn shadow_query<R: Real>(origin: R::V, target: R::V, t_min: R) -> Option<Que
     if dist == R::ZERO {
         return None;
     }
-    let reach = dist * (R::ONE - R::from_f64(real_constant("SHADOW_EPSILON")));
+    let reach = dist * (R::ONE - R::from_f64(const { real_constant("SHADOW_EPSILON") }));
     Some(Query { ray: Ray { origin, dir: to_target / dist }, t_min, t_max: reach, any: true })
 }
 

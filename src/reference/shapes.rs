@@ -294,7 +294,7 @@ pub fn intersect_disc<R: Real>(
     }
     // The cap overlaps the side past its rim by the coordinates' rounding (see glsl/shapes.glsl).
     let len = d2.sqrt();
-    let overlap = R::from_f64(crate::layout::real_constant("CAP_OVERLAP_ULPS"));
+    let overlap = R::from_f64(const { crate::layout::real_constant("CAP_OVERLAP_ULPS") });
     let lip = overlap * R::UNIT_ROUNDOFF * abs3::<R>(r / len).dot(abs3::<R>(point) + abs3::<R>(center));
     (len <= radius + lip).then_some(SurfaceHit { t, normal: disc_normal, point })
 }

@@ -11,7 +11,7 @@ pub const CHECKER_OFFSET: f64 = real_constant("CHECKER_OFFSET");
 
 /// A unit vector orthogonal to n: the plane's local x axis (with n as z).
 pub fn plane_axis<R: Real>(n: R::V) -> R::V {
-    let helper = if n.get(0).abs() < R::from_f64(real_constant("PLANE_AXIS_SWITCH")) {
+    let helper = if n.get(0).abs() < R::from_f64(const { real_constant("PLANE_AXIS_SWITCH") }) {
         R::V::new(R::ONE, R::ZERO, R::ZERO)
     } else {
         R::V::new(R::ZERO, R::ONE, R::ZERO)
