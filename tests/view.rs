@@ -71,11 +71,27 @@ fn xvfb() -> Option<Xvfb> {
         while out.read(&mut byte).unwrap_or(0) == 1 && byte[0] != b'\n' {
             ready.push(byte[0] as char);
         }
-        if ready.trim() == n.to_string() {
+        // Ready by -displayfd, and then by a client's own connection: once (1 run in about 40 of
+        // the suite) a viewer started right after the number arrived could not open the display.
+        if ready.trim() == n.to_string() && accepts_clients(&server.display) {
             return Some(server);
         }
     }
     panic!("no Xvfb display could be started from :{base}");
+}
+
+/// Whether an X client (xwininfo) can connect to `display` within 10 s.
+fn accepts_clients(display: &str) -> bool {
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(10) {
+        let probe = Command::new("xwininfo").args(["-root", "-display", display]).output();
+        match probe {
+            Ok(o) if o.status.success() => return true,
+            Ok(_) => std::thread::sleep(Duration::from_millis(50)),
+            Err(e) => panic!("xwininfo (apt-get install x11-utils; .ci/run installs it): {e}"),
+        }
+    }
+    false
 }
 
 /// A running viewer: its stderr collected on a thread, so the test can read it while it runs.
