@@ -23,6 +23,7 @@ layout(push_constant) uniform Push {
     uint height;
     uint row_offset;
     uint target_row;
+    uint row_end;
 } push;
 
 // Per-scene specialisation: a pipeline only contains the loops and the triangle test its scene

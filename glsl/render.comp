@@ -31,32 +31,87 @@ layout(constant_id = SPEC_ID_OUT_NORMAL) const bool OUT_NORMAL = true;
 #include "trace.glsl"
 #include "output.glsl"
 
-void main() {
-    uint x = gl_GlobalInvocationID.x;
-    uint y = gl_GlobalInvocationID.y + push.row_offset;
-    if (x >= push.width || y >= push.height) return;
-    uint index = y * push.width + x;
-    uint spp = max(globals.spp, 1u);
-    Primary first = Primary(NO_OBJECT, INF, vec3r(0.0));
-    vec3r color = vec3r(0.0);
-    Camera cam = Camera(vec3r(globals.eye), vec3r(globals.forward), vec3r(globals.right), vec3r(globals.up));
-    // Camera samples average; the per-pixel outputs are sample 0's. Sample s keys its soft
-    // shadows by index + s * pixels (wrapping), so sample 0 draws what a one-sample render draws.
-    for (uint s = 0u; s < spp; s++) {
-        if (!loop_step(1u)) break;
-        real ox, oy;
-        pixel_sample(index, push.frame, s, spp, globals.spp_columns, ox, oy);
-        Ray ray = camera_ray(cam, uvec2(x, y), uvec2(push.width, push.height), ox, oy);
-        Primary primary;
-        color += trace_ray(ray, index + s * push.width * push.height, primary);
-        if (s == 0u) first = primary;
-    }
+// How many pixels an invocation renders, one path after another (src/gpu/lane_work.rs): 1 on a
+// GPU, more where a subgroup is SIMD lanes of one CPU core and a lane whose path ended would idle
+// until its batch's longest path ends.
+layout(constant_id = SPEC_ID_PIXELS_PER_LANE) const uint PIXELS_PER_LANE = 1u;
+
+// Pixel j of this invocation's: the dispatch covers the band (rows push.row_offset to
+// push.row_end) PIXELS_PER_LANE times over, so neighbouring lanes start on neighbouring pixels and
+// every workgroup gets rows from the whole band.
+uvec2 lane_pixel(uint j) {
+    uint stride = gl_NumWorkGroups.y * gl_WorkGroupSize.y;
+    return uvec2(gl_GlobalInvocationID.x, push.row_offset + gl_GlobalInvocationID.y + j * stride);
+}
+
+// Pixel `index`'s targets: the mean of its samples' colours, and what sample 0's first segment
+// met. Only a pixel whose every sample ended is stored; the rest keep alpha 0 (the loop cap).
+void store_pixel(uint index, vec3r color, uint spp, Primary first) {
     vec3 c = vec3(color / real(spp));
     // The targets hold the tile from row push.target_row on.
     uint at = index - push.target_row * push.width;
-    out_rgba8[at] = pack_rgba8(c, loop_cut);
-    if (OUT_LINEAR) out_color[at] = vec4(c, loop_cut ? 0.0 : 1.0);
+    out_rgba8[at] = pack_rgba8(c, false);
+    if (OUT_LINEAR) out_color[at] = vec4(c, 1.0);
     if (OUT_OBJECT) out_object[at] = first.object;
     if (OUT_DEPTH) out_depth[at] = float(first.t);
     if (OUT_NORMAL) out_normal[at] = vec4(vec3(first.normal), 0.0);
+}
+
+// The lane's pixels, each's camera samples in order, each sample a path of path_step turns (the
+// reference's render_pixel, pixel by pixel). One loop turn is one query: a lane whose path ended
+// starts its next sample or pixel in the same turn, so lanes of a batch stay busy until their last
+// pixel. Sample s keys its soft shadows by index + s * pixels (wrapping), so sample 0 draws what
+// a one-sample render draws.
+void main() {
+    uvec2 px = lane_pixel(0u);
+    if (px.x >= push.width || px.y >= push.row_end) return;
+    uint spp = max(globals.spp, 1u);
+    Camera cam = Camera(vec3r(globals.eye), vec3r(globals.forward), vec3r(globals.right), vec3r(globals.up));
+    Primary none = Primary(NO_OBJECT, INF, vec3r(0.0));
+    uint j = 0u;
+    uint s = 0u;
+    uint index = px.y * push.width + px.x;
+    vec3r color = vec3r(0.0);
+    Primary first = none;
+    Primary primary = none;
+    PathState p;
+    Query q;
+    bool started = false;
+    bool more = false;
+    while (true) {
+        // A query, and the exits of find_hit's and next_query's loops, which loop_step does not see.
+        if (!loop_step(4u)) break;
+        if (!more) {
+            if (started) {
+                color += p.color;
+                if (s == 0u) first = primary;
+                s++;
+                if (s == spp) {
+                    store_pixel(index, color, spp, first);
+                    j++;
+                    if (j == PIXELS_PER_LANE) break;
+                    px = lane_pixel(j);
+                    if (px.y >= push.row_end) break;
+                    index = px.y * push.width + px.x;
+                    s = 0u;
+                    color = vec3r(0.0);
+                    first = none;
+                }
+            }
+            started = true;
+            real ox, oy;
+            pixel_sample(index, push.frame, s, spp, globals.spp_columns, ox, oy);
+            Ray ray = camera_ray(cam, px, uvec2(push.width, push.height), ox, oy);
+            primary = none;
+            p = path_start(ray);
+            // Primary rays reject t <= eps (the assignment's rule).
+            q = Query(ray, real(globals.eps), INF, false);
+            more = globals.max_depth > 0u;
+            if (!more) continue;
+        }
+        more = path_step(p, q, index + s * push.width * push.height, primary);
+    }
+    // Stopped by the loop cap (loop_cut): this pixel and the lane's later ones keep the alpha 0 the
+    // host cleared the target to, and the host finishes them with the reference; no loop runs
+    // after the cap, so no count can pass the driver's limit.
 }

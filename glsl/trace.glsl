@@ -148,29 +148,19 @@ bool next_query(inout PathState p, uint pixel, out Query q) {
     return true;
 }
 
-// Up to max_depth segments; each adds weight × its surface's local colour, mirrors and glass
-// continue. Every query a path makes, its segments' closest hits and its shadow rays alike, goes
-// through the one find_hit below, so the kernel holds one inlined traversal and lanes tracing
-// different kinds of ray run the same instructions. `pixel` keys the random numbers of soft
-// shadows; `primary` is what the first segment met.
-vec3r trace_ray(Ray ray, uint pixel, out Primary primary) {
-    primary = Primary(NO_OBJECT, INF, vec3r(0.0));
-    PathState p = path_start(ray);
-    // Primary rays reject t <= eps (the assignment's rule).
-    Query q = Query(ray, real(globals.eps), INF, false);
-    bool more = globals.max_depth > 0u;
-    while (more) {
-        // A query, and the exits of find_hit's and next_query's loops, which loop_step does not see.
-        if (!loop_step(4u)) break;
-        Hit hit = find_hit(q.ray, q.t_min, q.t_max, q.any);
-        if (q.any) {
-            if (hit.object == NO_OBJECT) p.unblocked++;
-        } else {
-            if (hit.object == NO_OBJECT) break;
-            path_meets(p, hit);
-            if (p.depth == 0u) primary = Primary(hit.object, hit.t, p.s.normal);
-        }
-        more = next_query(p, pixel, q);
+// One turn of a path: the closest hit of its query q (any hit, for a shadow ray) from the one
+// find_hit below, what the path makes of it, and its next query into q; false when the path ends.
+// Every query a path makes goes through here, so the kernel holds one inlined traversal and lanes
+// tracing different kinds of ray run the same instructions. `pixel` keys the random numbers of
+// soft shadows; `primary` becomes what the path's first segment met.
+bool path_step(inout PathState p, inout Query q, uint pixel, inout Primary primary) {
+    Hit hit = find_hit(q.ray, q.t_min, q.t_max, q.any);
+    if (q.any) {
+        if (hit.object == NO_OBJECT) p.unblocked++;
+    } else {
+        if (hit.object == NO_OBJECT) return false;
+        path_meets(p, hit);
+        if (p.depth == 0u) primary = Primary(hit.object, hit.t, p.s.normal);
     }
-    return p.color;
+    return next_query(p, pixel, q);
 }

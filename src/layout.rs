@@ -97,10 +97,11 @@ gpu_structs! {
         max_corner: [f32; 3], count: u32,
     }
     /// `row_offset`: the dispatch's first image row; `target_row`: the first row the render
-    /// targets hold (a tile of a frame too large for one buffer).
+    /// targets hold (a tile of a frame too large for one buffer); `row_end`: the row after the
+    /// dispatch's last (a lane's later pixels stop there, glsl/render.comp).
     struct GpuPush as "Push" {
         frame: u32, width: u32, height: u32, row_offset: u32,
-        target_row: u32,
+        target_row: u32, row_end: u32,
     }
     /// A probe ray (direction need not be unit: the kernel normalises it).
     struct GpuProbeRay as "ProbeRay" {
@@ -327,6 +328,8 @@ pub mod spec {
         HAS_SOFT_SHADOWS = 20,
         /// Mirror or glass.
         HAS_REFLECT = 21,
+        /// Pixels each invocation renders one after another (glsl/render.comp).
+        PIXELS_PER_LANE = 22,
     }
 }
 

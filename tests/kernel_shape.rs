@@ -48,9 +48,10 @@ fn call_sites(spv: &[u8], name: &str) -> Vec<usize> {
 fn every_ray_goes_through_one_find_hit() {
     for (kernel, spv) in [(f32::RENDER_KERNEL, f32::RENDER_SPV), (f64::RENDER_KERNEL, f64::RENDER_SPV)] {
         assert_eq!(call_sites(spv, "find_hit"), vec![1], "{kernel}: find_hit, one function called at one place");
-        // The traversal itself is find_hit's, and trace_ray is the one caller of find_hit.
+        // The traversal itself is find_hit's, and path_step, called once from the lane loop, is
+        // the one caller of find_hit.
         assert_eq!(call_sites(spv, "traverse_bvh"), vec![1], "{kernel}: traverse_bvh");
-        assert_eq!(call_sites(spv, "trace_ray"), vec![1], "{kernel}: trace_ray");
+        assert_eq!(call_sites(spv, "path_step"), vec![1], "{kernel}: path_step");
         // What would add a second traversal: the closest-hit wrapper the probe kernel uses.
         assert_eq!(call_sites(spv, "intersect_scene"), Vec::<usize>::new(), "{kernel}: intersect_scene is the probe's");
     }

@@ -21,6 +21,11 @@ const ELSEWHERE: &[(&str, &str, &str, &str)] = &[
 const RUST_ONLY: &[(&str, &str, &str)] = &[
     ("src/reference/scene_hit.rs", "no_hit", "the Hit record's constructor; its GLSL twin is in types.glsl"),
     ("src/reference/trace.rs", "none", "Primary::none, what GLSL writes as Primary(NO_OBJECT, INF, vec3r(0.0))"),
+    (
+        "src/reference/trace.rs",
+        "trace_ray",
+        "one path's turns of path_step; the kernel interleaves them with its lane's next paths in glsl/render.comp's main",
+    ),
 ];
 
 /// GLSL structs checked elsewhere: the uploaded ones (build.rs compares them with src/layout.rs).

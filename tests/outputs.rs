@@ -227,6 +227,32 @@ fn tiled_frames_equal_untiled_ones() {
     assert_eq!(ctx.validation_errors(), 0);
 }
 
+/// However many pixels each lane renders (glsl/render.comp's lane loop), the frame is the one of
+/// one pixel a lane: every output, with several camera samples and soft shadows, tiled or not,
+/// and at a size whose rows are not a multiple of a lane's pixels times the workgroup's rows.
+/// Every renderer is alive before any renders and one pixel a lane renders last, at a size no
+/// other test uses, so no target can hold a stale copy of the frame it is compared with.
+#[test]
+fn frames_equal_whatever_the_pixels_per_lane() {
+    let Some(ctx) = common::gpu() else { return };
+    for (scene, spp) in [("scenes/primitives.json", 3), ("scenes/soft_jittered.json", 1), ("scenes/bunny.json", 2)] {
+        let mut s = load(Path::new(scene), 41, 23);
+        s.settings.spp = spp;
+        let data = scene_data::<f32>(&s, 2);
+        let lanes = [2, 5, 16].map(|n| (n, Renderer::with_pixels_per_lane(&ctx, &data, Outputs::ALL, n).unwrap()));
+        let tiled = Renderer::with_tile_rows(&ctx, &data, Outputs::ALL, 8).unwrap();
+        let one = Renderer::with_pixels_per_lane(&ctx, &data, Outputs::ALL, 1).unwrap();
+        let frames: Vec<(u32, Frame)> = lanes.iter().map(|(n, r)| (*n, r.render(2).unwrap())).collect();
+        let tiled = tiled.render(2).unwrap();
+        let one = one.render(2).unwrap();
+        for (pixels, frame) in frames {
+            assert!(frame == one, "{scene}: {pixels} pixels a lane give another frame than one");
+        }
+        assert!(tiled == one, "{scene}: tiles of 8 rows at the device's own pixels a lane give another frame");
+    }
+    assert_eq!(ctx.validation_errors(), 0);
+}
+
 /// `render_rows` in steps (the viewer's refine) builds the frame `render` gives, tiled or not,
 /// whatever the steps' sizes: steps that are not whole workgroup rows included.
 #[test]

@@ -144,8 +144,9 @@ fn f64_kernel_reads_the_unrounded_scene() {
 /// No silent truncation (issue 8): llvmpipe before Mesa 25 ends loops after 65,535 iterations per
 /// batch of invocations. The scene: a field of 70,000 small triangles lit through one occluding
 /// triangle listed last, tested by the linear loop (`accel: none`), so a single loop passes the
-/// limit. Without the kernel's loop cap (LOOP_CAP u32::MAX) such a driver loses hits there (a
-/// quarter of the pixels on Mesa 22.3.6), which shows the limit is real; with it, the flagged
+/// limit. Without the kernel's loop cap (LOOP_CAP u32::MAX) such a driver ends loops there (a
+/// quarter of the pixels came out wrong on Mesa 22.3.6 before a lane stored a pixel only at the
+/// loop turn after its path ended), which shows the limit is real; with it, the flagged
 /// pixels are finished by the reference and the image matches CPU f64 as every parity scene does;
 /// so does the BVH's, and the COS 426 default scene with 16×16 soft-shadow samples, which used to
 /// come out 3.6 % wrong. On a driver that does not truncate nothing is flagged.
@@ -186,11 +187,18 @@ fn loop_limit_is_never_silent() {
     assert!(shadowed > 20 && shadowed < cpu.color.len() - 20, "the occluder must shadow part of the field");
     let data = scene_data::<f32>(&big, 0);
     if truncates {
-        let cut =
-            Renderer::with_loop_cap(&ctx, &data, vkray::frame::Outputs::ALL, u32::MAX).unwrap().render(0).unwrap();
-        let stats = compare_frames(&cut, &cpu);
-        println!("70,001 triangles without the loop cap: {stats}");
-        assert!(stats.share_over_2() > 0.05, "the truncation the cap exists for did not show: {stats}");
+        let renderer = Renderer::with_loop_cap(&ctx, &data, vkray::frame::Outputs::ALL, u32::MAX).unwrap();
+        let uncapped = renderer.render(0).unwrap();
+        let stats = compare_frames(&uncapped, &cpu);
+        println!(
+            "70,001 triangles without the loop cap: {stats}; {} pixels finished on the CPU",
+            renderer.finished_on_cpu()
+        );
+        // The limit is real: the driver ended loops and left pixels unstored. Even then no pixel
+        // is wrong: a lane stores a pixel at the loop turn after its path ended, which a driver
+        // that has ended the loop never reaches, and the host finishes what is unstored.
+        assert!(renderer.finished_on_cpu() > 0, "the truncation the cap exists for did not show");
+        assert!(stats.share_over_2() <= MAX_SHARE && stats.object_mismatch == 0, "{stats}");
     }
     let renderer = Renderer::new(&ctx, &data).unwrap();
     let gpu = renderer.render(0).unwrap();

@@ -4,6 +4,7 @@
 pub mod buffer;
 pub mod context;
 pub mod descriptor;
+pub mod lane_work;
 pub mod loop_budget;
 pub mod pipeline;
 pub mod pipeline_cache;

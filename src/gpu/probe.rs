@@ -71,7 +71,7 @@ pub fn probe_rays(ctx: &Arc<Context>, scene: &SceneData<f32>, rays: &[GpuProbeRa
     let push_size = std::mem::size_of::<GpuPush>() as u32;
     let key = PipelineKey {
         kernel: "ray_probe.spv",
-        spec: spec_constants(scene, super::loop_budget::loop_cap(&ctx.info), crate::frame::Outputs::IMAGE),
+        spec: spec_constants(scene, super::loop_budget::loop_cap(&ctx.info), 1, crate::frame::Outputs::IMAGE),
     };
     let pipeline = ctx.pipeline(key, RAY_PROBE_SPV, &[&[f32::SCENE_BINDINGS], &[RAY_PROBE_BINDINGS]], push_size)?;
     let scene_set = scene_set::<f32>(ctx, &pipeline, scene)?;
@@ -84,7 +84,8 @@ pub fn probe_rays(ctx: &Arc<Context>, scene: &SceneData<f32>, rays: &[GpuProbeRa
     submit(ctx, |rec| {
         rec.bind(&pipeline, &[&scene_set, &io]);
         for (first, groups) in dispatches(count, PROBE_WORKGROUP, ctx.info.max_workgroup_count[0]) {
-            let push = GpuPush { frame: scene.frame, width: count, height: 1, row_offset: first, target_row: 0 };
+            let push =
+                GpuPush { frame: scene.frame, width: count, height: 1, row_offset: first, target_row: 0, row_end: 0 };
             rec.push_and_dispatch(&pipeline, bytemuck::bytes_of(&push), [groups, 1, 1]);
         }
         rec.barrier(Stage::Shader, Stage::Transfer);

@@ -26,8 +26,8 @@ const BAND_SAMPLES: u64 = 1 << 20;
 
 pub struct Renderer<R: KernelReal> {
     ctx: Arc<Context>,
-    /// The scene as uploaded, kept only where the loop cap can stop a pixel (a truncating
-    /// lavapipe): the reference finishes those pixels. Behind a lock so a frame sets its animation
+    /// The scene as uploaded, kept only where a pixel can be left unstored (a loop cap, or a
+    /// truncating lavapipe): the reference finishes those pixels. Behind a lock so a frame sets its animation
     /// frame in place instead of copying the scene.
     data: Option<std::sync::Mutex<SceneData<R>>>,
     /// Pixels the reference finished in the last frame.
@@ -43,6 +43,8 @@ pub struct Renderer<R: KernelReal> {
     spp: u32,
     /// Rows per tile: the whole frame where its targets fit one buffer.
     tile: u32,
+    /// Pixels each invocation renders (src/gpu/lane_work.rs).
+    pixels_per_lane: u32,
 }
 
 /// Bytes per pixel of each target binding.
@@ -69,14 +71,26 @@ impl<R: KernelReal> Renderer<R> {
     /// wrong images. Only the test that shows the limit is real uses it.
     #[doc(hidden)]
     pub fn with_loop_cap(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs, loop_cap: u32) -> Result<Self> {
-        Self::build(ctx, data, outputs, loop_cap, None)
+        Self::build(ctx, data, outputs, loop_cap, None, None)
     }
 
     /// As `with_outputs`, in tiles of at most `rows` rows (whole workgroups; tests compare tiled
     /// and untiled frames at sizes both can do).
     #[doc(hidden)]
     pub fn with_tile_rows(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs, rows: u32) -> Result<Self> {
-        Self::build(ctx, data, outputs, super::loop_budget::loop_cap(&ctx.info), Some(rows))
+        Self::build(ctx, data, outputs, super::loop_budget::loop_cap(&ctx.info), Some(rows), None)
+    }
+
+    /// As `with_outputs` with each invocation rendering up to `pixels` pixels: tests compare frames
+    /// across lane workloads.
+    #[doc(hidden)]
+    pub fn with_pixels_per_lane(
+        ctx: &Arc<Context>,
+        data: &SceneData<R>,
+        outputs: Outputs,
+        pixels: u32,
+    ) -> Result<Self> {
+        Self::build(ctx, data, outputs, super::loop_budget::loop_cap(&ctx.info), None, Some(pixels))
     }
 
     fn build(
@@ -85,6 +99,7 @@ impl<R: KernelReal> Renderer<R> {
         outputs: Outputs,
         loop_cap: u32,
         tile_rows: Option<u32>,
+        pixels_per_lane: Option<u32>,
     ) -> Result<Self> {
         if R::NAME == "f64" && !ctx.info.float64 {
             bail!(
@@ -93,7 +108,9 @@ impl<R: KernelReal> Renderer<R> {
             );
         }
         let (w, h) = (data.width, data.height);
-        let key = PipelineKey { kernel: R::RENDER_KERNEL, spec: spec_constants(data, loop_cap, outputs) };
+        let pixels_per_lane = super::lane_work::pixels_per_lane(&ctx.info, pixels_per_lane)?;
+        let key =
+            PipelineKey { kernel: R::RENDER_KERNEL, spec: spec_constants(data, loop_cap, pixels_per_lane, outputs) };
         let push_size = std::mem::size_of::<GpuPush>() as u32;
         let pipeline =
             ctx.pipeline(key, R::RENDER_SPV, &[&[R::SCENE_BINDINGS], &[RENDER_TARGET_BINDINGS]], push_size)?;
@@ -138,7 +155,10 @@ impl<R: KernelReal> Renderer<R> {
         let targets = DescriptorSet::new(ctx, &pipeline, set::IO_SET, bound)?;
         Ok(Renderer {
             ctx: ctx.clone(),
-            data: (loop_cap != u32::MAX).then(|| std::sync::Mutex::new(data.clone())),
+            // A truncating driver keeps it even without the cap (a test's setting): a loop it ends
+            // leaves its lane's pixels unstored, alpha 0, for the reference.
+            data: (loop_cap != u32::MAX || super::loop_budget::truncates_loops(&ctx.info))
+                .then(|| std::sync::Mutex::new(data.clone())),
             finished_on_cpu: Default::default(),
             pipeline,
             scene,
@@ -149,6 +169,7 @@ impl<R: KernelReal> Renderer<R> {
             height: h,
             spp: data.spp.max(1),
             tile,
+            pixels_per_lane,
         })
     }
 
@@ -202,7 +223,10 @@ impl<R: KernelReal> Renderer<R> {
         let w = self.width;
         let cut: Vec<usize> = (0..frame.rgba8.len() / 4).filter(|&i| frame.rgba8[4 * i + 3] == 0).collect();
         if !cut.is_empty() {
-            let lock = self.data.as_ref().expect("pixels are cut only under a loop cap, which keeps the scene");
+            let lock = self
+                .data
+                .as_ref()
+                .expect("pixels are left unstored only under a loop cap or a truncating driver, which keep the scene");
             let mut data = lock.lock().unwrap_or_else(|e| e.into_inner());
             data.frame = frame_number;
             let data = &*data;
@@ -219,7 +243,7 @@ impl<R: KernelReal> Renderer<R> {
     /// one submission each, the last one reading the tile back.
     fn render_tile(&self, frame_number: u32, first: u32, rows: u32) -> Result<()> {
         let w = self.width;
-        // Whole workgroup rows, so that no band's dispatch spills into the next band's rows.
+        // Whole workgroup rows (the kernel stops at push.row_end whatever the band).
         let fit = BAND_SAMPLES / (w as u64 * self.spp as u64) / WORKGROUP.1 as u64 * WORKGROUP.1 as u64;
         let band = fit.max(WORKGROUP.1 as u64).min(rows.max(1) as u64) as u32;
         let end = first + rows;
@@ -228,10 +252,23 @@ impl<R: KernelReal> Renderer<R> {
             let n = band.min(end - row);
             let last = row + n == end;
             submit(&self.ctx, |rec| {
+                // Alpha 0 marks a pixel for the reference to finish (Renderer::finish): a pixel no
+                // lane completed, one the loop cap stopped included, stays so. The tile's first
+                // band clears the whole tile before any lane writes.
+                if row == first {
+                    rec.fill_zero(self.targets.buffer(target_binding::RGBA8_OUT), w as u64 * rows as u64 * 4);
+                }
                 rec.bind(&self.pipeline, &[&self.scene, &self.targets]);
-                let push =
-                    GpuPush { frame: frame_number, width: w, height: self.height, row_offset: row, target_row: first };
-                let groups = [w.div_ceil(WORKGROUP.0), n.div_ceil(WORKGROUP.1), 1];
+                let push = GpuPush {
+                    frame: frame_number,
+                    width: w,
+                    height: self.height,
+                    row_offset: row,
+                    target_row: first,
+                    row_end: row + n,
+                };
+                // Each lane renders up to pixels_per_lane of the band's pixels (glsl/render.comp).
+                let groups = [w.div_ceil(WORKGROUP.0), n.div_ceil(WORKGROUP.1 * self.pixels_per_lane), 1];
                 rec.push_and_dispatch(&self.pipeline, bytemuck::bytes_of(&push), groups);
                 // The last band's barriers also cover the earlier bands' writes (submission order).
                 if last {

@@ -64,6 +64,29 @@ impl Recorder<'_> {
         };
     }
 
+    /// Zeroes the first `size` bytes of `buf` (a multiple of 4; nothing for 0) before the shader
+    /// work recorded next, which may read and write them.
+    pub fn fill_zero(&self, buf: &Buffer, size: u64) {
+        if size == 0 {
+            return;
+        }
+        let mb = [vk::MemoryBarrier::default()
+            .src_access_mask(vk::AccessFlags::TRANSFER_WRITE)
+            .dst_access_mask(vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE)];
+        unsafe {
+            self.device.cmd_fill_buffer(self.cmd, buf.handle(), 0, size, 0);
+            self.device.cmd_pipeline_barrier(
+                self.cmd,
+                vk::PipelineStageFlags::TRANSFER,
+                vk::PipelineStageFlags::COMPUTE_SHADER,
+                vk::DependencyFlags::empty(),
+                &mb,
+                &[],
+                &[],
+            );
+        }
+    }
+
     /// Binds `pipeline` and its descriptor sets, set i = sets[i].
     pub fn bind(&self, pipeline: &Pipeline, sets: &[&DescriptorSet]) {
         let handles: Vec<_> = sets.iter().map(|s| s.set).collect();
@@ -223,7 +246,9 @@ impl Output {
     /// The device buffer (to bind) and its readback, `size` bytes.
     pub fn new(ctx: &Arc<Context>, size: u64, what: &str) -> Result<(Buffer, Output)> {
         check_size(ctx, size, what, "; render smaller, or with --backend cpu")?;
-        let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC;
+        let usage = vk::BufferUsageFlags::STORAGE_BUFFER
+            | vk::BufferUsageFlags::TRANSFER_SRC
+            | vk::BufferUsageFlags::TRANSFER_DST;
         let buf = Buffer::new(ctx, size, usage, false)?;
         // Read in place only from cached memory; uncached (write-combined) memory is copied out.
         let readback = if buf.is_mapped() && buf.is_cached() {

@@ -193,8 +193,14 @@ kernel_real!(f32, f32_structs, "render.spv", SCENE_BINDINGS);
 kernel_real!(f64, f64_layout, "render_f64.spv", SCENE_BINDINGS_F64);
 
 /// The render kernel's specialisation constants for this scene and the device's loop cap
-/// (gpu::loop_budget::loop_cap): (id, value), VkBool32 values for the switches.
-pub fn spec_constants<R: Real>(s: &SceneData<R>, loop_cap: u32, outputs: Outputs) -> Vec<(u32, u32)> {
+/// (gpu::loop_budget::loop_cap) and pixels a lane (gpu::lane_work): (id, value), VkBool32 values
+/// for the switches.
+pub fn spec_constants<R: Real>(
+    s: &SceneData<R>,
+    loop_cap: u32,
+    pixels_per_lane: u32,
+    outputs: Outputs,
+) -> Vec<(u32, u32)> {
     // A generic pipeline (`--pipeline generic`, for measurement) keeps every path.
     let uses = |used: bool| used || !s.specialise;
     let material = |f: &dyn Fn(&crate::flat::Material<R>) -> bool| uses(s.materials.iter().any(f));
@@ -224,6 +230,7 @@ pub fn spec_constants<R: Real>(s: &SceneData<R>, loop_cap: u32, outputs: Outputs
     .map(|(id, on)| (id, u32::from(on)))
     .to_vec();
     spec.push((spec::LOOP_CAP, loop_cap));
+    spec.push((spec::PIXELS_PER_LANE, pixels_per_lane));
     spec
 }
 
@@ -243,7 +250,7 @@ mod tests {
     fn spec_constants_cover_every_id_once() {
         let scene = parse_scene(r#"{"lights": [], "objects": []}"#, Path::new("empty.json")).unwrap();
         let data = SceneData::<f32>::new(&scene, 4, 4);
-        let mut ids: Vec<u32> = spec_constants(&data, u32::MAX, Outputs::ALL).iter().map(|(id, _)| *id).collect();
+        let mut ids: Vec<u32> = spec_constants(&data, u32::MAX, 1, Outputs::ALL).iter().map(|(id, _)| *id).collect();
         ids.sort_unstable();
         let mut want: Vec<u32> = spec::ALL.iter().map(|(_, id)| *id).collect();
         want.sort_unstable();

@@ -222,33 +222,45 @@ pub fn next_query<R: Real>(scene: &SceneData<R>, p: &mut PathState<R>, pixel: u3
     Some(Query { ray: next, t_min: spawn_t_min(eps, offset), t_max: R::INF, any: false })
 }
 
-/// Up to max_depth segments; returns the colour and what the first segment met. Every query goes
-/// through the one find_hit below, as in the kernel. `pixel` keys the random numbers of soft
-/// shadows.
+/// One turn of a path: the closest hit of its query (any hit, for a shadow ray) from the one
+/// find_hit, what the path makes of it, and its next query; None when the path ends. `primary`
+/// becomes what the path's first segment met (see glsl/trace.glsl).
+pub fn path_step<R: Real>(
+    scene: &SceneData<R>,
+    p: &mut PathState<R>,
+    q: &Query<R>,
+    pixel: u32,
+    primary: &mut Primary<R>,
+) -> Option<Query<R>> {
+    let hit = find_hit(scene, &q.ray, q.t_min, q.t_max, q.any);
+    if q.any {
+        if hit.object == NO_OBJECT {
+            p.unblocked += 1;
+        }
+    } else {
+        if hit.object == NO_OBJECT {
+            return None;
+        }
+        path_meets(scene, p, &hit);
+        if p.depth == 0 {
+            *primary = Primary { object: hit.object, t: hit.t, normal: p.s.normal };
+        }
+    }
+    next_query(scene, p, pixel)
+}
+
+/// A whole path along camera ray `ray`: up to max_depth segments, turn by turn; returns the
+/// colour and what the first segment met. The kernel runs the same turns from its lane loop
+/// (glsl/render.comp), where a lane whose path ends starts its next sample or pixel at once.
+/// `pixel` keys the random numbers of soft shadows.
 pub fn trace_ray<R: Real>(scene: &SceneData<R>, ray: Ray<R>, pixel: u32) -> (R::V, Primary<R>) {
     let mut primary = Primary::none();
     let mut p = path_start(ray);
     // Primary rays reject t <= eps (the assignment's rule).
     let mut q = Query { ray, t_min: scene.eps, t_max: R::INF, any: false };
-    let mut more = scene.max_depth > 0;
-    while more {
-        let hit = find_hit(scene, &q.ray, q.t_min, q.t_max, q.any);
-        if q.any {
-            if hit.object == NO_OBJECT {
-                p.unblocked += 1;
-            }
-        } else {
-            if hit.object == NO_OBJECT {
-                break;
-            }
-            path_meets(scene, &mut p, &hit);
-            if p.depth == 0 {
-                primary = Primary { object: hit.object, t: hit.t, normal: p.s.normal };
-            }
-        }
-        match next_query(scene, &mut p, pixel) {
-            Some(next) => q = next,
-            None => more = false,
+    if scene.max_depth > 0 {
+        while let Some(next) = path_step(scene, &mut p, &q, pixel, &mut primary) {
+            q = next;
         }
     }
     (p.color, primary)

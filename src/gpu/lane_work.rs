@@ -1,0 +1,76 @@
+//! How many pixels one invocation of the render kernel renders (glsl/render.comp's lane loop).
+//!
+//! On a CPU Vulkan driver (lavapipe, SwiftShader) a subgroup is SIMD lanes of one core: a batch of
+//! lanes runs until its longest path ends, and a lane whose pixel was background idles through its
+//! neighbours' shadow rays and bounces. Giving each lane several pixels, the next started the turn
+//! its last path ends, keeps the batch's lanes busy (path regeneration; Novák, Havran and
+//! Dachsbacher 2010). Measured on lavapipe 25 (docs/kernel-speed.md, issue 19): 16 pixels a lane
+//! cut the render phase by 18–34 % against one, with 8 and 32 within noise of 16.
+//!
+//! A GPU hides a path's length behind other warps and wants many invocations, so it keeps one
+//! pixel an invocation. A driver with a loop limit (lavapipe before Mesa 25) gets several too:
+//! the loop cap counts a lane's whole workload, so a lane stops sooner and more pixels are
+//! finished by the reference on the CPU, yet the frame was faster there in every scene measured
+//! (Mesa 22.3: 0.8×, 0.86× and 0.34× of one pixel a lane's time on the COS 426 default scene, the
+//! soft-shadow scene and a 111k-triangle mesh with 4×4 soft shadows). Correct either way: the
+//! host clears the colour target to alpha 0 ("finish on the CPU") and a lane stores a pixel only
+//! once its every sample ended before the cap.
+
+use super::context::DeviceInfo;
+use anyhow::{bail, Result};
+use ash::vk;
+
+/// Pixels a lane on a CPU driver without a loop limit.
+pub const CPU_PIXELS_PER_LANE: u32 = 16;
+
+/// The environment variable that overrides the choice where the kernel allows it (measurement).
+pub const OVERRIDE_VAR: &str = "VKRAY_PIXELS_PER_LANE";
+
+/// Pixels each invocation renders on `info`: `asked`, else the override variable, else the rule
+/// above. An override that is not a whole number from 1 up is an error, not ignored.
+pub fn pixels_per_lane(info: &DeviceInfo, asked: Option<u32>) -> Result<u32> {
+    let asked = match (asked, std::env::var(OVERRIDE_VAR)) {
+        (Some(n), _) => Some(n),
+        (None, Ok(v)) => match v.trim().parse::<u32>() {
+            Ok(n) if n >= 1 => Some(n),
+            _ => bail!("{OVERRIDE_VAR}={v:?}: want a whole number of pixels per lane, 1 or more"),
+        },
+        (None, Err(_)) => None,
+    };
+    Ok(asked.unwrap_or(if info.kind == vk::PhysicalDeviceType::CPU { CPU_PIXELS_PER_LANE } else { 1 }).max(1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn device(kind: vk::PhysicalDeviceType) -> DeviceInfo {
+        DeviceInfo {
+            index: 0,
+            name: "a device".into(),
+            kind,
+            api: "1.3".into(),
+            driver: "a driver".into(),
+            float64: true,
+            subgroup_size: 8,
+            max_storage_buffer_range: 1 << 27,
+            max_push_constants: 128,
+            max_workgroup_invocations: 1024,
+            max_workgroup_count: [65535; 3],
+            host_visible_device_local: true,
+            pipeline_cache_uuid: [0; 16],
+            supported: true,
+        }
+    }
+
+    #[test]
+    fn cpu_drivers_give_lanes_several_pixels_and_gpus_one() {
+        if std::env::var_os(OVERRIDE_VAR).is_some() {
+            return; // the rule is not what is asked then
+        }
+        let cpu = device(vk::PhysicalDeviceType::CPU);
+        assert_eq!(pixels_per_lane(&cpu, None).unwrap(), CPU_PIXELS_PER_LANE);
+        assert_eq!(pixels_per_lane(&device(vk::PhysicalDeviceType::DISCRETE_GPU), None).unwrap(), 1);
+        assert_eq!(pixels_per_lane(&cpu, Some(3)).unwrap(), 3);
+    }
+}
