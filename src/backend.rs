@@ -35,7 +35,8 @@ impl std::fmt::Display for Phases {
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum BackendChoice {
-    /// The GPU kernel, falling back to the CPU reference when no Vulkan device exists.
+    /// The GPU kernel on a GPU; the CPU reference where the only Vulkan device is a CPU driver
+    /// (crate::auto_backend) or none exists.
     Auto,
     Gpu,
     Cpu,
@@ -64,6 +65,8 @@ pub struct Rendered {
     pub device: String,
     /// Set when the GPU was asked for (auto) but could not be used.
     pub fallback: Option<String>,
+    /// Set when auto chose the CPU backend over a CPU Vulkan driver: the line that says why.
+    pub chosen: Option<String>,
     /// Pixels the GPU's loop cap stopped and the reference finished (a lavapipe before Mesa 25).
     pub finished_on_cpu: usize,
     pub phases: Phases,
@@ -123,8 +126,8 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
     let mut phases = Phases::default();
     let mut source = Source::timed(scene, opts, &mut phases)?;
     let (frame, finished_on_cpu) = phases.time("render", || source.render_or_fall_back(scene, opts, opts.frame))?;
-    let Source { device, fallback, bvh, .. } = source;
-    Ok(Rendered { frame, device, fallback, finished_on_cpu, phases, bvh })
+    let Source { device, fallback, chosen, bvh, .. } = source;
+    Ok(Rendered { frame, device, fallback, chosen, finished_on_cpu, phases, bvh })
 }
 
 /// A persistent renderer for a sequence of frames of one scene (`vkray animate`): the scene is
@@ -144,6 +147,8 @@ pub struct Source {
     pub device: String,
     /// Set when the GPU was asked for (auto) but could not be used.
     pub fallback: Option<String>,
+    /// Set when auto chose the CPU backend over a CPU Vulkan driver: the line that says why.
+    pub chosen: Option<String>,
     pub bvh: Option<BvhStats>,
     scene: Scene,
     outputs: Outputs,
@@ -206,7 +211,7 @@ impl Source {
             settings: scene.settings,
             warnings: vec![],
         };
-        let cpu = |fallback: Option<String>, phases: &mut Phases| -> Result<Source> {
+        let cpu = |fallback: Option<String>, chosen: Option<String>, phases: &mut Phases| -> Result<Source> {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
             // Flattened on the pool: the BVH build uses the threads the user gave.
             let (bvh, frames, p) = match opts.precision {
@@ -220,16 +225,28 @@ impl Source {
                 }
             };
             let device = format!("cpu reference ({p}, {threads} threads)");
-            Ok(Source { frames, device, fallback, bvh, scene: camera_scene.clone(), outputs: opts.outputs })
+            Ok(Source { frames, device, fallback, chosen, bvh, scene: camera_scene.clone(), outputs: opts.outputs })
         };
         if opts.backend == BackendChoice::Cpu {
-            return cpu(None, phases);
+            return cpu(None, None, phases);
         }
-        let ctx = match phases.time("device", || Context::new(&opts.gpu)) {
+        // Auto without a named device declines a CPU driver as the context opens (one instance,
+        // no logical device made): the CPU backend renders instead (crate::auto_backend).
+        let auto = opts.backend == BackendChoice::Auto;
+        let options = ContextOptions {
+            decline_cpu_driver: auto && crate::auto_backend::declines_cpu_driver(opts.gpu.device.as_deref()),
+            ..opts.gpu.clone()
+        };
+        let ctx = match phases.time("device", || Context::new(&options)) {
             Ok(ctx) => ctx,
-            Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<NoDevice>().is_some() => {
-                return cpu(Some(e.to_string()), phases)
-            }
+            Err(e) if auto => match e.downcast_ref::<NoDevice>() {
+                Some(NoDevice::OnlyCpuDriver(name)) => {
+                    let why = crate::auto_backend::why_cpu(name, threads);
+                    return cpu(None, Some(why), phases);
+                }
+                Some(_) => return cpu(Some(e.to_string()), None, phases),
+                None => return Err(e),
+            },
             Err(e) => return Err(e),
         };
         let made = match opts.precision {
@@ -244,7 +261,15 @@ impl Source {
             Ok((frames, bvh)) => {
                 let p = if opts.precision == Precision::F64 { "f64" } else { "f32" };
                 let device = format!("{} (gpu {p})", ctx.info.name);
-                Ok(Source { frames, device, fallback: None, bvh, scene: camera_scene, outputs: opts.outputs })
+                Ok(Source {
+                    frames,
+                    device,
+                    fallback: None,
+                    chosen: None,
+                    bvh,
+                    scene: camera_scene,
+                    outputs: opts.outputs,
+                })
             }
             // A scene or frame past the device's buffer limit renders on the CPU when the user
             // did not ask for the GPU.
@@ -253,7 +278,7 @@ impl Source {
                     && (e.downcast_ref::<gpu::submit::TooLarge>().is_some()
                         || e.downcast_ref::<gpu::buffer::OutOfMemory>().is_some()) =>
             {
-                cpu(Some(e.to_string()), &mut Phases::default())
+                cpu(Some(e.to_string()), None, &mut Phases::default())
             }
             Err(e) => Err(e),
         }

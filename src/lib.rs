@@ -4,6 +4,7 @@
 
 pub mod animate;
 pub mod aov;
+pub mod auto_backend;
 pub mod backend;
 pub mod bench;
 pub mod bvh;

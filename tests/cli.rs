@@ -116,6 +116,34 @@ fn missing_scene_file_is_named() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("no/such/scene.json: cannot read scene"), "{}", text(&o));
 }
 
+/// `--backend auto` (the default) on a machine whose only Vulkan device is a CPU driver renders on
+/// the CPU backend and says so on one stderr line, which --quiet hides; `--backend gpu` still
+/// renders on that driver; on a machine with a GPU auto renders there.
+#[test]
+fn auto_prefers_the_cpu_backend_over_a_cpu_vulkan_driver() {
+    let Some(ctx) = common::gpu() else { return };
+    let cpu_driver = ctx.info.kind == ash::vk::PhysicalDeviceType::CPU;
+    let name = ctx.info.name.clone();
+    drop(ctx);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("auto.png");
+    let args = ["render", "scenes/primitives.json", "-o", out.to_str().unwrap(), "--width", "24", "--height", "16"];
+    let o = vkray(&args, &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let (stdout, stderr) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    if cpu_driver {
+        assert!(stdout.contains("on cpu reference (f32"), "{}", text(&o));
+        assert!(stderr.contains("auto: ") && stderr.contains(&name) && stderr.contains("CPU driver"), "{stderr}");
+        assert_eq!(stderr.lines().count(), 1, "one line says what auto chose: {stderr}");
+        let quiet = vkray(&[&args[..], &["--quiet"]].concat(), &[]);
+        assert!(quiet.status.success() && quiet.stderr.is_empty(), "{}", text(&quiet));
+        let gpu = vkray(&[&args[..], &["--backend", "gpu"]].concat(), &[]);
+        assert!(String::from_utf8_lossy(&gpu.stdout).contains("(gpu f32)"), "{}", text(&gpu));
+    } else {
+        assert!(stdout.contains("(gpu f32)") && !stderr.contains("auto: "), "{}", text(&o));
+    }
+}
+
 #[test]
 fn no_vulkan_driver_falls_back_to_cpu_or_fails_when_gpu_is_demanded() {
     let dir = tempfile::tempdir().unwrap();
@@ -312,7 +340,10 @@ fn a_mesh_over_the_buffer_limit_is_refused_or_rendered_on_the_cpu() {
     let want = format!("the f64 kernel's TRIANGLES buffer needs {} bytes", 2 * side * side * 96);
     assert!(msg.contains(&want) && msg.contains(&format!("maxStorageBufferRange of {limit} bytes")), "{msg}");
     assert!(!out.exists(), "no output on an error");
-    let o = vkray(&args("auto"), &[]);
+    // Auto on a named device takes the GPU path even on a CPU driver (crate::auto_backend), so the
+    // fallback is what is tested.
+    let device = ctx.info.index.to_string();
+    let o = vkray(&[&args("auto")[..], &["--device", &device]].concat(), &[]);
     assert!(o.status.success(), "{}", text(&o));
     assert!(
         text(&o).contains("falling back to the CPU backend") && text(&o).contains("cpu reference (f64"),
@@ -368,9 +399,10 @@ fn bench_writes_table_csv_and_plot() {
 /// under a pending submission, and no validation error.
 #[test]
 fn a_hung_device_is_an_error_or_a_fallback() {
-    if common::gpu().is_none() {
-        return;
-    }
+    let Some(ctx) = common::gpu() else { return };
+    // Auto on a named device takes the GPU path even on a CPU driver (crate::auto_backend).
+    let device = ctx.info.index.to_string();
+    drop(ctx);
     let dir = tempfile::tempdir().unwrap();
     let out = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
     let hung = [("VKRAY_GPU_TIMEOUT_MS", "1"), ("VKRAY_VALIDATION", "1")];
@@ -398,7 +430,7 @@ fn a_hung_device_is_an_error_or_a_fallback() {
     assert!(!o.status.success(), "{}", text(&o));
     assert!(text(&o).contains("did not finish a submission within 0.001 s"), "{}", text(&o));
     assert!(!dir.path().join("gpu.png").exists());
-    let o = run(args("auto", &out("auto.png")), &hung);
+    let o = run([args("auto", &out("auto.png")), vec!["--device".into(), device.clone()]].concat(), &hung);
     assert!(o.status.success(), "{}", text(&o));
     assert!(
         text(&o).contains("falling back to the CPU backend") && !text(&o).contains("validation error"),
@@ -421,6 +453,8 @@ fn a_hung_device_is_an_error_or_a_fallback() {
             "120",
             "--frames",
             "0..3",
+            "--device",
+            &device,
             "-o",
             &out("frames"),
         ],

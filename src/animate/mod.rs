@@ -153,6 +153,9 @@ pub fn animate(job: &Job, stop: &AtomicBool) -> Result<Report> {
         eprintln!("vkray: {why}");
         eprintln!("vkray: falling back to the CPU backend");
     }
+    if let (Some(why), false) = (&source.chosen, job.quiet) {
+        eprintln!("vkray: {why}");
+    }
     let setup = start.elapsed();
     let bar = crate::progress::bar(todo.len() as u64, "frames", job.quiet);
     let (mut busy, mut rendered, mut interrupted, mut cut) = (Duration::ZERO, 0u32, false, 0usize);

@@ -61,6 +61,8 @@ pub struct Bench {
     pub commit: String,
     pub repeats: usize,
     pub trades_on: String,
+    /// What `--backend auto` renders on here, and why.
+    pub auto: String,
     /// The command line that made it.
     pub command: String,
     pub scenes: Vec<SceneBench>,
@@ -208,6 +210,16 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
     };
     let has_gpu = ctx.is_some();
     drop(ctx);
+    // What `vkray render` with no --backend would run on here (the same rule, crate::auto_backend).
+    let auto = match (&o.device, crate::gpu::list_devices()) {
+        (None, Ok(devices)) => match crate::auto_backend::pick(&devices, threads) {
+            crate::auto_backend::AutoPick::Cpu(_) => format!("the CPU backend ({device} is a CPU Vulkan driver)"),
+            crate::auto_backend::AutoPick::Gpu if has_gpu => format!("the GPU ({device})"),
+            crate::auto_backend::AutoPick::Gpu => "the CPU backend (no Vulkan device)".into(),
+        },
+        _ if has_gpu => format!("the GPU ({device}, named by --device)"),
+        _ => "the CPU backend (no Vulkan device)".into(),
+    };
     let gpu = |precision| RenderOptions {
         backend: BackendChoice::Gpu,
         precision,
@@ -301,6 +313,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         commit,
         repeats,
         trades_on,
+        auto,
         command,
         scenes,
     };

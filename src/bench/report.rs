@@ -11,10 +11,11 @@ pub fn markdown(b: &Bench) -> String {
          frame for the steady state); runs on a shared 2-core machine vary by about ±20 %, so compare\n\
          ratios within this run. Whole process: `vkray render` start to PNG (device start-up, scene load,\n\
          BVH, upload, pipeline, first-dispatch compile, render, write). Frame: one frame in a running\n\
-         renderer (`vkray animate`'s steady state). Mpx/s: pixels (one camera ray each) per second of frame.\n\n\
+         renderer (`vkray animate`'s steady state). Mpx/s: pixels (one camera ray each) per second of frame.\n\
+         `--backend auto` renders here on {}.\n\n\
          ## Backends\n\n\
          | scene | backend | whole process | frame | Mpx/s | GPU speed-up, whole / frame |\n| --- | --- | ---: | ---: | ---: | ---: |\n",
-        b.command, b.device, b.driver, b.threads, b.width, b.height, b.commit, b.repeats
+        b.command, b.device, b.driver, b.threads, b.width, b.height, b.commit, b.repeats, b.auto
     );
     let px = (b.width * b.height) as f64;
     for s in &b.scenes {

@@ -218,6 +218,9 @@ fn run(cli: Cli) -> Result<()> {
                 eprintln!("vkray: {why}");
                 eprintln!("vkray: falling back to the CPU backend");
             }
+            if let (Some(why), false) = (&rendered.chosen, flags.quiet) {
+                eprintln!("vkray: {why}");
+            }
             if rendered.finished_on_cpu > 0 {
                 eprintln!(
                     "vkray: {} pixels passed this driver's loop limit (lavapipe before Mesa 25) and were finished on the CPU",

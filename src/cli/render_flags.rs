@@ -42,7 +42,8 @@ pub struct RenderFlags {
     pub width: Option<u32>,
     #[arg(long)]
     pub height: Option<u32>,
-    /// auto: the GPU kernel, or the CPU reference when no Vulkan device exists.
+    /// auto: the GPU kernel on a GPU; the CPU reference where the only Vulkan device is a CPU
+    /// driver (lavapipe) or none exists.
     #[arg(long, value_enum, default_value = "auto")]
     pub backend: BackendChoice,
     /// Working precision: the CPU reference, or the GPU kernel's double build (shaderFloat64).

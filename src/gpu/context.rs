@@ -23,6 +23,9 @@ pub enum NoDevice {
         "no Vulkan device with a compute queue found; install `mesa-vulkan-drivers` for lavapipe, a CPU Vulkan driver"
     )]
     NoDevice,
+    /// `ContextOptions::decline_cpu_driver` was set and the device preferred is a CPU driver.
+    #[error("the only Vulkan device, {0}, is a CPU driver")]
+    OnlyCpuDriver(String),
 }
 
 /// The device can no longer run work: it was lost (a driver crash or reset) or a submission did
@@ -58,6 +61,9 @@ pub struct ContextOptions {
     /// extensions it needs, the device VK_KHR_swapchain, and the queue family chosen can present to
     /// it. None (the default): no surface extensions at all.
     pub present: Option<PresentTarget>,
+    /// Refuse with `NoDevice::OnlyCpuDriver`, before making a logical device, when the device
+    /// chosen is a CPU driver such as lavapipe (`--backend auto`'s rule, crate::auto_backend).
+    pub decline_cpu_driver: bool,
 }
 
 /// The native display and window `vkray view` presents to.
@@ -301,6 +307,12 @@ fn preference(kind: vk::PhysicalDeviceType) -> u32 {
     }
 }
 
+/// The device `Context::new` takes from `devices` when none is named: the supported one of the
+/// most preferred kind (`preference`), the lowest index first.
+pub fn preferred_device(devices: &[DeviceInfo]) -> Option<&DeviceInfo> {
+    devices.iter().filter(|d| d.supported).min_by_key(|d| (preference(d.kind), d.index))
+}
+
 /// Lists the devices the loader sees, without creating a logical device.
 pub fn list_devices() -> Result<Vec<DeviceInfo>> {
     let entry = load_entry()?;
@@ -379,6 +391,9 @@ impl Context {
         candidates.retain(|c| c.0.supported);
         candidates.sort_by_key(|c| (preference(c.0.kind), c.0.index));
         let (info, physical, queue_family) = candidates.into_iter().next().ok_or(NoDevice::NoDevice)?;
+        if options.decline_cpu_driver && info.kind == vk::PhysicalDeviceType::CPU {
+            return Err(NoDevice::OnlyCpuDriver(info.name).into());
+        }
 
         let priorities = [1.0f32];
         let queues =

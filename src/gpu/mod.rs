@@ -13,5 +13,5 @@ pub mod renderer;
 pub mod submit;
 pub mod upload;
 
-pub use context::{list_devices, Context, ContextOptions, DeviceInfo, DeviceLost, NoDevice};
+pub use context::{list_devices, preferred_device, Context, ContextOptions, DeviceInfo, DeviceLost, NoDevice};
 pub use renderer::{render_gpu, Renderer};

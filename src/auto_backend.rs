@@ -1,0 +1,99 @@
+//! What `--backend auto` renders on: the GPU kernel on a GPU, the CPU backend where the only
+//! Vulkan device is a CPU driver (`VK_PHYSICAL_DEVICE_TYPE_CPU`: lavapipe, SwiftShader).
+//!
+//! Why (docs/kernel-speed.md, issue 20; a 2-vCPU host, lavapipe on both cores): a one-frame
+//! `vkray render` pays the Vulkan device, pipeline creation and its first-dispatch compile before
+//! the kernel runs, which the CPU backend does not. README's first command (`scenes/default.json`,
+//! 800×600) took 0.11 s on the CPU backend against 0.32–0.34 s on Mesa 25 with a warm shader cache
+//! and about 3 s with a cold one; on Mesa 22.3 the kernel is also 3–5× slower per frame. In a
+//! running renderer (`vkray animate`) Mesa 25's frame is 1.1× the CPU backend's on both threads
+//! (`vkray bench --quick`, 640×480), within the ±20 % these hosts vary by, so the rule does not
+//! split by command. Revisit when the kernel's frame on a CPU driver pulls clearly ahead.
+//!
+//! Deciding costs what opening any Vulkan device costs first, the instance and the device list
+//! (35–60 ms on this host with Debian's six Mesa ICDs), and nothing after: the context declines
+//! the CPU driver before making a logical device. On README's 800×600 scene that is auto's whole
+//! overhead over `--backend cpu` (1.3–1.45×); a GPU machine pays no extra, as the same instance
+//! goes on to open the GPU.
+//!
+//! A named `--device` is used as asked, and so is `--backend gpu`.
+
+use crate::gpu::DeviceInfo;
+use ash::vk;
+
+/// Whether auto declines a CPU Vulkan driver (`gpu::ContextOptions::decline_cpu_driver`): unless
+/// a device was named.
+pub fn declines_cpu_driver(named_device: Option<&str>) -> bool {
+    named_device.is_none()
+}
+
+/// The stderr line that says why auto renders on the CPU backend instead of `device`.
+pub fn why_cpu(device: &str, threads: usize) -> String {
+    format!(
+        "auto: the only Vulkan device, {device}, is a CPU driver, and the CPU backend renders faster there; rendering on the CPU backend ({threads} threads; --backend gpu uses {device})"
+    )
+}
+
+/// Where auto renders.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum AutoPick {
+    /// The GPU kernel on the device the context prefers (or the fallback if none opens).
+    Gpu,
+    /// The CPU backend; the line that says why.
+    Cpu(String),
+}
+
+/// The rule over a list of devices (what the context decides as it opens one; `vkray bench`
+/// reports it from the list). No device: `Gpu`, whose start reports there is none and falls back.
+pub fn pick(devices: &[DeviceInfo], threads: usize) -> AutoPick {
+    match crate::gpu::preferred_device(devices) {
+        Some(d) if d.kind == vk::PhysicalDeviceType::CPU => AutoPick::Cpu(why_cpu(&d.name, threads)),
+        _ => AutoPick::Gpu,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn device(index: usize, name: &str, kind: vk::PhysicalDeviceType, supported: bool) -> DeviceInfo {
+        DeviceInfo {
+            index,
+            name: name.into(),
+            kind,
+            api: "1.3".into(),
+            driver: "a driver".into(),
+            float64: true,
+            subgroup_size: 8,
+            max_storage_buffer_range: 1 << 27,
+            max_push_constants: 128,
+            max_workgroup_invocations: 1024,
+            max_workgroup_count: [65535; 3],
+            host_visible_device_local: true,
+            pipeline_cache_uuid: [0; 16],
+            supported,
+        }
+    }
+
+    #[test]
+    fn a_cpu_driver_alone_renders_on_the_cpu_backend() {
+        let lavapipe = device(0, "llvmpipe", vk::PhysicalDeviceType::CPU, true);
+        match pick(std::slice::from_ref(&lavapipe), 2) {
+            AutoPick::Cpu(why) => assert!(why.contains("llvmpipe") && why.contains("2 threads"), "{why}"),
+            AutoPick::Gpu => panic!("lavapipe alone must give the CPU backend"),
+        }
+    }
+
+    /// A GPU beside the CPU driver is what the context prefers, whatever the order; a GPU too old
+    /// for vkray is not.
+    #[test]
+    fn a_gpu_beside_a_cpu_driver_renders_on_the_gpu() {
+        let lavapipe = device(0, "llvmpipe", vk::PhysicalDeviceType::CPU, true);
+        let gpu = device(1, "a GPU", vk::PhysicalDeviceType::INTEGRATED_GPU, true);
+        assert_eq!(pick(&[lavapipe.clone(), gpu.clone()], 2), AutoPick::Gpu);
+        assert_eq!(pick(&[gpu, lavapipe.clone()], 2), AutoPick::Gpu);
+        let old = device(1, "an old GPU", vk::PhysicalDeviceType::DISCRETE_GPU, false);
+        assert!(matches!(pick(&[old, lavapipe], 2), AutoPick::Cpu(_)));
+        assert_eq!(pick(&[], 2), AutoPick::Gpu, "no device: the GPU path reports it and falls back");
+    }
+}
