@@ -4,7 +4,7 @@
 //!
 //!     cargo run --release --example subdivide -- scenes/objects/bunny.obj 3 target/bunny/bunny-3.obj
 //!
-//! Reads with `tobj` (polygons fanned, as vkray does), writes `v` and `f` lines only.
+//! Reads with vkray's own OBJ parser (polygons fanned), writes `v` and `f` lines only.
 
 use std::collections::HashMap;
 use std::io::Write;
@@ -83,13 +83,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Err("usage: subdivide IN.obj LEVELS OUT.obj".into());
     };
     let levels: u32 = levels.parse().map_err(|_| format!("LEVELS must be a whole number, got {levels:?}"))?;
-    let options = tobj::LoadOptions { triangulate: true, single_index: false, ignore_points: true, ignore_lines: true };
-    let (models, _) = tobj::load_obj(input, &options)?;
-    let (mut v, mut tris) = (vec![], vec![]);
-    for m in models {
-        let base = v.len() as u32;
-        v.extend(m.mesh.positions.chunks(3).map(|p| [p[0], p[1], p[2]]));
-        tris.extend(m.mesh.indices.chunks(3).map(|t| [base + t[0], base + t[1], base + t[2]]));
+    let text = std::fs::read(input).map_err(|e| format!("{input}: {e}"))?;
+    let mesh = vkray::scene::obj_parse::parse(&text).map_err(|e| format!("{input}: {e}"))?;
+    let (mut v, mut tris) = (mesh.vertices, mesh.triangles);
+    if let Some(bad) = tris.iter().flatten().find(|&&i| i as usize >= v.len()) {
+        return Err(format!("{input}: a face names vertex {} of {}", bad + 1, v.len()).into());
     }
     for _ in 0..levels {
         (v, tris) = loop_step(&v, &tris);

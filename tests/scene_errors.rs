@@ -74,6 +74,38 @@ fn missing_obj_file_is_reported() {
     assert!(e.starts_with("bad.json: objects[1].objFile: OBJ file \"nowhere/none.obj\" not found"), "{e}");
 }
 
+/// A bad OBJ file's error names the scene field, the OBJ file, its line and its model (`o`/`g`),
+/// and the problem; both spellings of the key load a good one, forward references included.
+#[test]
+fn obj_errors_name_the_file_line_and_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let load = |obj: &str| {
+        std::fs::write(dir.path().join("m.obj"), obj).unwrap();
+        let text = scene_with(r#"{"type": "mesh", "objFile": "m.obj"}"#);
+        parse_scene(&text, &dir.path().join("s.json")).map_err(|e| e.to_string())
+    };
+    let e = load("v 0 0 0\no wing\nv 1 x 0\n").unwrap_err();
+    assert!(
+        e.contains("s.json: objects[1].objFile: ")
+            && e.contains("m.obj: line 3 (model \"wing\"): vertex coordinate \"x\" is not a number"),
+        "{e}"
+    );
+    let e = load("v 0 0 0\nv 1 0 0\nv 0 1 0\ng body\nf 1 2 3\nf 1 2 9\n").unwrap_err();
+    assert!(e.contains("line 6 (model \"body\"): the face names vertex 9 but the file has 3 vertices"), "{e}");
+    let e = load("v 0 0 0\nv 1 0 0\nf 1 2\n").unwrap_err();
+    assert!(e.contains("line 3 (model \"unnamed_object\"): a face needs at least 3 vertices"), "{e}");
+    let e = load("v 1e300 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap_err();
+    assert!(e.contains("line 4 (model \"unnamed_object\"): vertex 1") && e.contains("finite and at most"), "{e}");
+    let e = load("v 0 0 0\nvn 0 0 1\n").unwrap_err();
+    assert!(e.contains("has no faces"), "{e}");
+    let s = load("f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n").unwrap();
+    let Shape::Mesh { triangles, .. } = &s.objects[1].shape else { panic!("mesh expected") };
+    assert_eq!(triangles.len(), 1);
+    std::fs::write(dir.path().join("m.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let old = scene_with(r#"{"type": "mesh", "objfile": "m.obj"}"#);
+    assert!(parse_scene(&old, &dir.path().join("s.json")).is_ok(), "the 2018 spelling objfile");
+}
+
 #[test]
 fn unknown_keys_warn_with_the_nearest_key() {
     let text = r#"{"lights": [], "objects": [{"type": "sphere", "center": [0,0,0], "radius": 1, "radus": 2,

@@ -7,6 +7,7 @@ mod json;
 pub mod load;
 pub mod model;
 mod obj;
+pub mod obj_parse;
 mod suggest;
 
 pub use camera::CameraBasis;

@@ -1,7 +1,8 @@
-//! OBJ meshes through `tobj`, with the assignment's path rule: a path is written relative to the
-//! assignment's web root, so it is tried against the scene's folder and then each ancestor.
+//! OBJ meshes (parsed by obj_parse), with the assignment's path rule: a path is written relative
+//! to the assignment's web root, so it is tried against the scene's folder and then each ancestor.
 
 use glam::DVec3;
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
 pub fn resolve(scene_path: &Path, rel: &str) -> Result<PathBuf, String> {
@@ -38,6 +39,7 @@ pub fn resolve(scene_path: &Path, rel: &str) -> Result<PathBuf, String> {
 }
 
 /// Loads every triangle of every model in the file (polygons as fans 0, i, i+1), as v·scale + offset.
+/// Errors name the file, the line and the model.
 pub fn load_mesh(
     scene_path: &Path,
     rel: &str,
@@ -45,37 +47,37 @@ pub fn load_mesh(
     offset: DVec3,
 ) -> Result<(Vec<[DVec3; 3]>, PathBuf), String> {
     let path = resolve(scene_path, rel)?;
-    let options = tobj::LoadOptions { triangulate: true, single_index: false, ignore_points: true, ignore_lines: true };
-    let (models, _materials) =
-        tobj::load_obj(&path, &options).map_err(|e| format!("cannot read OBJ file {}: {e}", path.display()))?;
-    let mut triangles = vec![];
-    for model in &models {
-        let mesh = &model.mesh;
-        let vertex = |i: u32| -> Result<DVec3, String> {
-            let at = i as usize * 3;
-            let p =
-                mesh.positions.get(at..at + 3).ok_or_else(|| format!("{}: face index out of range", path.display()))?;
-            let v = DVec3::new(p[0], p[1], p[2]) * scale + offset;
-            // Found by fuzzing: `v nan 0 0` and `v 1e39 0 0` parse, and the second is infinite
-            // in the f32 kernel. The bound is the scene file's (scene/json.rs MAX_MAGNITUDE).
-            let most = super::json::MAX_MAGNITUDE;
-            if !v.is_finite() || v.abs().max_element() > most {
-                return Err(format!(
-                    "{}: vertex {} of model {:?}, {:?}: after scale and offset its coordinates must be finite and at most {most:e} in magnitude",
-                    path.display(),
-                    i + 1,
-                    model.name,
-                    [p[0], p[1], p[2]]
-                ));
-            }
-            Ok(v)
-        };
-        for face in mesh.indices.chunks_exact(3) {
-            triangles.push([vertex(face[0])?, vertex(face[1])?, vertex(face[2])?]);
-        }
-    }
-    if triangles.is_empty() {
+    let text = std::fs::read(&path).map_err(|e| format!("cannot read OBJ file {}: {e}", path.display()))?;
+    let mesh = super::obj_parse::parse(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    drop(text);
+    if mesh.triangles.is_empty() {
         return Err(format!("OBJ file {} has no faces", path.display()));
     }
-    Ok((triangles, path))
+    let n = mesh.vertices.len();
+    // Found by fuzzing: `v nan 0 0` and `v 1e39 0 0` parse, and the second is infinite in the
+    // f32 kernel. The bound is the scene file's (scene/json.rs MAX_MAGNITUDE).
+    let most = super::json::MAX_MAGNITUDE;
+    let placed: Vec<DVec3> = mesh.vertices.par_iter().map(|&p| DVec3::from(p) * scale + offset).collect();
+    let fits = |v: &DVec3| v.is_finite() && v.abs().max_element() <= most;
+    let usable = |i: u32| placed.get(i as usize).is_some_and(fits);
+    if mesh.triangles.par_iter().all(|f| f.iter().all(|&i| usable(i))) {
+        let triangles = mesh.triangles.par_iter().map(|f| f.map(|i| placed[i as usize])).collect();
+        return Ok((triangles, path));
+    }
+    // The first face (in the file) that names a missing or unusable vertex, and why.
+    let (t, &i) = mesh
+        .triangles
+        .iter()
+        .enumerate()
+        .find_map(|(t, f)| f.iter().find(|&&i| !usable(i)).map(|i| (t, i)))
+        .expect("a face failed the check above");
+    let line = mesh.lines[t];
+    let at = format!("{}: line {line} (model {:?})", path.display(), mesh.model_at(line));
+    Err(match mesh.vertices.get(i as usize) {
+        None => format!("{at}: the face names vertex {} but the file has {n} vertices", i as u64 + 1),
+        Some(p) => format!(
+            "{at}: vertex {}, {p:?}: after scale and offset its coordinates must be finite and at most {most:e} in magnitude",
+            i as u64 + 1
+        ),
+    })
 }
