@@ -56,28 +56,9 @@ pub fn pick(devices: &[DeviceInfo], threads: usize) -> AutoPick {
 mod tests {
     use super::*;
 
-    fn device(index: usize, name: &str, kind: vk::PhysicalDeviceType, supported: bool) -> DeviceInfo {
-        DeviceInfo {
-            index,
-            name: name.into(),
-            kind,
-            api: "1.3".into(),
-            driver: "a driver".into(),
-            float64: true,
-            subgroup_size: 8,
-            max_storage_buffer_range: 1 << 27,
-            max_push_constants: 128,
-            max_workgroup_invocations: 1024,
-            max_workgroup_count: [65535; 3],
-            host_visible_device_local: true,
-            pipeline_cache_uuid: [0; 16],
-            supported,
-        }
-    }
-
     #[test]
     fn a_cpu_driver_alone_renders_on_the_cpu_backend() {
-        let lavapipe = device(0, "llvmpipe", vk::PhysicalDeviceType::CPU, true);
+        let lavapipe = DeviceInfo::for_tests(0, "llvmpipe", vk::PhysicalDeviceType::CPU, true);
         match pick(std::slice::from_ref(&lavapipe), 2) {
             AutoPick::Cpu(why) => assert!(why.contains("llvmpipe") && why.contains("2 threads"), "{why}"),
             AutoPick::Gpu => panic!("lavapipe alone must give the CPU backend"),
@@ -88,11 +69,11 @@ mod tests {
     /// for vkray is not.
     #[test]
     fn a_gpu_beside_a_cpu_driver_renders_on_the_gpu() {
-        let lavapipe = device(0, "llvmpipe", vk::PhysicalDeviceType::CPU, true);
-        let gpu = device(1, "a GPU", vk::PhysicalDeviceType::INTEGRATED_GPU, true);
+        let lavapipe = DeviceInfo::for_tests(0, "llvmpipe", vk::PhysicalDeviceType::CPU, true);
+        let gpu = DeviceInfo::for_tests(1, "a GPU", vk::PhysicalDeviceType::INTEGRATED_GPU, true);
         assert_eq!(pick(&[lavapipe.clone(), gpu.clone()], 2), AutoPick::Gpu);
         assert_eq!(pick(&[gpu, lavapipe.clone()], 2), AutoPick::Gpu);
-        let old = device(1, "an old GPU", vk::PhysicalDeviceType::DISCRETE_GPU, false);
+        let old = DeviceInfo::for_tests(1, "an old GPU", vk::PhysicalDeviceType::DISCRETE_GPU, false);
         assert!(matches!(pick(&[old, lavapipe], 2), AutoPick::Cpu(_)));
         assert_eq!(pick(&[], 2), AutoPick::Gpu, "no device: the GPU path reports it and falls back");
     }

@@ -105,6 +105,29 @@ pub struct DeviceInfo {
     pub supported: bool,
 }
 
+#[cfg(test)]
+impl DeviceInfo {
+    /// A device described by hand, for unit tests of the rules that read DeviceInfo.
+    pub(crate) fn for_tests(index: usize, name: &str, kind: vk::PhysicalDeviceType, supported: bool) -> DeviceInfo {
+        DeviceInfo {
+            index,
+            name: name.into(),
+            kind,
+            api: "1.3".into(),
+            driver: "a driver".into(),
+            float64: true,
+            subgroup_size: 8,
+            max_storage_buffer_range: 1 << 27,
+            max_push_constants: 128,
+            max_workgroup_invocations: 1024,
+            max_workgroup_count: [65535; 3],
+            host_visible_device_local: true,
+            pipeline_cache_uuid: [0; 16],
+            supported,
+        }
+    }
+}
+
 pub struct Context {
     _entry: ash::Entry,
     pub instance: ash::Instance,

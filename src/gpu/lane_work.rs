@@ -45,22 +45,7 @@ mod tests {
     use super::*;
 
     fn device(kind: vk::PhysicalDeviceType) -> DeviceInfo {
-        DeviceInfo {
-            index: 0,
-            name: "a device".into(),
-            kind,
-            api: "1.3".into(),
-            driver: "a driver".into(),
-            float64: true,
-            subgroup_size: 8,
-            max_storage_buffer_range: 1 << 27,
-            max_push_constants: 128,
-            max_workgroup_invocations: 1024,
-            max_workgroup_count: [65535; 3],
-            host_visible_device_local: true,
-            pipeline_cache_uuid: [0; 16],
-            supported: true,
-        }
+        DeviceInfo::for_tests(0, "a device", kind, true)
     }
 
     #[test]
