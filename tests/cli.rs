@@ -388,8 +388,43 @@ fn bench_writes_table_csv_and_plot() {
     assert_eq!(time_rows, times + trades, "{md}");
     let f32_row = md.lines().find(|l| l.contains("| exactness | f32 kernel |")).unwrap();
     assert!(f32_row.contains("| 0.000 % |"), "the f32 kernel agrees with f64 on primitives.json: {f32_row}");
+    // Every time comes with its range: min <= median <= max, in the CSV and in the table.
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no {name} column"));
+    let (median, min, max) = (col("seconds"), col("seconds_min"), col("seconds_max"));
+    for line in csv.lines().skip(1) {
+        // Fields split at commas outside quotes ("CPU, 1 thread" is one field).
+        let mut quoted = false;
+        let f: Vec<&str> = line
+            .split(|c| {
+                quoted ^= c == '"';
+                c == ',' && !quoted
+            })
+            .collect();
+        let v = |i: usize| f[i].parse::<f64>().unwrap_or_else(|_| panic!("column {i} of {line}"));
+        assert!(v(min) <= v(median) && v(median) <= v(max) && v(min) > 0.0, "{line}");
+    }
+    assert!(md.contains(" ms (") && md.contains(" s ("), "times with ranges: {md}");
+    // One panel per group (exactness, antialiasing, soft shadows) side by side, one row per scene.
     let plot = image::open(out.join("bench.png")).unwrap();
-    assert!(plot.width() > 100 && plot.height() > 100);
+    assert!(plot.height() > 100 && plot.width() > 2 * plot.height(), "{}x{}", plot.width(), plot.height());
+}
+
+/// `vkray bench --backends-only` times the backends and nothing else: no settings, no plot.
+#[test]
+fn bench_backends_only_writes_times_alone() {
+    let gpu = common::gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("b");
+    let args = ["bench", "scenes/primitives.json", "--quick", "--backends-only", "--width", "24", "--height", "18"];
+    let o = vkray(&[&args[..], &["--out", out.to_str().unwrap()]].concat(), &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
+    assert_eq!(csv.matches(",time,").count(), if gpu.is_some() { 3 } else { 2 }, "{csv}");
+    assert_eq!(csv.matches(",trade,").count(), 0, "{csv}");
+    let md = std::fs::read_to_string(out.join("bench.md")).unwrap();
+    assert!(!md.contains("Speed against error") && !md.contains("bench.png"), "{md}");
+    assert!(!out.join("bench.png").exists());
 }
 
 /// A device that does not finish a submission in time counts as lost (forced here with a 1 ms

@@ -20,19 +20,43 @@ pub struct BenchOptions {
     pub scenes: Vec<PathBuf>,
     pub out: PathBuf,
     pub quick: bool,
+    /// Only the backends' times: no settings, no references, no plot.
+    pub backends_only: bool,
     pub width: u32,
     pub height: u32,
     pub device: Option<String>,
     pub quiet: bool,
 }
 
+/// Repeated timings of one thing: their median and range, in seconds. On a shared host the
+/// range is the noise a comparison has to beat.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spread {
+    pub median: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Spread {
+    pub fn of(mut v: Vec<f64>) -> Spread {
+        assert!(!v.is_empty(), "a spread of no timings");
+        v.sort_by(f64::total_cmp);
+        Spread { median: v[v.len() / 2], min: v[0], max: v[v.len() - 1] }
+    }
+
+    /// Faster beyond the noise: every run of `self` ended before any run of `other`.
+    pub fn clearly_below(&self, other: &Spread) -> bool {
+        self.max < other.min
+    }
+}
+
 /// One backend's frame times for a scene.
 pub struct BackendTime {
     pub backend: String,
-    /// Whole process, start to PNG (`vkray render`), median of runs.
-    pub process_s: f64,
-    /// One frame in a running renderer (after a warm-up frame), median.
-    pub frame_s: f64,
+    /// Whole process, start to PNG (`vkray render`).
+    pub process: Spread,
+    /// One frame in a running renderer (after a warm-up frame).
+    pub frame: Spread,
 }
 
 /// A setting's speed and error.
@@ -40,9 +64,9 @@ pub struct Trade {
     pub scene: String,
     pub group: &'static str,
     pub setting: String,
-    pub frame_s: f64,
+    pub frame: Spread,
     pub error: Stats,
-    /// Settings of the same scene and group at least as fast and as accurate, better in one.
+    /// Settings of the same scene and group faster beyond the noise and at least as accurate.
     pub dominated_by: Vec<String>,
 }
 
@@ -68,13 +92,8 @@ pub struct Bench {
     pub scenes: Vec<SceneBench>,
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-/// A warm-up frame, then the median of `repeats` frames, in one renderer; and the last frame.
-fn steady(scene: &Scene, opts: &RenderOptions, repeats: usize) -> Result<(f64, Frame)> {
+/// A warm-up frame, then `repeats` timed frames, in one renderer; and the last frame.
+fn steady(scene: &Scene, opts: &RenderOptions, repeats: usize) -> Result<(Spread, Frame)> {
     let mut source = Source::new(scene, opts)?;
     let mut frame = source.render(0)?.0;
     let mut times = vec![];
@@ -83,11 +102,11 @@ fn steady(scene: &Scene, opts: &RenderOptions, repeats: usize) -> Result<(f64, F
         frame = source.render(0)?.0;
         times.push(t.elapsed().as_secs_f64());
     }
-    Ok((median(times), frame))
+    Ok((Spread::of(times), frame))
 }
 
-/// `vkray render` of the scene as a child process, start to PNG, median of `repeats`.
-fn whole_process(path: &Path, w: u32, h: u32, backend: &str, threads: Option<usize>, repeats: usize) -> Result<f64> {
+/// `vkray render` of the scene as a child process, start to PNG, `repeats` times.
+fn whole_process(path: &Path, w: u32, h: u32, backend: &str, threads: Option<usize>, repeats: usize) -> Result<Spread> {
     let exe = std::env::current_exe()?;
     let dir = tempfile::tempdir()?;
     let out = dir.path().join("bench.png");
@@ -104,7 +123,7 @@ fn whole_process(path: &Path, w: u32, h: u32, backend: &str, threads: Option<usi
         times.push(t.elapsed().as_secs_f64());
         anyhow::ensure!(o.status.success(), "vkray render {}: {}", path.display(), String::from_utf8_lossy(&o.stderr));
     }
-    Ok(median(times))
+    Ok(Spread::of(times))
 }
 
 /// The converged image a setting is measured against.
@@ -201,7 +220,8 @@ const CONVERGED_K: u32 = 16;
 const WITH_OBJECT: Outputs = Outputs { object: true, ..Outputs::IMAGE };
 
 pub fn run(o: &BenchOptions) -> Result<Bench> {
-    let repeats = if o.quick { 1 } else { 5 };
+    // Three runs at least, so that every time has a range to judge a difference by.
+    let repeats = if o.quick { 3 } else { 5 };
     let threads = rayon::current_num_threads();
     let ctx = Context::new(&ContextOptions { device: o.device.clone(), ..Default::default() }).ok();
     let (device, driver) = match &ctx {
@@ -253,12 +273,17 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         backends.push((format!("CPU, {threads} threads"), "cpu", None, cpu(None, Precision::F32)));
         let mut times = vec![];
         for (label, flag, n, opts) in &backends {
-            let process_s = whole_process(path, o.width, o.height, flag, *n, repeats.min(3))
+            let process = whole_process(path, o.width, o.height, flag, *n, repeats.min(3))
                 .with_context(|| format!("timing {name} on {label}"))?;
             // Timed with what `vkray render` reads back: the 8-bit image only.
             let opts = RenderOptions { outputs: Outputs::IMAGE, ..opts.clone() };
-            let (frame_s, _) = steady(&scene, &opts, repeats)?;
-            times.push(BackendTime { backend: label.clone(), process_s, frame_s });
+            let (frame, _) = steady(&scene, &opts, repeats)?;
+            times.push(BackendTime { backend: label.clone(), process, frame });
+        }
+        if o.backends_only {
+            scenes.push(SceneBench { scene: name, times, trades: vec![] });
+            bar.inc(1);
+            continue;
         }
         // Every setting starts from the scene with one camera sample per pixel.
         scene.settings.spp = 1;
@@ -284,9 +309,9 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
                 references.push((key, reference));
             }
             let reference = &references.iter().find(|(k, _)| *k == key).expect("made above").1;
-            let (frame_s, frame) = steady(&s, &primary(precision), repeats)?;
+            let (spread, frame) = steady(&s, &primary(precision), repeats)?;
             let error = compare_frames(&frame, reference);
-            trades.push(Trade { scene: name.clone(), group, setting, frame_s, error, dominated_by: vec![] });
+            trades.push(Trade { scene: name.clone(), group, setting, frame: spread, error, dominated_by: vec![] });
         }
         mark_dominated(&mut trades);
         scenes.push(SceneBench { scene: name, times, trades });
@@ -326,24 +351,23 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
     };
     write("bench.md", report::markdown(&bench).as_bytes())?;
     write("bench.csv", report::csv(&bench).as_bytes())?;
-    write("bench.png", &plot::speed_against_error(&bench)?)?;
+    if !o.backends_only {
+        write("bench.png", &plot::speed_against_error(&bench)?)?;
+    }
     Ok(bench)
 }
 
-/// Marks each setting dominated by those of its scene and group at least as fast and as
-/// accurate (RMSE) and better in one of the two.
+/// Marks each setting dominated by those of its scene and group that are faster beyond the
+/// noise (their slowest frame before its fastest) and at least as accurate (RMSE, which does
+/// not vary between runs). Two settings whose frame ranges overlap are never ranked by speed: on
+/// these hosts a few percent on one sample is noise.
 fn mark_dominated(trades: &mut [Trade]) {
     let marks: Vec<Vec<String>> = trades
         .iter()
         .map(|a| {
             trades
                 .iter()
-                .filter(|b| {
-                    b.group == a.group
-                        && b.frame_s <= a.frame_s
-                        && b.error.rmse <= a.error.rmse
-                        && (b.frame_s < a.frame_s || b.error.rmse < a.error.rmse)
-                })
+                .filter(|b| b.group == a.group && b.frame.clearly_below(&a.frame) && b.error.rmse <= a.error.rmse)
                 .map(|b| b.setting.clone())
                 .collect()
         })
@@ -357,21 +381,47 @@ fn mark_dominated(trades: &mut [Trade]) {
 mod tests {
     use super::*;
 
-    #[test]
-    fn domination_needs_both_axes() {
-        let stats = |rmse| Stats { pixels: 1, over_1: 0, over_2: 0, max_abs: 0, rmse, object_mismatch: 0 };
-        let t = |name: &str, s, e| Trade {
+    fn trade(name: &str, min: f64, max: f64, rmse: f64) -> Trade {
+        Trade {
             scene: "x".into(),
             group: "g",
             setting: name.into(),
-            frame_s: s,
-            error: stats(e),
+            frame: Spread { median: (min + max) / 2.0, min, max },
+            error: Stats { pixels: 1, over_1: 0, over_2: 0, max_abs: 0, rmse, object_mismatch: 0 },
             dominated_by: vec![],
-        };
-        let mut v =
-            vec![t("fast-bad", 1.0, 5.0), t("slow-good", 3.0, 1.0), t("slow-bad", 3.0, 6.0), t("same", 1.0, 5.0)];
+        }
+    }
+
+    #[test]
+    fn domination_needs_both_axes() {
+        let mut v = vec![
+            trade("fast-bad", 1.0, 1.2, 5.0),
+            trade("slow-good", 3.0, 3.3, 1.0),
+            trade("slow-bad", 3.0, 3.3, 6.0),
+            trade("same", 1.0, 1.2, 5.0),
+        ];
         mark_dominated(&mut v);
         assert!(v[0].dominated_by.is_empty() && v[1].dominated_by.is_empty() && v[3].dominated_by.is_empty());
-        assert_eq!(v[2].dominated_by, ["fast-bad", "slow-good", "same"]);
+        // slow-good is more accurate but not faster beyond the noise: it does not dominate.
+        assert_eq!(v[2].dominated_by, ["fast-bad", "same"]);
+    }
+
+    #[test]
+    fn overlapping_times_never_dominate() {
+        // "quick" has the faster median and the lower error, but its range overlaps "noisy"'s.
+        let mut v = vec![trade("quick", 1.00, 1.06, 1.0), trade("noisy", 1.05, 1.10, 2.0)];
+        mark_dominated(&mut v);
+        assert!(v.iter().all(|t| t.dominated_by.is_empty()));
+        // Beyond the noise, the same pair is ranked.
+        v[1].frame = Spread { median: 1.08, min: 1.07, max: 1.10 };
+        mark_dominated(&mut v);
+        assert_eq!(v[1].dominated_by, ["quick"]);
+        assert!(v[0].dominated_by.is_empty());
+    }
+
+    #[test]
+    fn spread_is_median_and_range() {
+        let s = Spread::of(vec![0.3, 0.1, 0.2, 0.5, 0.4]);
+        assert_eq!((s.median, s.min, s.max), (0.3, 0.1, 0.5));
     }
 }

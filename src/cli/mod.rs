@@ -93,9 +93,13 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "bench")]
         out: PathBuf,
-        /// One repeat and fewer settings, for a quick look.
+        /// Three repeats instead of five and fewer settings, for a quick look.
         #[arg(long)]
         quick: bool,
+        /// Only the backends' times (whole process and steady frame): no settings, no
+        /// references, no plot.
+        #[arg(long)]
+        backends_only: bool,
         #[arg(long, default_value_t = 640)]
         width: u32,
         #[arg(long, default_value_t = 480)]
@@ -129,7 +133,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Info => info(),
         Command::Animate(a) => animate::run(a),
         Command::View(a) => view::run(a),
-        Command::Bench { scenes, out, quick, width, height, device, quiet } => {
+        Command::Bench { scenes, out, quick, backends_only, width, height, device, quiet } => {
             let max = crate::scene::load::MAX_SIDE as u32;
             anyhow::ensure!(
                 (1..=max).contains(&width) && (1..=max).contains(&height),
@@ -140,13 +144,15 @@ fn run(cli: Cli) -> Result<()> {
             } else {
                 scenes
             };
-            let opts = crate::bench::BenchOptions { scenes, out: out.clone(), quick, width, height, device, quiet };
+            let opts =
+                crate::bench::BenchOptions { scenes, out: out.clone(), quick, backends_only, width, height, device, quiet };
             let b = crate::bench::run(&opts)?;
             println!(
-                "{} scenes on {} at {width}x{height} -> {}/bench.md, bench.csv, bench.png",
+                "{} scenes on {} at {width}x{height} -> {}/bench.md, bench.csv{}",
                 b.scenes.len(),
                 b.device,
-                out.display()
+                out.display(),
+                if backends_only { "" } else { ", bench.png" }
             );
             Ok(())
         }
