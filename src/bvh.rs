@@ -10,6 +10,7 @@ use crate::real::{Real, Vector};
 use glam::{DVec3, Vec3A};
 use obvhs::aabb::Aabb;
 use obvhs::BvhBuildParams;
+use rayon::prelude::*;
 use std::time::Duration;
 
 /// A flattened BVH: nodes (root first), leaf references (kind << BVH_KIND_SHIFT | index) and
@@ -69,10 +70,11 @@ fn primitives<R: Real>(s: &SceneData<R>) -> Vec<(u32, (DVec3, DVec3))> {
         let (lo, hi) = (c - DVec3::splat(rad), c + DVec3::splat(rad));
         out.push((reference(code::SHAPE_SPHERE, i), (lo.min(lo + lift), hi.max(hi + lift))));
     }
-    for (i, p) in s.triangles.iter().enumerate() {
-        let (a, b, c) = (d(p.geom.v0), d(p.geom.v1), d(p.geom.v2));
-        out.push((reference(code::SHAPE_TRIANGLE, i), (a.min(b).min(c), a.max(b).max(c))));
-    }
+    // A mesh has millions: both cores.
+    out.par_extend(s.triangles.par_iter().enumerate().map(|(i, p)| {
+        let (a, b, c) = (p.geom.v0.to_dvec3(), p.geom.v1.to_dvec3(), p.geom.v2.to_dvec3());
+        (code::SHAPE_TRIANGLE << code::BVH_KIND_SHIFT | i as u32, (a.min(b).min(c), a.max(b).max(c)))
+    }));
     for (i, p) in s.cuboids.iter().enumerate() {
         out.push((reference(code::SHAPE_CUBOID, i), (d(p.geom.min), d(p.geom.max))));
     }
@@ -96,31 +98,104 @@ pub fn build<R: Real>(s: &SceneData<R>) -> Bvh {
         return Bvh::default();
     }
     let boxes: Vec<Aabb> = prims
-        .iter()
+        .par_iter()
         .map(|(_, (lo, hi))| {
             let (a, b) = outward(*lo, *hi);
             Aabb::new(a, b)
         })
         .collect();
-    // obvhs's fastest preset: on the 1,783,296-triangle bunny at 1280×720 (2 cores, Mesa 25.0.7)
-    // it built in 0.45–0.58 s against medium's 0.78–1.04 s, and the frame rendered no slower
-    // (CPU 0.18–0.19 s against 0.21–0.26 s, lavapipe 0.34–0.40 s against 0.39–0.42 s): for
-    // Whitted rays the tree's quality is not where the time goes.
-    let tree = obvhs::bvh2::builder::build_bvh2(&boxes, BvhBuildParams::very_fast_build(), &mut Duration::default());
+    // obvhs's fastest preset (PLOC, no reinsertion, a primitive a leaf) and our own collapse of
+    // every subtree of at most LEAF_SIZE primitives: obvhs's SAH collapse was about 40 % of the
+    // build. Measured on the bunny at 1.8·10⁶ triangles, 1280×720, 2 cores, Mesa 25.0.7: the
+    // whole build 0.67 s against the very-fast preset's 0.93 s, the frame no slower on either
+    // backend (CPU 0.26 s against 0.29, lavapipe 0.23 against 0.29); 10³–10⁵ triangles alike
+    // within noise (docs/scale.md). The medium preset built in 1.2 s for no faster frame.
+    let params = BvhBuildParams::fastest_build();
+    let tree = obvhs::bvh2::builder::build_bvh2(&boxes, params, &mut Duration::default());
 
-    let refs: Vec<u32> = tree.primitive_indices.iter().map(|&i| prims[i as usize].0).collect();
-    let nodes: Vec<GpuBvhNode> = tree
-        .nodes
-        .iter()
-        .map(|n| GpuBvhNode {
-            min_corner: [n.aabb.min.x, n.aabb.min.y, n.aabb.min.z],
-            first: n.first_index,
-            max_corner: [n.aabb.max.x, n.aabb.max.y, n.aabb.max.z],
-            count: n.prim_count,
-        })
-        .collect();
+    let flat = Flatten::run(&tree, &prims, LEAF_SIZE);
+    let (nodes, refs) = (flat.nodes, flat.refs);
     let depth = depth_of(&nodes, 0);
     Bvh { nodes, refs, depth }
+}
+
+/// A subtree of at most this many primitives is one leaf. 2, 4 and 8 rendered within noise of
+/// each other on 10³–10⁶ triangles; 8 was the slowest on the largest mesh, 1 needs 3× the nodes
+/// (116 MiB at 1.8·10⁶ triangles, near lavapipe's 128 MiB storage-buffer range).
+const LEAF_SIZE: u32 = 4;
+
+/// obvhs's tree laid out for the kernel: depth first, a node's two children side by side, and
+/// every subtree of at most `leaf_size` primitives made one leaf (whose references are then
+/// contiguous).
+struct Flatten<'a> {
+    tree: &'a obvhs::bvh2::Bvh2,
+    /// Each input primitive's reference.
+    prim_refs: Vec<u32>,
+    leaf_size: u32,
+    /// Primitives under each of obvhs's nodes.
+    under: Vec<u32>,
+    nodes: Vec<GpuBvhNode>,
+    refs: Vec<u32>,
+}
+
+impl<'a> Flatten<'a> {
+    fn run(tree: &'a obvhs::bvh2::Bvh2, prims: &'a [(u32, (DVec3, DVec3))], leaf_size: u32) -> Self {
+        let mut f = Flatten {
+            tree,
+            prim_refs: prims.iter().map(|p| p.0).collect(),
+            leaf_size,
+            under: vec![0; tree.nodes.len()],
+            nodes: Vec::with_capacity(tree.nodes.len()),
+            refs: Vec::with_capacity(prims.len()),
+        };
+        f.count(0);
+        f.nodes.push(GpuBvhNode::default());
+        f.emit(0, 0);
+        f
+    }
+
+    fn count(&mut self, i: usize) -> u32 {
+        let n = &self.tree.nodes[i];
+        let c = if n.prim_count > 0 {
+            n.prim_count
+        } else {
+            let first = n.first_index as usize;
+            self.count(first) + self.count(first + 1)
+        };
+        self.under[i] = c;
+        c
+    }
+
+    fn gather(&mut self, i: usize) {
+        let n = &self.tree.nodes[i];
+        if n.prim_count > 0 {
+            let (first, end) = (n.first_index as usize, (n.first_index + n.prim_count) as usize);
+            let ids = &self.tree.primitive_indices[first..end];
+            self.refs.extend(ids.iter().map(|&p| self.prim_refs[p as usize]));
+        } else {
+            self.gather(n.first_index as usize);
+            self.gather(n.first_index as usize + 1);
+        }
+    }
+
+    /// Writes obvhs's node `i` into slot `at`.
+    fn emit(&mut self, i: usize, at: usize) {
+        let n = &self.tree.nodes[i];
+        let (min_corner, max_corner) =
+            ([n.aabb.min.x, n.aabb.min.y, n.aabb.min.z], [n.aabb.max.x, n.aabb.max.y, n.aabb.max.z]);
+        if n.prim_count > 0 || self.under[i] <= self.leaf_size {
+            let first = self.refs.len() as u32;
+            self.gather(i);
+            self.nodes[at] = GpuBvhNode { min_corner, first, max_corner, count: self.refs.len() as u32 - first };
+        } else {
+            let children = self.nodes.len();
+            self.nodes.extend([GpuBvhNode::default(); 2]);
+            self.nodes[at] = GpuBvhNode { min_corner, first: children as u32, max_corner, count: 0 };
+            let first = n.first_index as usize;
+            self.emit(first, children);
+            self.emit(first + 1, children + 1);
+        }
+    }
 }
 
 fn depth_of(nodes: &[GpuBvhNode], i: usize) -> u32 {
@@ -178,6 +253,63 @@ mod tests {
                 assert!(nlo.cmple(lo).all() && nhi.cmpge(hi).all(), "leaf {n:?} must contain {lo} {hi}");
             }
         }
+        assert!(bvh.fits_the_stack());
+    }
+
+    /// Primitives under node `i` of the flattened tree, and checks on the way: children inside
+    /// their parent's box, every leaf of 1..=LEAF_SIZE references, every inner node above it.
+    fn under(bvh: &Bvh, i: usize) -> u32 {
+        let n = &bvh.nodes[i];
+        if n.count > 0 {
+            assert!((1..=LEAF_SIZE).contains(&n.count), "leaf {n:?}");
+            return n.count;
+        }
+        for c in [n.first as usize, n.first as usize + 1] {
+            let k = &bvh.nodes[c];
+            assert!(
+                (0..3).all(|a| n.min_corner[a] <= k.min_corner[a] && k.max_corner[a] <= n.max_corner[a]),
+                "{k:?} outside {n:?}"
+            );
+        }
+        let total = under(bvh, n.first as usize) + under(bvh, n.first as usize + 1);
+        assert!(total > LEAF_SIZE, "a subtree of {total} primitives must be one leaf: {n:?}");
+        total
+    }
+
+    #[test]
+    fn small_subtrees_become_one_leaf_and_every_triangle_is_kept() {
+        // A 20 × 25 field of triangles (two a cell) and a few spheres: 1,000 + 7 primitives.
+        let mut objects = vec![];
+        for x in 0..20 {
+            for z in 0..25 {
+                let (x, z) = (x as f64, z as f64);
+                objects.push(format!(
+                    r#"{{"type": "triangle", "t1": [{x}, 0, {z}], "t2": [{}, 0, {z}], "t3": [{x}, 0.5, {}]}}"#,
+                    x + 1.0,
+                    z + 1.0
+                ));
+                objects.push(format!(
+                    r#"{{"type": "triangle", "t1": [{}, 0, {z}], "t2": [{}, 0.3, {}], "t3": [{x}, 0.5, {}]}}"#,
+                    x + 1.0,
+                    x + 1.0,
+                    z + 1.0,
+                    z + 1.0
+                ));
+            }
+        }
+        for i in 0..7 {
+            objects.push(format!(r#"{{"type": "sphere", "center": [{i}, 2, 3], "radius": 0.4}}"#));
+        }
+        let text = format!(r#"{{"lights": [], "objects": [{}]}}"#, objects.join(","));
+        let scene = parse_scene(&text, Path::new("field.json")).unwrap();
+        let data = SceneData::<f32>::new(&scene, 4, 4);
+        let bvh = build(&data);
+        assert_eq!(under(&bvh, 0), 1007);
+        let mut seen = bvh.refs.clone();
+        seen.sort_unstable();
+        seen.dedup();
+        assert_eq!(seen.len(), 1007, "every primitive exactly once");
+        assert_eq!(bvh.depth, depth_of(&bvh.nodes, 0));
         assert!(bvh.fits_the_stack());
     }
 }

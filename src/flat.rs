@@ -10,6 +10,7 @@ use crate::scene::{
     TriangleTest,
 };
 use crate::shape_kind::ShapeKind;
+use rayon::prelude::*;
 
 #[derive(Debug, Clone, Copy)]
 pub struct Material<R: Real> {
@@ -213,7 +214,11 @@ impl<R: Real> SceneData<R> {
                     data.spheres.push(Prim { geom, object, material })
                 }
                 Shape::Triangle(t) => data.triangles.push(tri(t)),
-                Shape::Mesh { triangles, .. } => data.triangles.extend(triangles.iter().map(tri)),
+                // A mesh has millions: both cores, in the file's order.
+                Shape::Mesh { mesh, .. } => {
+                    let corners = |f: &[u32; 3]| tri(&f.map(|i| mesh.vertices[i as usize]));
+                    data.triangles.par_extend(mesh.faces.par_iter().map(corners))
+                }
                 Shape::Cuboid { min, max } => {
                     data.cuboids.push(Prim { geom: Cuboid { min: v(*min), max: v(*max) }, object, material })
                 }

@@ -99,8 +99,8 @@ fn obj_errors_name_the_file_line_and_model() {
     let e = load("v 0 0 0\nvn 0 0 1\n").unwrap_err();
     assert!(e.contains("has no faces"), "{e}");
     let s = load("f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n").unwrap();
-    let Shape::Mesh { triangles, .. } = &s.objects[1].shape else { panic!("mesh expected") };
-    assert_eq!(triangles.len(), 1);
+    let Shape::Mesh { mesh, .. } = &s.objects[1].shape else { panic!("mesh expected") };
+    assert_eq!(mesh.len(), 1);
     std::fs::write(dir.path().join("m.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
     let old = scene_with(r#"{"type": "mesh", "objfile": "m.obj"}"#);
     assert!(parse_scene(&old, &dir.path().join("s.json")).is_ok(), "the 2018 spelling objfile");
@@ -141,8 +141,8 @@ fn cos426_scenes_load_without_warnings() {
         let s = vkray::scene::load_scene(&p).unwrap_or_else(|e| panic!("{e}"));
         assert!(s.warnings.is_empty(), "{}: {:?}", p.display(), s.warnings);
         for o in &s.objects {
-            if let Shape::Mesh { triangles, source } = &o.shape {
-                assert!(source.is_file() && !triangles.is_empty(), "{}", p.display());
+            if let Shape::Mesh { mesh, source } = &o.shape {
+                assert!(source.is_file() && !mesh.is_empty(), "{}", p.display());
             }
         }
     }
@@ -161,11 +161,11 @@ fn project_scenes_load_without_warnings() {
 #[test]
 fn polygon_faces_are_fans() {
     let s = vkray::scene::load_scene(&common::project().join("scenes/meshes.json")).unwrap();
-    let Shape::Mesh { triangles, .. } = &s.objects[1].shape else { panic!("mesh expected") };
+    let Shape::Mesh { mesh, .. } = &s.objects[1].shape else { panic!("mesh expected") };
     // Two pentagons (3 triangles each) and five quads (2 each).
-    assert_eq!(triangles.len(), 2 * 3 + 5 * 2);
+    assert_eq!(mesh.len(), 2 * 3 + 5 * 2);
     // scale 6, offset (-9, -2, 8): the first vertex (1, -1, 0) lands at (-3, -8, 8).
-    assert_eq!(triangles[0][0], glam::DVec3::new(-3.0, -8.0, 8.0));
+    assert_eq!(mesh.triangle(0)[0], glam::DVec3::new(-3.0, -8.0, 8.0));
 }
 
 /// `vkray.animation.camera` (issue 9, item 5): malformed orbits and keys, and a key path that

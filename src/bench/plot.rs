@@ -106,7 +106,12 @@ pub fn speed_against_error(b: &Bench) -> Result<Vec<u8>> {
     Ok(png)
 }
 
-fn panel(area: &DrawingArea<BitMapBackend, plotters::coord::Shift>, scene: &str, group: &str, trades: &[&Trade]) -> Result<()> {
+fn panel(
+    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    scene: &str,
+    group: &str,
+    trades: &[&Trade],
+) -> Result<()> {
     let ms = |t: &Trade| (t.frame.min * 1e3, t.frame.median * 1e3, t.frame.max * 1e3);
     let lo = trades.iter().map(|t| ms(t).0).fold(f64::INFINITY, f64::min);
     let hi = trades.iter().map(|t| ms(t).2).fold(0.0, f64::max);

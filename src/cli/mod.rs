@@ -144,8 +144,16 @@ fn run(cli: Cli) -> Result<()> {
             } else {
                 scenes
             };
-            let opts =
-                crate::bench::BenchOptions { scenes, out: out.clone(), quick, backends_only, width, height, device, quiet };
+            let opts = crate::bench::BenchOptions {
+                scenes,
+                out: out.clone(),
+                quick,
+                backends_only,
+                width,
+                height,
+                device,
+                quiet,
+            };
             let b = crate::bench::run(&opts)?;
             println!(
                 "{} scenes on {} at {width}x{height} -> {}/bench.md, bench.csv{}",

@@ -291,8 +291,8 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
                 None => DVec3::ZERO,
             };
             let rel = r.string(&file)?;
-            let (triangles, source) = load_mesh(scene_path, rel, scale, offset).map_err(|e| r.error(&file.path, e))?;
-            Shape::Mesh { triangles, source }
+            let (mesh, source) = load_mesh(scene_path, rel, scale, offset).map_err(|e| r.error(&file.path, e))?;
+            Shape::Mesh { mesh, source }
         }
     };
     let bounce = match r.field(n, m, "bounce") {

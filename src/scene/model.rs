@@ -72,9 +72,34 @@ pub enum Shape {
     },
     /// Triangles already scaled and offset; `source` is the OBJ file that was read.
     Mesh {
-        triangles: Vec<[DVec3; 3]>,
+        mesh: TriangleMesh,
         source: PathBuf,
     },
+}
+
+/// A mesh as the scene places it (v·scale + offset): its vertices once, and faces (polygons
+/// already split into fans) that index them, as the OBJ file has them. Only the flattening
+/// makes each face three corners, in the renderer's precision, so a 10⁶-triangle mesh is not
+/// held twice in f64. Every index is below `vertices.len()` (the loader checks).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TriangleMesh {
+    pub vertices: Vec<DVec3>,
+    pub faces: Vec<[u32; 3]>,
+}
+
+impl TriangleMesh {
+    pub fn len(&self) -> usize {
+        self.faces.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.faces.is_empty()
+    }
+
+    /// Face `i`'s three corners.
+    pub fn triangle(&self, i: usize) -> [DVec3; 3] {
+        self.faces[i].map(|v| self.vertices[v as usize])
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

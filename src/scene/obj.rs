@@ -45,7 +45,7 @@ pub fn load_mesh(
     rel: &str,
     scale: f64,
     offset: DVec3,
-) -> Result<(Vec<[DVec3; 3]>, PathBuf), String> {
+) -> Result<(super::TriangleMesh, PathBuf), String> {
     let path = resolve(scene_path, rel)?;
     let text = std::fs::read(&path).map_err(|e| format!("cannot read OBJ file {}: {e}", path.display()))?;
     let mesh = super::obj_parse::parse(&text).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -61,8 +61,7 @@ pub fn load_mesh(
     let fits = |v: &DVec3| v.is_finite() && v.abs().max_element() <= most;
     let usable = |i: u32| placed.get(i as usize).is_some_and(fits);
     if mesh.triangles.par_iter().all(|f| f.iter().all(|&i| usable(i))) {
-        let triangles = mesh.triangles.par_iter().map(|f| f.map(|i| placed[i as usize])).collect();
-        return Ok((triangles, path));
+        return Ok((super::TriangleMesh { vertices: placed, faces: mesh.triangles }, path));
     }
     // The first face (in the file) that names a missing or unusable vertex, and why.
     let (t, &i) = mesh
