@@ -16,10 +16,37 @@
 //! overhead over `--backend cpu` (1.3–1.45×); a GPU machine pays no extra, as the same instance
 //! goes on to open the GPU.
 //!
+//! On Linux a GPU's Vulkan driver reaches it through a device node: DRM's `/dev/dri` (Mesa's
+//! drivers, virtio-gpu, and most others), NVIDIA's `/dev/nvidia*`, WSL's `/dev/dxg`. Where none
+//! exists, every Vulkan device there could be is a CPU driver, so auto renders on the CPU
+//! backend without asking Vulkan at all (`no_gpu_here`): Debian's loader otherwise loads each of
+//! the six Mesa ICDs, which found no device but cost 40 ms of the 45 ms auto added to README's
+//! first command on this host (`vkray info`: 45–48 ms, 4–6 ms with lavapipe's ICD alone).
+//! `VKRAY_AUTO_PROBE_VULKAN=1` asks Vulkan anyway (for tests of the rule above).
+//!
 //! A named `--device` is used as asked, and so is `--backend gpu`.
 
 use crate::gpu::DeviceInfo;
 use ash::vk;
+use std::path::Path;
+
+/// Whether `dev` (the system's /dev) holds a node through which a GPU's driver could reach it.
+pub fn has_gpu_nodes(dev: &Path) -> bool {
+    let non_empty = |d: &Path| std::fs::read_dir(d).is_ok_and(|mut entries| entries.next().is_some());
+    non_empty(&dev.join("dri")) || ["nvidiactl", "nvidia0", "dxg"].iter().any(|n| dev.join(n).exists())
+}
+
+/// Where auto can decide without Vulkan (Linux, no GPU device node, no device named): the line
+/// that says why it renders on the CPU backend.
+pub fn no_gpu_here(named_device: Option<&str>, threads: usize) -> Option<String> {
+    let probe_anyway = std::env::var_os("VKRAY_AUTO_PROBE_VULKAN").is_some_and(|v| !v.is_empty() && v != "0");
+    if named_device.is_some() || probe_anyway || !cfg!(target_os = "linux") || has_gpu_nodes(Path::new("/dev")) {
+        return None;
+    }
+    Some(format!(
+        "auto: no GPU on this machine (no /dev/dri, /dev/nvidia* or /dev/dxg), so any Vulkan device is a CPU driver; rendering on the CPU backend ({threads} threads; --backend gpu uses a CPU Vulkan driver such as lavapipe)"
+    ))
+}
 
 /// Whether auto declines a CPU Vulkan driver (`gpu::ContextOptions::decline_cpu_driver`): unless
 /// a device was named.
@@ -55,6 +82,21 @@ pub fn pick(devices: &[DeviceInfo], threads: usize) -> AutoPick {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn gpu_nodes_are_dri_entries_nvidia_or_dxg() {
+        let dev = tempfile::tempdir().unwrap();
+        assert!(!has_gpu_nodes(dev.path()), "an empty /dev");
+        std::fs::create_dir(dev.path().join("dri")).unwrap();
+        assert!(!has_gpu_nodes(dev.path()), "an empty /dev/dri has no GPU");
+        std::fs::write(dev.path().join("dri/renderD128"), "").unwrap();
+        assert!(has_gpu_nodes(dev.path()));
+        for node in ["nvidiactl", "nvidia0", "dxg"] {
+            let dev = tempfile::tempdir().unwrap();
+            std::fs::write(dev.path().join(node), "").unwrap();
+            assert!(has_gpu_nodes(dev.path()), "{node}");
+        }
+    }
 
     #[test]
     fn a_cpu_driver_alone_renders_on_the_cpu_backend() {

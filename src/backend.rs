@@ -230,6 +230,11 @@ impl Source {
         if opts.backend == BackendChoice::Cpu {
             return cpu(None, None, phases);
         }
+        if opts.backend == BackendChoice::Auto {
+            if let Some(why) = crate::auto_backend::no_gpu_here(opts.gpu.device.as_deref(), threads) {
+                return cpu(None, Some(why), phases);
+            }
+        }
         // Auto without a named device declines a CPU driver as the context opens (one instance,
         // no logical device made): the CPU backend renders instead (crate::auto_backend).
         let auto = opts.backend == BackendChoice::Auto;

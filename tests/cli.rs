@@ -118,7 +118,9 @@ fn missing_scene_file_is_named() {
 
 /// `--backend auto` (the default) on a machine whose only Vulkan device is a CPU driver renders on
 /// the CPU backend and says so on one stderr line, which --quiet hides; `--backend gpu` still
-/// renders on that driver; on a machine with a GPU auto renders there.
+/// renders on that driver; on a machine with a GPU auto renders there. Asked through Vulkan
+/// (`VKRAY_AUTO_PROBE_VULKAN`), and without it where the machine has no GPU device node, where
+/// auto does not ask Vulkan at all.
 #[test]
 fn auto_prefers_the_cpu_backend_over_a_cpu_vulkan_driver() {
     let Some(ctx) = common::gpu() else { return };
@@ -128,19 +130,39 @@ fn auto_prefers_the_cpu_backend_over_a_cpu_vulkan_driver() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("auto.png");
     let args = ["render", "scenes/primitives.json", "-o", out.to_str().unwrap(), "--width", "24", "--height", "16"];
-    let o = vkray(&args, &[]);
+    let probe = [("VKRAY_AUTO_PROBE_VULKAN", "1")];
+    let o = vkray(&args, &probe);
     assert!(o.status.success(), "{}", text(&o));
     let (stdout, stderr) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
     if cpu_driver {
         assert!(stdout.contains("on cpu reference (f32"), "{}", text(&o));
         assert!(stderr.contains("auto: ") && stderr.contains(&name) && stderr.contains("CPU driver"), "{stderr}");
         assert_eq!(stderr.lines().count(), 1, "one line says what auto chose: {stderr}");
-        let quiet = vkray(&[&args[..], &["--quiet"]].concat(), &[]);
+        let quiet = vkray(&[&args[..], &["--quiet"]].concat(), &probe);
         assert!(quiet.status.success() && quiet.stderr.is_empty(), "{}", text(&quiet));
         let gpu = vkray(&[&args[..], &["--backend", "gpu"]].concat(), &[]);
         assert!(String::from_utf8_lossy(&gpu.stdout).contains("(gpu f32)"), "{}", text(&gpu));
     } else {
         assert!(stdout.contains("(gpu f32)") && !stderr.contains("auto: "), "{}", text(&o));
+    }
+    // Without the probe: no GPU device node means the CPU backend, said on one line, the same image.
+    let no_nodes = vkray::auto_backend::no_gpu_here(None, 2).is_some();
+    let o = vkray(&args, &[]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{}", text(&o));
+    if no_nodes {
+        assert!(String::from_utf8_lossy(&o.stdout).contains("on cpu reference (f32"), "{}", text(&o));
+        assert!(stderr.contains("auto: no GPU on this machine") && stderr.lines().count() == 1, "{stderr}");
+    } else if cpu_driver {
+        assert!(stderr.contains(&name) && stderr.contains("CPU driver"), "{stderr}");
+    }
+    let with_cpu = dir.path().join("cpu.png");
+    let cpu_args =
+        ["render", "scenes/primitives.json", "-o", with_cpu.to_str().unwrap(), "--width", "24", "--height", "16"];
+    let cpu = vkray(&[&cpu_args[..], &["--backend", "cpu"]].concat(), &[]);
+    assert!(cpu.status.success(), "{}", text(&cpu));
+    if no_nodes || cpu_driver {
+        assert_eq!(std::fs::read(&out).unwrap(), std::fs::read(&with_cpu).unwrap(), "auto rendered on the CPU backend");
     }
 }
 
@@ -149,7 +171,12 @@ fn no_vulkan_driver_falls_back_to_cpu_or_fails_when_gpu_is_demanded() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("f.png");
     // An ICD list naming no driver: the loader finds no device at all.
-    let no_driver = [("VK_DRIVER_FILES", "/nonexistent.json"), ("VK_ICD_FILENAMES", "/nonexistent.json")];
+    // Auto asks Vulkan even on a machine without GPU device nodes (where it otherwise does not).
+    let no_driver = [
+        ("VK_DRIVER_FILES", "/nonexistent.json"),
+        ("VK_ICD_FILENAMES", "/nonexistent.json"),
+        ("VKRAY_AUTO_PROBE_VULKAN", "1"),
+    ];
     let o = vkray(
         &["render", "scenes/default.json", "-o", out.to_str().unwrap(), "--width", "16", "--height", "12"],
         &no_driver,

@@ -231,7 +231,11 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
     let has_gpu = ctx.is_some();
     drop(ctx);
     // What `vkray render` with no --backend would run on here (the same rule, crate::auto_backend).
+    let auto_without_vulkan = crate::auto_backend::no_gpu_here(o.device.as_deref(), threads);
     let auto = match (&o.device, crate::gpu::list_devices()) {
+        _ if auto_without_vulkan.is_some() => {
+            "the CPU backend (no GPU device node on this machine, so it does not ask Vulkan)".into()
+        }
         (None, Ok(devices)) => match crate::auto_backend::pick(&devices, threads) {
             crate::auto_backend::AutoPick::Cpu(_) => format!("the CPU backend ({device} is a CPU Vulkan driver)"),
             crate::auto_backend::AutoPick::Gpu if has_gpu => format!("the GPU ({device})"),
