@@ -46,7 +46,7 @@ device=$($vkray info | head -1 | sed 's/^0: //')
   echo "1280×720, one light, hard shadows, whole process start to PNG (OBJ load, flatten, BVH build,"
   echo "upload, pipeline, render, write). Primary Mrays/s: the render phase of the same scene without"
   echo "its light (one ray per pixel), after a warm-up run (lavapipe caches compiled shaders on disk)."
-  echo "The BVH: obvhs PLOC (very fast preset), 32-byte nodes, leaf references 4 bytes."
+  echo "The BVH: obvhs PLOC (fastest preset), subtrees of at most 4 primitives made one leaf, 32-byte nodes, leaf references 4 bytes."
   echo
   echo "| triangles | backend | whole process | render | flatten + BVH | BVH nodes, MiB, depth | primary Mrays/s |"
   echo "| ---: | --- | ---: | ---: | ---: | --- | ---: |"

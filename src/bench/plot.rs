@@ -51,9 +51,11 @@ fn series<'a>(group: &str, trades: &[&'a Trade]) -> Vec<Series<'a>> {
 /// Ticks at 1, 2 and 5 times the powers of ten in `lo..hi`: a log axis with a label or two in
 /// each decade, where plotters labels only the decades.
 fn ticks(lo: f64, hi: f64) -> Vec<f64> {
+    // Within one decade 1, 2, 5 can leave a single tick: then more mantissas.
+    let mantissas: &[f64] = if hi / lo < 10.0 { &[1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 7.0] } else { &[1.0, 2.0, 5.0] };
     let mut v = vec![];
     for e in lo.log10().floor() as i32..=hi.log10().ceil() as i32 {
-        for m in [1.0, 2.0, 5.0] {
+        for &m in mantissas {
             let t = m * 10f64.powi(e);
             if (lo..=hi).contains(&t) {
                 v.push(t);
@@ -63,9 +65,10 @@ fn ticks(lo: f64, hi: f64) -> Vec<f64> {
     v
 }
 
-/// A tick value with at most three decimals and no trailing zeros (0.01, 2.5, 40).
+/// A tick value to two significant digits, no trailing zeros (0.0005, 0.01, 2.5, 40).
 fn tick(v: f64) -> String {
-    format!("{}", (v * 1000.0).round() / 1000.0)
+    let scale = 10f64.powi(1 - v.log10().floor() as i32);
+    format!("{}", (v * scale).round() / scale)
 }
 
 fn err(e: impl std::fmt::Display) -> anyhow::Error {
@@ -84,6 +87,7 @@ pub fn speed_against_error(b: &Bench) -> Result<Vec<u8>> {
         }
     }
     let scenes: Vec<_> = b.scenes.iter().filter(|s| !s.trades.is_empty()).collect();
+    let names: Vec<&str> = scenes.iter().map(|s| s.scene.as_str()).collect();
     let (rows, cols) = (scenes.len().max(1), groups.len().max(1));
     let (w, h) = (PANEL.0 * cols as u32, PANEL.1 * rows as u32);
     let mut pixels = vec![255u8; (w * h * 3) as usize];
@@ -94,7 +98,7 @@ pub fn speed_against_error(b: &Bench) -> Result<Vec<u8>> {
             for (c, group) in groups.iter().enumerate() {
                 let trades: Vec<&Trade> = s.trades.iter().filter(|t| t.group == *group).collect();
                 if !trades.is_empty() {
-                    panel(&areas[r * cols + c], &s.scene, group, &trades)?;
+                    panel(&areas[r * cols + c], &s.scene, &names, group, &trades)?;
                 }
             }
         }
@@ -106,9 +110,20 @@ pub fn speed_against_error(b: &Bench) -> Result<Vec<u8>> {
     Ok(png)
 }
 
+/// The scene's file name, or its whole path where another scene has the same file name.
+fn short_name<'a>(scene: &'a str, others: &[&str]) -> &'a str {
+    let name = scene.rsplit('/').next().unwrap_or(scene);
+    if others.iter().filter(|o| o.rsplit('/').next() == Some(name)).count() > 1 {
+        scene
+    } else {
+        name
+    }
+}
+
 fn panel(
     area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
     scene: &str,
+    others: &[&str],
     group: &str,
     trades: &[&Trade],
 ) -> Result<()> {
@@ -121,7 +136,7 @@ fn panel(
     let floor = if least.is_finite() { (least / 3.0).max(1e-4) } else { 1e-2 };
     let top = positive.fold(floor * 10.0, f64::max) * 2.0;
     let rmse = |t: &Trade| t.error.rmse.max(floor);
-    let file = scene.rsplit('/').next().unwrap_or(scene);
+    let file = short_name(scene, others);
     let caption = if trades.iter().any(|t| t.error.rmse < floor) {
         format!("{file}: {group} (RMSE 0 on the floor)")
     } else {
