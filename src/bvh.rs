@@ -4,23 +4,15 @@
 //! LinearBVHNode). Boxes are computed in f64, padded and rounded outward to f32, so that no hit
 //! the linear loop finds is culled: the same image with and without the BVH.
 
-use crate::flat::SceneData;
 use crate::layout::{code, GpuBvhNode};
 use crate::real::{Real, Vector};
+pub use crate::scene_data::Bvh;
+use crate::scene_data::SceneData;
 use glam::{DVec3, Vec3A};
 use obvhs::aabb::Aabb;
 use obvhs::BvhBuildParams;
 use rayon::prelude::*;
 use std::time::Duration;
-
-/// A flattened BVH: nodes (root first), leaf references (kind << BVH_KIND_SHIFT | index) and
-/// its depth (the root alone is 1).
-#[derive(Debug, Clone, Default)]
-pub struct Bvh {
-    pub nodes: Vec<GpuBvhNode>,
-    pub refs: Vec<u32>,
-    pub depth: u32,
-}
 
 /// f32 bounds that contain [lo, hi] after padding by 2⁻¹⁸ (~64 f32 ulps) of its magnitude: room
 /// for what the intersectors accept just outside a shape (a cap's lip, an edge's rounding) and

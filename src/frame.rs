@@ -1,7 +1,5 @@
 //! A rendered frame: what both backends return and every output and comparison reads.
 
-use crate::reference::Pixel;
-
 /// Which per-pixel outputs a render keeps beside its 8-bit colour. The GPU kernel is specialised
 /// to write only these (and the host reads back only these); the CPU backend keeps only these.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
@@ -22,13 +20,24 @@ impl Outputs {
     pub const ALL: Outputs = Outputs { linear: true, object: true, depth: true, normal: true };
 }
 
+/// A pixel's outputs, each as the kernel writes it (f32 whatever the working precision), and its
+/// 8-bit colour as the kernel packs it (`reference::output::pack_rgba8`).
+#[derive(Debug, Clone, Copy)]
+pub struct Pixel {
+    pub color: [f32; 3],
+    pub rgba8: [u8; 4],
+    pub object: u32,
+    pub depth: f32,
+    pub normal: [f32; 3],
+}
+
 /// A rendered frame, row-major from the top. `rgba8` is always there; each other output is empty
 /// unless asked for (`Outputs`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
     pub width: u32,
     pub height: u32,
-    /// The PNG's bytes: linear colour quantised by `quantize` (no gamma), alpha 255.
+    /// The PNG's bytes: linear colour quantised by `reference::output::quantize` (no gamma), alpha 255.
     pub rgba8: Vec<u8>,
     /// Linear RGBA (alpha 1) per pixel.
     pub color: Vec<[f32; 4]>,
@@ -39,8 +48,6 @@ pub struct Frame {
     /// The primary hit's normal, turned towards the ray (zero where it hit nothing).
     pub normal: Vec<[f32; 3]>,
 }
-
-pub use crate::reference::output::quantize;
 
 impl Frame {
     /// A frame of `width` x `height` zero pixels holding `outputs`.
@@ -71,7 +78,7 @@ impl Frame {
     /// Pixel `i` becomes `p` in every output this frame holds.
     pub fn set(&mut self, i: usize, p: &Pixel) {
         let [r, g, b] = p.color;
-        self.rgba8[4 * i..4 * i + 4].copy_from_slice(&crate::reference::output::pack_rgba8(p.color, false));
+        self.rgba8[4 * i..4 * i + 4].copy_from_slice(&p.rgba8);
         if let Some(c) = self.color.get_mut(i) {
             *c = [r, g, b, 1.0];
         }

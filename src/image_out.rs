@@ -124,7 +124,7 @@ pub fn encode_png(rgba: &[u8], width: u32, height: u32, path: &Path) -> Result<A
 pub fn read_rgba8(path: &Path) -> Result<image::RgbaImage> {
     let mut reader = image::ImageReader::open(path)?.with_guessed_format()?;
     let (w, h) = reader.into_dimensions()?;
-    crate::backend::check_host_memory(w, h, crate::frame::Outputs::IMAGE, crate::backend::host_memory_available())?;
+    crate::host_memory::check_host_memory(w, h, crate::frame::Outputs::IMAGE, crate::host_memory::available())?;
     reader = image::ImageReader::open(path)?.with_guessed_format()?;
     reader.no_limits();
     Ok(reader.decode()?.into_rgba8())

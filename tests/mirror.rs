@@ -12,15 +12,13 @@ const ELSEWHERE: &[(&str, &str, &str, &str)] = &[
     ("types.glsl", "select_min", "src/real.rs", "as select_max"),
     ("types.glsl", "max_abs3", "src/real.rs", "as select_max"),
     ("types.glsl", "unit", "src/real.rs", "Vector::unit, GLSL's normalize written out"),
-    ("types.glsl", "no_hit", "src/reference/scene_hit.rs", "the Hit record is scene_hit's"),
     ("loop_cap.glsl", "loop_step", "", "kernel-only: lavapipe's loop limit has no CPU counterpart"),
 ];
 
 /// Functions of a twin file with no GLSL function of that name, by nature: (Rust file, function,
 /// why). Test modules (after `#[cfg(test)]`) are not read.
 const RUST_ONLY: &[(&str, &str, &str)] = &[
-    ("src/reference/scene_hit.rs", "no_hit", "the Hit record's constructor; its GLSL twin is in types.glsl"),
-    ("src/reference/trace.rs", "none", "Primary::none, what GLSL writes as Primary(NO_OBJECT, INF, vec3r(0.0))"),
+    ("src/reference/types.rs", "none", "Primary::none, what GLSL writes as Primary(NO_OBJECT, INF, vec3r(0.0))"),
     (
         "src/reference/trace.rs",
         "trace_ray",

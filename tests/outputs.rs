@@ -7,8 +7,9 @@ mod common;
 
 use std::path::Path;
 use vkray::backend::scene_data;
-use vkray::frame::{quantize, Frame, Outputs};
+use vkray::frame::{Frame, Outputs};
 use vkray::gpu::Renderer;
+use vkray::reference::output::quantize;
 
 fn small_scenes() -> Vec<std::path::PathBuf> {
     let mut v = common::scenes_under(&common::project().join("scenes"));

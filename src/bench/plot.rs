@@ -4,7 +4,7 @@
 //! hollow. A legend names the series; settings that vary one number (spp, k) are joined in
 //! order and labelled with that number only, so labels stay short and apart.
 
-use super::{Bench, Trade};
+use super::results::{Bench, Trade};
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
 

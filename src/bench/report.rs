@@ -1,6 +1,6 @@
 //! bench.md and bench.csv.
 
-use super::{Bench, Spread};
+use super::results::{Bench, Spread};
 
 fn seconds(s: &Spread) -> String {
     format!("{:.3} s ({:.3}–{:.3})", s.median, s.min, s.max)
@@ -70,8 +70,8 @@ pub fn markdown(b: &Bench) -> String {
          | scene | group | setting | frame | RMSE | max | > 1/255 | objects | dominated by |\n\
          | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | --- |\n",
         b.trades_on,
-        k = super::CONVERGED_K,
-        spp = super::CONVERGED_SPP
+        k = super::results::CONVERGED_K,
+        spp = super::results::CONVERGED_SPP
     );
     for s in &b.scenes {
         for t in &s.trades {

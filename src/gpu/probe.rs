@@ -40,7 +40,7 @@ fn vec4_probe(
     let count = inputs.len() as u32;
     let out_buf = io.buffer(probe_binding::OUTPUT);
     submit(ctx, |rec| {
-        rec.bind(&pipeline, &[&io]);
+        rec.bind(&pipeline, &[io.set]);
         let push = GpuProbePush { count };
         rec.push_and_dispatch(&pipeline, bytemuck::bytes_of(&push), [count.div_ceil(PROBE_WORKGROUP), 1, 1]);
         rec.barrier(Stage::Shader, Stage::Transfer);
@@ -82,7 +82,7 @@ pub fn probe_rays(ctx: &Arc<Context>, scene: &SceneData<f32>, rays: &[GpuProbeRa
     let hits_buf = io.buffer(ray_binding::HITS);
     let count = rays.len() as u32;
     submit(ctx, |rec| {
-        rec.bind(&pipeline, &[&scene_set, &io]);
+        rec.bind(&pipeline, &[scene_set.set, io.set]);
         for (first, groups) in dispatches(count, PROBE_WORKGROUP, ctx.info.max_workgroup_count[0]) {
             let push =
                 GpuPush { frame: scene.frame, width: count, height: 1, row_offset: first, target_row: 0, row_end: 0 };

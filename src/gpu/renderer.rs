@@ -10,9 +10,9 @@ use super::pipeline::{Pipeline, PipelineKey};
 use super::submit::{submit, upload, Output, Stage};
 use super::upload::{spec_constants, KernelReal};
 use crate::flat::SceneData;
+use crate::frame::Pixel;
 use crate::frame::{Frame, Outputs};
 use crate::layout::{set, target_binding, GpuPush, RENDER_TARGET_BINDINGS, WORKGROUP};
-use crate::reference::Pixel;
 use anyhow::{bail, Result};
 use ash::vk;
 use rayon::prelude::*;
@@ -258,7 +258,7 @@ impl<R: KernelReal> Renderer<R> {
                 if row == first {
                     rec.fill_zero(self.targets.buffer(target_binding::RGBA8_OUT), w as u64 * rows as u64 * 4);
                 }
-                rec.bind(&self.pipeline, &[&self.scene, &self.targets]);
+                rec.bind(&self.pipeline, &[self.scene.set, self.targets.set]);
                 let push = GpuPush {
                     frame: frame_number,
                     width: w,

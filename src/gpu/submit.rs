@@ -6,7 +6,6 @@
 
 use super::buffer::Buffer;
 use super::context::Context;
-use super::descriptor::DescriptorSet;
 use super::pipeline::Pipeline;
 use anyhow::{anyhow, bail, Context as _, Result};
 use ash::vk;
@@ -87,9 +86,8 @@ impl Recorder<'_> {
         }
     }
 
-    /// Binds `pipeline` and its descriptor sets, set i = sets[i].
-    pub fn bind(&self, pipeline: &Pipeline, sets: &[&DescriptorSet]) {
-        let handles: Vec<_> = sets.iter().map(|s| s.set).collect();
+    /// Binds `pipeline` and its descriptor sets, set i = sets[i] (`DescriptorSet::set`).
+    pub fn bind(&self, pipeline: &Pipeline, handles: &[vk::DescriptorSet]) {
         unsafe {
             self.device.cmd_bind_pipeline(self.cmd, vk::PipelineBindPoint::COMPUTE, pipeline.pipeline);
             self.device.cmd_bind_descriptor_sets(
@@ -97,7 +95,7 @@ impl Recorder<'_> {
                 vk::PipelineBindPoint::COMPUTE,
                 pipeline.layout,
                 0,
-                &handles,
+                handles,
                 &[],
             );
         }

@@ -13,8 +13,10 @@ pub mod shapes;
 pub mod spawn;
 pub mod textures;
 pub mod trace;
+pub mod types;
 
 use crate::flat::SceneData;
+pub use crate::frame::Pixel;
 use crate::frame::{Frame, Outputs};
 use crate::real::{Real, Vector};
 use rayon::prelude::*;
@@ -39,21 +41,14 @@ pub fn render_pixel<R: Real>(scene: &SceneData<R>, x: u32, y: u32) -> Pixel {
     }
     let c = (color / R::from_u32(spp)).to_dvec3();
     let n = first.normal.to_dvec3();
+    let color = [c.x as f32, c.y as f32, c.z as f32];
     Pixel {
-        color: [c.x as f32, c.y as f32, c.z as f32],
+        color,
+        rgba8: output::pack_rgba8(color, false),
         object: first.object,
         depth: first.t.to_f64() as f32,
         normal: [n.x as f32, n.y as f32, n.z as f32],
     }
-}
-
-/// A pixel's outputs, each as the kernel writes it (f32 whatever the working precision).
-#[derive(Debug, Clone, Copy)]
-pub struct Pixel {
-    pub color: [f32; 3],
-    pub object: u32,
-    pub depth: f32,
-    pub normal: [f32; 3],
 }
 
 /// Renders every pixel with every output (rows in parallel on the current rayon pool).

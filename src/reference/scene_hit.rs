@@ -8,48 +8,10 @@ use crate::layout::{code, GpuBvhNode};
 use crate::real::{abs3, max_abs3, Real, Vector};
 use crate::scene::TriangleTest;
 
+pub use super::types::{no_hit, Hit, Query};
 pub use crate::layout::NO_OBJECT;
 
-#[derive(Debug, Clone, Copy)]
-pub struct Hit<R: Real> {
-    pub t: R,
-    /// Geometric outward normal, not yet turned towards the ray.
-    pub normal: R::V,
-    /// The hit point recomputed from the surface.
-    pub point: R::V,
-    pub object: u32,
-    /// Index in its kind's buffer: with `object`, the tie-break key (see consider_hit).
-    pub primitive: u32,
-    pub material: u32,
-    pub shape: ShapeKind,
-    /// spawn_error of the hit: how far off the surface spawned rays start.
-    pub err: R,
-}
-
 pub use crate::shape_kind::ShapeKind;
-
-/// One traversal of the scene (glsl/types.glsl `Query`): the hit with t in (t_min, t_max) that
-/// consider_hit keeps, or with `any` (a shadow ray) the first one found.
-#[derive(Debug, Clone, Copy)]
-pub struct Query<R: Real> {
-    pub ray: Ray<R>,
-    pub t_min: R,
-    pub t_max: R,
-    pub any: bool,
-}
-
-pub fn no_hit<R: Real>(t_max: R) -> Hit<R> {
-    Hit {
-        t: t_max,
-        normal: R::V::splat(R::ZERO),
-        point: R::V::splat(R::ZERO),
-        object: NO_OBJECT,
-        primitive: 0,
-        material: 0,
-        shape: ShapeKind::Plane,
-        err: R::ZERO,
-    }
-}
 
 /// Keep the nearer hit; an exact tie goes to the object earlier in the file, and within one
 /// object (a mesh's triangles) to the primitive earlier in its buffer: a total order on

@@ -5,7 +5,7 @@ use super::scene_hit::Query;
 use super::shapes::Ray;
 use super::spawn::spawn_origin;
 use super::textures::plane_axis;
-use super::trace::Surface;
+use super::types::Surface;
 use crate::flat::SceneData;
 use crate::layout::real_constant;
 use crate::real::{select_max, Real, Vector};

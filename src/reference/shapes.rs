@@ -4,22 +4,8 @@
 //! `!(t > t_min)` is deliberate where it appears: it rejects NaN, as the GLSL does.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub use super::types::{Ray, SurfaceHit};
 use crate::real::{abs3, select_max, select_min, Real, Vector};
-
-#[derive(Debug, Clone, Copy)]
-pub struct Ray<R: Real> {
-    pub origin: R::V,
-    pub dir: R::V,
-}
-
-/// A primitive's hit (glsl/types.glsl `SurfaceHit`): t, the outward geometric normal and the
-/// point recomputed from the surface.
-#[derive(Debug, Clone, Copy)]
-pub struct SurfaceHit<R: Real> {
-    pub t: R,
-    pub normal: R::V,
-    pub point: R::V,
-}
 
 /// +1 for x >= 0 (zero included), else -1 (GLSL's sign() gives 0 at 0).
 pub fn sign_of<R: Real>(x: R) -> R {

@@ -10,34 +10,10 @@ use super::shadows::{
 };
 use super::shapes::{safe_normalize, Ray};
 use super::spawn::{spawn_origin, spawn_t_min};
+pub use super::types::{Camera, Primary, Surface};
 use crate::flat::{Material, SceneData};
 use crate::real::{Real, Vector};
 use crate::scene::{ReflectType, TirMode};
-
-/// The camera basis in the reference's precision (glsl/types.glsl `Camera`): `right` and `up`
-/// carry the field-of-view and aspect scale (src/scene/camera.rs).
-#[derive(Debug, Clone, Copy)]
-pub struct Camera<R: Real> {
-    pub eye: R::V,
-    pub forward: R::V,
-    pub right: R::V,
-    pub up: R::V,
-}
-
-/// Where a path segment shades and continues from (glsl/types.glsl `Surface`).
-#[derive(Debug, Clone, Copy)]
-pub struct Surface<R: Real> {
-    pub point: R::V,
-    /// Turned towards the incoming ray.
-    pub normal: R::V,
-    /// Whether the normal had to be turned: the ray was inside.
-    pub inside: bool,
-    /// As the intersector gave it (textures use it, so both sides of a plane match).
-    pub geometric_normal: R::V,
-    pub shape: ShapeKind,
-    /// spawn_error of the point.
-    pub err: R,
-}
 
 /// The point (pixel + (ox, oy)) of an image of `size` pixels through the camera.
 pub fn camera_ray<R: Real>(cam: &Camera<R>, pixel: [u32; 2], size: [u32; 2], ox: R, oy: R) -> Ray<R> {
@@ -78,22 +54,6 @@ pub fn continue_ray<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, s: &Surface<R>,
         }
     };
     Some(Ray { origin: spawn_origin::<R>(s.point, side, s.err, scene.numerics.spawn_offset), dir })
-}
-
-/// What the primary ray met, for the per-pixel outputs (glsl/types.glsl `Primary`): its object
-/// (NO_OBJECT for none), the distance along the unit camera ray (INF for none) and the normal
-/// turned towards the ray (zero for none).
-#[derive(Debug, Clone, Copy)]
-pub struct Primary<R: Real> {
-    pub object: u32,
-    pub t: R,
-    pub normal: R::V,
-}
-
-impl<R: Real> Primary<R> {
-    pub fn none() -> Self {
-        Primary { object: NO_OBJECT, t: R::INF, normal: R::V::splat(R::ZERO) }
-    }
 }
 
 /// The hit as the surface a path segment shades and continues from: its point (recomputed from

@@ -2,7 +2,6 @@
 //! reduced to (eye, forward, right, up) with the field of view and aspect folded into right and up,
 //! so a pixel's direction is normalize(forward + u·right + v·up) on every backend.
 
-use super::model::CameraSpec;
 use glam::{DMat3, DVec3};
 use std::f64::consts::PI;
 
@@ -19,6 +18,21 @@ pub const DEFAULT_EYE: DVec3 = DVec3::new(0.0, 0.0, -25.0);
 
 /// tan(fovY/2) of the assignment's fixed camera.
 const FIXED_SCALE: f64 = 0.8;
+
+/// The scene's camera: the assignment's fixed one, or vkray's look-at camera.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CameraSpec {
+    /// The assignment's eye at (0, 0, -25), rotated by M = Rx(πx)·Ry(πy)·Rz(πz).
+    Fixed {
+        angle: DVec3,
+    },
+    LookAt {
+        position: DVec3,
+        look_at: DVec3,
+        up: DVec3,
+        fov_y_deg: f64,
+    },
+}
 
 impl CameraSpec {
     pub fn basis(&self, width: u32, height: u32) -> CameraBasis {

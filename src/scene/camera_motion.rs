@@ -3,7 +3,7 @@
 //! inside, zero tangents at the first and last key, so the camera eases in and out). Each frame
 //! resolves to an ordinary look-at camera, so `render --frame N` and `animate` agree.
 
-use super::model::CameraSpec;
+use super::camera::CameraSpec;
 use glam::{DQuat, DVec3};
 
 #[derive(Debug, Clone, PartialEq)]

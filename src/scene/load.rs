@@ -2,6 +2,7 @@
 //! `vkray` block (§3) into a `Scene`. Syntax errors carry line and column; wrong types and
 //! impossible values carry the JSON path; unknown keys warn with the nearest known key.
 
+use super::camera::CameraSpec;
 use super::camera_motion::{CameraKey, CameraMotion};
 use super::error::SceneError;
 use super::json::{Node, Reader};

@@ -10,7 +10,7 @@ mod obj;
 pub mod obj_parse;
 mod suggest;
 
-pub use camera::CameraBasis;
+pub use camera::{CameraBasis, CameraSpec};
 pub use camera_motion::CameraMotion;
 pub use error::SceneError;
 pub use load::{load_scene, parse_scene};

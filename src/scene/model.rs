@@ -1,6 +1,7 @@
 //! The loaded scene, in f64 and in the terms of scene-format.md. Everything downstream (the
 //! reference's `SceneData`, the GPU upload) is derived from this one description.
 
+use super::camera::CameraSpec;
 use glam::DVec3;
 use std::path::PathBuf;
 
@@ -167,20 +168,6 @@ pub enum Bounce {
     Custom {
         k1: f64,
         k2: f64,
-    },
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum CameraSpec {
-    /// The assignment's eye at (0, 0, -25), rotated by M = Rx(πx)·Ry(πy)·Rz(πz).
-    Fixed {
-        angle: DVec3,
-    },
-    LookAt {
-        position: DVec3,
-        look_at: DVec3,
-        up: DVec3,
-        fov_y_deg: f64,
     },
 }
 

@@ -8,11 +8,11 @@
 
 use super::input::{Action, ShadowSetting};
 use super::kernel::{Kernels, Quality};
+use super::options::ViewOptions;
 use super::orbit::LookAt;
 use super::presenter::Presenter;
 use super::reload::Watcher;
 use super::script::Step;
-use super::ViewOptions;
 use crate::backend::Precision;
 use crate::frame::Frame;
 use crate::gpu::context::PresentTarget;

@@ -12,33 +12,14 @@
 mod app;
 pub mod input;
 mod kernel;
+mod options;
 pub mod orbit;
 mod presenter;
 mod reload;
 pub mod script;
 
-use crate::backend::Precision;
-use crate::scene::Scene;
 use anyhow::{anyhow, Context as _, Result};
-use std::path::PathBuf;
-
-/// Applies the command line's render flags to a freshly loaded scene, with a soft-shadow K (keys
-/// 1-4; None: as the flags and the scene say) as `--soft-shadows K` would.
-pub type ApplyFlags = Box<dyn Fn(&mut Scene, Option<u32>) -> Result<()>>;
-
-/// What `vkray view` was asked for.
-pub struct ViewOptions {
-    pub scene: PathBuf,
-    pub apply: ApplyFlags,
-    pub precision: Precision,
-    /// Vulkan device: an index from `vkray info` or part of its name.
-    pub device: Option<String>,
-    pub script: Option<PathBuf>,
-    /// Where `s` saves view-NNNN.png.
-    pub save_dir: PathBuf,
-    /// The animation frame shown first.
-    pub frame: u32,
-}
+pub use options::{ApplyFlags, ViewOptions};
 
 /// The message without a display; the test suite checks it.
 pub const NO_DISPLAY: &str = "vkray view needs a display, and DISPLAY and WAYLAND_DISPLAY are unset; use 'vkray render SCENE -o OUT.png' to write an image";
