@@ -10,18 +10,19 @@
 //! (`vkray bench --quick`, 640×480), within the ±20 % these hosts vary by, so the rule does not
 //! split by command. Revisit when the kernel's frame on a CPU driver pulls clearly ahead.
 //!
-//! Deciding costs what opening any Vulkan device costs first, the instance and the device list
-//! (35–60 ms on this host with Debian's six Mesa ICDs), and nothing after: the context declines
-//! the CPU driver before making a logical device. On README's 800×600 scene that is auto's whole
-//! overhead over `--backend cpu` (1.3–1.45×); a GPU machine pays no extra, as the same instance
-//! goes on to open the GPU.
+//! Where a GPU device node exists (below), deciding costs what opening any Vulkan device costs
+//! first, the instance and the device list (35–60 ms on this host with Debian's six Mesa ICDs),
+//! and nothing after: the context declines the CPU driver before making a logical device. On
+//! README's 800×600 scene that was auto's whole overhead over `--backend cpu` (1.3–1.45×); a GPU
+//! machine pays no extra, as the same instance goes on to open the GPU.
 //!
 //! On Linux a GPU's Vulkan driver reaches it through a device node: DRM's `/dev/dri` (Mesa's
 //! drivers, virtio-gpu, and most others), NVIDIA's `/dev/nvidia*`, WSL's `/dev/dxg`. Where none
 //! exists, every Vulkan device there could be is a CPU driver, so auto renders on the CPU
 //! backend without asking Vulkan at all (`no_gpu_here`): Debian's loader otherwise loads each of
 //! the six Mesa ICDs, which found no device but cost 40 ms of the 45 ms auto added to README's
-//! first command on this host (`vkray info`: 45–48 ms, 4–6 ms with lavapipe's ICD alone).
+//! first command on this host (`vkray info`: 45–48 ms, 4–6 ms with lavapipe's ICD alone); with
+//! the shortcut auto took 0.12 s there, what `--backend cpu` took (medians of 8, alternated).
 //! `VKRAY_AUTO_PROBE_VULKAN=1` asks Vulkan anyway (for tests of the rule above).
 //!
 //! A named `--device` is used as asked, and so is `--backend gpu`.

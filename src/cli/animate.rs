@@ -2,7 +2,7 @@
 
 use super::render_flags::RenderFlags;
 use crate::animate::{self, parse_range, parse_shard, video::VideoOptions, Job};
-use crate::scene::load_scene;
+use crate::scene::load_scene_warning;
 use anyhow::{bail, Result};
 use clap::Args;
 use std::ops::Range;
@@ -73,10 +73,7 @@ pub fn run(a: AnimateArgs) -> Result<()> {
         animate::mux(from, &a.output, a.frames.clone(), fps_flag.unwrap_or(30.0), &video, a.flags.quiet, &STOP)?
     } else {
         let path = a.scene.as_ref().expect("clap requires a scene without --from-frames");
-        let mut scene = load_scene(path)?;
-        for w in &scene.warnings {
-            eprintln!("vkray: warning: {w}");
-        }
+        let mut scene = load_scene_warning(path)?;
         a.flags.apply(&mut scene)?;
         let anim = scene.settings.animation;
         let frames = match (&a.frames, anim) {

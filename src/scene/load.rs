@@ -55,6 +55,16 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     parse_scene(&text, path)
 }
 
+/// Loads a scene and prints its warnings to stderr, one `vkray: warning:` line each: what every
+/// command that reads a scene file does.
+pub fn load_scene_warning(path: &Path) -> Result<Scene, SceneError> {
+    let s = load_scene(path)?;
+    for w in &s.warnings {
+        eprintln!("vkray: warning: {w}");
+    }
+    Ok(s)
+}
+
 /// Parses scene text; `path` names the file in messages and anchors relative OBJ paths.
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let value: Value = serde_json::from_str(text).map_err(|e| SceneError::Syntax {

@@ -13,5 +13,5 @@ mod suggest;
 pub use camera::{CameraBasis, CameraSpec};
 pub use camera_motion::CameraMotion;
 pub use error::SceneError;
-pub use load::{load_scene, parse_scene};
+pub use load::{load_scene, load_scene_warning, parse_scene};
 pub use model::*;

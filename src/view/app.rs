@@ -21,7 +21,6 @@ use crate::scene::{CameraSpec, Scene};
 use anyhow::{anyhow, Context as _, Result};
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 use std::collections::VecDeque;
-use std::path::Path;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use winit::application::ApplicationHandler;
@@ -34,15 +33,6 @@ use winit::window::{Window, WindowId};
 const REFINE_AFTER: Duration = Duration::from_millis(150);
 /// Pixels of wheel motion (touchpads) per wheel step.
 const PIXELS_PER_STEP: f64 = 40.0;
-
-/// Loads a scene, printing its warnings.
-pub fn load(path: &Path) -> Result<Scene> {
-    let s = crate::scene::load_scene(path)?;
-    for w in &s.warnings {
-        eprintln!("vkray: warning: {w}");
-    }
-    Ok(s)
-}
 
 /// The device, the window and what draws into it. Fields drop in order: the presenter and the
 /// renderers before the context (which holds the surface), the window last.
@@ -304,7 +294,7 @@ impl Viewer {
     fn reload(&mut self) {
         self.reloads += 1;
         let attempt = (|| -> Result<(Scene, Scene)> {
-            let loaded = load(&self.opts.scene)?;
+            let loaded = crate::scene::load_scene_warning(&self.opts.scene)?;
             let scene = self.applied(&loaded)?;
             Ok((loaded, scene))
         })();

@@ -34,7 +34,7 @@ pub fn run(opts: ViewOptions) -> Result<()> {
     }
     let steps = opts.script.as_deref().map(script::read).transpose()?;
     // Bad input fails before a window opens.
-    let loaded = app::load(&opts.scene)?;
+    let loaded = crate::scene::load_scene_warning(&opts.scene)?;
     let mut scene = loaded.clone();
     (opts.apply)(&mut scene, None)?;
     let event_loop = winit::event_loop::EventLoop::new().map_err(|e| {

@@ -1,0 +1,53 @@
+//! `vkray probe`: closest hits of given rays, as JSON.
+
+use crate::backend::Precision;
+use crate::gpu::ContextOptions;
+use crate::scene::load_scene_warning;
+use anyhow::Result;
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ProbeBackend {
+    Cpu,
+    Gpu,
+}
+
+#[derive(Args)]
+pub struct ProbeArgs {
+    scene: PathBuf,
+    #[arg(long)]
+    rays: PathBuf,
+    /// cpu, or gpu (the renderer's own intersection code in the f32 kernel).
+    #[arg(long, value_enum, default_value = "cpu")]
+    backend: ProbeBackend,
+    /// Default: f64 on the CPU, f32 (the kernel's) on the GPU.
+    #[arg(long, value_enum)]
+    precision: Option<Precision>,
+    #[arg(long, value_enum)]
+    triangle: Option<super::render_flags::TriangleFlag>,
+    /// Smallest accepted t (default: the scene's eps; 0 for rays spawned by offset origins).
+    #[arg(long)]
+    t_min: Option<f64>,
+    #[arg(long, default_value_t = 0)]
+    frame: u32,
+    #[arg(long)]
+    device: Option<String>,
+}
+
+pub fn run(a: ProbeArgs) -> Result<()> {
+    let ProbeArgs { scene, rays, backend, precision, triangle, t_min, frame, device } = a;
+    let mut s = load_scene_warning(&scene)?;
+    if let Some(t) = triangle {
+        s.settings.triangle = t.test();
+    }
+    let rays = crate::probe::read_rays(&rays)?;
+    let ctx = match backend {
+        ProbeBackend::Gpu => Some(crate::gpu::Context::new(&ContextOptions { device, ..Default::default() })?),
+        ProbeBackend::Cpu => None,
+    };
+    let precision = precision.unwrap_or(if ctx.is_some() { Precision::F32 } else { Precision::F64 });
+    let hits = crate::probe::probe(&s, &rays, ctx.as_ref(), precision, t_min, frame)?;
+    println!("{}", serde_json::to_string_pretty(&hits)?);
+    Ok(())
+}
