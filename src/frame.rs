@@ -130,9 +130,4 @@ impl Frame {
     pub fn to_rgba8(&self) -> image::RgbaImage {
         image::RgbaImage::from_raw(self.width, self.height, self.rgba8.clone()).expect("frame size matches its pixels")
     }
-
-    /// The 8-bit image, without a copy.
-    pub fn into_rgba8(self) -> image::RgbaImage {
-        image::RgbaImage::from_raw(self.width, self.height, self.rgba8).expect("frame size matches its pixels")
-    }
 }

@@ -62,14 +62,14 @@ fn next_divisor(divisor: u32, took: Duration) -> u32 {
 }
 
 /// A renderer of one size and the scene data its camera is set from.
-struct Sized<R: KernelReal> {
+struct KernelAtSize<R: KernelReal> {
     renderer: Renderer<R>,
     data: SceneData<R>,
 }
 
-impl<R: KernelReal> Sized<R> {
+impl<R: KernelReal> KernelAtSize<R> {
     fn new(ctx: &Arc<Context>, data: SceneData<R>) -> Result<Self> {
-        Ok(Sized { renderer: Renderer::with_outputs(ctx, &data, Outputs::IMAGE)?, data })
+        Ok(KernelAtSize { renderer: Renderer::with_outputs(ctx, &data, Outputs::IMAGE)?, data })
     }
 
     fn render(&mut self, camera: &CameraSpec, frame: u32) -> Result<Frame> {
@@ -86,8 +86,8 @@ impl<R: KernelReal> Sized<R> {
 
 struct Pair<R: KernelReal> {
     ctx: Arc<Context>,
-    full: Sized<R>,
-    preview: Sized<R>,
+    full: KernelAtSize<R>,
+    preview: KernelAtSize<R>,
     divisor: u32,
     refining: Option<Refine>,
 }
@@ -95,16 +95,16 @@ struct Pair<R: KernelReal> {
 impl<R: KernelReal> Pair<R> {
     fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<Self> {
         let (w, h) = (scene.settings.width, scene.settings.height);
-        let full = Sized::new(ctx, SceneData::<R>::new(scene, w, h))?;
+        let full = KernelAtSize::new(ctx, SceneData::<R>::new(scene, w, h))?;
         let preview = Self::preview(ctx, &full, 2)?;
         Ok(Pair { ctx: ctx.clone(), full, preview, divisor: 2, refining: None })
     }
 
-    fn preview(ctx: &Arc<Context>, full: &Sized<R>, divisor: u32) -> Result<Sized<R>> {
+    fn preview(ctx: &Arc<Context>, full: &KernelAtSize<R>, divisor: u32) -> Result<KernelAtSize<R>> {
         // Only the camera depends on the size (SceneData::new), and it is set at each render.
         let mut data = full.data.clone();
         (data.width, data.height) = preview_size(full.data.width, full.data.height, divisor);
-        Sized::new(ctx, data)
+        KernelAtSize::new(ctx, data)
     }
 
     /// One step of the full frame of `camera` and animation frame `frame`: a band of rows, started
