@@ -157,7 +157,7 @@ pub struct Source {
 /// A GPU renderer, the scene data when its camera moves, and the BVH's size.
 type GpuSource<R> = (gpu::Renderer<R>, Option<SceneData<R>>, Option<BvhStats>);
 
-fn gpu_source<R: gpu::upload::KernelReal>(
+fn gpu_source<R: gpu::pack::KernelReal>(
     ctx: &Arc<Context>,
     scene: &Scene,
     outputs: Outputs,
@@ -295,7 +295,7 @@ impl Source {
     }
 }
 
-fn gpu_frame<R: gpu::upload::KernelReal>(
+fn gpu_frame<R: gpu::pack::KernelReal>(
     r: &mut gpu::Renderer<R>,
     data: &mut Option<SceneData<R>>,
     camera: Option<&crate::scene::CameraBasis>,

@@ -1,7 +1,7 @@
 //! The scene flattened for rendering, in precision R (records; src/flat.rs makes them from a
 //! loaded scene): one list per primitive kind (meshes expanded into triangles that remember their
 //! mesh's object index), materials, lights, camera, and the BVH over the bounded primitives.
-//! Both backends read it: the reference renders it, the GPU upload (src/gpu/upload.rs) packs
+//! Both backends read it: the reference renders it, the GPU upload (src/gpu/pack.rs) packs
 //! `SceneData<f32>` (or `<f64>` for the double kernel), so both read the very same numbers.
 
 use crate::layout::GpuBvhNode;

@@ -4,7 +4,7 @@
 //! (glslang keeps functions as functions and leaves out those main never reaches), for both
 //! precisions.
 
-use vkray::gpu::upload::KernelReal;
+use vkray::gpu::pack::KernelReal;
 
 /// SPIR-V words of a module (little-endian, as glslang writes them).
 fn words(bytes: &[u8]) -> Vec<u32> {

@@ -104,8 +104,8 @@ fn missing_places(kind: ShapeKind, files: &dyn Fn(&str) -> String) -> Vec<String
             format!("binding::{up}S is not in the scene set's binding table"),
         ),
         ("src/layout.rs", format!("        HAS_{up}S = "), format!("no spec::HAS_{up}S")),
-        ("src/gpu/upload.rs", format!("(binding::{up}S, "), format!("binding::{up}S is not uploaded")),
-        ("src/gpu/upload.rs", format!("(spec::HAS_{up}S, uses("), format!("spec::HAS_{up}S is not set from the scene")),
+        ("src/gpu/pack.rs", format!("(binding::{up}S, "), format!("binding::{up}S is not uploaded")),
+        ("src/gpu/pack.rs", format!("(spec::HAS_{up}S, uses("), format!("spec::HAS_{up}S is not set from the scene")),
         ("src/reference/scene_hit.rs", format!("pub fn hit_{n}<"), format!("no twin `pub fn hit_{n}`")),
     ];
     if kind != ShapeKind::Plane {
@@ -138,7 +138,7 @@ fn a_kind_left_out_is_named_with_its_place() {
         ),
         ("glsl/scene_hit.glsl", "if (HAS_CONES) {", "find_hit has no linear loop `if (HAS_CONES)"),
         ("glsl/bindings.glsl", "SPEC_ID_HAS_CONES", "no specialisation constant HAS_CONES"),
-        ("src/gpu/upload.rs", "(binding::CONES, ", "binding::CONES is not uploaded"),
+        ("src/gpu/pack.rs", "(binding::CONES, ", "binding::CONES is not uploaded"),
         ("src/bvh.rs", "code::SHAPE_CONE", "no bounding box for SHAPE_CONE"),
     ];
     for (file, cut, named) in cuts {

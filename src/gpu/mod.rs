@@ -6,12 +6,12 @@ pub mod context;
 pub mod descriptor;
 pub mod lane_work;
 pub mod loop_budget;
+pub mod pack;
 pub mod pipeline;
 pub mod pipeline_cache;
 pub mod probe;
 pub mod renderer;
 pub mod submit;
-pub mod upload;
 
 pub use context::{list_devices, preferred_device, Context, ContextOptions, DeviceInfo, DeviceLost, NoDevice};
 pub use renderer::{render_gpu, Renderer};

@@ -3,10 +3,10 @@
 
 use super::context::Context;
 use super::descriptor::DescriptorSet;
+use super::pack::{perm_table, spec_constants, KernelReal};
 use super::pipeline::PipelineKey;
 use super::renderer::scene_set;
 use super::submit::{submit, upload, Output, Stage};
-use super::upload::{perm_table, spec_constants, KernelReal};
 use crate::flat::SceneData;
 use crate::layout::{
     probe_binding, ray_binding, set, BindingKind, GpuProbeHit, GpuProbePush, GpuProbeRay, GpuPush,

@@ -6,9 +6,9 @@
 use super::buffer::Buffer;
 use super::context::Context;
 use super::descriptor::DescriptorSet;
+use super::pack::{spec_constants, KernelReal};
 use super::pipeline::{Pipeline, PipelineKey};
 use super::submit::{submit, upload, Output, Stage};
-use super::upload::{spec_constants, KernelReal};
 use crate::flat::SceneData;
 use crate::frame::Pixel;
 use crate::frame::{Frame, Outputs};

@@ -4,7 +4,7 @@
 use crate::backend::Precision;
 use crate::flat::SceneData;
 use crate::frame::{Frame, Outputs};
-use crate::gpu::upload::KernelReal;
+use crate::gpu::pack::KernelReal;
 use crate::gpu::{Context, Renderer};
 use crate::scene::{CameraSpec, Scene};
 use anyhow::Result;
