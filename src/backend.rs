@@ -256,11 +256,7 @@ impl Source {
             }
             // A scene or frame past the device's buffer limit renders on the CPU when the user
             // did not ask for the GPU.
-            Err(e)
-                if opts.backend == BackendChoice::Auto
-                    && (e.downcast_ref::<gpu::submit::TooLarge>().is_some()
-                        || e.downcast_ref::<gpu::buffer::OutOfMemory>().is_some()) =>
-            {
+            Err(e) if opts.backend == BackendChoice::Auto && gpu::error::cpu_may_take_over(&e) => {
                 cpu(Some(e.to_string()), None, &mut Phases::default())
             }
             Err(e) => Err(e),
@@ -272,7 +268,7 @@ impl Source {
     /// scene is flattened again from `scene`) and `fallback` says why.
     pub fn render_or_fall_back(&mut self, scene: &Scene, opts: &RenderOptions, n: u32) -> Result<(Frame, usize)> {
         match self.render(n) {
-            Err(e) if opts.backend == BackendChoice::Auto && e.downcast_ref::<gpu::DeviceLost>().is_some() => {
+            Err(e) if opts.backend == BackendChoice::Auto && gpu::error::cpu_may_take_over(&e) => {
                 let cpu = RenderOptions { backend: BackendChoice::Cpu, ..opts.clone() };
                 *self = Source { fallback: Some(format!("{e:#}")), ..Source::new(scene, &cpu)? };
                 self.render(n)

@@ -3,6 +3,7 @@
 //! is not host-visible (staging copies, recorded by the caller's command buffer).
 
 use super::context::Context;
+pub use super::error::OutOfMemory;
 use anyhow::{anyhow, Context as _, Result};
 use ash::vk;
 use std::sync::Arc;
@@ -17,16 +18,6 @@ pub struct Buffer {
     /// Host pointer when the memory is host-visible (kept mapped for the buffer's life).
     mapped: Option<*mut u8>,
     cached: bool,
-}
-
-/// The device had no memory left for a buffer: `--backend auto` renders on the CPU instead.
-#[derive(Debug, thiserror::Error)]
-#[error("{device} has no memory left for a {size}-byte buffer ({:.1} MiB; its heap holds {:.1} MiB): {code}; render smaller, or with --backend cpu", *size as f64 / 1048576.0, *heap_size as f64 / 1048576.0)]
-pub struct OutOfMemory {
-    pub size: u64,
-    pub heap_size: u64,
-    pub device: String,
-    pub code: vk::Result,
 }
 
 // The mapped pointer is only used through &mut self / &self accessors below.

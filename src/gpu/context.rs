@@ -3,6 +3,7 @@
 //! handles and destroys them in `Drop`; buffers, pipelines and swapchains hold an `Arc` to it so
 //! they are always released first.
 
+pub use super::error::{DeviceLost, NoDevice};
 use anyhow::{anyhow, bail, Context as _, Result};
 use ash::vk;
 use std::ffi::{c_void, CStr};
@@ -13,32 +14,6 @@ use super::pipeline::{Pipeline, PipelineDesc, PipelineKey};
 use super::pipeline_cache::PipelineCache;
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
-
-/// Why no GPU could be used; the CLI falls back to the CPU backend on these.
-#[derive(Debug, thiserror::Error)]
-pub enum NoDevice {
-    #[error("no Vulkan loader (libvulkan.so.1) found: {0}; install `libvulkan1`, and `mesa-vulkan-drivers` for the CPU Vulkan driver lavapipe")]
-    NoLoader(String),
-    #[error(
-        "no Vulkan device with a compute queue found; install `mesa-vulkan-drivers` for lavapipe, a CPU Vulkan driver"
-    )]
-    NoDevice,
-    /// `ContextOptions::decline_cpu_driver` was set and the device preferred is a CPU driver.
-    #[error("the only Vulkan device, {0}, is a CPU driver")]
-    OnlyCpuDriver(String),
-}
-
-/// The device can no longer run work: it was lost (a driver crash or reset) or a submission did
-/// not finish within the timeout. Every later submission on the context fails with this too;
-/// `--backend auto` renders on the CPU instead.
-#[derive(Debug, Clone, thiserror::Error)]
-#[error(
-    "the Vulkan device {device} {why}; no further work can run on it (render with --backend cpu, or check the driver)"
-)]
-pub struct DeviceLost {
-    pub device: String,
-    pub why: String,
-}
 
 /// How long one submission may run before the device counts as hung (VKRAY_GPU_TIMEOUT_MS
 /// overrides). A band of 2²⁰ camera samples takes milliseconds on a GPU and about 0.2 s on

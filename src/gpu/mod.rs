@@ -4,6 +4,7 @@
 pub mod buffer;
 pub mod context;
 pub mod descriptor;
+pub mod error;
 pub mod lane_work;
 pub mod loop_budget;
 pub mod pack;

@@ -6,6 +6,7 @@
 
 use super::buffer::Buffer;
 use super::context::Context;
+pub use super::error::TooLarge;
 use super::pipeline::Pipeline;
 use anyhow::{anyhow, bail, Context as _, Result};
 use ash::vk;
@@ -178,18 +179,6 @@ pub fn submit(ctx: &Arc<Context>, record: impl FnOnce(&Recorder)) -> Result<()> 
         bail!("{errors} Vulkan validation error(s) in this submission (printed above)");
     }
     Ok(())
-}
-
-/// A buffer over the device's `maxStorageBufferRange`: the scene or frame does not fit this
-/// device (the CPU backend has no such limit). `auto` falls back to the CPU on it.
-#[derive(Debug, thiserror::Error)]
-#[error("{what} needs {size} bytes ({:.1} MiB), over {device}'s maxStorageBufferRange of {limit} bytes ({:.1} MiB){hint}", *size as f64 / 1048576.0, *limit as f64 / 1048576.0)]
-pub struct TooLarge {
-    pub what: String,
-    pub size: u64,
-    pub limit: u64,
-    pub device: String,
-    pub hint: &'static str,
 }
 
 fn check_size(ctx: &Context, size: u64, what: &str, hint: &'static str) -> Result<()> {
