@@ -372,20 +372,22 @@ def spread(v):
     return {"median": statistics.median(v), "min": v[0], "max": v[-1], "n": len(v)}
 
 
-def fmt_s(s):
+def fmt_spread(s, scale, unit, digits):
+    """A median with its range: `1.234 s (1.200–1.300)`; one run: the median alone."""
     if s is None:
         return "—"
+    f = lambda x: f"{x * scale:.{digits}f}"
     if s["min"] == s["max"]:
-        return f"{s['median']:.3f} s"
-    return f"{s['median']:.3f} s ({s['min']:.3f}–{s['max']:.3f})"
+        return f"{f(s['median'])} {unit}"
+    return f"{f(s['median'])} {unit} ({f(s['min'])}–{f(s['max'])})"
+
+
+def fmt_s(s):
+    return fmt_spread(s, 1, "s", 3)
 
 
 def fmt_ms(s):
-    if s is None:
-        return "—"
-    if s["min"] == s["max"]:
-        return f"{s['median'] * 1e3:.1f} ms"
-    return f"{s['median'] * 1e3:.1f} ms ({s['min'] * 1e3:.1f}–{s['max'] * 1e3:.1f})"
+    return fmt_spread(s, 1e3, "ms", 1)
 
 
 def ratio(a, b):

@@ -186,11 +186,10 @@ fn no_import_circles_between_modules() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut list = vec![];
     files(&src, &mut list);
-    let item = regex_lite_items();
     let mut mods = BTreeMap::new();
     for f in &list {
         let text = strip_comments(&std::fs::read_to_string(f).unwrap());
-        let defines = item(&text);
+        let defines = defined_items(&text);
         let mut reexports = vec![];
         for line in
             text.lines().map(str::trim).filter(|l| l.starts_with("pub use ") || l.starts_with("pub(crate) use "))
@@ -269,24 +268,21 @@ fn no_import_circles_between_modules() {
 
 /// The names of the items a module defines at any level (structs, enums, functions, traits,
 /// types, constants, statics, macros).
-fn regex_lite_items() -> impl Fn(&str) -> BTreeSet<String> {
-    |text: &str| {
-        let mut out = BTreeSet::new();
-        for line in text.lines() {
-            let mut words = line.split(|c: char| c.is_whitespace() || c == '(' || c == '<' || c == '{' || c == ':');
-            while let Some(w) = words.next() {
-                if ["struct", "enum", "fn", "trait", "type", "const", "static", "macro_rules!", "mod", "union"]
-                    .contains(&w)
-                {
-                    if let Some(name) = words.find(|n| !n.is_empty()) {
-                        out.insert(name.trim_end_matches(|c: char| !(c.is_alphanumeric() || c == '_')).to_string());
-                    }
-                    break;
+fn defined_items(text: &str) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    for line in text.lines() {
+        let mut words = line.split(|c: char| c.is_whitespace() || c == '(' || c == '<' || c == '{' || c == ':');
+        while let Some(w) = words.next() {
+            if ["struct", "enum", "fn", "trait", "type", "const", "static", "macro_rules!", "mod", "union"].contains(&w)
+            {
+                if let Some(name) = words.find(|n| !n.is_empty()) {
+                    out.insert(name.trim_end_matches(|c: char| !(c.is_alphanumeric() || c == '_')).to_string());
                 }
+                break;
             }
         }
-        out
     }
+    out
 }
 
 /// Each module's level: 1 for a module that names no other, else one above the highest it names.
