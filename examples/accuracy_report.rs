@@ -8,7 +8,7 @@ use glam::DVec3;
 use std::fmt::Write as _;
 use std::sync::Arc;
 use std::time::Instant;
-use vkray::backend::{render_cpu, render_with_context, Precision};
+use vkray::backend::scene_data;
 use vkray::gpu::probe::probe_refraction;
 use vkray::gpu::{Context, ContextOptions};
 use vkray::hardcases::*;
@@ -416,10 +416,10 @@ fn cost_table(lab: &Report, out: &mut String) {
             let mut s = load(path);
             set(&mut s, i as u8);
             let g = median_ms(&mut || {
-                render_with_context(&lab.ctx, &s, 0).unwrap();
+                vkray::gpu::render_gpu(&lab.ctx, &scene_data::<f32>(&s, 0)).unwrap();
             });
             let c = median_ms(&mut || {
-                render_cpu(&s, Precision::F32, None, 0).unwrap();
+                vkray::reference::render(&scene_data::<f32>(&s, 0));
             });
             let (g0, c0) = *base.get_or_insert((g, c));
             writeln!(out, "| `{path}` | {what}: {name} | {g:.1} | {:.2} | {c:.1} | {:.2} |", g / g0, c / c0).unwrap();

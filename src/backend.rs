@@ -1,9 +1,10 @@
 //! Choosing and running a backend: the GPU kernel (f32) or the CPU reference (f32 or f64).
 
+use crate::cpu_renderer::CpuRenderer;
 use crate::flat::SceneData;
 use crate::frame::{Frame, Outputs};
+use crate::frame_renderer::FrameRenderer;
 use crate::gpu::{self, Context, ContextOptions, NoDevice};
-use crate::reference;
 use crate::scene::Scene;
 use anyhow::Result;
 use std::sync::Arc;
@@ -46,6 +47,15 @@ pub enum BackendChoice {
 pub enum Precision {
     F32,
     F64,
+}
+
+impl Precision {
+    pub fn name(self) -> &'static str {
+        match self {
+            Precision::F32 => "f32",
+            Precision::F64 => "f64",
+        }
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -93,32 +103,8 @@ pub fn scene_data<R: crate::real::Real>(scene: &Scene, frame: u32) -> SceneData<
     data
 }
 
-pub fn render_cpu(scene: &Scene, precision: Precision, threads: Option<usize>, frame: u32) -> Result<Frame> {
-    let run = || match precision {
-        Precision::F32 => reference::render(&scene_data::<f32>(scene, frame)),
-        Precision::F64 => reference::render(&scene_data::<f64>(scene, frame)),
-    };
-    Ok(match threads {
-        Some(n) => rayon::ThreadPoolBuilder::new().num_threads(n).build()?.install(run),
-        None => run(),
-    })
-}
-
 fn bvh_stats<R: crate::real::Real>(data: &SceneData<R>) -> Option<BvhStats> {
     data.use_bvh.then(|| BvhStats { nodes: data.bvh.nodes.len(), bytes: data.bvh.bytes(), depth: data.bvh.depth })
-}
-
-pub fn render_with_context(ctx: &Arc<Context>, scene: &Scene, frame: u32) -> Result<Frame> {
-    gpu::render_gpu(ctx, &scene_data::<f32>(scene, frame))
-}
-
-/// The GPU kernel in the given precision (f64: the double build of the same kernel).
-pub fn render_gpu_precision(ctx: &Arc<Context>, scene: &Scene, frame: u32, precision: Precision) -> Result<Frame> {
-    match precision {
-        Precision::F32 => gpu::render_gpu(ctx, &scene_data::<f32>(scene, frame)),
-        // The double kernel reads the scene as the f64 reference does, unrounded.
-        Precision::F64 => gpu::render_gpu(ctx, &scene_data::<f64>(scene, frame)),
-    }
 }
 
 /// One frame, through the same `Source` an animation uses (its phases timed for `--timings`).
@@ -130,20 +116,12 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Rendered> {
     Ok(Rendered { frame, device, fallback, chosen, finished_on_cpu, phases, bvh })
 }
 
-/// A persistent renderer for a sequence of frames of one scene (`vkray animate`): the scene is
-/// flattened (and its BVH built) once; on the GPU it is uploaded and the pipeline made once, and
-/// each frame only changes the push constant (and, for a moving camera, the GLOBALS buffer).
-pub enum FrameSource {
-    /// The renderer, and the scene data when its camera moves (the source of each frame's globals).
-    GpuF32(gpu::Renderer<f32>, Option<SceneData<f32>>),
-    GpuF64(gpu::Renderer<f64>, Option<SceneData<f64>>),
-    CpuF32(SceneData<f32>, rayon::ThreadPool),
-    CpuF64(SceneData<f64>, rayon::ThreadPool),
-}
-
-/// A frame source and where it runs.
+/// A renderer for a sequence of frames of one scene (`vkray render`, `animate`, `bench`), the
+/// backend and precision chosen once here: the scene is flattened (and its BVH built) once; on
+/// the GPU it is uploaded and the pipeline made once, and each frame only changes the push
+/// constant (and, for a moving camera, the GLOBALS buffer).
 pub struct Source {
-    pub frames: FrameSource,
+    pub renderer: Box<dyn FrameRenderer>,
     pub device: String,
     /// Set when the GPU was asked for (auto) but could not be used.
     pub fallback: Option<String>,
@@ -151,22 +129,31 @@ pub struct Source {
     pub chosen: Option<String>,
     pub bvh: Option<BvhStats>,
     scene: Scene,
-    outputs: Outputs,
 }
 
-/// A GPU renderer, the scene data when its camera moves, and the BVH's size.
-type GpuSource<R> = (gpu::Renderer<R>, Option<SceneData<R>>, Option<BvhStats>);
-
+/// A GPU renderer and the BVH's size.
 fn gpu_source<R: gpu::pack::KernelReal>(
     ctx: &Arc<Context>,
     scene: &Scene,
     outputs: Outputs,
     phases: &mut Phases,
-) -> Result<GpuSource<R>> {
+) -> Result<(Box<dyn FrameRenderer>, Option<BvhStats>)> {
     let data = phases.time("flatten+bvh", || scene_data::<R>(scene, 0));
     let renderer = phases.time("upload+pipeline", || gpu::Renderer::with_outputs(ctx, &data, outputs))?;
+    Ok((Box::new(renderer), bvh_stats(&data)))
+}
+
+/// The CPU renderer on `pool` and the BVH's size (flattened on the pool: the BVH build uses the
+/// threads the user gave).
+fn cpu_source<R: crate::real::Real>(
+    scene: &Scene,
+    outputs: Outputs,
+    pool: rayon::ThreadPool,
+    phases: &mut Phases,
+) -> (Box<dyn FrameRenderer>, Option<BvhStats>) {
+    let data = pool.install(|| phases.time("flatten+bvh", || scene_data::<R>(scene, 0)));
     let bvh = bvh_stats(&data);
-    Ok((renderer, scene.camera_motion.is_some().then_some(data), bvh))
+    (Box::new(CpuRenderer::new(data, pool, outputs)), bvh)
 }
 
 impl Source {
@@ -191,19 +178,12 @@ impl Source {
         };
         let cpu = |fallback: Option<String>, chosen: Option<String>, phases: &mut Phases| -> Result<Source> {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
-            // Flattened on the pool: the BVH build uses the threads the user gave.
-            let (bvh, frames, p) = match opts.precision {
-                Precision::F32 => {
-                    let data = pool.install(|| phases.time("flatten+bvh", || scene_data::<f32>(scene, 0)));
-                    (bvh_stats(&data), FrameSource::CpuF32(data, pool), "f32")
-                }
-                Precision::F64 => {
-                    let data = pool.install(|| phases.time("flatten+bvh", || scene_data::<f64>(scene, 0)));
-                    (bvh_stats(&data), FrameSource::CpuF64(data, pool), "f64")
-                }
+            let (renderer, bvh) = match opts.precision {
+                Precision::F32 => cpu_source::<f32>(scene, opts.outputs, pool, phases),
+                Precision::F64 => cpu_source::<f64>(scene, opts.outputs, pool, phases),
             };
-            let device = format!("cpu reference ({p}, {threads} threads)");
-            Ok(Source { frames, device, fallback, chosen, bvh, scene: camera_scene.clone(), outputs: opts.outputs })
+            let device = format!("cpu reference ({}, {threads} threads)", opts.precision.name());
+            Ok(Source { renderer, device, fallback, chosen, bvh, scene: camera_scene.clone() })
         };
         if opts.backend == BackendChoice::Cpu {
             return cpu(None, None, phases);
@@ -233,26 +213,13 @@ impl Source {
             Err(e) => return Err(e),
         };
         let made = match opts.precision {
-            Precision::F32 => {
-                gpu_source::<f32>(&ctx, scene, opts.outputs, phases).map(|(r, d, b)| (FrameSource::GpuF32(r, d), b))
-            }
-            Precision::F64 => {
-                gpu_source::<f64>(&ctx, scene, opts.outputs, phases).map(|(r, d, b)| (FrameSource::GpuF64(r, d), b))
-            }
+            Precision::F32 => gpu_source::<f32>(&ctx, scene, opts.outputs, phases),
+            Precision::F64 => gpu_source::<f64>(&ctx, scene, opts.outputs, phases),
         };
         match made {
-            Ok((frames, bvh)) => {
-                let p = if opts.precision == Precision::F64 { "f64" } else { "f32" };
-                let device = format!("{} (gpu {p})", ctx.info.name);
-                Ok(Source {
-                    frames,
-                    device,
-                    fallback: None,
-                    chosen: None,
-                    bvh,
-                    scene: camera_scene,
-                    outputs: opts.outputs,
-                })
+            Ok((renderer, bvh)) => {
+                let device = format!("{} (gpu {})", ctx.info.name, opts.precision.name());
+                Ok(Source { renderer, device, fallback: None, chosen: None, bvh, scene: camera_scene })
             }
             // A scene or frame past the device's buffer limit renders on the CPU when the user
             // did not ask for the GPU.
@@ -280,40 +247,10 @@ impl Source {
     /// Renders animation frame `n`; also returns how many pixels the CPU finished (a truncating
     /// lavapipe's loop cap).
     pub fn render(&mut self, n: u32) -> Result<(Frame, usize)> {
-        let (w, h) = (self.scene.settings.width, self.scene.settings.height);
-        let camera = self.scene.camera_motion.is_some().then(|| self.scene.camera_at(n).basis(w, h));
-        Ok(match &mut self.frames {
-            FrameSource::GpuF32(r, data) => gpu_frame(r, data, camera.as_ref(), n)?,
-            FrameSource::GpuF64(r, data) => gpu_frame(r, data, camera.as_ref(), n)?,
-            FrameSource::CpuF32(data, pool) => (cpu_frame(data, pool, camera.as_ref(), n, self.outputs), 0),
-            FrameSource::CpuF64(data, pool) => (cpu_frame(data, pool, camera.as_ref(), n, self.outputs), 0),
-        })
+        if self.scene.camera_motion.is_some() {
+            let (w, h) = self.renderer.size();
+            self.renderer.set_camera(&self.scene.camera_at(n).basis(w, h))?;
+        }
+        self.renderer.render(n)
     }
-}
-
-fn gpu_frame<R: gpu::pack::KernelReal>(
-    r: &mut gpu::Renderer<R>,
-    data: &mut Option<SceneData<R>>,
-    camera: Option<&crate::scene::CameraBasis>,
-    n: u32,
-) -> Result<(Frame, usize)> {
-    if let (Some(c), Some(d)) = (camera, data) {
-        d.set_camera(c);
-        r.set_camera(d)?;
-    }
-    Ok((r.render(n)?, r.finished_on_cpu()))
-}
-
-fn cpu_frame<R: crate::real::Real>(
-    data: &mut SceneData<R>,
-    pool: &rayon::ThreadPool,
-    camera: Option<&crate::scene::CameraBasis>,
-    n: u32,
-    outputs: Outputs,
-) -> Frame {
-    data.frame = n;
-    if let Some(c) = camera {
-        data.set_camera(c);
-    }
-    pool.install(|| reference::render_outputs(data, outputs))
 }

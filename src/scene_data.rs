@@ -132,8 +132,6 @@ impl<R: Real> SceneData<R> {
         }
     }
 
-    /// Flattens `scene` for a width x height image at animation frame 0 (the scene's own settings
-    /// give the rest).
     /// Points the camera at `b` (an animated camera's frame).
     pub fn set_camera(&mut self, b: &crate::scene::CameraBasis) {
         let v = |d: glam::DVec3| R::V::from_dvec3(d);

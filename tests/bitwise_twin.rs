@@ -17,8 +17,9 @@
 
 mod common;
 
+use common::{render_cpu, render_gpu_precision};
 use std::sync::atomic::Ordering;
-use vkray::backend::{render_cpu, render_gpu_precision, Precision};
+use vkray::backend::Precision;
 use vkray::frame::Frame;
 use vkray::real::{PERTURB_DOWN, PERTURB_TRANSCENDENTALS};
 use vkray::scene::load_scene;

@@ -3,8 +3,9 @@
 
 mod common;
 
+use common::{render_cpu, render_with_context};
 use std::path::Path;
-use vkray::backend::{render_cpu, render_with_context, Precision};
+use vkray::backend::Precision;
 use vkray::reference::scene_hit::NO_OBJECT;
 use vkray::scene::parse_scene;
 
@@ -94,7 +95,7 @@ fn a_descriptor_set_must_bind_every_binding_of_its_kernel() {
 /// checks report unsynchronised use), and every thread gets the single-threaded image.
 #[test]
 fn threads_share_one_context_safely() {
-    use vkray::backend::render_with_context;
+    use common::render_with_context;
     let Some(ctx) = common::gpu() else { return };
     let mut scene = vkray::scene::load_scene(&common::project().join("scenes/primitives.json")).unwrap();
     scene.settings.width = 8;
@@ -132,7 +133,7 @@ fn empty_outputs_need_no_copy_on_the_staging_path() {
 #[test]
 fn a_validation_error_fails_only_its_own_job() {
     use ash::vk;
-    use vkray::backend::render_with_context;
+    use common::render_with_context;
     let Some(ctx) = common::gpu() else { return };
     // Provoke one error outside any job: a zero-sized buffer (VUID-VkBufferCreateInfo-size-00912).
     let info = vk::BufferCreateInfo::default().size(0).usage(vk::BufferUsageFlags::STORAGE_BUFFER);
@@ -151,7 +152,8 @@ fn a_validation_error_fails_only_its_own_job() {
 /// context's cache, which a second renderer of the same scene reuses.
 #[test]
 fn a_renderer_renders_every_frame_as_a_fresh_render() {
-    use vkray::backend::{render_with_context, scene_data};
+    use common::render_with_context;
+    use vkray::backend::scene_data;
     use vkray::gpu::Renderer;
     let Some(ctx) = common::gpu() else { return };
     let mut scene = vkray::scene::load_scene(&common::project().join("scenes/bounce.json")).unwrap();
@@ -248,5 +250,5 @@ fn an_allocation_beyond_the_heap_is_a_clear_error() {
     // VUID-vkAllocateMemory-pAllocateInfo-01713): that is the one error this test causes.
     assert!(ctx.validation_errors() - before <= 1);
     let scene = common::scene_at(Path::new("scenes/primitives.json"), 16, 12);
-    vkray::backend::render_with_context(&ctx, &scene, 0).expect("a later job succeeds");
+    common::render_with_context(&ctx, &scene, 0).expect("a later job succeeds");
 }

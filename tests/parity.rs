@@ -10,8 +10,9 @@
 
 mod common;
 
+use common::{render_cpu, render_gpu_precision};
 use std::path::Path;
-use vkray::backend::{render_cpu, render_gpu_precision, Precision};
+use vkray::backend::Precision;
 use vkray::compare::{compare_frames, diff_image};
 use vkray::image_out::write_png_atomic;
 use vkray::scene::load_scene;

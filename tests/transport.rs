@@ -4,8 +4,9 @@
 
 mod common;
 
+use common::{render_cpu, render_with_context};
 use std::path::Path;
-use vkray::backend::{render_cpu, render_with_context, scene_data, Precision};
+use vkray::backend::{scene_data, Precision};
 use vkray::compare::compare_frames;
 use vkray::frame::Frame;
 use vkray::real::{Real, Vector};

@@ -4,7 +4,7 @@
 use crate::flat::SceneData;
 use crate::frame::Outputs;
 use crate::layout::*;
-use crate::real::Real;
+use crate::real::{Real, Vector};
 use crate::scene::{MaterialKind, ReflectType, ShadowPattern, Special, TirMode, TriangleTest};
 use crate::shape_kind::ShapeKind;
 
@@ -17,8 +17,12 @@ pub trait KernelReal: Real {
     const SCENE_BINDINGS: &'static [(u32, BindingKind)];
     /// The scene set's buffers, Perlin's permutation table included: (binding number, bytes).
     fn scene_buffers(s: &SceneData<Self>) -> Vec<(u32, Vec<u8>)>;
+    /// The GLOBALS struct of this precision's layout.
+    type Globals: bytemuck::Pod;
     /// The GLOBALS buffer alone (camera, counts, tolerances): rewritten when the camera moves.
-    fn globals(s: &SceneData<Self>) -> Vec<u8>;
+    fn globals(s: &SceneData<Self>) -> Self::Globals;
+    /// `g` looking from camera `c` (a basis at the frame's size), as SceneData::set_camera does.
+    fn aim(g: &mut Self::Globals, c: &crate::scene::CameraBasis);
 }
 
 macro_rules! kernel_real {
@@ -28,10 +32,12 @@ macro_rules! kernel_real {
             const RENDER_KERNEL: &'static str = $spv;
             const SCENE_BINDINGS: &'static [(u32, BindingKind)] = $bindings;
 
+            type Globals = $layout::GpuGlobals;
+
             #[allow(clippy::needless_update)]
-            fn globals(s: &SceneData<$r>) -> Vec<u8> {
+            fn globals(s: &SceneData<$r>) -> Self::Globals {
                 use $layout as l;
-                let globals = l::GpuGlobals {
+                l::GpuGlobals {
                     eye: arr(s.eye),
                     eps: s.eps,
                     forward: arr(s.forward),
@@ -52,8 +58,12 @@ macro_rules! kernel_real {
                     spp: s.spp,
                     spp_columns: s.spp_columns,
                     ..Default::default()
-                };
-                bytemuck::bytes_of(&globals).to_vec()
+                }
+            }
+
+            fn aim(g: &mut Self::Globals, c: &crate::scene::CameraBasis) {
+                let v = |d: glam::DVec3| arr(<$r as Real>::V::from_dvec3(d));
+                (g.eye, g.forward, g.right, g.up) = (v(c.eye), v(c.forward), v(c.right), v(c.up));
             }
 
             // The f64 structs carry padding that the f32 ones do not: one body serves both.
@@ -160,7 +170,7 @@ macro_rules! kernel_real {
                         .collect()
                 };
                 vec![
-                    (binding::GLOBALS, Self::globals(s)),
+                    (binding::GLOBALS, bytemuck::bytes_of(&Self::globals(s)).to_vec()),
                     (binding::MATERIALS, bytemuck::cast_slice(&materials).to_vec()),
                     (binding::LIGHTS, bytemuck::cast_slice(&lights).to_vec()),
                     (binding::PLANES, bytemuck::cast_slice(&planes).to_vec()),

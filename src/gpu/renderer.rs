@@ -45,6 +45,8 @@ pub struct Renderer<R: KernelReal> {
     tile: u32,
     /// Pixels each invocation renders (src/gpu/lane_work.rs).
     pixels_per_lane: u32,
+    /// The GLOBALS buffer's contents: a camera move rewrites its basis and nothing else.
+    globals: R::Globals,
 }
 
 /// Bytes per pixel of each target binding.
@@ -170,6 +172,7 @@ impl<R: KernelReal> Renderer<R> {
             spp: data.spp.max(1),
             tile,
             pixels_per_lane,
+            globals: R::globals(data),
         })
     }
 
@@ -289,13 +292,13 @@ impl<R: KernelReal> Renderer<R> {
         Ok(())
     }
 
-    /// Moves the camera to `data`'s (the rest of `data` must be the scene this renderer holds):
-    /// the GLOBALS buffer is rewritten, nothing else.
-    pub fn set_camera(&mut self, data: &SceneData<R>) -> Result<()> {
-        self.scene.rewrite(crate::layout::binding::GLOBALS, &R::globals(data))?;
+    /// Points the camera: `camera` is a basis for this renderer's size. The GLOBALS buffer is
+    /// rewritten, nothing else.
+    pub fn set_camera(&mut self, camera: &crate::scene::CameraBasis) -> Result<()> {
+        R::aim(&mut self.globals, camera);
+        self.scene.rewrite(crate::layout::binding::GLOBALS, bytemuck::bytes_of(&self.globals))?;
         if let Some(kept) = &self.data {
-            let mut kept = kept.lock().unwrap_or_else(|e| e.into_inner());
-            (kept.eye, kept.forward, kept.right, kept.up) = (data.eye, data.forward, data.right, data.up);
+            kept.lock().unwrap_or_else(|e| e.into_inner()).set_camera(camera);
         }
         Ok(())
     }
@@ -303,6 +306,29 @@ impl<R: KernelReal> Renderer<R> {
     /// How many pixels of the last frame the loop cap stopped and the reference finished.
     pub fn finished_on_cpu(&self) -> usize {
         self.finished_on_cpu.get()
+    }
+}
+
+impl<R: KernelReal> crate::frame_renderer::FrameRenderer for Renderer<R> {
+    fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    fn outputs(&self) -> Outputs {
+        self.outputs
+    }
+
+    fn set_camera(&mut self, camera: &crate::scene::CameraBasis) -> Result<()> {
+        Renderer::set_camera(self, camera)
+    }
+
+    fn render_rows(&mut self, frame_number: u32, frame: &mut Frame, rows: u32) -> Result<bool> {
+        Renderer::render_rows(self, frame_number, frame, rows)
+    }
+
+    fn finish(&mut self, frame_number: u32, frame: &mut Frame) -> usize {
+        Renderer::finish(self, frame_number, frame);
+        self.finished_on_cpu()
     }
 }
 

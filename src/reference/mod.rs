@@ -57,12 +57,20 @@ pub fn render<R: Real>(scene: &SceneData<R>) -> Frame {
 }
 
 /// Renders every pixel (rows in parallel on the current rayon pool), keeping the outputs asked for.
-/// Rows go into the frame in bands of 64, so a huge frame is held once, not twice.
 pub fn render_outputs<R: Real>(scene: &SceneData<R>, outputs: Outputs) -> Frame {
+    let mut frame = Frame::with_room(scene.width, scene.height, outputs);
+    render_rows(scene, outputs, &mut frame, scene.height);
+    frame
+}
+
+/// The next `rows` rows (at most the rest) of `frame`, a frame of the scene's size and `outputs`
+/// being built top to bottom. Rows go into the frame in bands of 64, so a huge frame is
+/// held once, not twice.
+pub fn render_rows<R: Real>(scene: &SceneData<R>, outputs: Outputs, frame: &mut Frame, rows: u32) {
     let (w, h) = (scene.width, scene.height);
-    let mut frame = Frame::with_room(w, h, outputs);
-    for band in (0..h).step_by(64) {
-        let rows: Vec<Frame> = (band..(band + 64).min(h))
+    let end = (frame.height + rows).min(h);
+    for band in (frame.height..end).step_by(64) {
+        let band_rows: Vec<Frame> = (band..(band + 64).min(end))
             .into_par_iter()
             .map(|y| {
                 let mut row = Frame::empty(w, 1, outputs);
@@ -72,9 +80,8 @@ pub fn render_outputs<R: Real>(scene: &SceneData<R>, outputs: Outputs) -> Frame 
                 row
             })
             .collect();
-        for row in rows {
+        for row in band_rows {
             frame.append(row);
         }
     }
-    frame
 }

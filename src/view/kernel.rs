@@ -4,6 +4,7 @@
 use crate::backend::Precision;
 use crate::flat::SceneData;
 use crate::frame::{Frame, Outputs};
+use crate::frame_renderer::FrameRenderer;
 use crate::gpu::pack::KernelReal;
 use crate::gpu::{Context, Renderer};
 use crate::scene::{CameraSpec, Scene};
@@ -61,60 +62,84 @@ fn next_divisor(divisor: u32, took: Duration) -> u32 {
     }
 }
 
-/// A renderer of one size and the scene data its camera is set from.
-struct KernelAtSize<R: KernelReal> {
-    renderer: Renderer<R>,
-    data: SceneData<R>,
+/// Makes the viewer's renderer at a size, in the precision chosen once (`Kernels::new`).
+type MakeRenderer = Box<dyn Fn(u32, u32) -> Result<Box<dyn FrameRenderer>>>;
+
+/// As `vkray render` sets a frame's camera (backend::Source::render): the basis at its size.
+fn aim(renderer: &mut dyn FrameRenderer, camera: &CameraSpec) -> Result<()> {
+    let (w, h) = renderer.size();
+    renderer.set_camera(&camera.basis(w, h))
 }
 
-impl<R: KernelReal> KernelAtSize<R> {
-    fn new(ctx: &Arc<Context>, data: SceneData<R>) -> Result<Self> {
-        Ok(KernelAtSize { renderer: Renderer::with_outputs(ctx, &data, Outputs::IMAGE)?, data })
-    }
-
-    fn render(&mut self, camera: &CameraSpec, frame: u32) -> Result<Frame> {
-        self.aim(camera)?;
-        self.renderer.render(frame)
-    }
-
-    fn aim(&mut self, camera: &CameraSpec) -> Result<()> {
-        // As `vkray render` sets a frame's camera (backend::scene_data): the basis at this size.
-        self.data.set_camera(&camera.basis(self.data.width, self.data.height));
-        self.renderer.set_camera(&self.data)
-    }
-}
-
-struct Pair<R: KernelReal> {
-    ctx: Arc<Context>,
-    full: KernelAtSize<R>,
-    preview: KernelAtSize<R>,
+/// One scene's renderers: at the full size and at the preview's.
+pub struct Kernels {
+    make: MakeRenderer,
+    full: Box<dyn FrameRenderer>,
+    preview: Box<dyn FrameRenderer>,
     divisor: u32,
     refining: Option<Refine>,
 }
 
-impl<R: KernelReal> Pair<R> {
-    fn new(ctx: &Arc<Context>, scene: &Scene) -> Result<Self> {
+/// The GPU kernel of precision R for `scene` at any size: flattened once, the flattened data
+/// resized (only the camera depends on the size, and it is set at each render) and uploaded.
+fn gpu_renderers<R: KernelReal>(ctx: &Arc<Context>, scene: &Scene) -> MakeRenderer {
+    let (w, h) = (scene.settings.width, scene.settings.height);
+    let data = SceneData::<R>::new(scene, w, h);
+    let ctx = ctx.clone();
+    Box::new(move |width, height| {
+        let mut at_size = data.clone();
+        (at_size.width, at_size.height) = (width, height);
+        Ok(Box::new(Renderer::with_outputs(&ctx, &at_size, Outputs::IMAGE)?) as Box<dyn FrameRenderer>)
+    })
+}
+
+impl Kernels {
+    /// Flattens `scene` (its settings final: size, soft shadows) and uploads it twice.
+    pub fn new(ctx: &Arc<Context>, scene: &Scene, precision: Precision) -> Result<Kernels> {
+        let make = match precision {
+            Precision::F32 => gpu_renderers::<f32>(ctx, scene),
+            Precision::F64 => gpu_renderers::<f64>(ctx, scene),
+        };
         let (w, h) = (scene.settings.width, scene.settings.height);
-        let full = KernelAtSize::new(ctx, SceneData::<R>::new(scene, w, h))?;
-        let preview = Self::preview(ctx, &full, 2)?;
-        Ok(Pair { ctx: ctx.clone(), full, preview, divisor: 2, refining: None })
+        let full = make(w, h)?;
+        let (pw, ph) = preview_size(w, h, 2);
+        let preview = make(pw, ph)?;
+        Ok(Kernels { make, full, preview, divisor: 2, refining: None })
     }
 
-    fn preview(ctx: &Arc<Context>, full: &KernelAtSize<R>, divisor: u32) -> Result<KernelAtSize<R>> {
-        // Only the camera depends on the size (SceneData::new), and it is set at each render.
-        let mut data = full.data.clone();
-        (data.width, data.height) = preview_size(full.data.width, full.data.height, divisor);
-        KernelAtSize::new(ctx, data)
+    pub fn render(&mut self, quality: Quality, camera: &CameraSpec, frame: u32) -> Result<Frame> {
+        // A whole frame now replaces any refine under way (its camera may be another).
+        self.refining = None;
+        match quality {
+            Quality::Full => {
+                aim(&mut *self.full, camera)?;
+                Ok(self.full.render(frame)?.0)
+            }
+            Quality::Preview => {
+                let start = Instant::now();
+                aim(&mut *self.preview, camera)?;
+                let image = self.preview.render(frame)?.0;
+                let divisor = next_divisor(self.divisor, start.elapsed());
+                if divisor != self.divisor {
+                    let (w, h) = self.full.size();
+                    let (pw, ph) = preview_size(w, h, divisor);
+                    self.preview = (self.make)(pw, ph)?;
+                    self.divisor = divisor;
+                }
+                Ok(image)
+            }
+        }
     }
 
-    /// One step of the full frame of `camera` and animation frame `frame`: a band of rows, started
-    /// afresh when no refine is under way. The frame and its total time once it is complete.
-    fn refine(&mut self, camera: &CameraSpec, frame: u32) -> Result<Option<(Frame, Duration)>> {
-        let (w, h) = (self.full.data.width, self.full.data.height);
+    /// One step (about REFINE_STEP) of refining the full frame; `Some` with the frame and its
+    /// time once it is complete. The camera is read when a refine starts: a caller whose camera
+    /// changes calls `cancel_refine` (or `render`) first.
+    pub fn refine(&mut self, camera: &CameraSpec, frame: u32) -> Result<Option<(Frame, Duration)>> {
+        let (w, h) = self.full.size();
         let mut r = match self.refining.take() {
             Some(r) if r.frame == frame => r,
             _ => {
-                self.full.aim(camera)?;
+                aim(&mut *self.full, camera)?;
                 Refine {
                     image: Frame::with_room(w, h, Outputs::IMAGE),
                     frame,
@@ -124,9 +149,9 @@ impl<R: KernelReal> Pair<R> {
             }
         };
         let start = Instant::now();
-        let complete = self.full.renderer.render_rows(frame, &mut r.image, r.rows)?;
+        let complete = self.full.render_rows(frame, &mut r.image, r.rows)?;
         if complete {
-            self.full.renderer.finish(frame, &mut r.image);
+            self.full.finish(frame, &mut r.image);
         }
         let took = start.elapsed();
         r.took += took;
@@ -138,80 +163,12 @@ impl<R: KernelReal> Pair<R> {
         Ok(None)
     }
 
-    fn render(&mut self, quality: Quality, camera: &CameraSpec, frame: u32) -> Result<Frame> {
-        // A whole frame now replaces any refine under way (its camera may be another).
-        self.refining = None;
-        match quality {
-            Quality::Full => self.full.render(camera, frame),
-            Quality::Preview => {
-                let start = Instant::now();
-                let image = self.preview.render(camera, frame)?;
-                let divisor = next_divisor(self.divisor, start.elapsed());
-                if divisor != self.divisor {
-                    self.preview = Self::preview(&self.ctx, &self.full, divisor)?;
-                    self.divisor = divisor;
-                }
-                Ok(image)
-            }
-        }
-    }
-}
-
-/// What the viewer asks of one precision's pair of renderers (Pair<f32> or Pair<f64>).
-trait Draw {
-    fn render(&mut self, quality: Quality, camera: &CameraSpec, frame: u32) -> Result<Frame>;
-    fn refine(&mut self, camera: &CameraSpec, frame: u32) -> Result<Option<(Frame, Duration)>>;
-    fn refining(&self) -> bool;
-    fn cancel_refine(&mut self);
-}
-
-impl<R: KernelReal> Draw for Pair<R> {
-    fn render(&mut self, quality: Quality, camera: &CameraSpec, frame: u32) -> Result<Frame> {
-        Pair::render(self, quality, camera, frame)
-    }
-    fn refine(&mut self, camera: &CameraSpec, frame: u32) -> Result<Option<(Frame, Duration)>> {
-        Pair::refine(self, camera, frame)
-    }
-    fn refining(&self) -> bool {
-        self.refining.is_some()
-    }
-    fn cancel_refine(&mut self) {
-        self.refining = None;
-    }
-}
-
-/// One scene's renderers in one precision.
-pub struct Kernels {
-    pair: Box<dyn Draw>,
-}
-
-impl Kernels {
-    /// Flattens `scene` (its settings final: size, soft shadows) and uploads it twice.
-    pub fn new(ctx: &Arc<Context>, scene: &Scene, precision: Precision) -> Result<Kernels> {
-        let pair: Box<dyn Draw> = match precision {
-            Precision::F32 => Box::new(Pair::<f32>::new(ctx, scene)?),
-            Precision::F64 => Box::new(Pair::<f64>::new(ctx, scene)?),
-        };
-        Ok(Kernels { pair })
-    }
-
-    pub fn render(&mut self, quality: Quality, camera: &CameraSpec, frame: u32) -> Result<Frame> {
-        self.pair.render(quality, camera, frame)
-    }
-
-    /// One step (about REFINE_STEP) of refining the full frame; `Some` with the frame and its
-    /// time once it is complete. The camera is read when a refine starts: a caller whose camera
-    /// changes calls `cancel_refine` (or `render`) first.
-    pub fn refine(&mut self, camera: &CameraSpec, frame: u32) -> Result<Option<(Frame, Duration)>> {
-        self.pair.refine(camera, frame)
-    }
-
     pub fn refining(&self) -> bool {
-        self.pair.refining()
+        self.refining.is_some()
     }
 
     pub fn cancel_refine(&mut self) {
-        self.pair.cancel_refine()
+        self.refining = None;
     }
 }
 

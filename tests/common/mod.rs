@@ -3,7 +3,41 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use vkray::backend::{scene_data, Precision};
+use vkray::frame::Frame;
 use vkray::gpu::{Context, ContextOptions, NoDevice};
+use vkray::scene::Scene;
+
+/// The CPU reference's whole frame of `scene` at animation frame `frame`, every output.
+pub fn render_cpu(scene: &Scene, precision: Precision, threads: Option<usize>, frame: u32) -> anyhow::Result<Frame> {
+    let run = || match precision {
+        Precision::F32 => vkray::reference::render(&scene_data::<f32>(scene, frame)),
+        Precision::F64 => vkray::reference::render(&scene_data::<f64>(scene, frame)),
+    };
+    Ok(match threads {
+        Some(n) => rayon::ThreadPoolBuilder::new().num_threads(n).build()?.install(run),
+        None => run(),
+    })
+}
+
+/// The f32 kernel's whole frame, every output.
+pub fn render_with_context(ctx: &Arc<Context>, scene: &Scene, frame: u32) -> anyhow::Result<Frame> {
+    vkray::gpu::render_gpu(ctx, &scene_data::<f32>(scene, frame))
+}
+
+/// The kernel in the given precision (f64: the double build of the same kernel, reading the
+/// scene as the f64 reference does, unrounded).
+pub fn render_gpu_precision(
+    ctx: &Arc<Context>,
+    scene: &Scene,
+    frame: u32,
+    precision: Precision,
+) -> anyhow::Result<Frame> {
+    match precision {
+        Precision::F32 => vkray::gpu::render_gpu(ctx, &scene_data::<f32>(scene, frame)),
+        Precision::F64 => vkray::gpu::render_gpu(ctx, &scene_data::<f64>(scene, frame)),
+    }
+}
 
 pub fn in_ci() -> bool {
     std::env::var("CI").is_ok_and(|v| v == "true")
