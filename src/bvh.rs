@@ -5,9 +5,10 @@
 //! the linear loop finds is culled: the same image with and without the BVH.
 
 use crate::layout::{code, GpuBvhNode};
-use crate::real::{Real, Vector};
+use crate::real::Real;
 pub use crate::scene_data::Bvh;
 use crate::scene_data::SceneData;
+use crate::shape_kind::ShapeKind;
 use glam::{DVec3, Vec3A};
 use obvhs::aabb::Aabb;
 use obvhs::BvhBuildParams;
@@ -38,47 +39,17 @@ fn outward(lo: DVec3, hi: DVec3) -> (Vec3A, Vec3A) {
     (Vec3A::new(down(lo.x), down(lo.y), down(lo.z)), Vec3A::new(up(hi.x), up(hi.y), up(hi.z)))
 }
 
-/// The box of a disc of centre c, unit normal a and radius r: r·sqrt(1 − a_i²) on each axis.
-fn disc_box(c: DVec3, a: DVec3, r: f64) -> (DVec3, DVec3) {
-    let e = DVec3::new(
-        r * (1.0 - a.x * a.x).max(0.0).sqrt(),
-        r * (1.0 - a.y * a.y).max(0.0).sqrt(),
-        r * (1.0 - a.z * a.z).max(0.0).sqrt(),
-    );
-    (c - e, c + e)
-}
-
-/// Every bounded primitive's reference and box, in kind order (the linear loop's order).
+/// Every bounded primitive's reference and box (each shape's own, `FlatShape::bounds`), in kind
+/// order (the linear loop's order).
 fn primitives<R: Real>(s: &SceneData<R>) -> Vec<(u32, (DVec3, DVec3))> {
-    let d = |v: R::V| v.to_dvec3();
-    let r = |x: R| x.to_f64();
     let mut out = vec![];
-    let reference = |kind: u32, i: usize| kind << code::BVH_KIND_SHIFT | i as u32;
-    for (i, p) in s.spheres.iter().enumerate() {
-        let g = &p.geom;
-        let (c, rad) = (d(g.center), r(g.radius));
-        // The bounce lifts the centre by k1·|roundEven(f/k2) − f/k2|: between 0 and k1/2.
-        let lift = DVec3::new(0.0, r(g.bounce_k1) * 0.5, 0.0);
-        let (lo, hi) = (c - DVec3::splat(rad), c + DVec3::splat(rad));
-        out.push((reference(code::SHAPE_SPHERE, i), (lo.min(lo + lift), hi.max(hi + lift))));
-    }
-    // A mesh has millions: both cores.
-    out.par_extend(s.triangles.par_iter().enumerate().map(|(i, p)| {
-        let (a, b, c) = (p.geom.v0.to_dvec3(), p.geom.v1.to_dvec3(), p.geom.v2.to_dvec3());
-        (code::SHAPE_TRIANGLE << code::BVH_KIND_SHIFT | i as u32, (a.min(b).min(c), a.max(b).max(c)))
-    }));
-    for (i, p) in s.cuboids.iter().enumerate() {
-        out.push((reference(code::SHAPE_CUBOID, i), (d(p.geom.min), d(p.geom.max))));
-    }
-    for (kind, list) in [(code::SHAPE_CYLINDER, &s.cylinders), (code::SHAPE_CONE, &s.cones)] {
-        for (i, p) in list.iter().enumerate() {
-            let (b, t, rad) = (d(p.geom.bottom), d(p.geom.top), r(p.geom.radius));
-            let axis = (t - b).normalize();
-            let (lo, hi) = disc_box(b, axis, rad);
-            // A cylinder's top is a disc too; a cone's is its apex.
-            let (tlo, thi) = if kind == code::SHAPE_CYLINDER { disc_box(t, axis, rad) } else { (t, t) };
-            out.push((reference(kind, i), (lo.min(tlo), hi.max(thi))));
-        }
+    for kind in ShapeKind::BOUNDED {
+        let list = s.shapes(kind);
+        // A mesh has millions: every core.
+        out.par_extend((0..list.len()).into_par_iter().map(|i| {
+            let bounds = list.shape(i).bounds().expect("a bounded kind's shapes have bounds");
+            (kind.code() << code::BVH_KIND_SHIFT | i as u32, bounds)
+        }));
     }
     out
 }

@@ -98,12 +98,12 @@ impl<R: Real> SceneData<R> {
                     data.cuboids.push(Prim { geom: Cuboid { min: v(*min), max: v(*max) }, object, material })
                 }
                 Shape::Cylinder { bottom, top, radius } => data.cylinders.push(Prim {
-                    geom: Capped { bottom: v(*bottom), top: v(*top), radius: r(*radius) },
+                    geom: Cylinder { bottom: v(*bottom), top: v(*top), radius: r(*radius) },
                     object,
                     material,
                 }),
                 Shape::Cone { base, apex, radius } => data.cones.push(Prim {
-                    geom: Capped { bottom: v(*base), top: v(*apex), radius: r(*radius) },
+                    geom: Cone { bottom: v(*base), top: v(*apex), radius: r(*radius) },
                     object,
                     material,
                 }),

@@ -46,46 +46,18 @@ impl<R: Real> SceneData<R> {
                 fail(format!("light {i}: position, colour, intensity or attenuate is not finite (or attenuate <= 0)"));
             }
         }
-        // One material per object, in file order: an object index is a material index.
-        let index = |kind: &str, i: usize, object: u32, material: u32, fail: &mut dyn FnMut(String)| {
-            if object >= materials || material >= materials || object == code::NO_OBJECT {
-                fail(format!("{kind} {i}: object {object} / material {material} of {materials}"));
-            }
-        };
-        for (i, p) in self.planes.iter().enumerate() {
-            index("plane", i, p.object, p.material, &mut fail);
-            let len = p.geom.normal.to_dvec3().length();
-            if !(vec(p.geom.normal) && num(p.geom.dist) && (len - 1.0).abs() < 1e-5) {
-                fail(format!("plane {i}: normal {:?} is not unit, or dist not finite", p.geom.normal.to_dvec3()));
-            }
-        }
-        for (i, s) in self.spheres.iter().enumerate() {
-            index("sphere", i, s.object, s.material, &mut fail);
-            let g = &s.geom;
-            if !(vec(g.center) && num(g.radius) && g.radius > R::ZERO && num(g.bounce_k1) && num(g.bounce_k2)) {
-                fail(format!("sphere {i}: centre, radius (> 0) or bounce not finite"));
-            }
-        }
-        for (i, t) in self.triangles.iter().enumerate() {
-            index("triangle", i, t.object, t.material, &mut fail);
-            if !(vec(t.geom.v0) && vec(t.geom.v1) && vec(t.geom.v2)) {
-                fail(format!("triangle {i}: a vertex is not finite"));
-            }
-        }
-        for (i, c) in self.cuboids.iter().enumerate() {
-            index("box", i, c.object, c.material, &mut fail);
-            let (lo, hi) = (c.geom.min.to_dvec3(), c.geom.max.to_dvec3());
-            if !(lo.is_finite() && hi.is_finite() && lo.cmple(hi).all()) {
-                fail(format!("box {i}: corners {lo:?} {hi:?} not finite or not ordered"));
-            }
-        }
-        for (kind, list) in [("cylinder", &self.cylinders), ("cone", &self.cones)] {
-            for (i, c) in list.iter().enumerate() {
-                index(kind, i, c.object, c.material, &mut fail);
-                let g = &c.geom;
-                let axis = (g.top - g.bottom).to_dvec3();
-                if !(vec(g.bottom) && vec(g.top) && num(g.radius) && g.radius > R::ZERO && axis.length() > 0.0) {
-                    fail(format!("{kind} {i}: ends, radius (> 0) or axis length not finite and positive"));
+        // One material per object, in file order: an object index is a material index. Each
+        // shape checks its own numbers (FlatShape::problem).
+        for kind in ShapeKind::ALL {
+            let list = self.shapes(kind);
+            let name = kind.json_type();
+            for i in 0..list.len() {
+                let (object, material) = list.object_material(i);
+                if object >= materials || material >= materials || object == code::NO_OBJECT {
+                    fail(format!("{name} {i}: object {object} / material {material} of {materials}"));
+                }
+                if let Some(problem) = list.shape(i).problem() {
+                    fail(format!("{name} {i}: {problem}"));
                 }
             }
         }

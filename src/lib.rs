@@ -12,6 +12,7 @@ pub mod cli;
 pub mod compare;
 pub mod cpu_renderer;
 pub mod flat;
+pub mod flat_shape;
 pub mod frame;
 pub mod frame_renderer;
 pub mod fuzzing;

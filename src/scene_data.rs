@@ -7,7 +7,6 @@
 use crate::layout::GpuBvhNode;
 use crate::real::{Real, Vector};
 use crate::scene::{MaterialKind, Numerics, ReflectType, ShadowPattern, Special, TirMode, TriangleTest};
-use crate::shape_kind::ShapeKind;
 
 #[derive(Debug, Clone, Copy)]
 pub struct Material<R: Real> {
@@ -64,9 +63,16 @@ pub struct Cuboid<R: Real> {
     pub min: R::V,
     pub max: R::V,
 }
-/// A cylinder (bottom, top) or a cone (base as `bottom`, apex as `top`).
+/// A capped cylinder between the centres of its end discs.
 #[derive(Debug, Clone, Copy)]
-pub struct Capped<R: Real> {
+pub struct Cylinder<R: Real> {
+    pub bottom: R::V,
+    pub top: R::V,
+    pub radius: R,
+}
+/// A capped cone: its base disc's centre as `bottom`, its apex as `top` (the kernel's `Capped`).
+#[derive(Debug, Clone, Copy)]
+pub struct Cone<R: Real> {
     pub bottom: R::V,
     pub top: R::V,
     pub radius: R,
@@ -109,8 +115,8 @@ pub struct SceneData<R: Real> {
     pub spheres: Vec<Prim<Sphere<R>>>,
     pub triangles: Vec<Prim<Triangle<R>>>,
     pub cuboids: Vec<Prim<Cuboid<R>>>,
-    pub cylinders: Vec<Prim<Capped<R>>>,
-    pub cones: Vec<Prim<Capped<R>>>,
+    pub cylinders: Vec<Prim<Cylinder<R>>>,
+    pub cones: Vec<Prim<Cone<R>>>,
     /// The BVH over the bounded primitives, and whether rays use it (`vkray.accel`; off when
     /// there is nothing to bound or the tree is deeper than the kernel's stack).
     pub bvh: Bvh,
@@ -120,18 +126,6 @@ pub struct SceneData<R: Real> {
 }
 
 impl<R: Real> SceneData<R> {
-    /// How many primitives of `kind` the scene has (a mesh's triangles included).
-    pub fn count(&self, kind: ShapeKind) -> usize {
-        match kind {
-            ShapeKind::Plane => self.planes.len(),
-            ShapeKind::Sphere => self.spheres.len(),
-            ShapeKind::Triangle => self.triangles.len(),
-            ShapeKind::Cuboid => self.cuboids.len(),
-            ShapeKind::Cylinder => self.cylinders.len(),
-            ShapeKind::Cone => self.cones.len(),
-        }
-    }
-
     /// Points the camera at `b` (an animated camera's frame).
     pub fn set_camera(&mut self, b: &crate::scene::CameraBasis) {
         let v = |d: glam::DVec3| R::V::from_dvec3(d);

@@ -4,7 +4,7 @@
 //! `tests/shape_table.rs` names each GLSL and host place that still lacks it
 //! (docs/architecture.md has the checklist).
 
-use crate::layout::code;
+use crate::layout::{binding, code};
 
 /// Which kind of primitive a hit or BVH reference is (the kernel's SHAPE_* codes).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -32,6 +32,18 @@ impl ShapeKind {
             Self::Cuboid => code::SHAPE_CUBOID,
             Self::Cylinder => code::SHAPE_CYLINDER,
             Self::Cone => code::SHAPE_CONE,
+        }
+    }
+
+    /// The scene set's binding that holds this kind's primitives.
+    pub const fn binding(self) -> u32 {
+        match self {
+            Self::Plane => binding::PLANES,
+            Self::Sphere => binding::SPHERES,
+            Self::Triangle => binding::TRIANGLES,
+            Self::Cuboid => binding::CUBOIDS,
+            Self::Cylinder => binding::CYLINDERS,
+            Self::Cone => binding::CONES,
         }
     }
 

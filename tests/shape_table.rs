@@ -1,8 +1,11 @@
 //! Every kind in `vkray::shape_kind::ShapeKind::ALL` is present in every per-kind place the
 //! compiler cannot check (the GLSL, and host code keyed by name rather than by a `match`), so a
 //! new kind left out of a dispatch fails here with the file and the place, not as a missing
-//! shape in an image. The Rust dispatches (`hit_kind`, `hit_magnitude`, `SceneData::count`,
-//! `ShapeKind::code`, flattening) are exhaustive `match`es, which the compiler checks.
+//! shape in an image. The Rust dispatches (`hit_kind`, `hit_magnitude`, `SceneData::shapes`,
+//! `ShapeKind::code` and `binding`, the upload's `shape_bytes`, flattening) are exhaustive
+//! `match`es, and a kind's list in `SceneData::shapes` needs its shape to implement
+//! `FlatShape` (bounds and checks, which the BVH build and the invariants loop over): the
+//! compiler checks those.
 //! docs/architecture.md lists the whole checklist.
 
 use std::path::Path;
@@ -90,7 +93,7 @@ fn missing_places(kind: ShapeKind, files: &dyn Fn(&str) -> String) -> Vec<String
         format!("no storage buffer `{n}s[]` at BINDING_{up}S"),
     );
     // The places found by one piece of text each: (file, text, what its absence means).
-    let mut texts = vec![
+    let texts = vec![
         ("glsl/shapes.glsl", format!("\nbool intersect_{n}"), format!("no intersector `bool intersect_{n}...`")),
         (
             "glsl/bindings.glsl",
@@ -104,13 +107,9 @@ fn missing_places(kind: ShapeKind, files: &dyn Fn(&str) -> String) -> Vec<String
             format!("binding::{up}S is not in the scene set's binding table"),
         ),
         ("src/layout.rs", format!("        HAS_{up}S = "), format!("no spec::HAS_{up}S")),
-        ("src/gpu/pack.rs", format!("(binding::{up}S, "), format!("binding::{up}S is not uploaded")),
         ("src/gpu/pack.rs", format!("(spec::HAS_{up}S, uses("), format!("spec::HAS_{up}S is not set from the scene")),
         ("src/reference/scene_hit.rs", format!("pub fn hit_{n}<"), format!("no twin `pub fn hit_{n}`")),
     ];
-    if kind != ShapeKind::Plane {
-        texts.push(("src/bvh.rs", format!("code::SHAPE_{up}"), format!("no bounding box for SHAPE_{up} references")));
-    }
     for (file, text, what) in texts {
         want(file, files(file).contains(&text), what);
     }
@@ -138,8 +137,7 @@ fn a_kind_left_out_is_named_with_its_place() {
         ),
         ("glsl/scene_hit.glsl", "if (HAS_CONES) {", "find_hit has no linear loop `if (HAS_CONES)"),
         ("glsl/bindings.glsl", "SPEC_ID_HAS_CONES", "no specialisation constant HAS_CONES"),
-        ("src/gpu/pack.rs", "(binding::CONES, ", "binding::CONES is not uploaded"),
-        ("src/bvh.rs", "code::SHAPE_CONE", "no bounding box for SHAPE_CONE"),
+        ("src/gpu/pack.rs", "(spec::HAS_CONES, uses(", "spec::HAS_CONES is not set from the scene"),
     ];
     for (file, cut, named) in cuts {
         let files = |rel: &str| {

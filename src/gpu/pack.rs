@@ -1,7 +1,7 @@
 //! `SceneData<f32>` and `SceneData<f64>` packed into the std430 structs of src/layout.rs (the
 //! f32 kernel's, and `f64_layout`'s for the double kernel), one byte vector per binding number.
 
-use crate::flat::SceneData;
+use crate::flat::{Prim, SceneData};
 use crate::frame::Outputs;
 use crate::layout::*;
 use crate::real::{Real, Vector};
@@ -110,21 +110,20 @@ macro_rules! kernel_real {
                         attenuate: l.attenuate,
                     })
                     .collect();
-                let planes: Vec<l::GpuPlane> = s
-                    .planes
-                    .iter()
-                    .map(|p| l::GpuPlane {
+                // Each kind's GPU form, packed into its binding: one arm per kind, checked by
+                // the compiler (the kernel's layout by build.rs).
+                fn pack<G, T: bytemuck::Pod>(list: &[Prim<G>], form: impl Fn(&Prim<G>) -> T) -> Vec<u8> {
+                    bytemuck::cast_slice(&list.iter().map(form).collect::<Vec<T>>()).to_vec()
+                }
+                let shape_bytes = |kind: ShapeKind| match kind {
+                    ShapeKind::Plane => pack(&s.planes, |p| l::GpuPlane {
                         normal: arr(p.geom.normal),
                         dist: p.geom.dist,
                         material: p.material,
                         object: p.object,
                         ..Default::default()
-                    })
-                    .collect();
-                let spheres: Vec<l::GpuSphere> = s
-                    .spheres
-                    .iter()
-                    .map(|p| l::GpuSphere {
+                    }),
+                    ShapeKind::Sphere => pack(&s.spheres, |p| l::GpuSphere {
                         center: arr(p.geom.center),
                         radius: p.geom.radius,
                         material: p.material,
@@ -132,57 +131,51 @@ macro_rules! kernel_real {
                         bounce_k1: p.geom.bounce_k1,
                         bounce_k2: p.geom.bounce_k2,
                         ..Default::default()
-                    })
-                    .collect();
-                let triangles: Vec<l::GpuTriangle> = s
-                    .triangles
-                    .iter()
-                    .map(|p| l::GpuTriangle {
+                    }),
+                    ShapeKind::Triangle => pack(&s.triangles, |p| l::GpuTriangle {
                         v0: arr(p.geom.v0),
                         material: p.material,
                         v1: arr(p.geom.v1),
                         object: p.object,
                         v2: arr(p.geom.v2),
                         ..Default::default()
-                    })
-                    .collect();
-                let cuboids: Vec<l::GpuCuboid> = s
-                    .cuboids
-                    .iter()
-                    .map(|p| l::GpuCuboid {
+                    }),
+                    ShapeKind::Cuboid => pack(&s.cuboids, |p| l::GpuCuboid {
                         min_corner: arr(p.geom.min),
                         material: p.material,
                         max_corner: arr(p.geom.max),
                         object: p.object,
                         ..Default::default()
-                    })
-                    .collect();
-                let capped = |list: &Vec<crate::flat::Prim<crate::flat::Capped<$r>>>| -> Vec<l::GpuCapped> {
-                    list.iter()
-                        .map(|p| l::GpuCapped {
-                            bottom: arr(p.geom.bottom),
-                            radius: p.geom.radius,
-                            top: arr(p.geom.top),
-                            material: p.material,
-                            object: p.object,
-                            ..Default::default()
-                        })
-                        .collect()
+                    }),
+                    ShapeKind::Cylinder => pack(&s.cylinders, |p| l::GpuCapped {
+                        bottom: arr(p.geom.bottom),
+                        radius: p.geom.radius,
+                        top: arr(p.geom.top),
+                        material: p.material,
+                        object: p.object,
+                        ..Default::default()
+                    }),
+                    ShapeKind::Cone => pack(&s.cones, |p| l::GpuCapped {
+                        bottom: arr(p.geom.bottom),
+                        radius: p.geom.radius,
+                        top: arr(p.geom.top),
+                        material: p.material,
+                        object: p.object,
+                        ..Default::default()
+                    }),
                 };
-                vec![
+                let mut buffers = vec![
                     (binding::GLOBALS, bytemuck::bytes_of(&Self::globals(s)).to_vec()),
                     (binding::MATERIALS, bytemuck::cast_slice(&materials).to_vec()),
                     (binding::LIGHTS, bytemuck::cast_slice(&lights).to_vec()),
-                    (binding::PLANES, bytemuck::cast_slice(&planes).to_vec()),
-                    (binding::SPHERES, bytemuck::cast_slice(&spheres).to_vec()),
-                    (binding::TRIANGLES, bytemuck::cast_slice(&triangles).to_vec()),
-                    (binding::CUBOIDS, bytemuck::cast_slice(&cuboids).to_vec()),
-                    (binding::CYLINDERS, bytemuck::cast_slice(&capped(&s.cylinders)).to_vec()),
-                    (binding::CONES, bytemuck::cast_slice(&capped(&s.cones)).to_vec()),
+                ];
+                buffers.extend(ShapeKind::ALL.map(|kind| (kind.binding(), shape_bytes(kind))));
+                buffers.extend([
                     (binding::PERM_TABLE, bytemuck::cast_slice(&perm_table()).to_vec()),
                     (binding::BVH_NODES, bytemuck::cast_slice(&s.bvh.nodes).to_vec()),
                     (binding::BVH_REFS, bytemuck::cast_slice(&s.bvh.refs).to_vec()),
-                ]
+                ]);
+                buffers
             }
         }
     };

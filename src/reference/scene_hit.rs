@@ -56,8 +56,13 @@ pub fn hit_magnitude<R: Real>(scene: &SceneData<R>, h: &Hit<R>) -> R::V {
             let b = &scene.cuboids[i].geom;
             m + max_abs3::<R>(b.min, b.max, R::V::splat(R::ZERO))
         }
-        ShapeKind::Cylinder | ShapeKind::Cone => {
-            let c = if h.shape == ShapeKind::Cylinder { &scene.cylinders[i].geom } else { &scene.cones[i].geom };
+        // Both read as the kernel's Capped (bottom, top, radius).
+        ShapeKind::Cylinder => {
+            let c = &scene.cylinders[i].geom;
+            m + abs3::<R>(c.bottom) + abs3::<R>(c.top) + R::V::splat(c.radius)
+        }
+        ShapeKind::Cone => {
+            let c = &scene.cones[i].geom;
             m + abs3::<R>(c.bottom) + abs3::<R>(c.top) + R::V::splat(c.radius)
         }
     }
