@@ -1,29 +1,23 @@
 //! What `--backend auto` renders on: the GPU kernel on a GPU, the CPU backend where the only
 //! Vulkan device is a CPU driver (`VK_PHYSICAL_DEVICE_TYPE_CPU`: lavapipe, SwiftShader).
 //!
-//! Why (docs/kernel-speed.md, issue 20; a 2-vCPU host, lavapipe on both cores): a one-frame
-//! `vkray render` pays the Vulkan device, pipeline creation and its first-dispatch compile before
-//! the kernel runs, which the CPU backend does not. README's first command (`scenes/default.json`,
-//! 800×600) took 0.11 s on the CPU backend against 0.32–0.34 s on Mesa 25 with a warm shader cache
-//! and about 3 s with a cold one; on Mesa 22.3 the kernel is also 3–5× slower per frame. In a
-//! running renderer (`vkray animate`) Mesa 25's frame is 1.1× the CPU backend's on both threads
-//! (`vkray bench --quick`, 640×480), within the ±20 % these hosts vary by, so the rule does not
-//! split by command. Revisit when the kernel's frame on a CPU driver pulls clearly ahead.
+//! Why (docs/auto-backend.md has the measurements): a one-frame `vkray render` on a CPU driver
+//! pays the Vulkan device, pipeline creation and its first dispatch's compile before the kernel
+//! runs, which the CPU backend does not, and in a running renderer the kernel's frame there is
+//! level with the CPU backend's, not ahead; so the rule does not split by command. Revisit when
+//! the kernel's frame on a CPU driver pulls clearly ahead.
 //!
 //! Where a GPU device node exists (below), deciding costs what opening any Vulkan device costs
-//! first, the instance and the device list (35–60 ms on this host with Debian's six Mesa ICDs),
-//! and nothing after: the context declines the CPU driver before making a logical device. On
-//! README's 800×600 scene that was auto's whole overhead over `--backend cpu` (1.3–1.45×); a GPU
-//! machine pays no extra, as the same instance goes on to open the GPU.
+//! first, the instance and the device list, and nothing after: the context declines the CPU
+//! driver before making a logical device. A GPU machine pays no extra, as the same instance goes
+//! on to open the GPU.
 //!
 //! On Linux a GPU's Vulkan driver reaches it through a device node: DRM's `/dev/dri` (Mesa's
 //! drivers, virtio-gpu, and most others), NVIDIA's `/dev/nvidia*`, WSL's `/dev/dxg`. Where none
 //! exists, every Vulkan device there could be is a CPU driver, so auto renders on the CPU
-//! backend without asking Vulkan at all (`no_gpu_here`): Debian's loader otherwise loads each of
-//! the six Mesa ICDs, which found no device but cost 40 ms of the 45 ms auto added to README's
-//! first command on this host (`vkray info`: 45–48 ms, 4–6 ms with lavapipe's ICD alone); with
-//! the shortcut auto took 0.12 s there, what `--backend cpu` took (medians of 8, alternated).
-//! `VKRAY_AUTO_PROBE_VULKAN=1` asks Vulkan anyway (for tests of the rule above).
+//! backend without asking Vulkan at all (`no_gpu_here`): the loader would otherwise load every
+//! installed ICD (Debian's six Mesa ones) to find no GPU, most of what auto added to a small
+//! render. `VKRAY_AUTO_PROBE_VULKAN=1` asks Vulkan anyway (for tests of the rule above).
 //!
 //! A named `--device` is used as asked, and so is `--backend gpu`.
 

@@ -68,11 +68,9 @@ pub fn build<R: Real>(s: &SceneData<R>) -> Bvh {
         })
         .collect();
     // obvhs's fastest preset (PLOC, no reinsertion, a primitive a leaf) and our own collapse of
-    // every subtree of at most LEAF_SIZE primitives: obvhs's SAH collapse was about 40 % of the
-    // build. Measured on the bunny at 1.8·10⁶ triangles, 1280×720, 2 cores, Mesa 25.0.7: the
-    // whole build 0.67 s against the very-fast preset's 0.93 s, the frame no slower on either
-    // backend (CPU 0.26 s against 0.29, lavapipe 0.23 against 0.29); 10³–10⁵ triangles alike
-    // within noise (docs/scale.md). The medium preset built in 1.2 s for no faster frame.
+    // every subtree of at most LEAF_SIZE primitives: obvhs's SAH collapse was a large part of
+    // the build, and neither it nor a slower preset made a faster frame (docs/scale.md has the
+    // figures from 10³ to 1.8·10⁶ triangles).
     let params = BvhBuildParams::fastest_build();
     let tree = obvhs::bvh2::builder::build_bvh2(&boxes, params, &mut Duration::default());
 

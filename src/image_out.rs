@@ -105,8 +105,8 @@ pub fn encode_png(rgba: &[u8], width: u32, height: u32, path: &Path) -> Result<A
         let mut encoder = png::Encoder::new(&mut buf, width, height);
         encoder.set_color(png::ColorType::Rgba);
         encoder.set_depth(png::BitDepth::Eight);
-        // What image's PngEncoder chooses by default (fdeflate): zlib's level 6 took 6x longer
-        // on a 1280x720 frame (0.099 s against 0.017 s) for files about half the size.
+        // What image's PngEncoder chooses by default (fdeflate): zlib's level 6 was several times
+        // slower for files about half the size (docs/kernel-speed.md has the figures).
         encoder.set_compression(png::Compression::Fast);
         let mut writer = encoder.write_header().with_context(cannot)?;
         let mut stream = writer.stream_writer().with_context(cannot)?;

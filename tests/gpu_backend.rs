@@ -78,7 +78,7 @@ fn empty_scene_is_black_and_hits_nothing() {
 fn a_descriptor_set_must_bind_every_binding_of_its_kernel() {
     use vkray::gpu::descriptor::DescriptorSet;
     use vkray::gpu::pipeline::PipelineKey;
-    use vkray::gpu::submit::upload;
+    use vkray::gpu::transfer::upload;
     use vkray::layout::{probe_binding, GpuProbePush, OPTICS_PROBE_BINDINGS};
     let Some(ctx) = common::gpu() else { return };
     let key = PipelineKey { kernel: "optics_probe.spv", spec: vec![] };

@@ -16,8 +16,8 @@ use super::pipeline_cache::PipelineCache;
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 
 /// How long one submission may run before the device counts as hung (VKRAY_GPU_TIMEOUT_MS
-/// overrides). A band of 2²⁰ camera samples takes milliseconds on a GPU and about 0.2 s on
-/// lavapipe, but a band is at least one workgroup row (8 rows), which at 16384 pixels wide with
+/// overrides). A band of 2²⁰ camera samples takes milliseconds on a GPU and a fraction of a
+/// second on lavapipe, but a band is at least one workgroup row (8 rows), which at 16384 pixels wide with
 /// --spp 4096 and soft shadows can run for many minutes on a CPU driver: there the bound is an hour.
 const DEFAULT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(300);
 const DEFAULT_TIMEOUT_CPU: std::time::Duration = std::time::Duration::from_secs(3600);
@@ -120,8 +120,9 @@ pub struct Context {
     pub queue_family: u32,
     command_pool: vk::CommandPool,
     submit_lock: std::sync::Mutex<()>,
-    /// Pipelines by kernel and specialisation, made once per process (lavapipe spends ~110 ms of
-    /// SPIR-V→NIR work on each) and destroyed with the context.
+    /// Pipelines by kernel and specialisation, made once per process (each is a SPIR-V→NIR→LLVM
+    /// compile on lavapipe, the bulk of start-up: docs/kernel-speed.md) and destroyed with the
+    /// context.
     pipelines: std::sync::Mutex<std::collections::HashMap<PipelineKey, Arc<Pipeline>>>,
     /// The driver's pipeline cache, loaded from and saved to disk (gpu/pipeline_cache.rs).
     pipeline_cache: PipelineCache,

@@ -4,15 +4,14 @@
 //! lanes runs until its longest path ends, and a lane whose pixel was background idles through its
 //! neighbours' shadow rays and bounces. Giving each lane several pixels, the next started the turn
 //! its last path ends, keeps the batch's lanes busy (path regeneration; Novák, Havran and
-//! Dachsbacher 2010). Measured on lavapipe 25 (docs/kernel-speed.md, issue 19): 16 pixels a lane
-//! cut the render phase by 18–34 % against one, with 8 and 32 within noise of 16.
+//! Dachsbacher 2010). docs/kernel-speed.md (issue 19, second round) has the figures: 16 pixels a
+//! lane clearly faster than one on lavapipe 25, 8 and 32 within noise of 16.
 //!
 //! A GPU hides a path's length behind other warps and wants many invocations, so it keeps one
 //! pixel an invocation. A driver with a loop limit (lavapipe before Mesa 25) gets several too:
 //! the loop cap counts a lane's whole workload, so a lane stops sooner and more pixels are
 //! finished by the reference on the CPU, yet the frame was faster there in every scene measured
-//! (Mesa 22.3: 0.8×, 0.86× and 0.34× of one pixel a lane's time on the COS 426 default scene, the
-//! soft-shadow scene and a 111k-triangle mesh with 4×4 soft shadows). Correct either way: the
+//! (docs/kernel-speed.md). Correct either way: the
 //! host clears the colour target to alpha 0 ("finish on the CPU") and a lane stores a pixel only
 //! once its every sample ended before the cap.
 

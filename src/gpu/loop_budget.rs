@@ -16,9 +16,8 @@ use super::context::DeviceInfo;
 /// Loop iterations per batch after which gallivm ends loops.
 pub const LLVMPIPE_LOOP_LIMIT: u64 = 65_535;
 
-/// The first Mesa release without the limiter (its 25.0.0 release notes; 24.3 still has it).
-/// Measured: Mesa 25.0.7 rendered a 235,136-triangle linear loop correctly where 22.3.6 got 17 %
-/// of pixels wrong.
+/// The first Mesa release without the limiter (its 25.0.0 release notes; 24.3 still has it;
+/// docs/kernel-speed.md has the measurement on 22.3.6 and 25.0.7).
 pub const FIRST_UNTRUNCATED_MESA: (u32, u32) = (25, 0);
 
 /// (major, minor) of the Mesa release in a driver string such as "Mesa 22.3.6 (LLVM 15.0.6)".

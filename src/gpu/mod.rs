@@ -13,6 +13,7 @@ pub mod pipeline_cache;
 pub mod probe;
 pub mod renderer;
 pub mod submit;
+pub mod transfer;
 
 pub use context::{list_devices, preferred_device, Context, ContextOptions, DeviceInfo, DeviceLost, NoDevice};
 pub use renderer::{render_gpu, Renderer};

@@ -6,7 +6,8 @@ use super::descriptor::DescriptorSet;
 use super::pack::{perm_table, spec_constants, KernelReal};
 use super::pipeline::PipelineKey;
 use super::renderer::scene_set;
-use super::submit::{submit, upload, Output, Stage};
+use super::submit::{submit, Stage};
+use super::transfer::{upload, Output};
 use crate::flat::SceneData;
 use crate::layout::{
     probe_binding, ray_binding, set, BindingKind, GpuProbeHit, GpuProbePush, GpuProbeRay, GpuPush,

@@ -8,7 +8,8 @@ use super::context::Context;
 use super::descriptor::DescriptorSet;
 use super::pack::{spec_constants, KernelReal};
 use super::pipeline::{Pipeline, PipelineKey};
-use super::submit::{submit, upload, Output, Stage};
+use super::submit::{submit, Stage};
+use super::transfer::{upload, Output};
 use crate::flat::SceneData;
 use crate::frame::Pixel;
 use crate::frame::{Frame, Outputs};
@@ -20,8 +21,7 @@ use std::sync::Arc;
 
 /// Camera samples per submission: a frame goes to the device in bands of whole rows holding at
 /// most this many (at least one row), each its own submission, so that no submission runs long
-/// enough to trip a display driver's watchdog or the context's timeout (a 1,048,576-sample band
-/// of scenes/default.json takes about 0.2 s on lavapipe with two cores).
+/// enough to trip a display driver's watchdog or the context's timeout.
 const BAND_SAMPLES: u64 = 1 << 20;
 
 pub struct Renderer<R: KernelReal> {
@@ -130,7 +130,7 @@ impl<R: KernelReal> Renderer<R> {
         let fit = ctx.info.max_storage_buffer_range as u64 / (w as u64 * widest);
         let fit = tile_rows.map_or(fit, |r| fit.min(r as u64)) / WORKGROUP.1 as u64 * WORKGROUP.1 as u64;
         if fit == 0 {
-            return Err(super::submit::TooLarge {
+            return Err(super::transfer::TooLarge {
                 what: format!("one workgroup row of a {w}-pixel-wide frame"),
                 size: w as u64 * widest * WORKGROUP.1 as u64,
                 limit: ctx.info.max_storage_buffer_range as u64,

@@ -9,8 +9,8 @@
 //! (vkray's loader before issue 20), less its quirks: an `l` line is never a face, and a trailing
 //! comment is not an error.
 //!
-//! Why not tobj: on the 1.78M-triangle bunny (67 MB) tobj took 1.45 s of a 2-core machine's load
-//! phase; this reads the file in chunks on every core (rayon), in two passes: count each chunk's
+//! Why not tobj: it parses on one core, which was most of a large mesh's load phase; this reads
+//! the file in chunks on every core (rayon), in two passes: count each chunk's
 //! lines and vertices, then parse it knowing where its vertices start, so a negative index
 //! resolves without waiting for the chunks before it (docs/scale.md has the figures).
 
