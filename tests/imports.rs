@@ -147,6 +147,18 @@ fn expand(s: &str, base: String, out: &mut Vec<String>) {
     }
 }
 
+/// A re-export's target as an absolute path: `crate::…` as it is, `super::…` from the module's
+/// parent, anything else from the module itself (a child).
+fn absolute(module: &str, target: &str) -> String {
+    if target.starts_with("crate::") {
+        target.to_string()
+    } else if let Some(rest) = target.strip_prefix("super::") {
+        format!("{}::{rest}", parent(module))
+    } else {
+        format!("{module}::{target}")
+    }
+}
+
 /// The module an absolute path (`crate::a::b::Item`) lands in, following re-exports.
 fn resolve(mods: &BTreeMap<String, Module>, path: &str, depth: usize) -> Option<String> {
     let parts: Vec<&str> = path.split("::").collect();
@@ -161,12 +173,12 @@ fn resolve(mods: &BTreeMap<String, Module>, path: &str, depth: usize) -> Option<
     }
     for (name, target) in &m.reexports {
         if name == item {
-            return resolve(mods, &format!("{module}::{target}"), depth + 1).or(Some(module.clone()));
+            return resolve(mods, &absolute(&module, target), depth + 1).or(Some(module.clone()));
         }
     }
     for (name, target) in &m.reexports {
         if name == "*" {
-            let from = format!("{module}::{}", target.trim_end_matches("::*"));
+            let from = absolute(&module, target.trim_end_matches("::*"));
             if let Some(t) = mods.get(&from) {
                 if t.defines.contains(item) {
                     return Some(from);
@@ -195,9 +207,6 @@ fn no_import_circles_between_modules() {
             text.lines().map(str::trim).filter(|l| l.starts_with("pub use ") || l.starts_with("pub(crate) use "))
         {
             let body = line.split_once("use ").unwrap().1.trim_end_matches(';');
-            if body.starts_with("crate::") || body.starts_with("super::") {
-                continue;
-            }
             let mut expanded = vec![];
             expand(body, String::new(), &mut expanded);
             for p in expanded {
