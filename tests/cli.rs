@@ -566,3 +566,32 @@ fn new_files_follow_the_umask() {
     assert!(o.status.success(), "{}", text(&o));
     assert_eq!(std::fs::metadata(&kept).unwrap().permissions().mode() & 0o777, 0o640);
 }
+
+/// `vkray info` says whether each device can trace through ray queries: lavapipe from Mesa 25 on
+/// can (acceleration structures and ray queries, issue 22), Mesa 22.3's cannot, and says what it
+/// lacks. Both drivers are checked where both are here (`.ci/run` unpacks 22.3).
+#[test]
+fn info_says_which_devices_have_ray_queries() {
+    let Some(ctx) = common::gpu() else { return };
+    let o = vkray(&["info"], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let lines = text(&o);
+    assert!(lines.contains("ray queries "), "{lines}");
+    let lavapipe = ctx.info.name.contains("llvmpipe");
+    match vkray::gpu::loop_budget::mesa_version(&ctx.info.driver) {
+        Some(v) if lavapipe && v >= (25, 0) => assert!(lines.contains("ray queries yes (scratch alignment"), "{lines}"),
+        Some(_) if lavapipe => assert!(lines.contains("ray queries no (missing"), "{lines}"),
+        _ => {}
+    }
+    let Some(icd) = common::mesa_22_3() else { return };
+    let envs = common::mesa_22_3_env(&icd);
+    let envs: Vec<(&str, &str)> = envs.iter().map(|(k, v)| (*k, v.to_str().unwrap())).collect();
+    let o = vkray(&["info"], &envs);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("Mesa 22.3"), "{}", text(&o));
+    assert!(
+        text(&o).contains("ray queries no (missing VK_KHR_acceleration_structure, VK_KHR_ray_query"),
+        "{}",
+        text(&o)
+    );
+}

@@ -88,6 +88,7 @@ fn info() -> Result<()> {
             d.max_workgroup_count,
             d.host_visible_device_local
         );
+        println!("   {}", d.ray_query.describe());
     }
     Ok(())
 }

@@ -78,6 +78,8 @@ pub struct DeviceInfo {
     pub pipeline_cache_uuid: [u8; 16],
     /// Vulkan 1.1 or later (MIN_API): the only devices vkray renders on.
     pub supported: bool,
+    /// Whether it can trace through Vulkan ray queries, or what it lacks for them.
+    pub ray_query: super::ray_query::RayQuerySupport,
 }
 
 #[cfg(test)]
@@ -99,6 +101,7 @@ impl DeviceInfo {
             host_visible_device_local: true,
             pipeline_cache_uuid: [0; 16],
             supported,
+            ray_query: Default::default(),
         }
     }
 }
@@ -273,6 +276,7 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
         host_visible_device_local,
         pipeline_cache_uuid: p.pipeline_cache_uuid,
         supported: p.api_version >= MIN_API,
+        ray_query: super::ray_query::query(instance, pd, p.api_version),
     }
 }
 

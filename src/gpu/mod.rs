@@ -11,6 +11,7 @@ pub mod pack;
 pub mod pipeline;
 pub mod pipeline_cache;
 pub mod probe;
+pub mod ray_query;
 pub mod renderer;
 pub mod submit;
 pub mod transfer;
