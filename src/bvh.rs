@@ -18,7 +18,7 @@ use std::time::Duration;
 /// f32 bounds that contain [lo, hi] after padding by 2⁻¹⁸ (~64 f32 ulps) of its magnitude: room
 /// for what the intersectors accept just outside a shape (a cap's lip, an edge's rounding) and
 /// for the rounding of the slab test itself.
-fn outward(lo: DVec3, hi: DVec3) -> (Vec3A, Vec3A) {
+pub(crate) fn outward(lo: DVec3, hi: DVec3) -> (Vec3A, Vec3A) {
     let pad = 2f64.powi(-18) * (lo.abs().max(hi.abs()).max_element() + (hi - lo).max_element());
     let down = |x: f64| {
         let f = (x - pad) as f32;

@@ -29,6 +29,8 @@ impl Buffer {
     /// only when that memory happens to be host-visible and staging is not forced.
     pub fn new(ctx: &Arc<Context>, size: u64, usage: vk::BufferUsageFlags, host: bool) -> Result<Buffer> {
         let size = size.max(16);
+        // A buffer whose device address is asked for needs memory allocated with that flag.
+        let addressed = usage.contains(vk::BufferUsageFlags::SHADER_DEVICE_ADDRESS);
         let device = &ctx.device;
         let info = vk::BufferCreateInfo::default().size(size).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         let out_of_memory = |code: vk::Result, heap: Option<u32>| {
@@ -55,7 +57,11 @@ impl Buffer {
             unsafe { device.destroy_buffer(buffer, None) };
             return Err(anyhow!("no memory type for a {size}-byte buffer ({required:?})"));
         };
-        let alloc = vk::MemoryAllocateInfo::default().allocation_size(req.size).memory_type_index(type_index);
+        let mut flags_info = vk::MemoryAllocateFlagsInfo::default().flags(vk::MemoryAllocateFlags::DEVICE_ADDRESS);
+        let mut alloc = vk::MemoryAllocateInfo::default().allocation_size(req.size).memory_type_index(type_index);
+        if addressed {
+            alloc = alloc.push_next(&mut flags_info);
+        }
         let memory = match unsafe { device.allocate_memory(&alloc, None) } {
             Ok(m) => m,
             Err(e) => {
@@ -86,6 +92,12 @@ impl Buffer {
 
     pub fn handle(&self) -> vk::Buffer {
         self.buffer
+    }
+
+    /// Its device address (made with `SHADER_DEVICE_ADDRESS` usage on a ray-query context).
+    pub fn device_address(&self) -> vk::DeviceAddress {
+        let info = vk::BufferDeviceAddressInfo::default().buffer(self.buffer);
+        unsafe { self.ctx.device.get_buffer_device_address(&info) }
     }
 
     /// Bytes allocated (at least 16).

@@ -39,6 +39,10 @@ pub struct ContextOptions {
     /// Refuse with `NoDevice::OnlyCpuDriver`, before making a logical device, when the device
     /// chosen is a CPU driver such as lavapipe (`--backend auto`'s rule, crate::auto_backend).
     pub decline_cpu_driver: bool,
+    /// Enable what tracing through ray queries needs (gpu/ray_query.rs: the acceleration-structure
+    /// and ray-query extensions, buffer device addresses); an error naming what is missing on a
+    /// device without them.
+    pub ray_query: bool,
 }
 
 /// The native display and window `vkray view` presents to.
@@ -141,6 +145,8 @@ pub struct Context {
     pub force_staging: bool,
     /// The window's surface, when made with `ContextOptions::present`.
     pub surface: Option<Surface>,
+    /// The acceleration-structure functions, when made with `ContextOptions::ray_query`.
+    pub accel: Option<ash::khr::acceleration_structure::Device>,
 }
 
 /// Whether `--device want` selects the device at `index` named `name`: a number is an index
@@ -196,7 +202,9 @@ fn create_instance(
     let app = vk::ApplicationInfo::default()
         .application_name(c"vkray")
         .engine_name(c"vkray")
-        .api_version(vk::API_VERSION_1_1);
+        // 1.2 is the most any kernel uses (the ray-query path's buffer device addresses); the
+        // device's own version still decides what is used (MIN_API for the rest).
+        .api_version(vk::API_VERSION_1_2);
     let mut layers = vec![];
     let mut extensions = surface_extensions.to_vec();
     if validation {
@@ -403,14 +411,30 @@ impl Context {
             [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         // shaderFloat64 must be enabled to be legal in an f64 kernel; enable it wherever offered.
         let features = vk::PhysicalDeviceFeatures::default().shader_float64(info.float64);
-        let device_extensions = match options.present {
+        let mut device_extensions = match options.present {
             Some(_) => vec![ash::khr::swapchain::NAME.as_ptr()],
             None => vec![],
         };
-        let device_info = vk::DeviceCreateInfo::default()
+        if options.ray_query {
+            if !info.ray_query.supported() {
+                bail!(
+                    "{} cannot trace through ray queries: it lacks {}; use --accel bvh",
+                    info.name,
+                    info.ray_query.missing.join(", ")
+                );
+            }
+            device_extensions.extend(super::ray_query::EXTENSIONS.map(|e| e.as_ptr()));
+        }
+        let mut v12 = vk::PhysicalDeviceVulkan12Features::default().buffer_device_address(true);
+        let mut accel = vk::PhysicalDeviceAccelerationStructureFeaturesKHR::default().acceleration_structure(true);
+        let mut query = vk::PhysicalDeviceRayQueryFeaturesKHR::default().ray_query(true);
+        let mut device_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queues)
             .enabled_features(&features)
             .enabled_extension_names(&device_extensions);
+        if options.ray_query {
+            device_info = device_info.push_next(&mut v12).push_next(&mut accel).push_next(&mut query);
+        }
         let device = unsafe { instance.create_device(physical, &device_info, None) }.context("vkCreateDevice")?;
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
         let pool_info = vk::CommandPoolCreateInfo::default()
@@ -434,6 +458,7 @@ impl Context {
             }
         };
         let memory = unsafe { instance.get_physical_device_memory_properties(physical) };
+        let accel = options.ray_query.then(|| ash::khr::acceleration_structure::Device::new(&instance, &device));
         let cpu_driver = info.kind == vk::PhysicalDeviceType::CPU;
         let (instance, debug, surface) = partial.release();
         Ok(Arc::new(Context {
@@ -460,6 +485,7 @@ impl Context {
             ),
             force_staging: options.force_staging || env_flag("VKRAY_FORCE_STAGING"),
             surface,
+            accel,
         }))
     }
 

@@ -1,6 +1,7 @@
 //! The Vulkan backend: a small device context (with its pipeline cache and submission lock),
 //! buffers, descriptor sets, submissions, the renderer and the probe kernels.
 
+pub mod accel;
 pub mod buffer;
 pub mod context;
 pub mod descriptor;

@@ -85,6 +85,12 @@ impl Recorder<'_> {
         }
     }
 
+    /// The command buffer being recorded, for commands this recorder has no method for (the
+    /// acceleration-structure builds of gpu/accel.rs).
+    pub(crate) fn command_buffer(&self) -> vk::CommandBuffer {
+        self.cmd
+    }
+
     /// Binds `pipeline` and its descriptor sets, set i = sets[i] (`DescriptorSet::set`).
     pub fn bind(&self, pipeline: &Pipeline, handles: &[vk::DescriptorSet]) {
         unsafe {
