@@ -28,6 +28,10 @@ struct Kernel {
     /// Where its structs' Rust twins are, searched in order.
     structs: &'static [&'static [layout::StructLayout]],
     workgroup: [u32; 3],
+    /// A ray-query kernel (GL_EXT_ray_query): SPIR-V 1.4 for Vulkan 1.2, which naga cannot read.
+    /// Its bindings are checked against its tables by their SPIR-V decorations instead
+    /// (`check_decorations`); its structs are the same includes a naga-checked kernel reads.
+    ray_query: bool,
 }
 
 const KERNELS: &[Kernel] = &[
@@ -39,6 +43,7 @@ const KERNELS: &[Kernel] = &[
         sets: &[&[layout::SCENE_BINDINGS], &[layout::RENDER_TARGET_BINDINGS]],
         structs: &[layout::STRUCT_LAYOUTS],
         workgroup: [layout::WORKGROUP.0, layout::WORKGROUP.1, 1],
+        ray_query: false,
     },
     Kernel {
         source: "render.comp",
@@ -48,6 +53,7 @@ const KERNELS: &[Kernel] = &[
         sets: &[&[layout::SCENE_BINDINGS_F64], &[layout::RENDER_TARGET_BINDINGS]],
         structs: &[layout::f64_layout::STRUCT_LAYOUTS, layout::STRUCT_LAYOUTS],
         workgroup: [layout::WORKGROUP.0, layout::WORKGROUP.1, 1],
+        ray_query: false,
     },
     Kernel {
         source: "ray_probe.comp",
@@ -57,6 +63,7 @@ const KERNELS: &[Kernel] = &[
         sets: &[&[layout::SCENE_BINDINGS], &[layout::RAY_PROBE_BINDINGS]],
         structs: &[layout::STRUCT_LAYOUTS],
         workgroup: [layout::PROBE_WORKGROUP, 1, 1],
+        ray_query: false,
     },
     Kernel {
         source: "optics_probe.comp",
@@ -66,6 +73,7 @@ const KERNELS: &[Kernel] = &[
         sets: &[&[layout::OPTICS_PROBE_BINDINGS]],
         structs: &[layout::STRUCT_LAYOUTS],
         workgroup: [layout::PROBE_WORKGROUP, 1, 1],
+        ray_query: false,
     },
     Kernel {
         source: "texture_probe.comp",
@@ -75,6 +83,17 @@ const KERNELS: &[Kernel] = &[
         sets: &[&[layout::TEXTURE_PROBE_BINDINGS]],
         structs: &[layout::STRUCT_LAYOUTS],
         workgroup: [layout::PROBE_WORKGROUP, 1, 1],
+        ray_query: false,
+    },
+    Kernel {
+        source: "ray_probe.comp",
+        output: "ray_probe_rq.spv",
+        defines: &[("VKRAY_RAY_QUERY", None)],
+        float64: false,
+        sets: &[&[layout::SCENE_BINDINGS], &[layout::RAY_PROBE_BINDINGS], &[layout::ACCEL_BINDINGS]],
+        structs: &[layout::STRUCT_LAYOUTS],
+        workgroup: [layout::PROBE_WORKGROUP, 1, 1],
+        ray_query: true,
     },
 ];
 
@@ -117,6 +136,9 @@ fn codes_glsl() -> String {
     for (name, value) in layout::ray_binding::ALL {
         s += &format!("#define RAY_BINDING_{name} {value}\n");
     }
+    for (name, value) in layout::accel_binding::ALL {
+        s += &format!("#define ACCEL_BINDING_{name} {value}\n");
+    }
     for (name, value) in layout::probe_binding::ALL {
         s += &format!("#define PROBE_BINDING_{name} {value}\n");
     }
@@ -149,10 +171,12 @@ fn compile(dir: &Path, kernel: &Kernel) -> Vec<u32> {
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| fail(format!("cannot read {}: {e}", path.display())));
     let compiler = Compiler::acquire().unwrap_or_else(|| fail("glslang unavailable".into()));
     let source = ShaderSource::from(text);
-    let options = CompilerOptions {
-        target: Target::Vulkan { version: VulkanVersion::Vulkan1_1, spirv_version: SpirvVersion::SPIRV1_3 },
-        ..Default::default()
+    let target = if kernel.ray_query {
+        Target::Vulkan { version: VulkanVersion::Vulkan1_2, spirv_version: SpirvVersion::SPIRV1_4 }
+    } else {
+        Target::Vulkan { version: VulkanVersion::Vulkan1_1, spirv_version: SpirvVersion::SPIRV1_3 }
     };
+    let options = CompilerOptions { target, ..Default::default() };
     let mut includer = Includer { dir: dir.to_path_buf() };
     let input = ShaderInput::new(&source, ShaderStage::Compute, &options, Some(kernel.defines), Some(&mut includer))
         .unwrap_or_else(|e| fail(format!("{}: {e}", path.display())));
@@ -300,6 +324,44 @@ fn check_reflection(k: &Kernel, module: &naga::Module) {
     }
 }
 
+/// A ray-query kernel's (set, binding) pairs, read from its SPIR-V's OpDecorate instructions,
+/// against its tables in src/layout.rs: every binding the kernel declares is in its set's table
+/// and every table entry is declared.
+fn check_decorations(k: &Kernel, words: &[u32]) {
+    const OP_DECORATE: u32 = 71;
+    const BINDING: u32 = 33;
+    const DESCRIPTOR_SET: u32 = 34;
+    let mut by_id: std::collections::BTreeMap<u32, (Option<u32>, Option<u32>)> = Default::default();
+    let mut at = 5; // after the header
+    while at < words.len() {
+        let (count, op) = ((words[at] >> 16) as usize, words[at] & 0xffff);
+        if count == 0 {
+            fail(format!("{}: malformed SPIR-V at word {at}", k.output));
+        }
+        if op == OP_DECORATE && count >= 4 {
+            let entry = by_id.entry(words[at + 1]).or_default();
+            match words[at + 2] {
+                BINDING => entry.1 = Some(words[at + 3]),
+                DESCRIPTOR_SET => entry.0 = Some(words[at + 3]),
+                _ => {}
+            }
+        }
+        at += count;
+    }
+    let mut declared: Vec<(u32, u32)> = by_id.values().filter_map(|(s, b)| Some((s.unwrap_or(0), (*b)?))).collect();
+    declared.sort_unstable();
+    let mut promised: Vec<(u32, u32)> = k
+        .sets
+        .iter()
+        .enumerate()
+        .flat_map(|(set, tables)| tables.iter().flat_map(|t| t.iter()).map(move |(b, _)| (set as u32, *b)))
+        .collect();
+    promised.sort_unstable();
+    if declared != promised {
+        fail(format!("{}: declares (set, binding) {declared:?} but src/layout.rs gives {promised:?}", k.output));
+    }
+}
+
 fn main() {
     let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap());
     let glsl = manifest.join("glsl");
@@ -311,8 +373,12 @@ fn main() {
     }
     for kernel in KERNELS {
         let words = compile(&glsl, kernel);
-        let module = validate(kernel.output, &words, kernel.float64);
-        check_reflection(kernel, &module);
+        if kernel.ray_query {
+            check_decorations(kernel, &words);
+        } else {
+            let module = validate(kernel.output, &words, kernel.float64);
+            check_reflection(kernel, &module);
+        }
         let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
         std::fs::write(out.join(kernel.output), bytes).expect("write SPIR-V");
     }

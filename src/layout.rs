@@ -176,6 +176,8 @@ pub mod set {
     named_u32s! {
         SCENE_SET = 0,
         IO_SET = 1,
+        /// The ray-query kernels' acceleration structures (gpu/accel.rs).
+        ACCEL_SET = 2,
     }
 }
 
@@ -227,6 +229,15 @@ pub mod ray_binding {
 
 /// Binding numbers of the vec4 probe kernels (texture_probe.comp, optics_probe.comp), emitted as
 /// `PROBE_BINDING_<NAME>`.
+/// The ray-query kernels' ACCEL_SET: the scene's top-level structure, and each box's primitive
+/// (SHAPE_* << BVH_KIND_SHIFT | index) by its primitive index in the box structure.
+pub mod accel_binding {
+    named_u32s! {
+        TLAS = 0,
+        BOX_REFS = 1,
+    }
+}
+
 pub mod probe_binding {
     named_u32s! {
         INPUT = 0,
@@ -241,7 +252,15 @@ pub mod probe_binding {
 pub enum BindingKind {
     Single(&'static str),
     Array(&'static str, usize),
+    /// An acceleration structure (`accelerationStructureEXT`), not a buffer.
+    AccelerationStructure,
 }
+
+/// The ray-query kernels' ACCEL_SET.
+pub const ACCEL_BINDINGS: &[(u32, BindingKind)] = &[
+    (accel_binding::TLAS, BindingKind::AccelerationStructure),
+    (accel_binding::BOX_REFS, BindingKind::Array("uint", 4)),
+];
 
 /// The scene bindings of the render and ray-probe kernels, for the scene structs of one precision
 /// (`$m`: this module or `f64_layout`).

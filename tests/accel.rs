@@ -64,3 +64,88 @@ fn a_context_without_ray_queries_cannot_build() {
     let err = build(&ctx, &scene_data::<f32>(&scene, 0), TriangleMode::Hardware).err().expect("an error");
     assert!(format!("{err:#}").contains("without ray queries"), "{err:#}");
 }
+
+/// Random rays into `data`'s scene: from points on a sphere around its primitives' box (and a
+/// few from inside), aimed at random points of that box.
+fn random_rays(data: &vkray::flat::SceneData<f32>, n: usize, seed: u64) -> Vec<vkray::layout::GpuProbeRay> {
+    let (mut lo, mut hi) = (glam::DVec3::splat(f64::INFINITY), glam::DVec3::splat(f64::NEG_INFINITY));
+    for kind in ShapeKind::BOUNDED {
+        let list = data.shapes(kind);
+        for i in 0..list.len() {
+            let (a, b) = list.shape(i).bounds().unwrap();
+            (lo, hi) = (lo.min(a), hi.max(b));
+        }
+    }
+    if !lo.is_finite() {
+        (lo, hi) = (glam::DVec3::splat(-10.0), glam::DVec3::splat(10.0));
+    }
+    let (centre, radius) = ((lo + hi) / 2.0, (hi - lo).length().max(1.0));
+    let mut state = seed;
+    let mut next = move || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n)
+        .map(|i| {
+            let target = lo + (hi - lo) * glam::DVec3::new(next(), next(), next());
+            let origin = if i % 8 == 0 {
+                lo + (hi - lo) * glam::DVec3::new(next(), next(), next())
+            } else {
+                let d = glam::DVec3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize_or(glam::DVec3::X);
+                centre + d * radius
+            };
+            let dir = (target - origin).normalize_or(glam::DVec3::Y);
+            vkray::layout::GpuProbeRay {
+                origin: origin.as_vec3().to_array(),
+                _pad0: 0,
+                dir: dir.as_vec3().to_array(),
+                _pad1: 0,
+            }
+        })
+        .collect()
+}
+
+/// Through the ray query, every ray finds what the kernel's own BVH traversal finds: in the exact
+/// mode the same hit bit for bit (t, object, normal, point, spawn error: the same intersectors
+/// and the same tie rule); with the device's triangle test the same object, and t within the
+/// float rounding of a different triangle test (and some leeway on silhouettes, below).
+#[test]
+fn ray_queries_find_what_the_bvh_finds() {
+    let Some(ctx) = ray_query_context() else { return };
+    for path in ["scenes/default.json", "scenes/bunny.json", "scenes/primitives.json", "scenes/bounce.json"] {
+        let scene = vkray::scene::load_scene(std::path::Path::new(path)).unwrap();
+        let mut data = scene_data::<f32>(&scene, 0);
+        data.frame = 3; // an animated sphere away from its rest
+        let rays = random_rays(&data, 4096, 7);
+        let want = vkray::gpu::probe::probe_rays(&ctx, &data, &rays).unwrap();
+        assert!(
+            want.iter().filter(|h| h.object != vkray::layout::NO_OBJECT).count() > rays.len() / 4,
+            "{path}: most rays miss"
+        );
+        let exact = build(&ctx, &data, TriangleMode::Exact).unwrap();
+        let got = vkray::gpu::probe::probe_rays_rq(&ctx, &data, &exact, &rays).unwrap();
+        // The hit's fields (a kernel need not write the struct's padding).
+        let fields = |h: &vkray::layout::GpuProbeHit| (h.point, h.t, h.normal, h.object, h.err);
+        for (i, (g, w)) in got.iter().zip(&want).enumerate() {
+            assert_eq!(fields(g), fields(w), "{path} exact mode, ray {i}: {:?}", rays[i]);
+        }
+        let hardware = build(&ctx, &data, TriangleMode::Hardware).unwrap();
+        let got = vkray::gpu::probe::probe_rays_rq(&ctx, &data, &hardware, &rays).unwrap();
+        let mut differ = 0;
+        for (g, w) in got.iter().zip(&want) {
+            let close = (g.t - w.t).abs() <= 1e-4 * w.t.abs().max(1.0);
+            if g.object != w.object || !(close || g.t == w.t) {
+                differ += 1;
+            }
+        }
+        eprintln!("{path}: {differ} of {} rays differ with the device's triangle test", rays.len());
+        // A different triangle test may decide a ray that grazes an edge the other way: allow
+        // 0.5 % of rays (the parity bar's share), no more.
+        assert!(
+            differ * 200 <= rays.len(),
+            "{path}: {differ} of {} rays differ with the device's triangle test",
+            rays.len()
+        );
+    }
+    assert_eq!(ctx.validation_errors(), 0);
+}

@@ -13,6 +13,19 @@ const ELSEWHERE: &[(&str, &str, &str, &str)] = &[
     ("types.glsl", "max_abs3", "src/real.rs", "as select_max"),
     ("types.glsl", "unit", "src/real.rs", "Vector::unit, GLSL's normalize written out"),
     ("loop_cap.glsl", "loop_step", "", "kernel-only: lavapipe's loop limit has no CPU counterpart"),
+    (
+        "ray_query.glsl",
+        "find_hit_rq",
+        "",
+        "kernel-only: the device's traversal; its twin is find_hit's answer (tests/accel.rs: bit for bit in the exact mode)",
+    ),
+    ("ray_query.glsl", "intersect_scene_rq", "", "as find_hit_rq (intersect_scene's answer)"),
+    (
+        "ray_query.glsl",
+        "device_triangle_hit",
+        "",
+        "the device's triangle test, checked against hit_triangle by tests/accel.rs within the parity bar",
+    ),
 ];
 
 /// Functions of a twin file with no GLSL function of that name, by nature: (Rust file, function,
@@ -138,9 +151,13 @@ fn every_glsl_function_has_its_twin_in_order() {
                 problems.push(format!("{file}: {} comes after {} in GLSL but before it in {twin}", w[1].1, w[0].1));
             }
         }
-        // The headers name each other (types.glsl's twin is src/real.rs).
+        // The headers name each other (types.glsl's twin is src/real.rs), except in a kernel-only
+        // file (every function listed in ELSEWHERE with no twin).
         let glsl_head: String = std::fs::read_to_string(path).unwrap().lines().take(6).collect::<Vec<_>>().join("\n");
-        if !functions.is_empty() && file != "loop_cap.glsl" {
+        let kernel_only = functions
+            .iter()
+            .all(|f| ELSEWHERE.iter().any(|(g, n, elsewhere, _)| *g == file && n == f && elsewhere.is_empty()));
+        if !functions.is_empty() && !kernel_only {
             let named = if file == "types.glsl" { "src/real.rs".to_string() } else { twin.clone() };
             if !glsl_head.contains(&named) {
                 problems.push(format!("{file}: its header does not name its twin {named}"));

@@ -20,17 +20,37 @@ pub struct DescriptorSet {
 impl DescriptorSet {
     /// A set for `pipeline`'s set `index`, pointing binding n at each (n, buffer); every binding of
     /// the layout must be given exactly once (a missing one would be read unbound).
-    pub fn new(ctx: &Arc<Context>, pipeline: &Pipeline, index: u32, mut buffers: Vec<(u32, Buffer)>) -> Result<Self> {
+    pub fn new(ctx: &Arc<Context>, pipeline: &Pipeline, index: u32, buffers: Vec<(u32, Buffer)>) -> Result<Self> {
+        Self::with_structure(ctx, pipeline, index, buffers, None)
+    }
+
+    /// As `new`, with binding `structure.0` pointing at the acceleration structure `structure.1`
+    /// (the ray-query kernels' ACCEL_SET; its owner keeps it alive as long as this set).
+    pub fn with_structure(
+        ctx: &Arc<Context>,
+        pipeline: &Pipeline,
+        index: u32,
+        mut buffers: Vec<(u32, Buffer)>,
+        structure: Option<(u32, vk::AccelerationStructureKHR)>,
+    ) -> Result<Self> {
         let (layout, numbers) = &pipeline.set_layouts[index as usize];
         buffers.sort_by_key(|(n, _)| *n);
-        let given: Vec<u32> = buffers.iter().map(|(n, _)| *n).collect();
+        let mut given: Vec<u32> = buffers.iter().map(|(n, _)| *n).chain(structure.map(|s| s.0)).collect();
+        given.sort_unstable();
         if &given != numbers {
             bail!("set {index} is given bindings {given:?} but the kernel's layout has {numbers:?}");
         }
         let device = &ctx.device;
-        let sizes = [vk::DescriptorPoolSize::default()
+        let mut sizes = vec![vk::DescriptorPoolSize::default()
             .ty(vk::DescriptorType::STORAGE_BUFFER)
-            .descriptor_count(numbers.len() as u32)];
+            .descriptor_count(buffers.len().max(1) as u32)];
+        if structure.is_some() {
+            sizes.push(
+                vk::DescriptorPoolSize::default()
+                    .ty(vk::DescriptorType::ACCELERATION_STRUCTURE_KHR)
+                    .descriptor_count(1),
+            );
+        }
         let pool = unsafe {
             device.create_descriptor_pool(&vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes), None)
         }
@@ -61,6 +81,17 @@ impl DescriptorSet {
             })
             .collect();
         unsafe { device.update_descriptor_sets(&writes, &[]) };
+        if let Some((n, handle)) = structure {
+            let handles = [handle];
+            let mut info = vk::WriteDescriptorSetAccelerationStructureKHR::default().acceleration_structures(&handles);
+            let write = vk::WriteDescriptorSet::default()
+                .dst_set(this.set)
+                .dst_binding(n)
+                .descriptor_type(vk::DescriptorType::ACCELERATION_STRUCTURE_KHR)
+                .descriptor_count(1)
+                .push_next(&mut info);
+            unsafe { device.update_descriptor_sets(&[write], &[]) };
+        }
         Ok(this)
     }
 

@@ -33,6 +33,14 @@ pub(crate) struct PipelineDesc<'a> {
     pub spec: &'a [(u32, u32)],
 }
 
+/// The descriptor type of a binding of `kind`.
+pub(crate) fn descriptor_type(kind: &BindingKind) -> vk::DescriptorType {
+    match kind {
+        BindingKind::Single(_) | BindingKind::Array(..) => vk::DescriptorType::STORAGE_BUFFER,
+        BindingKind::AccelerationStructure => vk::DescriptorType::ACCELERATION_STRUCTURE_KHR,
+    }
+}
+
 impl Pipeline {
     pub(crate) fn new(device: &ash::Device, cache: vk::PipelineCache, desc: &PipelineDesc) -> Result<Self> {
         // Created empty and filled step by step, so `destroy` releases whatever a failure left.
@@ -55,14 +63,15 @@ impl Pipeline {
         self.module = unsafe { device.create_shader_module(&vk::ShaderModuleCreateInfo::default().code(spirv), None) }
             .context("vkCreateShaderModule")?;
         for tables in sets {
-            let mut numbers: Vec<u32> = tables.iter().flat_map(|t| t.iter().map(|(b, _)| *b)).collect();
-            numbers.sort_unstable();
-            let bindings: Vec<_> = numbers
+            let mut entries: Vec<&(u32, BindingKind)> = tables.iter().flat_map(|t| t.iter()).collect();
+            entries.sort_unstable_by_key(|(b, _)| *b);
+            let numbers: Vec<u32> = entries.iter().map(|(b, _)| *b).collect();
+            let bindings: Vec<_> = entries
                 .iter()
-                .map(|&b| {
+                .map(|(b, kind)| {
                     vk::DescriptorSetLayoutBinding::default()
-                        .binding(b)
-                        .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                        .binding(*b)
+                        .descriptor_type(descriptor_type(kind))
                         .descriptor_count(1)
                         .stage_flags(vk::ShaderStageFlags::COMPUTE)
                 })

@@ -96,6 +96,54 @@ pub fn probe_rays(ctx: &Arc<Context>, scene: &SceneData<f32>, rays: &[GpuProbeRa
     Ok(bytemuck::pod_collect_to_vec(&hits.read(hits_buf, hits.size)))
 }
 
+static RAY_PROBE_RQ_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/ray_probe_rq.spv"));
+
+/// As `probe_rays`, through the device's acceleration structures (`accel`, built from `scene` on
+/// a context made with `ContextOptions::ray_query`): glsl/ray_query.glsl's find_hit.
+pub fn probe_rays_rq(
+    ctx: &Arc<Context>,
+    scene: &SceneData<f32>,
+    accel: &super::accel::SceneAccel,
+    rays: &[GpuProbeRay],
+) -> Result<Vec<GpuProbeHit>> {
+    use crate::layout::{accel_binding, ACCEL_BINDINGS};
+    let push_size = std::mem::size_of::<GpuPush>() as u32;
+    let key = PipelineKey {
+        kernel: "ray_probe_rq.spv",
+        spec: spec_constants(scene, u32::MAX, 1, crate::frame::Outputs::IMAGE),
+    };
+    let sets: &[&[&[(u32, crate::layout::BindingKind)]]] =
+        &[&[f32::SCENE_BINDINGS], &[RAY_PROBE_BINDINGS], &[ACCEL_BINDINGS]];
+    let pipeline = ctx.pipeline(key, RAY_PROBE_RQ_SPV, sets, push_size)?;
+    let scene_set = scene_set::<f32>(ctx, &pipeline, scene)?;
+    let mut buffers = upload(ctx, &[(ray_binding::RAYS, bytemuck::cast_slice(rays), "probe rays")])?;
+    let (hits_buf, hits) = Output::new(ctx, (rays.len() * std::mem::size_of::<GpuProbeHit>()) as u64, "probe hits")?;
+    buffers.push((ray_binding::HITS, hits_buf));
+    let io = DescriptorSet::new(ctx, &pipeline, set::IO_SET, buffers)?;
+    let refs = upload(ctx, &[(accel_binding::BOX_REFS, bytemuck::cast_slice(&accel.box_refs), "box references")])?;
+    let accel_set = DescriptorSet::with_structure(
+        ctx,
+        &pipeline,
+        set::ACCEL_SET,
+        refs,
+        Some((accel_binding::TLAS, accel.top.handle)),
+    )?;
+    let hits_buf = io.buffer(ray_binding::HITS);
+    let count = rays.len() as u32;
+    submit(ctx, |rec| {
+        rec.bind(&pipeline, &[scene_set.set, io.set, accel_set.set]);
+        for (first, groups) in dispatches(count, PROBE_WORKGROUP, ctx.info.max_workgroup_count[0]) {
+            let push =
+                GpuPush { frame: scene.frame, width: count, height: 1, row_offset: first, target_row: 0, row_end: 0 };
+            rec.push_and_dispatch(&pipeline, bytemuck::bytes_of(&push), [groups, 1, 1]);
+        }
+        rec.barrier(Stage::Shader, Stage::Transfer);
+        hits.record_readback(rec, hits_buf, hits.size);
+        rec.barrier(Stage::Transfer, Stage::Host);
+    })?;
+    Ok(bytemuck::pod_collect_to_vec(&hits.read(hits_buf, hits.size)))
+}
+
 /// `count` invocations in workgroups of `size` as dispatches of at most `max_groups` groups:
 /// (first invocation, groups) each.
 fn dispatches(count: u32, size: u32, max_groups: u32) -> Vec<(u32, u32)> {

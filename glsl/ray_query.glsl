@@ -1,0 +1,66 @@
+// find_hit through the device's acceleration structures (issue 22; src/gpu/accel.rs builds
+// them): planes in their own loop as in find_hit, then one ray query over the top level. A box
+// candidate is resolved by vkray's own intersector for its primitive (box_refs names it, as the
+// BVH's refs do), a triangle candidate by the device's test. The closest hit is kept by
+// consider_hit, so the tie rule is find_hit's; a box hit shrinks the query's range only to the
+// float above its t, so a candidate at exactly that t is still seen and the winner does not
+// depend on the order candidates come in. Only in ray-query kernels (VKRAY_RAY_QUERY), f32.
+// Kernel-only: the reference has no hardware traversal (a box candidate's resolution is
+// hit_kind, which is mirrored).
+
+layout(set = ACCEL_SET, binding = ACCEL_BINDING_TLAS) uniform accelerationStructureEXT scene_tlas;
+layout(std430, set = ACCEL_SET, binding = ACCEL_BINDING_BOX_REFS) readonly buffer BoxRefBuffer { uint box_refs[]; };
+
+// The device's triangle hit as a SurfaceHit: the geometric normal as the intersectors give it
+// and the point from the barycentrics.
+SurfaceHit device_triangle_hit(Ray ray, uint i, float t, vec2 b) {
+    Triangle tri = triangles[i];
+    SurfaceHit h;
+    h.t = t;
+    h.normal = safe_normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0), -ray.dir);
+    h.point = tri.v0 + b.x * (tri.v1 - tri.v0) + b.y * (tri.v2 - tri.v0);
+    return h;
+}
+
+Hit find_hit_rq(Ray ray, real t_min, real t_max, bool any) {
+    Hit best = no_hit(t_max);
+    if (HAS_PLANES) {
+        for (uint i = 0u; i < globals.counts[SHAPE_PLANE]; i++) {
+            hit_plane(ray, t_min, i, best);
+            if (any && best.object != NO_OBJECT) return best;
+        }
+    }
+    rayQueryEXT q;
+    uint flags = any ? gl_RayFlagsTerminateOnFirstHitEXT : gl_RayFlagsNoneEXT;
+    rayQueryInitializeEXT(q, scene_tlas, flags, 0xFFu, ray.origin, t_min, ray.dir, best.t);
+    while (rayQueryProceedEXT(q)) {
+        uint prim = rayQueryGetIntersectionPrimitiveIndexEXT(q, false);
+        real before = best.t;
+        uint was = best.object;
+        if (rayQueryGetIntersectionTypeEXT(q, false) == gl_RayQueryCandidateIntersectionAABBEXT) {
+            uint r = box_refs[prim];
+            hit_kind(r >> BVH_KIND_SHIFT, ray, t_min, r & BVH_INDEX_MASK, best);
+            if (best.t < before) {
+                // The float above t: candidates at exactly best.t still come (the tie rule).
+                rayQueryGenerateIntersectionEXT(q, uintBitsToFloat(floatBitsToUint(best.t) + 1u));
+            }
+        } else {
+            float t = rayQueryGetIntersectionTEXT(q, false);
+            if (t > t_min) {
+                Triangle tri = triangles[prim];
+                SurfaceHit h = device_triangle_hit(ray, prim, t, rayQueryGetIntersectionBarycentricsEXT(q, false));
+                consider_hit(best, h, tri.object, prim, tri.material, SHAPE_TRIANGLE);
+                if (best.t < before) rayQueryConfirmIntersectionEXT(q);
+            }
+        }
+        if (any && best.object != NO_OBJECT && was == NO_OBJECT) {
+            rayQueryTerminateEXT(q);
+        }
+    }
+    return best;
+}
+
+// The closest hit through the ray query, with the spawn error of its point.
+Hit intersect_scene_rq(Ray ray, real t_min, real t_max) {
+    return with_spawn_error(find_hit_rq(ray, t_min, t_max, false));
+}
