@@ -185,10 +185,10 @@ fn arr<V: crate::real::Vector<R>, R: Real>(v: V) -> [R; 3] {
     [v.get(0), v.get(1), v.get(2)]
 }
 
+/// The f32 kernel's structs under one name, as `f64_layout` holds the double kernel's (every
+/// `Gpu*` struct, so a new one needs no line here).
 mod f32_structs {
-    pub use crate::layout::{
-        GpuCapped, GpuCuboid, GpuGlobals, GpuLight, GpuMaterial, GpuPlane, GpuSphere, GpuTriangle,
-    };
+    pub use crate::layout::*;
 }
 
 kernel_real!(f32, f32_structs, "render.spv", SCENE_BINDINGS);

@@ -220,13 +220,16 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
     let kinds: Vec<(&str, &str)> =
         ShapeKind::ALL.iter().map(|k| k.json_type()).chain(["mesh"]).map(|k| (k, k)).collect();
     let ty = r.choice(&ty_node, &kinds)?;
-    let shape_keys: &[&str] = match ty {
-        "plane" => &["normal", "dist"],
-        "sphere" => &["center", "radius", "bounce"],
-        "triangle" => &["t1", "t2", "t3"],
-        "box" => &["minCorner", "maxCorner"],
-        "cylinder" | "cone" => &["bottomCenter", "topCenter", "radius"],
-        _ => &["objFile", "objfile", "scale", "offset"],
+    // None: a mesh. Matched exhaustively below, so a kind added to the table without its keys
+    // and its parsing is a compile error, not a mesh.
+    let kind = ShapeKind::ALL.into_iter().find(|k| k.json_type() == ty);
+    let shape_keys: &[&str] = match kind {
+        Some(ShapeKind::Plane) => &["normal", "dist"],
+        Some(ShapeKind::Sphere) => &["center", "radius", "bounce"],
+        Some(ShapeKind::Triangle) => &["t1", "t2", "t3"],
+        Some(ShapeKind::Cuboid) => &["minCorner", "maxCorner"],
+        Some(ShapeKind::Cylinder | ShapeKind::Cone) => &["bottomCenter", "topCenter", "radius"],
+        None => &["objFile", "objfile", "scale", "offset"],
     };
     let known: Vec<&str> = ["type", "material"].iter().chain(shape_keys).copied().collect();
     let m = r.object(n, &known)?;
@@ -235,16 +238,18 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
         None => Material::default(),
     };
     let req_vec = |r: &Reader, key: &str| -> Result<DVec3, SceneError> { r.vec3(&r.required(n, m, key)?) };
-    let shape = match ty {
-        "plane" => {
+    let shape = match kind {
+        Some(ShapeKind::Plane) => {
             let normal = r.nonzero_vec3(&r.required(n, m, "normal")?)?;
             let dist = r.number(&r.required(n, m, "dist")?)?;
             let len = normal.length();
             Shape::Plane { normal: normal / len, dist: dist / len }
         }
-        "sphere" => Shape::Sphere { center: req_vec(r, "center")?, radius: r.positive(&r.required(n, m, "radius")?)? },
-        "triangle" => Shape::Triangle([req_vec(r, "t1")?, req_vec(r, "t2")?, req_vec(r, "t3")?]),
-        "box" => {
+        Some(ShapeKind::Sphere) => {
+            Shape::Sphere { center: req_vec(r, "center")?, radius: r.positive(&r.required(n, m, "radius")?)? }
+        }
+        Some(ShapeKind::Triangle) => Shape::Triangle([req_vec(r, "t1")?, req_vec(r, "t2")?, req_vec(r, "t3")?]),
+        Some(ShapeKind::Cuboid) => {
             let min = req_vec(r, "minCorner")?;
             let max = req_vec(r, "maxCorner")?;
             if min.cmpgt(max).any() {
@@ -252,7 +257,7 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
             }
             Shape::Cuboid { min, max }
         }
-        "cylinder" | "cone" => {
+        Some(ShapeKind::Cylinder | ShapeKind::Cone) => {
             let bottom = req_vec(r, "bottomCenter")?;
             let top = req_vec(r, "topCenter")?;
             let radius = r.positive(&r.required(n, m, "radius")?)?;
@@ -277,13 +282,13 @@ fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, Sc
                     r.error(&n.path, format!("radius {radius:e} is too small for the kernel's f32: its square is 0"))
                 );
             }
-            if ty == "cylinder" {
+            if kind == Some(ShapeKind::Cylinder) {
                 Shape::Cylinder { bottom, top, radius }
             } else {
                 Shape::Cone { base: bottom, apex: top, radius }
             }
         }
-        _ => {
+        None => {
             let file = r
                 .field_any(n, m, &["objFile", "objfile"])?
                 .ok_or_else(|| r.error(&n.path, "missing required key `objFile`"))?;
