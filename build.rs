@@ -95,6 +95,16 @@ const KERNELS: &[Kernel] = &[
         workgroup: [layout::PROBE_WORKGROUP, 1, 1],
         ray_query: true,
     },
+    Kernel {
+        source: "render.comp",
+        output: "render_rq.spv",
+        defines: &[("VKRAY_RAY_QUERY", None)],
+        float64: false,
+        sets: &[&[layout::SCENE_BINDINGS], &[layout::RENDER_TARGET_BINDINGS], &[layout::ACCEL_BINDINGS]],
+        structs: &[layout::STRUCT_LAYOUTS],
+        workgroup: [layout::WORKGROUP.0, layout::WORKGROUP.1, 1],
+        ray_query: true,
+    },
 ];
 
 /// Serves `#include "x.glsl"` from `glsl/`, plus the generated `codes.glsl`.

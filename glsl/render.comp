@@ -1,5 +1,10 @@
-#version 450
+#version 460
 #extension GL_GOOGLE_include_directive : require
+// Built as render.spv, render_f64.spv (VKRAY_F64) and render_rq.spv (VKRAY_RAY_QUERY: the one
+// traversal through the device's acceleration structures, glsl/ray_query.glsl).
+#ifdef VKRAY_RAY_QUERY
+#extension GL_EXT_ray_query : require
+#endif
 // The render kernel: one invocation per pixel (workgroup size = WORKGROUP in src/layout.rs).
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
@@ -24,6 +29,9 @@ layout(constant_id = SPEC_ID_OUT_NORMAL) const bool OUT_NORMAL = true;
 #include "shapes.glsl"
 #include "spawn.glsl"
 #include "scene_hit.glsl"
+#ifdef VKRAY_RAY_QUERY
+#include "ray_query.glsl"
+#endif
 #include "optics.glsl"
 #include "textures.glsl"
 #include "shadows.glsl"

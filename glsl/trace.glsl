@@ -154,7 +154,11 @@ bool next_query(inout PathState p, uint pixel, out Query q) {
 // tracing different kinds of ray run the same instructions. `pixel` keys the random numbers of
 // soft shadows; `primary` becomes what the path's first segment met.
 bool path_step(inout PathState p, inout Query q, uint pixel, inout Primary primary) {
+#ifdef VKRAY_RAY_QUERY
+    Hit hit = find_hit_rq(q.ray, q.t_min, q.t_max, q.any);
+#else
     Hit hit = find_hit(q.ray, q.t_min, q.t_max, q.any);
+#endif
     if (q.any) {
         if (hit.object == NO_OBJECT) p.unblocked++;
     } else {

@@ -6,7 +6,7 @@ use crate::frame::{Frame, Outputs};
 use crate::frame_renderer::FrameRenderer;
 use crate::gpu::{self, Context, ContextOptions, NoDevice};
 use crate::scene::Scene;
-use anyhow::Result;
+use anyhow::{bail, Result};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -185,10 +185,19 @@ impl Source {
             let device = format!("cpu reference ({}, {threads} threads)", opts.precision.name());
             Ok(Source { renderer, device, fallback, chosen, bvh, scene: camera_scene.clone() })
         };
+        // The hardware modes trace through the GPU's ray queries: asked for, they take the GPU
+        // whatever auto would choose, and a device without them is an error naming what it lacks.
+        let hardware = scene.settings.accel.is_hardware();
         if opts.backend == BackendChoice::Cpu {
+            if hardware {
+                bail!(
+                    "{}: --accel hw traces through the GPU's ray queries, which the CPU backend has not; use --accel bvh or --backend gpu",
+                    scene.path.display()
+                );
+            }
             return cpu(None, None, phases);
         }
-        if opts.backend == BackendChoice::Auto {
+        if opts.backend == BackendChoice::Auto && !hardware {
             if let Some(why) = crate::auto_backend::no_gpu_here(opts.gpu.device.as_deref(), threads) {
                 return cpu(None, Some(why), phases);
             }
@@ -197,7 +206,10 @@ impl Source {
         // no logical device made): the CPU backend renders instead (crate::auto_backend).
         let auto = opts.backend == BackendChoice::Auto;
         let options = ContextOptions {
-            decline_cpu_driver: auto && crate::auto_backend::declines_cpu_driver(opts.gpu.device.as_deref()),
+            decline_cpu_driver: auto
+                && !hardware
+                && crate::auto_backend::declines_cpu_driver(opts.gpu.device.as_deref()),
+            ray_query: hardware,
             ..opts.gpu.clone()
         };
         let ctx = match phases.time("device", || Context::new(&options)) {
@@ -219,7 +231,11 @@ impl Source {
         match made {
             Ok((renderer, bvh)) => {
                 let device = format!("{} (gpu {})", ctx.info.name, opts.precision.name());
-                Ok(Source { renderer, device, fallback: None, chosen: None, bvh, scene: camera_scene })
+                // Acceleration structures are f32: the f64 kernel traces its BVH, and says so.
+                let chosen = (hardware && opts.precision == Precision::F64).then(|| {
+                    "--accel hw: the f64 kernel traces its own BVH (acceleration structures are f32)".to_string()
+                });
+                Ok(Source { renderer, device, fallback: None, chosen, bvh, scene: camera_scene })
             }
             // A scene or frame past the device's buffer limit renders on the CPU when the user
             // did not ask for the GPU.

@@ -51,6 +51,7 @@ impl<R: Real> SceneData<R> {
             cones: vec![],
             bvh: Bvh::default(),
             use_bvh: false,
+            accel: s.accel,
             specialise: s.pipeline == PipelineChoice::Specialised,
         };
         for (index, obj) in scene.objects.iter().enumerate() {
@@ -109,7 +110,8 @@ impl<R: Real> SceneData<R> {
                 }),
             }
         }
-        if s.accel == Accel::Bvh {
+        // The hardware modes keep the BVH too: the f64 kernel and the CPU twin trace it.
+        if s.accel != Accel::None {
             data.bvh = crate::bvh::build(&data);
             data.use_bvh = !data.bvh.refs.is_empty() && data.bvh.fits_the_stack();
         }

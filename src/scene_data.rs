@@ -121,6 +121,9 @@ pub struct SceneData<R: Real> {
     /// there is nothing to bound or the tree is deeper than the kernel's stack).
     pub bvh: Bvh,
     pub use_bvh: bool,
+    /// What the scene asked for (`vkray.accel`, `--accel`): the GPU f32 kernel traces through ray
+    /// queries for the hardware modes.
+    pub accel: crate::scene::Accel,
     /// Whether the GPU pipeline leaves out what the scene does not use (`vkray.pipeline`).
     pub specialise: bool,
 }

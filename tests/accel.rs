@@ -8,7 +8,7 @@ mod common;
 use std::sync::Arc;
 use vkray::backend::scene_data;
 use vkray::gpu::accel::{build, TriangleMode};
-use vkray::gpu::{Context, ContextOptions};
+use vkray::gpu::{Context, ContextOptions, Renderer};
 use vkray::layout::code;
 use vkray::shape_kind::ShapeKind;
 
@@ -147,5 +147,44 @@ fn ray_queries_find_what_the_bvh_finds() {
             rays.len()
         );
     }
+    assert_eq!(ctx.validation_errors(), 0);
+}
+
+/// Every shipped scene and every COS 426 scene, at a small size, rendered by the kernel through
+/// ray queries: in the exact mode every output equals the BVH kernel's bit for bit (the same
+/// intersectors, the same tie rule), and with the device's triangle test the image is within the
+/// parity bar of the CPU f64 reference (≤ 0.5 % of pixels off by more than 2/255, as
+/// tests/parity.rs asks of the BVH kernel). Generic pipelines (the same images, one pipeline per
+/// kernel for all scenes: the sweep is about traversal, not specialisation) except for two
+/// scenes, which also run specialised.
+#[test]
+fn frames_through_ray_queries_match_the_bvh_and_the_reference() {
+    let Some(ctx) = ray_query_context() else { return };
+    let mut paths = common::scenes_under(std::path::Path::new("scenes"));
+    if let Some(dir) = common::cos426_dir() {
+        paths.extend(common::scenes_under(&dir));
+    }
+    assert!(paths.len() >= 10, "scenes found: {paths:?}");
+    let mut checked = 0;
+    for path in &paths {
+        let Ok(mut scene) = vkray::scene::load_scene(path) else { continue };
+        (scene.settings.width, scene.settings.height) = (96, 72);
+        let frame = if scene.settings.animation.is_some() { 5 } else { 0 };
+        let mut data = scene_data::<f32>(&scene, frame);
+        let name = path.file_name().unwrap().to_string_lossy();
+        data.specialise = path.starts_with("scenes") && (name == "bunny.json" || name == "default.json");
+        data.accel = vkray::scene::Accel::Bvh;
+        let bvh = Renderer::new(&ctx, &data).unwrap().render(frame).unwrap();
+        data.accel = vkray::scene::Accel::HwExact;
+        let exact = Renderer::new(&ctx, &data).unwrap().render(frame).unwrap();
+        assert!(exact == bvh, "{}: the exact mode differs from the BVH", path.display());
+        data.accel = vkray::scene::Accel::Hw;
+        let hw = Renderer::new(&ctx, &data).unwrap().render(frame).unwrap();
+        let cpu = vkray::reference::render(&scene_data::<f64>(&scene, frame));
+        let stats = vkray::compare::compare_frames(&hw, &cpu);
+        assert!(stats.share_over_2() <= 0.005, "{}: device triangle test against CPU f64: {stats}", path.display());
+        checked += 1;
+    }
+    assert!(checked >= 10, "{checked} scenes rendered");
     assert_eq!(ctx.validation_errors(), 0);
 }

@@ -595,3 +595,45 @@ fn info_says_which_devices_have_ray_queries() {
         text(&o)
     );
 }
+
+/// `--accel hw` renders through ray queries where the device has them (the image the BVH gives
+/// on a scene without triangles), is refused on the CPU backend, and on Mesa 22.3 (no ray
+/// queries) fails naming what the device lacks, writing nothing.
+#[test]
+fn accel_hw_needs_ray_queries_and_says_what_is_missing() {
+    let Some(ctx) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let out = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let small = ["--width", "32", "--height", "24"];
+    let render = |extra: &[&str], o: &str, envs: &[(&str, &str)]| {
+        let mut args = vec!["render", "scenes/default.json", "-o", o];
+        args.extend(small);
+        args.extend(extra);
+        vkray(&args, envs)
+    };
+    let o = render(&["--accel", "hw", "--backend", "cpu"], &out("cpu.png"), &[]);
+    assert!(
+        !o.status.success() && text(&o).contains("--accel hw traces through the GPU's ray queries"),
+        "{}",
+        text(&o)
+    );
+    assert!(!std::path::Path::new(&out("cpu.png")).exists());
+    if ctx.info.ray_query.supported() {
+        let o = render(&["--accel", "hw"], &out("hw.png"), &[]);
+        assert!(o.status.success(), "{}", text(&o));
+        let o = render(&["--accel", "bvh", "--backend", "gpu"], &out("bvh.png"), &[]);
+        assert!(o.status.success(), "{}", text(&o));
+        assert_eq!(std::fs::read(out("hw.png")).unwrap(), std::fs::read(out("bvh.png")).unwrap());
+    }
+    let Some(icd) = common::mesa_22_3() else { return };
+    let envs = common::mesa_22_3_env(&icd);
+    let envs: Vec<(&str, &str)> = envs.iter().map(|(k, v)| (*k, v.to_str().unwrap())).collect();
+    let o = render(&["--accel", "hw"], &out("old.png"), &envs);
+    assert!(!o.status.success(), "{}", text(&o));
+    assert!(
+        text(&o).contains("cannot trace through ray queries: it lacks VK_KHR_acceleration_structure, VK_KHR_ray_query"),
+        "{}",
+        text(&o)
+    );
+    assert!(!std::path::Path::new(&out("old.png")).exists());
+}

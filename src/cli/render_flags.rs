@@ -11,6 +11,8 @@ use clap::{Args, ValueEnum};
 pub enum AccelFlag {
     Bvh,
     None,
+    Hw,
+    HwExact,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -58,8 +60,10 @@ pub struct RenderFlags {
     /// Triangle test (overrides the scene's vkray.triangle).
     #[arg(long, value_enum)]
     pub triangle: Option<TriangleFlag>,
-    /// Acceleration: bvh (the default) or none, every ray tests every primitive (the same
-    /// image, for measurement; overrides the scene's vkray.accel).
+    /// Acceleration: bvh (the default); none, every ray tests every primitive (the same image,
+    /// for measurement); hw, the device's acceleration structures and ray queries (GPU f32, a
+    /// device with VK_KHR_ray_query); hw-exact, the same with every primitive resolved by vkray's
+    /// own tests (the bvh image bit for bit). Overrides the scene's vkray.accel.
     #[arg(long, value_enum)]
     pub accel: Option<AccelFlag>,
     /// GPU pipeline: specialised to what the scene uses (the default) or generic, every path kept
@@ -109,6 +113,8 @@ impl RenderFlags {
             s.settings.accel = match a {
                 AccelFlag::Bvh => Accel::Bvh,
                 AccelFlag::None => Accel::None,
+                AccelFlag::Hw => Accel::Hw,
+                AccelFlag::HwExact => Accel::HwExact,
             };
         }
         if let Some(p) = self.pipeline {

@@ -11,6 +11,7 @@ use super::context::Context;
 use super::submit::submit;
 use crate::flat::SceneData;
 use crate::layout::code;
+use crate::real::{Real, Vector};
 use crate::shape_kind::ShapeKind;
 use anyhow::{bail, Context as _, Result};
 use ash::vk;
@@ -219,7 +220,7 @@ fn as_barrier(device: &ash::Device, cmd: vk::CommandBuffer) {
 
 /// The boxes of `data`'s bounded primitives that `mode` leaves to vkray's intersectors, in kind
 /// order, each as the BVH rounds it, and their references.
-fn boxes(data: &SceneData<f32>, mode: TriangleMode) -> (Vec<vk::AabbPositionsKHR>, Vec<u32>) {
+fn boxes<R: Real>(data: &SceneData<R>, mode: TriangleMode) -> (Vec<vk::AabbPositionsKHR>, Vec<u32>) {
     let (mut aabbs, mut refs) = (vec![], vec![]);
     for kind in ShapeKind::BOUNDED {
         if kind == ShapeKind::Triangle && mode == TriangleMode::Hardware {
@@ -249,8 +250,9 @@ fn bytes_of<T: Copy>(v: &[T]) -> &[u8] {
     unsafe { std::slice::from_raw_parts(v.as_ptr() as *const u8, std::mem::size_of_val(v)) }
 }
 
-/// Builds `data`'s structures on `ctx` (made with `ContextOptions::ray_query`).
-pub fn build(ctx: &Arc<Context>, data: &SceneData<f32>, mode: TriangleMode) -> Result<SceneAccel> {
+/// Builds `data`'s structures on `ctx` (made with `ContextOptions::ray_query`). Structures are
+/// f32 whatever R: only the f32 kernel traces them.
+pub fn build<R: Real>(ctx: &Arc<Context>, data: &SceneData<R>, mode: TriangleMode) -> Result<SceneAccel> {
     loader(ctx)?;
     let max = ctx.info.ray_query.max_primitives;
     let mut stats = AccelStats::default();
@@ -285,7 +287,7 @@ pub fn build(ctx: &Arc<Context>, data: &SceneData<f32>, mode: TriangleMode) -> R
         let vertices: Vec<[f32; 3]> = data
             .triangles
             .iter()
-            .flat_map(|t| [t.geom.v0.to_array(), t.geom.v1.to_array(), t.geom.v2.to_array()])
+            .flat_map(|t| [t.geom.v0, t.geom.v1, t.geom.v2].map(|v| v.to_dvec3().as_vec3().to_array()))
             .collect();
         let input = build_input(ctx, bytemuck::cast_slice(&vertices))?;
         let tri = vk::AccelerationStructureGeometryTrianglesDataKHR::default()

@@ -47,7 +47,13 @@ pub struct Renderer<R: KernelReal> {
     pixels_per_lane: u32,
     /// The GLOBALS buffer's contents: a camera move rewrites its basis and nothing else.
     globals: R::Globals,
+    /// Tracing through ray queries (`--accel hw`): the scene's acceleration structures and the
+    /// ACCEL_SET that points at them.
+    accel: Option<(super::accel::SceneAccel, DescriptorSet)>,
 }
+
+/// The render kernel that traces through ray queries (f32 only).
+static RENDER_RQ_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/render_rq.spv"));
 
 /// Bytes per pixel of each target binding.
 fn target_bytes(binding: u32) -> u64 {
@@ -111,12 +117,20 @@ impl<R: KernelReal> Renderer<R> {
         }
         let (w, h) = (data.width, data.height);
         let pixels_per_lane = super::lane_work::pixels_per_lane(&ctx.info, pixels_per_lane)?;
-        let key =
-            PipelineKey { kernel: R::RENDER_KERNEL, spec: spec_constants(data, loop_cap, pixels_per_lane, outputs) };
+        // Acceleration structures are f32: the f64 kernel traces its BVH (backend.rs says so).
+        let ray_query = data.accel.is_hardware() && R::NAME == "f32";
+        let (kernel, spv) =
+            if ray_query { ("render_rq.spv", RENDER_RQ_SPV) } else { (R::RENDER_KERNEL, R::RENDER_SPV) };
+        let key = PipelineKey { kernel, spec: spec_constants(data, loop_cap, pixels_per_lane, outputs) };
         let push_size = std::mem::size_of::<GpuPush>() as u32;
-        let pipeline =
-            ctx.pipeline(key, R::RENDER_SPV, &[&[R::SCENE_BINDINGS], &[RENDER_TARGET_BINDINGS]], push_size)?;
+        let sets: &[&[&[(u32, crate::layout::BindingKind)]]] = if ray_query {
+            &[&[R::SCENE_BINDINGS], &[RENDER_TARGET_BINDINGS], &[crate::layout::ACCEL_BINDINGS]]
+        } else {
+            &[&[R::SCENE_BINDINGS], &[RENDER_TARGET_BINDINGS]]
+        };
+        let pipeline = ctx.pipeline(key, spv, sets, push_size)?;
         let scene = scene_set::<R>(ctx, &pipeline, data)?;
+        let accel = if ray_query { Some(accel_set(ctx, &pipeline, data)?) } else { None };
         // A frame whose widest target passes the device's buffer range renders in tiles of whole
         // workgroup rows, each target holding one tile.
         let written_bindings = [
@@ -173,6 +187,7 @@ impl<R: KernelReal> Renderer<R> {
             tile,
             pixels_per_lane,
             globals: R::globals(data),
+            accel,
         })
     }
 
@@ -261,7 +276,10 @@ impl<R: KernelReal> Renderer<R> {
                 if row == first {
                     rec.fill_zero(self.targets.buffer(target_binding::RGBA8_OUT), w as u64 * rows as u64 * 4);
                 }
-                rec.bind(&self.pipeline, &[self.scene.set, self.targets.set]);
+                match &self.accel {
+                    Some((_, set)) => rec.bind(&self.pipeline, &[self.scene.set, self.targets.set, set.set]),
+                    None => rec.bind(&self.pipeline, &[self.scene.set, self.targets.set]),
+                }
                 let push = GpuPush {
                     frame: frame_number,
                     width: w,
@@ -343,6 +361,30 @@ pub(crate) fn scene_set<R: KernelReal>(
     let inputs: Vec<(u32, &[u8], &str)> =
         bytes.iter().zip(&names).map(|((n, b), what)| (*n, b.as_slice(), what.as_str())).collect();
     DescriptorSet::new(ctx, pipeline, set::SCENE_SET, upload(ctx, &inputs)?)
+}
+
+/// `data`'s acceleration structures (built on the device) and the ACCEL_SET of `pipeline` that
+/// points at them.
+fn accel_set<R: KernelReal>(
+    ctx: &Arc<Context>,
+    pipeline: &Pipeline,
+    data: &SceneData<R>,
+) -> Result<(super::accel::SceneAccel, DescriptorSet)> {
+    use crate::layout::accel_binding;
+    let mode = match data.accel {
+        crate::scene::Accel::HwExact => super::accel::TriangleMode::Exact,
+        _ => super::accel::TriangleMode::Hardware,
+    };
+    let structures = super::accel::build(ctx, data, mode)?;
+    let refs = upload(ctx, &[(accel_binding::BOX_REFS, bytemuck::cast_slice(&structures.box_refs), "box references")])?;
+    let set = DescriptorSet::with_structure(
+        ctx,
+        pipeline,
+        set::ACCEL_SET,
+        refs,
+        Some((accel_binding::TLAS, structures.top.handle)),
+    )?;
+    Ok((structures, set))
 }
 
 /// What a scene binding holds, for messages: "the f32 kernel's TRIANGLES buffer".

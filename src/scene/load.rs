@@ -354,7 +354,10 @@ fn read_settings(r: &mut Reader, n: &Node) -> Result<SettingsRead, SceneError> {
         )?;
     }
     if let Some(v) = r.field(n, m, "accel") {
-        s.accel = r.choice(&v, &[("bvh", Accel::Bvh), ("none", Accel::None)])?;
+        s.accel = r.choice(
+            &v,
+            &[("bvh", Accel::Bvh), ("none", Accel::None), ("hw", Accel::Hw), ("hw-exact", Accel::HwExact)],
+        )?;
     }
     if let Some(v) = r.field(n, m, "pipeline") {
         s.pipeline =

@@ -171,12 +171,23 @@ pub enum Bounce {
     },
 }
 
-/// How rays find the primitives they hit: through the BVH (the default) or by testing every
-/// primitive (kept for tests and the bench; the images are the same).
+/// How rays find the primitives they hit: through the BVH (the default), by testing every
+/// primitive (kept for tests and the bench; the images are the same), or through the device's
+/// acceleration structures and ray queries (the GPU f32 kernel; `HwExact` resolves every
+/// primitive, triangles included, with vkray's own tests: the BVH's image bit for bit).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Accel {
     Bvh,
     None,
+    Hw,
+    HwExact,
+}
+
+impl Accel {
+    /// Whether it traces through ray queries.
+    pub fn is_hardware(self) -> bool {
+        matches!(self, Accel::Hw | Accel::HwExact)
+    }
 }
 
 /// Whether the GPU pipeline is specialised to what the scene uses (the default) or keeps every
