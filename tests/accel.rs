@@ -188,3 +188,43 @@ fn frames_through_ray_queries_match_the_bvh_and_the_reference() {
     assert!(checked >= 10, "{checked} scenes rendered");
     assert_eq!(ctx.validation_errors(), 0);
 }
+
+/// No ray from inside a closed mesh escapes through ray queries, in either triangle mode, with
+/// rays aimed exactly at vertices, edge midpoints and centroids, near and far from the origin
+/// (tests/hard_cases.rs family 7, through the device's traversal).
+#[test]
+fn closed_meshes_do_not_leak_through_ray_queries() {
+    let Some(ctx) = ray_query_context() else { return };
+    let mut state = 11u64;
+    let mut next = move || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    for offset in [glam::DVec3::ZERO, glam::DVec3::new(1e3, -1e3, 1e3), glam::DVec3::new(1e5, 1e5, -1e5)] {
+        let (tris, json) = vkray::hardcases::icosahedron(3.0, offset);
+        let scene = vkray::hardcases::scene_of(&json, r#""triangle": "watertight""#);
+        let mut data = scene_data::<f32>(&scene, 0);
+        data.eps = 0.0;
+        let mut rays = vec![];
+        for _ in 0..4 {
+            let o = offset + glam::DVec3::new(next(), next(), next()) * 0.5;
+            for t in &tris {
+                for target in [t[0], t[1], t[2], (t[0] + t[1]) * 0.5, (t[1] + t[2]) * 0.5, (t[0] + t[1] + t[2]) / 3.0] {
+                    let d = (target - o).normalize();
+                    rays.push(vkray::layout::GpuProbeRay {
+                        origin: o.as_vec3().to_array(),
+                        _pad0: 0,
+                        dir: d.as_vec3().to_array(),
+                        _pad1: 0,
+                    });
+                }
+            }
+        }
+        for mode in [TriangleMode::Exact, TriangleMode::Hardware] {
+            let accel = build(&ctx, &data, mode).unwrap();
+            let hits = vkray::gpu::probe::probe_rays_rq(&ctx, &data, &accel, &rays).unwrap();
+            let escaped = hits.iter().filter(|h| h.object == vkray::layout::NO_OBJECT).count();
+            assert_eq!(escaped, 0, "{mode:?} at {offset}: {escaped} of {} rays escaped", rays.len());
+        }
+    }
+}
