@@ -410,8 +410,13 @@ fn bench_writes_table_csv_and_plot() {
     let (times, trades) = (csv.matches(",time,").count(), csv.matches(",trade,").count());
     assert_eq!(times, backends, "{csv}");
     // f32, f64, two triangle tests (primitives.json has triangles), no BVH, and on a GPU the
-    // generic pipeline; spp 1 and 4; 2 patterns × 2 k.
-    assert_eq!(trades, 11 + usize::from(gpu.is_some()), "{csv}");
+    // generic pipeline and, with ray queries, hw and hw-exact; spp 1 and 4; 2 patterns × 2 k.
+    let ray_query = gpu.as_ref().is_some_and(|c| c.info.ray_query.supported());
+    assert_eq!(trades, 11 + usize::from(gpu.is_some()) + 2 * usize::from(ray_query), "{csv}");
+    if ray_query {
+        let exact = md.lines().find(|l| l.contains("| exactness | ray queries, exact (hw-exact) |")).unwrap();
+        assert!(exact.contains("| 0.000 % |"), "hw-exact agrees with f64 as the f32 kernel does: {exact}");
+    }
     assert_eq!(time_rows, times + trades, "{md}");
     let f32_row = md.lines().find(|l| l.contains("| exactness | f32 kernel |")).unwrap();
     assert!(f32_row.contains("| 0.000 % |"), "the f32 kernel agrees with f64 on primitives.json: {f32_row}");

@@ -79,7 +79,8 @@ enum Reference {
 /// A setting to measure: (group, label, change to the scene, precision, reference).
 type Variant = (&'static str, String, Box<dyn Fn(&mut Scene)>, Precision, Reference);
 
-fn variants(scene: &Scene, quick: bool, gpu: bool) -> Vec<Variant> {
+/// `gpu`: the trades run on a GPU; `ray_query`: it has ray queries (`--accel hw`).
+fn variants(scene: &Scene, quick: bool, gpu: bool, ray_query: bool) -> Vec<Variant> {
     let mut v: Vec<Variant> = vec![];
     let hard = |s: &mut Scene| s.settings.soft_shadows = None;
     v.push(("exactness", "f32 kernel".into(), Box::new(hard), Precision::F32, Reference::Hard));
@@ -110,6 +111,15 @@ fn variants(scene: &Scene, quick: bool, gpu: bool) -> Vec<Variant> {
             s.settings.accel = Accel::None;
         };
         v.push(("exactness", "no BVH".into(), Box::new(f), Precision::F32, Reference::Hard));
+    }
+    if gpu && ray_query {
+        for (name, accel) in [("ray queries (hw)", Accel::Hw), ("ray queries, exact (hw-exact)", Accel::HwExact)] {
+            let f = move |s: &mut Scene| {
+                s.settings.soft_shadows = None;
+                s.settings.accel = accel;
+            };
+            v.push(("exactness", name.into(), Box::new(f), Precision::F32, Reference::Hard));
+        }
     }
     for n in if quick { &[1u32, 4][..] } else { &[1, 4, 16][..] } {
         let n = *n;
@@ -162,6 +172,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         None => ("none (no Vulkan device)".into(), "-".into()),
     };
     let has_gpu = ctx.is_some();
+    let ray_query = ctx.as_ref().is_some_and(|c| c.info.ray_query.supported());
     drop(ctx);
     // What `vkray render` with no --backend would run on here (the same rule, crate::auto_backend).
     let auto_without_vulkan = crate::auto_backend::no_gpu_here(o.device.as_deref(), threads);
@@ -228,7 +239,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         let primary = |p| if has_gpu { gpu(p) } else { cpu(None, p) };
         let mut references: Vec<(Reference, Frame)> = vec![];
         let mut trades = vec![];
-        for (group, setting, change, precision, key) in variants(&scene, o.quick, has_gpu) {
+        for (group, setting, change, precision, key) in variants(&scene, o.quick, has_gpu, ray_query) {
             let mut s = scene.clone();
             change(&mut s);
             if !references.iter().any(|(k, _)| *k == key) {
