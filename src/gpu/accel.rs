@@ -8,7 +8,9 @@
 
 use super::buffer::Buffer;
 use super::context::Context;
+use super::descriptor::DescriptorSet;
 use super::submit::submit;
+use super::transfer::upload;
 use crate::flat::SceneData;
 use crate::layout::code;
 use crate::real::{Real, Vector};
@@ -338,4 +340,14 @@ pub fn build<R: Real>(ctx: &Arc<Context>, data: &SceneData<R>, mode: TriangleMod
     stats.built_bytes += built;
     stats.bytes += top.bytes;
     Ok(SceneAccel { top, triangles, boxes, box_refs, stats })
+}
+
+impl SceneAccel {
+    /// The ACCEL_SET of `pipeline` (a ray-query kernel's) pointing at these structures, with the
+    /// box references uploaded; the set must not outlive `self`.
+    pub fn descriptor_set(&self, ctx: &Arc<Context>, pipeline: &super::pipeline::Pipeline) -> Result<DescriptorSet> {
+        use crate::layout::{accel_binding, set};
+        let refs = upload(ctx, &[(accel_binding::BOX_REFS, bytemuck::cast_slice(&self.box_refs), "box references")])?;
+        DescriptorSet::with_structure(ctx, pipeline, set::ACCEL_SET, refs, Some((accel_binding::TLAS, self.top.handle)))
+    }
 }

@@ -115,6 +115,15 @@ macro_rules! kernel_real {
                 fn pack<G, T: bytemuck::Pod>(list: &[Prim<G>], form: impl Fn(&Prim<G>) -> T) -> Vec<u8> {
                     bytemuck::cast_slice(&list.iter().map(form).collect::<Vec<T>>()).to_vec()
                 }
+                // Cylinders and cones share the kernel's Capped (a cone's top is its apex).
+                let capped = |bottom, top, radius, material, object| l::GpuCapped {
+                    bottom: arr(bottom),
+                    radius,
+                    top: arr(top),
+                    material,
+                    object,
+                    ..Default::default()
+                };
                 let shape_bytes = |kind: ShapeKind| match kind {
                     ShapeKind::Plane => pack(&s.planes, |p| l::GpuPlane {
                         normal: arr(p.geom.normal),
@@ -147,22 +156,12 @@ macro_rules! kernel_real {
                         object: p.object,
                         ..Default::default()
                     }),
-                    ShapeKind::Cylinder => pack(&s.cylinders, |p| l::GpuCapped {
-                        bottom: arr(p.geom.bottom),
-                        radius: p.geom.radius,
-                        top: arr(p.geom.top),
-                        material: p.material,
-                        object: p.object,
-                        ..Default::default()
-                    }),
-                    ShapeKind::Cone => pack(&s.cones, |p| l::GpuCapped {
-                        bottom: arr(p.geom.bottom),
-                        radius: p.geom.radius,
-                        top: arr(p.geom.top),
-                        material: p.material,
-                        object: p.object,
-                        ..Default::default()
-                    }),
+                    ShapeKind::Cylinder => {
+                        pack(&s.cylinders, |p| capped(p.geom.bottom, p.geom.top, p.geom.radius, p.material, p.object))
+                    }
+                    ShapeKind::Cone => {
+                        pack(&s.cones, |p| capped(p.geom.bottom, p.geom.top, p.geom.radius, p.material, p.object))
+                    }
                 };
                 let mut buffers = vec![
                     (binding::GLOBALS, bytemuck::bytes_of(&Self::globals(s)).to_vec()),

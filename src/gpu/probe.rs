@@ -66,37 +66,12 @@ pub fn probe_refraction(ctx: &Arc<Context>, inputs: &[[f32; 4]]) -> Result<Vec<[
 }
 
 static RAY_PROBE_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/ray_probe.spv"));
+static RAY_PROBE_RQ_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/ray_probe_rq.spv"));
 
 /// Closest hits of `rays` through the renderer's intersect_scene, with t_min = `scene.eps`.
 pub fn probe_rays(ctx: &Arc<Context>, scene: &SceneData<f32>, rays: &[GpuProbeRay]) -> Result<Vec<GpuProbeHit>> {
-    let push_size = std::mem::size_of::<GpuPush>() as u32;
-    let key = PipelineKey {
-        kernel: "ray_probe.spv",
-        spec: spec_constants(scene, super::loop_budget::loop_cap(&ctx.info), 1, crate::frame::Outputs::IMAGE),
-    };
-    let pipeline = ctx.pipeline(key, RAY_PROBE_SPV, &[&[f32::SCENE_BINDINGS], &[RAY_PROBE_BINDINGS]], push_size)?;
-    let scene_set = scene_set::<f32>(ctx, &pipeline, scene)?;
-    let mut buffers = upload(ctx, &[(ray_binding::RAYS, bytemuck::cast_slice(rays), "probe rays")])?;
-    let (hits_buf, hits) = Output::new(ctx, (rays.len() * std::mem::size_of::<GpuProbeHit>()) as u64, "probe hits")?;
-    buffers.push((ray_binding::HITS, hits_buf));
-    let io = DescriptorSet::new(ctx, &pipeline, set::IO_SET, buffers)?;
-    let hits_buf = io.buffer(ray_binding::HITS);
-    let count = rays.len() as u32;
-    submit(ctx, |rec| {
-        rec.bind(&pipeline, &[scene_set.set, io.set]);
-        for (first, groups) in dispatches(count, PROBE_WORKGROUP, ctx.info.max_workgroup_count[0]) {
-            let push =
-                GpuPush { frame: scene.frame, width: count, height: 1, row_offset: first, target_row: 0, row_end: 0 };
-            rec.push_and_dispatch(&pipeline, bytemuck::bytes_of(&push), [groups, 1, 1]);
-        }
-        rec.barrier(Stage::Shader, Stage::Transfer);
-        hits.record_readback(rec, hits_buf, hits.size);
-        rec.barrier(Stage::Transfer, Stage::Host);
-    })?;
-    Ok(bytemuck::pod_collect_to_vec(&hits.read(hits_buf, hits.size)))
+    ray_probe(ctx, scene, rays, None)
 }
-
-static RAY_PROBE_RQ_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/ray_probe_rq.spv"));
 
 /// As `probe_rays`, through the device's acceleration structures (`accel`, built from `scene` on
 /// a context made with `ContextOptions::ray_query`): glsl/ray_query.glsl's find_hit.
@@ -106,32 +81,40 @@ pub fn probe_rays_rq(
     accel: &super::accel::SceneAccel,
     rays: &[GpuProbeRay],
 ) -> Result<Vec<GpuProbeHit>> {
-    use crate::layout::{accel_binding, ACCEL_BINDINGS};
+    ray_probe(ctx, scene, rays, Some(accel))
+}
+
+/// The ray probe, through the BVH or (with `accel`) through ray queries.
+fn ray_probe(
+    ctx: &Arc<Context>,
+    scene: &SceneData<f32>,
+    rays: &[GpuProbeRay],
+    accel: Option<&super::accel::SceneAccel>,
+) -> Result<Vec<GpuProbeHit>> {
     let push_size = std::mem::size_of::<GpuPush>() as u32;
-    let key = PipelineKey {
-        kernel: "ray_probe_rq.spv",
-        spec: spec_constants(scene, u32::MAX, 1, crate::frame::Outputs::IMAGE),
+    let (kernel, spv, loop_cap) = match accel {
+        None => ("ray_probe.spv", RAY_PROBE_SPV, super::loop_budget::loop_cap(&ctx.info)),
+        // Only drivers without the loop limit have ray queries (Mesa 25 on).
+        Some(_) => ("ray_probe_rq.spv", RAY_PROBE_RQ_SPV, u32::MAX),
     };
-    let sets: &[&[&[(u32, crate::layout::BindingKind)]]] =
-        &[&[f32::SCENE_BINDINGS], &[RAY_PROBE_BINDINGS], &[ACCEL_BINDINGS]];
-    let pipeline = ctx.pipeline(key, RAY_PROBE_RQ_SPV, sets, push_size)?;
+    let key = PipelineKey { kernel, spec: spec_constants(scene, loop_cap, 1, crate::frame::Outputs::IMAGE) };
+    let sets: &[&[&[(u32, crate::layout::BindingKind)]]] = match accel {
+        None => &[&[f32::SCENE_BINDINGS], &[RAY_PROBE_BINDINGS]],
+        Some(_) => &[&[f32::SCENE_BINDINGS], &[RAY_PROBE_BINDINGS], &[crate::layout::ACCEL_BINDINGS]],
+    };
+    let pipeline = ctx.pipeline(key, spv, sets, push_size)?;
     let scene_set = scene_set::<f32>(ctx, &pipeline, scene)?;
     let mut buffers = upload(ctx, &[(ray_binding::RAYS, bytemuck::cast_slice(rays), "probe rays")])?;
     let (hits_buf, hits) = Output::new(ctx, (rays.len() * std::mem::size_of::<GpuProbeHit>()) as u64, "probe hits")?;
     buffers.push((ray_binding::HITS, hits_buf));
     let io = DescriptorSet::new(ctx, &pipeline, set::IO_SET, buffers)?;
-    let refs = upload(ctx, &[(accel_binding::BOX_REFS, bytemuck::cast_slice(&accel.box_refs), "box references")])?;
-    let accel_set = DescriptorSet::with_structure(
-        ctx,
-        &pipeline,
-        set::ACCEL_SET,
-        refs,
-        Some((accel_binding::TLAS, accel.top.handle)),
-    )?;
+    let accel_set = accel.map(|a| a.descriptor_set(ctx, &pipeline)).transpose()?;
+    let mut handles = vec![scene_set.set, io.set];
+    handles.extend(accel_set.as_ref().map(|s| s.set));
     let hits_buf = io.buffer(ray_binding::HITS);
     let count = rays.len() as u32;
     submit(ctx, |rec| {
-        rec.bind(&pipeline, &[scene_set.set, io.set, accel_set.set]);
+        rec.bind(&pipeline, &handles);
         for (first, groups) in dispatches(count, PROBE_WORKGROUP, ctx.info.max_workgroup_count[0]) {
             let push =
                 GpuPush { frame: scene.frame, width: count, height: 1, row_offset: first, target_row: 0, row_end: 0 };

@@ -370,20 +370,12 @@ fn accel_set<R: KernelReal>(
     pipeline: &Pipeline,
     data: &SceneData<R>,
 ) -> Result<(super::accel::SceneAccel, DescriptorSet)> {
-    use crate::layout::accel_binding;
     let mode = match data.accel {
         crate::scene::Accel::HwExact => super::accel::TriangleMode::Exact,
         _ => super::accel::TriangleMode::Hardware,
     };
     let structures = super::accel::build(ctx, data, mode)?;
-    let refs = upload(ctx, &[(accel_binding::BOX_REFS, bytemuck::cast_slice(&structures.box_refs), "box references")])?;
-    let set = DescriptorSet::with_structure(
-        ctx,
-        pipeline,
-        set::ACCEL_SET,
-        refs,
-        Some((accel_binding::TLAS, structures.top.handle)),
-    )?;
+    let set = structures.descriptor_set(ctx, pipeline)?;
     Ok((structures, set))
 }
 
