@@ -510,7 +510,9 @@ fn playing_advances_frames_and_an_obj_edit_reloads() {
     std::fs::write(&scene, serde_json::to_string_pretty(&v).unwrap()).unwrap();
     let script = "key space\nsleep 400\nkey space\nkey s\nwait-reload\nkey s\n";
     let mut viewer = Viewer::start(&x, &scene, script, &dir);
-    viewer.wait_for("the first saved frame", |_| saved(&dir, 0).exists());
+    // The file can exist before the line that names its frame is written out whole: wait for both.
+    let saved_line = |v: &Viewer| v.stderr().lines().any(|l| l.contains("saved ") && l.trim_end().ends_with(')'));
+    viewer.wait_for("the first saved frame", |v| saved(&dir, 0).exists() && saved_line(v));
     let frame: u32 = viewer
         .stderr()
         .lines()
