@@ -228,3 +228,65 @@ fn closed_meshes_do_not_leak_through_ray_queries() {
         }
     }
 }
+
+/// Splits every face into four at its edges' midpoints, each midpoint made once and shared by
+/// both faces of its edge (the mesh stays closed where it was), the surface unchanged.
+fn split_faces(mesh: &vkray::scene::TriangleMesh) -> vkray::scene::TriangleMesh {
+    let mut vertices = mesh.vertices.clone();
+    let mut midpoints = std::collections::HashMap::new();
+    let mut midpoint = |a: u32, b: u32| {
+        *midpoints.entry((a.min(b), a.max(b))).or_insert_with(|| {
+            vertices.push((vertices[a as usize] + vertices[b as usize]) * 0.5);
+            vertices.len() as u32 - 1
+        })
+    };
+    let mut faces = Vec::with_capacity(mesh.faces.len() * 4);
+    for &[a, b, c] in &mesh.faces {
+        let (ab, bc, ca) = (midpoint(a, b), midpoint(b, c), midpoint(c, a));
+        faces.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
+    }
+    vkray::scene::TriangleMesh { vertices, faces }
+}
+
+/// The 10⁶-triangle bar: the bunny split three times (1,783,296 triangles, the size of
+/// docs/ray-queries.md's largest row) through the device's triangle test within the parity bar
+/// of CPU f64, and the exact mode still the BVH's image bit for bit.
+#[test]
+fn a_million_triangles_through_ray_queries_stay_within_the_parity_bar() {
+    let Some(ctx) = ray_query_context() else { return };
+    let mut scene = vkray::scene::load_scene(std::path::Path::new("scenes/bunny.json")).unwrap();
+    (scene.settings.width, scene.settings.height) = (128, 96);
+    let mesh = scene
+        .objects
+        .iter_mut()
+        .find_map(|o| match &mut o.shape {
+            vkray::scene::Shape::Mesh { mesh, .. } => Some(mesh),
+            _ => None,
+        })
+        .expect("bunny.json has a mesh");
+    for _ in 0..3 {
+        *mesh = split_faces(mesh);
+    }
+    assert!(mesh.len() >= 1_000_000, "{} triangles", mesh.len());
+    let mut data = scene_data::<f32>(&scene, 0);
+    data.accel = vkray::scene::Accel::Bvh;
+    let bvh = Renderer::new(&ctx, &data).unwrap().render(0).unwrap();
+    data.accel = vkray::scene::Accel::HwExact;
+    let exact = Renderer::new(&ctx, &data).unwrap().render(0).unwrap();
+    assert!(exact == bvh, "the exact mode differs from the BVH on the split bunny");
+    data.accel = vkray::scene::Accel::Hw;
+    let hw = Renderer::new(&ctx, &data).unwrap().render(0).unwrap();
+    drop(data);
+    let cpu = vkray::reference::render(&scene_data::<f64>(&scene, 0));
+    let stats = vkray::compare::compare_frames(&hw, &cpu);
+    eprintln!("split bunny, device triangle test against CPU f64: {stats}");
+    assert!(stats.share_over_2() <= 0.005, "device triangle test against CPU f64: {stats}");
+    // The image has the mesh in it (a camera that missed it would pass the bar trivially).
+    let differs_from_floor = vkray::compare::compare_frames(&hw, &{
+        let mut no_mesh = scene.clone();
+        no_mesh.objects.retain(|o| !matches!(o.shape, vkray::scene::Shape::Mesh { .. }));
+        vkray::reference::render(&scene_data::<f64>(&no_mesh, 0))
+    });
+    assert!(differs_from_floor.share_over_2() > 0.1, "the bunny covers little of the frame: {differs_from_floor}");
+    assert_eq!(ctx.validation_errors(), 0);
+}
