@@ -50,7 +50,7 @@ const KERNELS: &[Kernel] = &[
         output: "render_f64.spv",
         defines: &[("VKRAY_F64", None)],
         float64: true,
-        sets: &[&[layout::SCENE_BINDINGS_F64], &[layout::RENDER_TARGET_BINDINGS]],
+        sets: &[&[layout::SCENE_BINDINGS_F64], &[layout::RENDER_TARGET_BINDINGS_F64]],
         structs: &[layout::f64_layout::STRUCT_LAYOUTS, layout::STRUCT_LAYOUTS],
         workgroup: [layout::WORKGROUP.0, layout::WORKGROUP.1, 1],
         ray_query: false,
@@ -220,6 +220,7 @@ fn type_name(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String {
         }
         (None, TypeInner::Scalar(s)) if s.kind == naga::ScalarKind::Uint => "uint".into(),
         (None, TypeInner::Scalar(s)) if s.kind == naga::ScalarKind::Float && s.width == 4 => "float".into(),
+        (None, TypeInner::Scalar(s)) if s.kind == naga::ScalarKind::Float && s.width == 8 => "double".into(),
         (None, inner) => format!("{inner:?}"),
     }
 }

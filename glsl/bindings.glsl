@@ -24,6 +24,10 @@ layout(push_constant) uniform Push {
     uint row_offset;
     uint target_row;
     uint row_end;
+    uint col_offset;
+    uint col_end;
+    uint sample_begin;
+    uint sample_end;
 } push;
 
 // Per-scene specialisation: a pipeline only contains the loops and the triangle test its scene

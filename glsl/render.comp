@@ -19,6 +19,9 @@ layout(std430, set = IO_SET, binding = TARGET_BINDING_COLOR_OUT) buffer ColorBuf
 layout(std430, set = IO_SET, binding = TARGET_BINDING_OBJECT_OUT) buffer ObjectBuffer { uint out_object[]; };
 layout(std430, set = IO_SET, binding = TARGET_BINDING_DEPTH_OUT) buffer DepthBuffer { float out_depth[]; };
 layout(std430, set = IO_SET, binding = TARGET_BINDING_NORMAL_OUT) buffer NormalBuffer { vec4 out_normal[]; };
+// A pixel's partial colour sum between submissions (src/gpu/band.rs): per column of the row, r, g,
+// b and the count of samples summed (exact: spp <= MAX_SPP), in the working precision.
+layout(std430, set = IO_SET, binding = TARGET_BINDING_ACCUM) buffer AccumBuffer { real accum[]; };
 layout(constant_id = SPEC_ID_OUT_LINEAR) const bool OUT_LINEAR = true;
 layout(constant_id = SPEC_ID_OUT_OBJECT) const bool OUT_OBJECT = true;
 layout(constant_id = SPEC_ID_OUT_DEPTH) const bool OUT_DEPTH = true;
@@ -44,25 +47,53 @@ layout(constant_id = SPEC_ID_OUT_NORMAL) const bool OUT_NORMAL = true;
 // until its batch's longest path ends.
 layout(constant_id = SPEC_ID_PIXELS_PER_LANE) const uint PIXELS_PER_LANE = 1u;
 
-// Pixel j of this invocation's: the dispatch covers the band (rows push.row_offset to
-// push.row_end) PIXELS_PER_LANE times over, so neighbouring lanes start on neighbouring pixels and
-// every workgroup gets rows from the whole band.
+// Pixel j of this invocation's. A band of whole rows (push.row_offset to push.row_end): the
+// dispatch covers it PIXELS_PER_LANE times over, so neighbouring lanes start on neighbouring pixels
+// and every workgroup gets rows from the whole band. A band of one row (columns push.col_offset
+// to push.col_end, all of them or part): one pixel a lane, the workgroup's lanes in a line.
 uvec2 lane_pixel(uint j) {
+    if (push.row_end == push.row_offset + 1u) {
+        uint lane = gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x + gl_GlobalInvocationID.x;
+        return uvec2(push.col_offset + lane, j == 0u ? push.row_offset : push.row_end);
+    }
     uint stride = gl_NumWorkGroups.y * gl_WorkGroupSize.y;
     return uvec2(gl_GlobalInvocationID.x, push.row_offset + gl_GlobalInvocationID.y + j * stride);
 }
 
-// Pixel `index`'s targets: the mean of its samples' colours, and what sample 0's first segment
-// met. Only a pixel whose every sample ended is stored; the rest keep alpha 0 (the loop cap).
+// Column x's partial sum of `count` samples, for the band that sums its next samples.
+void put_partial(uint x, vec3r color, uint count) {
+    accum[4u * x] = color.r;
+    accum[4u * x + 1u] = color.g;
+    accum[4u * x + 2u] = color.b;
+    accum[4u * x + 3u] = real(count);
+}
+
+// Column x's partial sum, if it holds the `count` samples before this band's: the host zeroes a
+// row's sums before its first pass, so a pixel whose earlier band the loop cap stopped does not,
+// and stays alpha 0 for the reference.
+bool get_partial(uint x, uint count, out vec3r color) {
+    color = vec3r(accum[4u * x], accum[4u * x + 1u], accum[4u * x + 2u]);
+    return accum[4u * x + 3u] == real(count);
+}
+
+// Pixel `index`'s targets where this band ends its samples: the mean of its samples' colours, and
+// what sample 0's first segment met (stored by the band that traced sample 0). Only a pixel whose
+// every sample ended is stored; the rest keep alpha 0 (the loop cap).
 void store_pixel(uint index, vec3r color, uint spp, Primary first) {
-    vec3 c = vec3(color / real(spp));
     // The targets hold the tile from row push.target_row on.
     uint at = index - push.target_row * push.width;
+    if (push.sample_begin == 0u) {
+        if (OUT_OBJECT) out_object[at] = first.object;
+        if (OUT_DEPTH) out_depth[at] = float(first.t);
+        if (OUT_NORMAL) out_normal[at] = vec4(vec3(first.normal), 0.0);
+    }
+    if (push.sample_end < spp) {
+        put_partial(index % push.width, color, push.sample_end);
+        return;
+    }
+    vec3 c = vec3(color / real(spp));
     out_rgba8[at] = pack_rgba8(c, false);
     if (OUT_LINEAR) out_color[at] = vec4(c, 1.0);
-    if (OUT_OBJECT) out_object[at] = first.object;
-    if (OUT_DEPTH) out_depth[at] = float(first.t);
-    if (OUT_NORMAL) out_normal[at] = vec4(vec3(first.normal), 0.0);
 }
 
 // The lane's pixels, each's camera samples in order, each sample a path of path_step turns (the
@@ -72,14 +103,15 @@ void store_pixel(uint index, vec3r color, uint spp, Primary first) {
 // a one-sample render draws.
 void main() {
     uvec2 px = lane_pixel(0u);
-    if (px.x >= push.width || px.y >= push.row_end) return;
+    if (px.x >= push.col_end || px.y >= push.row_end) return;
     uint spp = max(globals.spp, 1u);
     Camera cam = Camera(vec3r(globals.eye), vec3r(globals.forward), vec3r(globals.right), vec3r(globals.up));
     Primary none = Primary(NO_OBJECT, INF, vec3r(0.0));
     uint j = 0u;
-    uint s = 0u;
+    uint s = push.sample_begin;
     uint index = px.y * push.width + px.x;
     vec3r color = vec3r(0.0);
+    if (s > 0u && !get_partial(px.x, s, color)) return;
     Primary first = none;
     Primary primary = none;
     PathState p;
@@ -94,15 +126,16 @@ void main() {
                 color += p.color;
                 if (s == 0u) first = primary;
                 s++;
-                if (s == spp) {
+                if (s == push.sample_end) {
                     store_pixel(index, color, spp, first);
                     j++;
                     if (j == PIXELS_PER_LANE) break;
                     px = lane_pixel(j);
                     if (px.y >= push.row_end) break;
                     index = px.y * push.width + px.x;
-                    s = 0u;
+                    s = push.sample_begin;
                     color = vec3r(0.0);
+                    if (s > 0u && !get_partial(px.x, s, color)) break;
                     first = none;
                 }
             }

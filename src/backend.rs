@@ -210,6 +210,7 @@ impl Source {
                 && !hardware
                 && crate::auto_backend::declines_cpu_driver(opts.gpu.device.as_deref()),
             ray_query: hardware,
+            float64: opts.precision == Precision::F64,
             ..opts.gpu.clone()
         };
         let ctx = match phases.time("device", || Context::new(&options)) {

@@ -42,7 +42,7 @@ impl<R: Real> FrameRenderer for CpuRenderer<R> {
         Ok(frame.height == data.height)
     }
 
-    fn finish(&mut self, _frame_number: u32, _frame: &mut Frame) -> usize {
-        0
+    fn finish(&mut self, _frame_number: u32, _frame: &mut Frame) -> Result<usize> {
+        Ok(0)
     }
 }

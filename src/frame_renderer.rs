@@ -24,15 +24,16 @@ pub trait FrameRenderer {
     fn render_rows(&mut self, frame_number: u32, frame: &mut Frame, rows: u32) -> Result<bool>;
 
     /// Completes a frame `render_rows` filled; returns how many pixels the CPU finished for a
-    /// device that left them (a truncating lavapipe's loop cap).
-    fn finish(&mut self, frame_number: u32, frame: &mut Frame) -> usize;
+    /// device that left them (a truncating lavapipe's loop cap), or an error where a device left
+    /// pixels unwritten that nothing can finish.
+    fn finish(&mut self, frame_number: u32, frame: &mut Frame) -> Result<usize>;
 
     /// A whole frame, and how many of its pixels the CPU finished.
     fn render(&mut self, frame_number: u32) -> Result<(Frame, usize)> {
         let (w, h) = self.size();
         let mut frame = Frame::with_room(w, h, self.outputs());
         self.render_rows(frame_number, &mut frame, h)?;
-        let finished = self.finish(frame_number, &mut frame);
+        let finished = self.finish(frame_number, &mut frame)?;
         Ok((frame, finished))
     }
 }

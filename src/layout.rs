@@ -98,10 +98,14 @@ gpu_structs! {
     }
     /// `row_offset`: the dispatch's first image row; `target_row`: the first row the render
     /// targets hold (a tile of a frame too large for one buffer); `row_end`: the row after the
-    /// dispatch's last (a lane's later pixels stop there, glsl/render.comp).
+    /// dispatch's last (a lane's later pixels stop there, glsl/render.comp). A submission is a band
+    /// (src/gpu/band.rs): whole rows with columns 0..width, or columns `col_offset..col_end` of
+    /// one row; samples `sample_begin..sample_end` of each pixel's spp (all of them unless one
+    /// row's pixels are too costly for one submission: then the partial sums wait in ACCUM).
     struct GpuPush as "Push" {
         frame: u32, width: u32, height: u32, row_offset: u32,
-        target_row: u32, row_end: u32,
+        target_row: u32, row_end: u32, col_offset: u32, col_end: u32,
+        sample_begin: u32, sample_end: u32,
     }
     /// A probe ray (direction need not be unit: the kernel normalises it).
     struct GpuProbeRay as "ProbeRay" {
@@ -216,6 +220,10 @@ pub mod target_binding {
         DEPTH_OUT = 3,
         /// The primary hit's normal facing the ray (vec4, w 0; zero for none), when OUT_NORMAL.
         NORMAL_OUT = 4,
+        /// A band's partial colour sums where a pixel's samples span submissions: per column of
+        /// the row being rendered, r, g, b and the samples summed (exact: spp ≤ MAX_SPP), as
+        /// reals of the kernel's precision, so the sum is the one-submission sum bit for bit.
+        ACCUM = 5,
     }
 }
 
@@ -288,14 +296,21 @@ pub const SCENE_BINDINGS: &[(u32, BindingKind)] = scene_bindings!(self);
 /// The double kernel's scene bindings: the same numbers, with f64_layout's strides.
 pub const SCENE_BINDINGS_F64: &[(u32, BindingKind)] = scene_bindings!(f64_layout);
 
-/// The render kernel's IO set: its targets.
-pub const RENDER_TARGET_BINDINGS: &[(u32, BindingKind)] = &[
-    (target_binding::COLOR_OUT, BindingKind::Array("vec4", 16)),
-    (target_binding::OBJECT_OUT, BindingKind::Array("uint", 4)),
-    (target_binding::RGBA8_OUT, BindingKind::Array("uint", 4)),
-    (target_binding::DEPTH_OUT, BindingKind::Array("float", 4)),
-    (target_binding::NORMAL_OUT, BindingKind::Array("vec4", 16)),
-];
+/// The render kernel's IO set (its targets), with ACCUM's reals of the kernel's precision.
+macro_rules! render_target_bindings {
+    ($real:literal, $size:expr) => {
+        &[
+            (target_binding::COLOR_OUT, BindingKind::Array("vec4", 16)),
+            (target_binding::OBJECT_OUT, BindingKind::Array("uint", 4)),
+            (target_binding::RGBA8_OUT, BindingKind::Array("uint", 4)),
+            (target_binding::DEPTH_OUT, BindingKind::Array("float", 4)),
+            (target_binding::NORMAL_OUT, BindingKind::Array("vec4", 16)),
+            (target_binding::ACCUM, BindingKind::Array($real, $size)),
+        ]
+    };
+}
+pub const RENDER_TARGET_BINDINGS: &[(u32, BindingKind)] = render_target_bindings!("float", 4);
+pub const RENDER_TARGET_BINDINGS_F64: &[(u32, BindingKind)] = render_target_bindings!("double", 8);
 
 /// The ray probe kernel's IO set (glsl/ray_probe.comp).
 pub const RAY_PROBE_BINDINGS: &[(u32, BindingKind)] = &[

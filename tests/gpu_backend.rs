@@ -252,3 +252,22 @@ fn an_allocation_beyond_the_heap_is_a_clear_error() {
     let scene = common::scene_at(Path::new("scenes/primitives.json"), 16, 12);
     common::render_with_context(&ctx, &scene, 0).expect("a later job succeeds");
 }
+
+/// A device that leaves pixels unwritten (alpha 0) where no loop cap runs is a driver fault: the
+/// frame is an error naming it, never an image with pixels nobody rendered (issue 23 item 5).
+#[test]
+fn unwritten_pixels_without_a_loop_cap_are_an_error() {
+    let Some(ctx) = common::gpu() else { return };
+    if vkray::gpu::loop_budget::truncates_loops(&ctx.info) {
+        eprintln!("{}: its loops are capped, so alpha 0 is the reference's to finish", ctx.info.name);
+        return;
+    }
+    let scene = small("primitives.json");
+    let data = vkray::backend::scene_data::<f32>(&scene, 0);
+    let renderer = vkray::gpu::Renderer::new(&ctx, &data).unwrap();
+    let mut frame = renderer.render(0).unwrap();
+    renderer.finish(0, &mut frame).expect("a whole frame finishes");
+    frame.rgba8[4 * 17 + 3] = 0;
+    let err = renderer.finish(0, &mut frame).expect_err("an unwritten pixel is an error").to_string();
+    assert!(err.contains("1 of 6144 pixels unwritten") && err.contains(&ctx.info.name), "{err}");
+}

@@ -228,6 +228,110 @@ fn tiled_frames_equal_untiled_ones() {
     assert_eq!(ctx.validation_errors(), 0);
 }
 
+/// Targets are capped by the device's limits (issue 23 item 4: the storage-buffer range, the
+/// allocation limit, a share of device memory, 256 MiB), here lowered through the context: the
+/// frame then renders in tiles of the rows that fit and is the very frame of one tile; a cap below
+/// one workgroup row is a clear error naming the limit.
+#[test]
+fn a_lowered_target_limit_renders_in_tiles_the_same_frame() {
+    let Some(ctx) = common::gpu() else { return };
+    let (w, h) = (37, 29);
+    let capped = |bytes: u64| {
+        let opts = vkray::gpu::ContextOptions {
+            validation: true,
+            device: std::env::var("VKRAY_TEST_DEVICE").ok(),
+            max_target_bytes: Some(bytes),
+            ..Default::default()
+        };
+        vkray::gpu::Context::new(&opts).unwrap()
+    };
+    // Eight rows of the widest target (linear colour and normals: 16 bytes a pixel), and a bit.
+    let small = capped(w as u64 * 16 * 8 + 100);
+    assert!(small.target_limit() < ctx.target_limit());
+    let s = load(Path::new("scenes/soft_jittered.json"), w, h);
+    let data = scene_data::<f32>(&s, 0);
+    let tiled = Renderer::new(&small, &data).unwrap();
+    let whole = Renderer::new(&ctx, &data).unwrap();
+    assert_eq!((tiled.tile_rows(), whole.tile_rows()), (8, h));
+    let (a, b) = (tiled.render(0).unwrap(), whole.render(0).unwrap());
+    assert!(a == b, "tiles under a lowered target limit give another frame");
+    let tiny = capped(w as u64 * 16);
+    let err = Renderer::new(&tiny, &data).err().expect("a limit below one workgroup row is refused").to_string();
+    assert!(err.contains("workgroup row") && err.contains(&tiny.target_limit().to_string()), "{err}");
+    assert_eq!(ctx.validation_errors() + small.validation_errors() + tiny.validation_errors(), 0);
+}
+
+/// Submissions sized by cost (issue 23 item 1): whatever bands a frame is cut into (whole rows,
+/// part of a row, runs of a pixel's samples summed across submissions in the kernel's ACCUM), the
+/// frame is the one-submission frame, every output, in both precisions, with camera samples, soft
+/// shadows and motion. Under a tiny loop cap (lavapipe: the kernel is the reference's bitwise
+/// twin) a pixel the cap stops in one band must reach the reference, never a later band's sum of
+/// a stale partial. Every renderer is alive before any renders (no stale targets to compare).
+#[test]
+fn frames_equal_however_the_submissions_cut_them() {
+    let Some(ctx) = common::gpu() else { return };
+    let (w, h) = (15, 9);
+    for (scene, spp, frame) in
+        [("scenes/primitives.json", 3, 0), ("scenes/soft_jittered.json", 2, 0), ("scenes/bounce.json", 5, 4)]
+    {
+        let mut s = load(Path::new(scene), w, h);
+        s.settings.spp = spp;
+        let data = scene_data::<f32>(&s, frame);
+        let per_row = w as u64 * spp as u64;
+        let budgets = [3, per_row / 2, per_row - 1, per_row + 3, 3 * per_row];
+        let cut: Vec<(u64, Renderer<f32>)> = budgets
+            .iter()
+            .map(|&b| {
+                let mut r = Renderer::new(&ctx, &data).unwrap();
+                r.set_band_samples(Some(b));
+                (b, r)
+            })
+            .collect();
+        let one = Renderer::new(&ctx, &data).unwrap();
+        let whole = one.render(frame).unwrap();
+        assert_eq!(one.submissions(), 1, "{scene}: a small frame is one submission at the default pace");
+        for (budget, r) in &cut {
+            let f = r.render(frame).unwrap();
+            let least = (w as u64 * h as u64 * spp as u64).div_ceil(*budget);
+            assert!(r.submissions() >= least, "{scene}: {} submissions for bands of {budget}", r.submissions());
+            assert!(f == whole, "{scene}: bands of {budget} camera samples give another frame");
+        }
+        if ctx.info.float64 {
+            let data = scene_data::<f64>(&s, frame);
+            let mut cut = Renderer::new(&ctx, &data).unwrap();
+            cut.set_band_samples(Some(per_row / 2 - 1));
+            let one = Renderer::new(&ctx, &data).unwrap();
+            let (a, b) = (cut.render(frame).unwrap(), one.render(frame).unwrap());
+            assert!(a == b, "{scene}: f64 bands of samples give another frame");
+        }
+        if ctx.info.name.contains("llvmpipe") {
+            let mut capped = Renderer::with_loop_cap(&ctx, &data, Outputs::ALL, 24).unwrap();
+            capped.set_band_samples(Some(2));
+            let f = capped.render(frame).unwrap();
+            assert!(capped.finished_on_cpu() > 0, "{scene}: the cap of 24 stopped no pixel");
+            // The reference finishes the stopped pixels: the twin to the bit except where pow
+            // (Phong) rounds its own way on the device, a few ulps (tests/bitwise_twin.rs), so
+            // the linear colour is held to 1e-5; a sum of a stale partial would be off by a
+            // whole sample's colour.
+            let close = f
+                .color
+                .iter()
+                .zip(&whole.color)
+                .all(|(a, b)| (0..4).all(|k| (a[k] - b[k]).abs() <= 1e-5 * b[k].abs().max(1.0)));
+            assert!(close, "{scene}: a loop-capped frame in bands of samples has another colour");
+            let same = (&f.rgba8, &f.object, &f.depth, &f.normal)
+                == (&whole.rgba8, &whole.object, &whole.depth, &whole.normal);
+            assert!(same, "{scene}: a loop-capped frame in bands of samples differs");
+        } else {
+            eprintln!(
+                "{}: not llvmpipe, so not the reference's bitwise twin: the loop-capped check is lavapipe's",
+                ctx.info.name
+            );
+        }
+    }
+    assert_eq!(ctx.validation_errors(), 0);
+}
+
 /// However many pixels each lane renders (glsl/render.comp's lane loop), the frame is the one of
 /// one pixel a lane: every output, with several camera samples and soft shadows, tiled or not,
 /// and at a size whose rows are not a multiple of a lane's pixels times the workgroup's rows.
@@ -278,7 +382,7 @@ fn frames_rendered_in_steps_equal_whole_ones() {
                         frame.height
                     );
                 }
-                renderer.finish(3, &mut frame);
+                renderer.finish(3, &mut frame).unwrap();
                 assert!(frame == whole, "{scene}: steps of {step} rows give another frame");
             }
         }

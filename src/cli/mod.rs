@@ -89,6 +89,13 @@ fn info() -> Result<()> {
             d.host_visible_device_local
         );
         println!("   {}", d.ray_query.describe());
+        println!("   {}", d.float_controls.describe());
+        println!(
+            "   maxMemoryAllocationSize {} MiB, device memory {} MiB, render targets up to {} MiB each (larger frames render in tiles)",
+            d.max_allocation.min(u64::MAX >> 1) >> 20,
+            d.device_memory >> 20,
+            d.target_limit() >> 20
+        );
     }
     Ok(())
 }

@@ -43,6 +43,12 @@ pub struct ContextOptions {
     /// and ray-query extensions, buffer device addresses); an error naming what is missing on a
     /// device without them.
     pub ray_query: bool,
+    /// The render will run the f64 kernel: without a named device, prefer one with shaderFloat64.
+    pub float64: bool,
+    /// A lower limit for one render target's bytes than the device's (DeviceInfo::target_limit):
+    /// tests render in tiles on lavapipe this way.
+    #[doc(hidden)]
+    pub max_target_bytes: Option<u64>,
 }
 
 /// The native display and window `vkray view` presents to.
@@ -84,6 +90,31 @@ pub struct DeviceInfo {
     pub supported: bool,
     /// Whether it can trace through Vulkan ray queries, or what it lacks for them.
     pub ray_query: super::ray_query::RayQuerySupport,
+    /// Whether the kernels can be told to keep infinity and NaN (gpu/float_controls.rs).
+    pub float_controls: super::float_controls::FloatControls,
+    /// maxMemoryAllocationSize: the largest single allocation (a buffer is one).
+    pub max_allocation: u64,
+    /// The largest device-local heap, or what VK_EXT_memory_budget says this process may still
+    /// use of it where the device has that extension.
+    pub device_memory: u64,
+}
+
+/// The most bytes one render target (and its readback) may hold, whatever the device allows: at
+/// 16K with every AOV, five targets and five host readbacks of this size.
+pub const TARGET_CEILING: u64 = 256 << 20;
+
+impl DeviceInfo {
+    /// The most bytes of one render target: the storage-buffer range, the allocation limit, a
+    /// sixteenth of the device's memory (five targets, their readbacks and the scene share it)
+    /// and TARGET_CEILING, the least of them. A frame whose targets are larger renders in tiles.
+    pub fn target_limit(&self) -> u64 {
+        (self.max_storage_buffer_range as u64).min(self.max_allocation).min(self.device_memory / 16).min(TARGET_CEILING)
+    }
+
+    /// The most bytes of one scene buffer: the storage-buffer range and the allocation limit.
+    pub fn buffer_limit(&self) -> u64 {
+        (self.max_storage_buffer_range as u64).min(self.max_allocation)
+    }
 }
 
 #[cfg(test)]
@@ -106,6 +137,9 @@ impl DeviceInfo {
             pipeline_cache_uuid: [0; 16],
             supported,
             ray_query: Default::default(),
+            float_controls: Default::default(),
+            max_allocation: 1 << 30,
+            device_memory: 8 << 30,
         }
     }
 }
@@ -143,6 +177,8 @@ pub struct Context {
     /// The longest a submission may take.
     pub timeout: std::time::Duration,
     pub force_staging: bool,
+    /// ContextOptions::max_target_bytes, if given.
+    max_target_bytes: Option<u64>,
     /// The window's surface, when made with `ContextOptions::present`.
     pub surface: Option<Surface>,
     /// The acceleration-structure functions, when made with `ContextOptions::ray_query`.
@@ -189,7 +225,7 @@ fn env_flag(name: &str) -> bool {
 }
 
 fn load_entry() -> Result<ash::Entry, NoDevice> {
-    unsafe { ash::Entry::load() }.map_err(|e| NoDevice::NoLoader(e.to_string()))
+    super::portability::load_entry().map_err(NoDevice::NoLoader)
 }
 
 /// `surface_extensions`: what `ash_window::enumerate_required_extensions` asks for (none when not
@@ -207,6 +243,12 @@ fn create_instance(
         .api_version(vk::API_VERSION_1_2);
     let mut layers = vec![];
     let mut extensions = surface_extensions.to_vec();
+    let mut flags = vk::InstanceCreateFlags::empty();
+    let offered = unsafe { entry.enumerate_instance_extension_properties(None) }.unwrap_or_default();
+    if super::portability::enumeration_offered(&offered) {
+        extensions.push(ash::khr::portability_enumeration::NAME.as_ptr());
+        flags |= vk::InstanceCreateFlags::ENUMERATE_PORTABILITY_KHR;
+    }
     if validation {
         let available =
             unsafe { entry.enumerate_instance_layer_properties() }.context("vkEnumerateInstanceLayerProperties")?;
@@ -226,6 +268,7 @@ fn create_instance(
     let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
     let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
     let mut info = vk::InstanceCreateInfo::default()
+        .flags(flags)
         .application_info(&app)
         .enabled_layer_names(&layers)
         .enabled_extension_names(&extensions);
@@ -245,11 +288,12 @@ pub const MIN_API: u32 = vk::API_VERSION_1_1;
 fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> DeviceInfo {
     let mut p = unsafe { instance.get_physical_device_properties(pd) };
     let mut subgroup = vk::PhysicalDeviceSubgroupProperties::default();
+    let mut maintenance3 = vk::PhysicalDeviceMaintenance3Properties::default();
     let mut driver = vk::PhysicalDeviceDriverProperties::default();
     // Each properties struct only where the device's version defines it: subgroup properties are
     // Vulkan 1.1, driver properties 1.2 (the query itself is 1.1).
     if p.api_version >= MIN_API {
-        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroup);
+        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroup).push_next(&mut maintenance3);
         if p.api_version >= vk::API_VERSION_1_2 {
             props2 = props2.push_next(&mut driver);
         }
@@ -258,6 +302,7 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
     }
     let features = unsafe { instance.get_physical_device_features(pd) };
     let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
+    let device_memory = device_memory(instance, pd, p.api_version, &mem);
     let both = vk::MemoryPropertyFlags::DEVICE_LOCAL | vk::MemoryPropertyFlags::HOST_VISIBLE;
     let host_visible_device_local =
         mem.memory_types[..mem.memory_type_count as usize].iter().any(|t| t.property_flags.contains(both));
@@ -285,11 +330,43 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
         pipeline_cache_uuid: p.pipeline_cache_uuid,
         supported: p.api_version >= MIN_API,
         ray_query: super::ray_query::query(instance, pd, p.api_version),
+        max_allocation: if maintenance3.max_memory_allocation_size > 0 {
+            maintenance3.max_memory_allocation_size
+        } else {
+            u64::MAX
+        },
+        device_memory,
+        float_controls: super::float_controls::query(instance, pd, p.api_version),
     }
 }
 
-/// A compute queue family of `pd`; with a surface, one that can also present to it (and only on a
-/// device with VK_KHR_swapchain), so that one queue does both.
+/// The largest device-local heap's size, or its budget where VK_EXT_memory_budget is there.
+fn device_memory(
+    instance: &ash::Instance,
+    pd: vk::PhysicalDevice,
+    api: u32,
+    mem: &vk::PhysicalDeviceMemoryProperties,
+) -> u64 {
+    let heaps = &mem.memory_heaps[..mem.memory_heap_count as usize];
+    let local = |i: usize| heaps[i].flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL);
+    let largest = (0..heaps.len()).filter(|&i| local(i)).max_by_key(|&i| heaps[i].size);
+    let Some(largest) = largest else { return heaps.iter().map(|h| h.size).max().unwrap_or(0) };
+    let extensions = unsafe { instance.enumerate_device_extension_properties(pd) }.unwrap_or_default();
+    let budgeted = extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::ext::memory_budget::NAME));
+    if api >= MIN_API && budgeted {
+        let mut budget = vk::PhysicalDeviceMemoryBudgetPropertiesEXT::default();
+        let mut props = vk::PhysicalDeviceMemoryProperties2::default().push_next(&mut budget);
+        unsafe { instance.get_physical_device_memory_properties2(pd, &mut props) };
+        if budget.heap_budget[largest] > 0 {
+            return budget.heap_budget[largest].min(heaps[largest].size);
+        }
+    }
+    heaps[largest].size
+}
+
+/// A compute queue family of `pd`; with a surface, one that can also present to it and do
+/// graphics work (the viewer blits its frame into the swapchain image: vkCmdBlitImage needs a
+/// graphics queue), only on a device with VK_KHR_swapchain, so that one queue does all.
 fn compute_family(instance: &ash::Instance, pd: vk::PhysicalDevice, surface: Option<&Surface>) -> Option<u32> {
     let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
     if surface.is_some() {
@@ -303,7 +380,11 @@ fn compute_family(instance: &ash::Instance, pd: vk::PhysicalDevice, surface: Opt
         None => true,
     };
     (0..families.len())
-        .find(|&i| families[i].queue_flags.contains(vk::QueueFlags::COMPUTE) && presents(i))
+        .find(|&i| {
+            let flags = families[i].queue_flags;
+            let graphics = surface.is_none() || flags.contains(vk::QueueFlags::GRAPHICS);
+            flags.contains(vk::QueueFlags::COMPUTE) && graphics && presents(i)
+        })
         .map(|i| i as u32)
 }
 
@@ -321,7 +402,13 @@ fn preference(kind: vk::PhysicalDeviceType) -> u32 {
 /// The device `Context::new` takes from `devices` when none is named: the supported one of the
 /// most preferred kind (`preference`), the lowest index first.
 pub fn preferred_device(devices: &[DeviceInfo]) -> Option<&DeviceInfo> {
-    devices.iter().filter(|d| d.supported).min_by_key(|d| (preference(d.kind), d.index))
+    devices.iter().filter(|d| d.supported).min_by_key(|d| rank(d, false))
+}
+
+/// The order devices are chosen in: with `float64` (an f64 render) one with shaderFloat64 before
+/// any without (an Intel Arc has none), then by kind (`preference`), the lowest index first.
+fn rank(d: &DeviceInfo, float64: bool) -> (bool, u32, usize) {
+    (float64 && !d.float64, preference(d.kind), d.index)
 }
 
 /// Lists the devices the loader sees, without creating a logical device.
@@ -383,7 +470,7 @@ impl Context {
         if surface.is_some() && candidates.is_empty() && !pds.is_empty() {
             let names: Vec<String> = pds.iter().enumerate().map(|(i, pd)| describe(&instance, i, *pd).name).collect();
             bail!(
-                "no Vulkan device can present to this window (none of [{}] has a compute queue that presents to its surface); use `vkray render SCENE -o OUT.png` instead",
+                "no Vulkan device can present to this window (none of [{}] has a graphics and compute queue that presents to its surface); use `vkray render SCENE -o OUT.png` instead",
                 names.join(", ")
             );
         }
@@ -400,7 +487,9 @@ impl Context {
             }
         }
         candidates.retain(|c| c.0.supported);
-        candidates.sort_by_key(|c| (preference(c.0.kind), c.0.index));
+        // An f64 render prefers a device with shaderFloat64 (an Intel Arc has none) over a more
+        // preferred kind without it; a named device is taken as named.
+        candidates.sort_by_key(|c| rank(&c.0, options.float64));
         let (info, physical, queue_family) = candidates.into_iter().next().ok_or(NoDevice::NoDevice)?;
         if options.decline_cpu_driver && info.kind == vk::PhysicalDeviceType::CPU {
             return Err(NoDevice::OnlyCpuDriver(info.name).into());
@@ -415,6 +504,13 @@ impl Context {
             Some(_) => vec![ash::khr::swapchain::NAME.as_ptr()],
             None => vec![],
         };
+        let offered = unsafe { instance.enumerate_device_extension_properties(physical) }.unwrap_or_default();
+        if super::portability::subset_advertised(&offered) {
+            device_extensions.push(ash::khr::portability_subset::NAME.as_ptr());
+        }
+        if info.float_controls.needs_extension {
+            device_extensions.push(ash::khr::shader_float_controls::NAME.as_ptr());
+        }
         if options.ray_query {
             if !info.ray_query.supported() {
                 bail!(
@@ -484,6 +580,7 @@ impl Context {
                 std::time::Duration::from_millis,
             ),
             force_staging: options.force_staging || env_flag("VKRAY_FORCE_STAGING"),
+            max_target_bytes: options.max_target_bytes,
             surface,
             accel,
         }))
@@ -503,10 +600,18 @@ impl Context {
             return Ok(p.clone());
         }
         let spirv = ash::util::read_spv(&mut std::io::Cursor::new(spv)).context("embedded SPIR-V")?;
+        let spirv = super::float_controls::apply(&spirv, &self.info.float_controls);
         let desc = PipelineDesc { spirv: &spirv, sets, push_size, spec: &key.spec };
         let p = Arc::new(Pipeline::new(&self.device, self.pipeline_cache.handle, &desc)?);
         cache.insert(key, p.clone());
         Ok(p)
+    }
+
+    /// The most bytes one render target may hold on this context (DeviceInfo::target_limit, or
+    /// the lower limit the options gave).
+    pub fn target_limit(&self) -> u64 {
+        let device = self.info.target_limit();
+        self.max_target_bytes.map_or(device, |m| m.min(device))
     }
 
     /// How many pipelines the cache holds.
@@ -558,13 +663,29 @@ impl Context {
         required: vk::MemoryPropertyFlags,
         preferred: vk::MemoryPropertyFlags,
     ) -> Option<u32> {
-        let types = &self.memory.memory_types[..self.memory.memory_type_count as usize];
-        let ok = |i: usize, f: vk::MemoryPropertyFlags| bits & (1 << i) != 0 && types[i].property_flags.contains(f);
-        (0..types.len())
-            .find(|&i| ok(i, required | preferred))
-            .or_else(|| (0..types.len()).find(|&i| ok(i, required)))
-            .map(|i| i as u32)
+        pick_memory_type(&self.memory.memory_types[..self.memory.memory_type_count as usize], bits, required, preferred)
     }
+}
+
+/// The first of `types` allowed by `bits` with `required | preferred`, else with `required`;
+/// never protected memory (a plain queue cannot use it) nor AMD's device-coherent or uncached
+/// types (slow, and only for what asks for them by name).
+fn pick_memory_type(
+    types: &[vk::MemoryType],
+    bits: u32,
+    required: vk::MemoryPropertyFlags,
+    preferred: vk::MemoryPropertyFlags,
+) -> Option<u32> {
+    let shunned = vk::MemoryPropertyFlags::PROTECTED
+        | vk::MemoryPropertyFlags::DEVICE_COHERENT_AMD
+        | vk::MemoryPropertyFlags::DEVICE_UNCACHED_AMD;
+    let ok = |i: usize, f: vk::MemoryPropertyFlags| {
+        bits & (1 << i) != 0 && types[i].property_flags.contains(f) && !types[i].property_flags.intersects(shunned)
+    };
+    (0..types.len())
+        .find(|&i| ok(i, required | preferred))
+        .or_else(|| (0..types.len()).find(|&i| ok(i, required)))
+        .map(|i| i as u32)
 }
 
 type Messenger = (ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT);
@@ -629,6 +750,35 @@ impl Drop for Context {
 #[cfg(test)]
 mod tests {
     use super::device_matches;
+    use super::*;
+
+    #[test]
+    fn an_f64_render_prefers_a_device_with_float64() {
+        let mut arc = DeviceInfo::for_tests(0, "Intel Arc", vk::PhysicalDeviceType::DISCRETE_GPU, true);
+        arc.float64 = false;
+        let igpu = DeviceInfo::for_tests(1, "integrated", vk::PhysicalDeviceType::INTEGRATED_GPU, true);
+        let mut both = [arc.clone(), igpu.clone()];
+        both.sort_by_key(|d| rank(d, true));
+        assert_eq!(both[0].name, "integrated");
+        both.sort_by_key(|d| rank(d, false));
+        assert_eq!(both[0].name, "Intel Arc");
+    }
+
+    #[test]
+    fn protected_and_device_coherent_types_are_never_picked() {
+        let t = |f: vk::MemoryPropertyFlags| vk::MemoryType { property_flags: f, heap_index: 0 };
+        let local = vk::MemoryPropertyFlags::DEVICE_LOCAL;
+        let types = [
+            t(local | vk::MemoryPropertyFlags::PROTECTED),
+            t(local | vk::MemoryPropertyFlags::DEVICE_COHERENT_AMD),
+            t(vk::MemoryPropertyFlags::HOST_VISIBLE),
+            t(local),
+        ];
+        let none = vk::MemoryPropertyFlags::empty();
+        assert_eq!(pick_memory_type(&types, 0b1111, none, local), Some(3));
+        assert_eq!(pick_memory_type(&types, 0b0111, none, local), Some(2), "the plain host type, not a shunned one");
+        assert_eq!(pick_memory_type(&types, 0b0011, none, local), None);
+    }
 
     #[test]
     fn a_device_number_is_an_index_only() {

@@ -15,6 +15,9 @@ pub struct DescriptorSet {
     pub(crate) set: vk::DescriptorSet,
     /// (binding number, buffer), one per binding of the layout.
     buffers: Vec<(u32, Buffer)>,
+    /// The staging buffer `rewrite` copies through where device memory is not host-visible, kept
+    /// for the next rewrite (a camera move rewrites GLOBALS every frame the viewer draws).
+    staging: Option<Buffer>,
 }
 
 impl DescriptorSet {
@@ -55,7 +58,7 @@ impl DescriptorSet {
             device.create_descriptor_pool(&vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes), None)
         }
         .context("vkCreateDescriptorPool")?;
-        let mut this = DescriptorSet { ctx: ctx.clone(), pool, set: vk::DescriptorSet::null(), buffers };
+        let mut this = DescriptorSet { ctx: ctx.clone(), pool, set: vk::DescriptorSet::null(), buffers, staging: None };
         let layouts = [*layout];
         this.set = unsafe {
             device.allocate_descriptor_sets(
@@ -107,12 +110,16 @@ impl DescriptorSet {
             buf.write(bytes);
             return Ok(());
         }
-        let mut staging = Buffer::new(&ctx, bytes.len() as u64, vk::BufferUsageFlags::TRANSFER_SRC, true)?;
+        if self.staging.as_ref().is_none_or(|s| s.size() < bytes.len() as u64) {
+            self.staging = Some(Buffer::new(&ctx, bytes.len() as u64, vk::BufferUsageFlags::TRANSFER_SRC, true)?);
+        }
+        let staging = self.staging.as_mut().expect("made above");
         staging.write(bytes);
-        let buf = &*buf;
+        let staging = &*staging;
+        let buf = &self.buffers.iter().find(|(b, _)| *b == n).expect("a binding of this set").1;
         super::submit::submit(&ctx, |rec| {
             rec.barrier(super::submit::Stage::Shader, super::submit::Stage::Transfer);
-            rec.copy(&staging, buf, bytes.len() as u64);
+            rec.copy(staging, buf, bytes.len() as u64);
             rec.barrier(super::submit::Stage::Transfer, super::submit::Stage::Shader);
         })
     }

@@ -2,15 +2,18 @@
 //! buffers, descriptor sets, submissions, the renderer and the probe kernels.
 
 pub mod accel;
+pub mod band;
 pub mod buffer;
 pub mod context;
 pub mod descriptor;
 pub mod error;
+pub mod float_controls;
 pub mod lane_work;
 pub mod loop_budget;
 pub mod pack;
 pub mod pipeline;
 pub mod pipeline_cache;
+pub mod portability;
 pub mod probe;
 pub mod ray_query;
 pub mod renderer;

@@ -15,6 +15,8 @@ pub trait KernelReal: Real {
     const RENDER_KERNEL: &'static str;
     /// The scene's bindings in this precision's layout.
     const SCENE_BINDINGS: &'static [(u32, BindingKind)];
+    /// The render kernel's targets, its partial sums in this precision.
+    const TARGET_BINDINGS: &'static [(u32, BindingKind)];
     /// The scene set's buffers, Perlin's permutation table included: (binding number, bytes).
     fn scene_buffers(s: &SceneData<Self>) -> Vec<(u32, Vec<u8>)>;
     /// The GLOBALS struct of this precision's layout.
@@ -26,11 +28,12 @@ pub trait KernelReal: Real {
 }
 
 macro_rules! kernel_real {
-    ($r:ty, $layout:ident, $spv:literal, $bindings:expr) => {
+    ($r:ty, $layout:ident, $spv:literal, $bindings:expr, $targets:expr) => {
         impl KernelReal for $r {
             const RENDER_SPV: &'static [u8] = include_bytes!(concat!(env!("OUT_DIR"), "/", $spv));
             const RENDER_KERNEL: &'static str = $spv;
             const SCENE_BINDINGS: &'static [(u32, BindingKind)] = $bindings;
+            const TARGET_BINDINGS: &'static [(u32, BindingKind)] = $targets;
 
             type Globals = $layout::GpuGlobals;
 
@@ -190,9 +193,9 @@ mod f32_structs {
     pub use crate::layout::*;
 }
 
-kernel_real!(f32, f32_structs, "render.spv", SCENE_BINDINGS);
+kernel_real!(f32, f32_structs, "render.spv", SCENE_BINDINGS, RENDER_TARGET_BINDINGS);
 // The same kernel source built with VKRAY_F64, over f64 buffers.
-kernel_real!(f64, f64_layout, "render_f64.spv", SCENE_BINDINGS_F64);
+kernel_real!(f64, f64_layout, "render_f64.spv", SCENE_BINDINGS_F64, RENDER_TARGET_BINDINGS_F64);
 
 /// The render kernel's specialisation constants for this scene and the device's loop cap
 /// (gpu::loop_budget::loop_cap) and pixels a lane (gpu::lane_work): (id, value), VkBool32 values

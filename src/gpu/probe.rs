@@ -116,8 +116,13 @@ fn ray_probe(
     submit(ctx, |rec| {
         rec.bind(&pipeline, &handles);
         for (first, groups) in dispatches(count, PROBE_WORKGROUP, ctx.info.max_workgroup_count[0]) {
-            let push =
-                GpuPush { frame: scene.frame, width: count, height: 1, row_offset: first, target_row: 0, row_end: 0 };
+            let push = GpuPush {
+                frame: scene.frame,
+                width: count,
+                height: 1,
+                row_offset: first,
+                ..bytemuck::Zeroable::zeroed()
+            };
             rec.push_and_dispatch(&pipeline, bytemuck::bytes_of(&push), [groups, 1, 1]);
         }
         rec.barrier(Stage::Shader, Stage::Transfer);

@@ -13,16 +13,11 @@ use super::transfer::{upload, Output};
 use crate::flat::SceneData;
 use crate::frame::Pixel;
 use crate::frame::{Frame, Outputs};
-use crate::layout::{set, target_binding, GpuPush, RENDER_TARGET_BINDINGS, WORKGROUP};
+use crate::layout::{set, target_binding, GpuPush, WORKGROUP};
 use anyhow::{bail, Result};
 use ash::vk;
 use rayon::prelude::*;
 use std::sync::Arc;
-
-/// Camera samples per submission: a frame goes to the device in bands of whole rows holding at
-/// most this many (at least one row), each its own submission, so that no submission runs long
-/// enough to trip a display driver's watchdog or the context's timeout.
-const BAND_SAMPLES: u64 = 1 << 20;
 
 pub struct Renderer<R: KernelReal> {
     ctx: Arc<Context>,
@@ -50,6 +45,14 @@ pub struct Renderer<R: KernelReal> {
     /// Tracing through ray queries (`--accel hw`): the scene's acceleration structures and the
     /// ACCEL_SET that points at them.
     accel: Option<(super::accel::SceneAccel, DescriptorSet)>,
+    /// A camera sample's estimated work (src/gpu/band.rs), and the measured pace of the last
+    /// band, kept from frame to frame.
+    sample_cost: f64,
+    pace: std::cell::Cell<super::band::Pace>,
+    /// A fixed band size in camera samples instead of the pace (tests: many bands, one image).
+    fixed_band: Option<u64>,
+    /// Submissions made since the renderer was built.
+    submissions: std::cell::Cell<u64>,
 }
 
 /// The render kernel that traces through ray queries (f32 only).
@@ -61,6 +64,21 @@ fn target_bytes(binding: u32) -> u64 {
         target_binding::COLOR_OUT | target_binding::NORMAL_OUT => 16,
         _ => 4,
     }
+}
+
+/// Words of ACCUM a column (glsl/render.comp): r, g, b and a count in the kernel's reals.
+fn accum_words<R: KernelReal>() -> u64 {
+    4 * std::mem::size_of::<R>() as u64 / 4
+}
+
+/// `VKRAY_SUBMISSION_MS`: the time a submission aims at, where a display driver's watchdog is
+/// stricter than usual (or a CPU driver's frames should not be cut); else `band::target`.
+fn submission_target(ctx: &Context) -> std::time::Duration {
+    let cpu_driver = ctx.info.kind == vk::PhysicalDeviceType::CPU;
+    std::env::var("VKRAY_SUBMISSION_MS")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+        .map_or(super::band::target(cpu_driver), std::time::Duration::from_millis)
 }
 
 impl<R: KernelReal> Renderer<R> {
@@ -124,15 +142,15 @@ impl<R: KernelReal> Renderer<R> {
         let key = PipelineKey { kernel, spec: spec_constants(data, loop_cap, pixels_per_lane, outputs) };
         let push_size = std::mem::size_of::<GpuPush>() as u32;
         let sets: &[&[&[(u32, crate::layout::BindingKind)]]] = if ray_query {
-            &[&[R::SCENE_BINDINGS], &[RENDER_TARGET_BINDINGS], &[crate::layout::ACCEL_BINDINGS]]
+            &[&[R::SCENE_BINDINGS], &[R::TARGET_BINDINGS], &[crate::layout::ACCEL_BINDINGS]]
         } else {
-            &[&[R::SCENE_BINDINGS], &[RENDER_TARGET_BINDINGS]]
+            &[&[R::SCENE_BINDINGS], &[R::TARGET_BINDINGS]]
         };
         let pipeline = ctx.pipeline(key, spv, sets, push_size)?;
         let scene = scene_set::<R>(ctx, &pipeline, data)?;
         let accel = if ray_query { Some(accel_set(ctx, &pipeline, data)?) } else { None };
-        // A frame whose widest target passes the device's buffer range renders in tiles of whole
-        // workgroup rows, each target holding one tile.
+        // A frame whose widest target passes the device's target limit (DeviceInfo::target_limit)
+        // renders in tiles of whole workgroup rows, each target holding one tile.
         let written_bindings = [
             (target_binding::RGBA8_OUT, true),
             (target_binding::COLOR_OUT, outputs.linear),
@@ -140,14 +158,15 @@ impl<R: KernelReal> Renderer<R> {
             (target_binding::DEPTH_OUT, outputs.depth),
             (target_binding::NORMAL_OUT, outputs.normal),
         ];
+        // ACCUM holds one row's partial sums, whatever the tile.
         let widest = written_bindings.iter().filter(|(_, on)| *on).map(|(b, _)| target_bytes(*b)).max().unwrap_or(4);
-        let fit = ctx.info.max_storage_buffer_range as u64 / (w as u64 * widest);
+        let fit = ctx.target_limit() / (w as u64 * widest);
         let fit = tile_rows.map_or(fit, |r| fit.min(r as u64)) / WORKGROUP.1 as u64 * WORKGROUP.1 as u64;
         if fit == 0 {
             return Err(super::transfer::TooLarge {
                 what: format!("one workgroup row of a {w}-pixel-wide frame"),
                 size: w as u64 * widest * WORKGROUP.1 as u64,
-                limit: ctx.info.max_storage_buffer_range as u64,
+                limit: ctx.target_limit(),
                 device: ctx.info.name.clone(),
                 hint: "; render narrower, or with --backend cpu",
             }
@@ -168,6 +187,9 @@ impl<R: KernelReal> Renderer<R> {
                 bound.push((binding, Buffer::new(ctx, 16, vk::BufferUsageFlags::STORAGE_BUFFER, false)?));
             }
         }
+        let sums = w as u64 * accum_words::<R>() * 4;
+        let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
+        bound.push((target_binding::ACCUM, Buffer::new(ctx, sums, usage, false)?));
         let targets = DescriptorSet::new(ctx, &pipeline, set::IO_SET, bound)?;
         Ok(Renderer {
             ctx: ctx.clone(),
@@ -188,6 +210,15 @@ impl<R: KernelReal> Renderer<R> {
             pixels_per_lane,
             globals: R::globals(data),
             accel,
+            sample_cost: super::band::sample_cost(
+                data.lights.len(),
+                data.shadow_samples,
+                data.max_depth,
+                R::NAME == "f64",
+            ),
+            pace: std::cell::Cell::new(super::band::Pace::new(submission_target(ctx))),
+            fixed_band: None,
+            submissions: Default::default(),
         })
     }
 
@@ -195,7 +226,7 @@ impl<R: KernelReal> Renderer<R> {
     pub fn render(&self, frame_number: u32) -> Result<Frame> {
         let mut frame = Frame::with_room(self.width, self.height, self.outputs);
         self.render_rows(frame_number, &mut frame, self.height)?;
-        self.finish(frame_number, &mut frame);
+        self.finish(frame_number, &mut frame)?;
         Ok(frame)
     }
 
@@ -234,17 +265,23 @@ impl<R: KernelReal> Renderer<R> {
     }
 
     /// Completes a frame `render_rows` filled: the pixels the loop cap stopped (alpha 0) are
-    /// finished by the reference twin.
-    pub fn finish(&self, frame_number: u32, frame: &mut Frame) {
+    /// finished by the reference twin. Alpha 0 where no loop cap runs (a faulty device or
+    /// driver) is an error: no image is returned with pixels nobody rendered.
+    pub fn finish(&self, frame_number: u32, frame: &mut Frame) -> Result<()> {
         debug_assert_eq!(frame.outputs(), self.outputs);
         debug_assert_eq!(frame.height, self.height, "finish wants every row");
         let w = self.width;
         let cut: Vec<usize> = (0..frame.rgba8.len() / 4).filter(|&i| frame.rgba8[4 * i + 3] == 0).collect();
         if !cut.is_empty() {
-            let lock = self
-                .data
-                .as_ref()
-                .expect("pixels are left unstored only under a loop cap or a truncating driver, which keep the scene");
+            let Some(lock) = self.data.as_ref() else {
+                bail!(
+                    "{} left {} of {} pixels unwritten (alpha 0) with no loop cap to explain it: a driver fault; \
+                     render with --backend cpu",
+                    self.ctx.info.name,
+                    cut.len(),
+                    frame.rgba8.len() / 4
+                );
+            };
             let mut data = lock.lock().unwrap_or_else(|e| e.into_inner());
             data.frame = frame_number;
             let data = &*data;
@@ -255,26 +292,34 @@ impl<R: KernelReal> Renderer<R> {
             }
         }
         self.finished_on_cpu.set(cut.len());
+        Ok(())
     }
 
-    /// Rows first..first + rows into the targets: bands of at most BAND_SAMPLES camera samples,
-    /// one submission each, the last one reading the tile back.
+    /// Rows first..first + rows into the targets: bands sized by the pace (src/gpu/band.rs), one
+    /// submission each, the last one reading the tile back.
     fn render_tile(&self, frame_number: u32, first: u32, rows: u32) -> Result<()> {
         let w = self.width;
-        // Whole workgroup rows (the kernel stops at push.row_end whatever the band).
-        let fit = BAND_SAMPLES / (w as u64 * self.spp as u64) / WORKGROUP.1 as u64 * WORKGROUP.1 as u64;
-        let band = fit.max(WORKGROUP.1 as u64).min(rows.max(1) as u64) as u32;
-        let end = first + rows;
-        let mut row = first;
-        while row < end {
-            let n = band.min(end - row);
-            let last = row + n == end;
+        let mut bands = super::band::Bands::new(w, self.spp, first, first + rows);
+        let mut pace = self.pace.get();
+        let mut first_band = true;
+        loop {
+            let budget = self.fixed_band.unwrap_or((pace.units() / self.sample_cost) as u64);
+            let Some(band) = bands.next(budget) else { break };
+            let last = bands.done();
+            let started = std::time::Instant::now();
             submit(&self.ctx, |rec| {
                 // Alpha 0 marks a pixel for the reference to finish (Renderer::finish): a pixel no
                 // lane completed, one the loop cap stopped included, stays so. The tile's first
                 // band clears the whole tile before any lane writes.
-                if row == first {
+                if first_band {
                     rec.fill_zero(self.targets.buffer(target_binding::RGBA8_OUT), w as u64 * rows as u64 * 4);
+                }
+                if band.clears_sums {
+                    rec.fill_zero(self.targets.buffer(target_binding::ACCUM), w as u64 * accum_words::<R>() * 4);
+                } else if band.uses_sums(self.spp) {
+                    // The sums the band before wrote (submission order alone makes no memory
+                    // dependency).
+                    rec.barrier(Stage::Shader, Stage::Shader);
                 }
                 match &self.accel {
                     Some((_, set)) => rec.bind(&self.pipeline, &[self.scene.set, self.targets.set, set.set]),
@@ -284,12 +329,21 @@ impl<R: KernelReal> Renderer<R> {
                     frame: frame_number,
                     width: w,
                     height: self.height,
-                    row_offset: row,
+                    row_offset: band.row,
                     target_row: first,
-                    row_end: row + n,
+                    row_end: band.row + band.rows,
+                    col_offset: band.cols.0,
+                    col_end: band.cols.1,
+                    sample_begin: band.samples.0,
+                    sample_end: band.samples.1,
                 };
-                // Each lane renders up to pixels_per_lane of the band's pixels (glsl/render.comp).
-                let groups = [w.div_ceil(WORKGROUP.0), n.div_ceil(WORKGROUP.1 * self.pixels_per_lane), 1];
+                // A band of rows: each lane renders up to pixels_per_lane of its pixels; a band
+                // of one row: a pixel a lane, the workgroup's lanes in a line (glsl/render.comp).
+                let groups = if band.rows == 1 {
+                    [(band.cols.1 - band.cols.0).div_ceil(WORKGROUP.0 * WORKGROUP.1), 1, 1]
+                } else {
+                    [w.div_ceil(WORKGROUP.0), band.rows.div_ceil(WORKGROUP.1 * self.pixels_per_lane), 1]
+                };
                 rec.push_and_dispatch(&self.pipeline, bytemuck::bytes_of(&push), groups);
                 // The last band's barriers also cover the earlier bands' writes (submission order).
                 if last {
@@ -305,9 +359,29 @@ impl<R: KernelReal> Renderer<R> {
                     }
                 }
             })?;
-            row += n;
+            first_band = false;
+            self.submissions.set(self.submissions.get() + 1);
+            pace.measured(band.camera_samples() as f64 * self.sample_cost, started.elapsed());
         }
+        self.pace.set(pace);
         Ok(())
+    }
+
+    /// Bands of at most `samples` camera samples instead of the measured pace (tests: the
+    /// image must not depend on how a frame is cut).
+    #[doc(hidden)]
+    pub fn set_band_samples(&mut self, samples: Option<u64>) {
+        self.fixed_band = samples;
+    }
+
+    /// Rows a tile holds (the frame's height where its targets fit the device's target limit).
+    pub fn tile_rows(&self) -> u32 {
+        self.tile
+    }
+
+    /// Submissions made since the renderer was built.
+    pub fn submissions(&self) -> u64 {
+        self.submissions.get()
     }
 
     /// Points the camera: `camera` is a basis for this renderer's size. The GLOBALS buffer is
@@ -344,9 +418,9 @@ impl<R: KernelReal> crate::frame_renderer::FrameRenderer for Renderer<R> {
         Renderer::render_rows(self, frame_number, frame, rows)
     }
 
-    fn finish(&mut self, frame_number: u32, frame: &mut Frame) -> usize {
-        Renderer::finish(self, frame_number, frame);
-        self.finished_on_cpu()
+    fn finish(&mut self, frame_number: u32, frame: &mut Frame) -> Result<usize> {
+        Renderer::finish(self, frame_number, frame)?;
+        Ok(self.finished_on_cpu())
     }
 }
 

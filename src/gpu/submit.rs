@@ -44,10 +44,36 @@ impl Recorder<'_> {
         }
     }
 
-    /// Makes the writes of stage `from` visible to the reads of stage `to`.
+    /// Makes the writes of stage `from` visible to the reads of stage `to` (and, for the shader,
+    /// orders them before its writes).
     pub fn barrier(&self, from: Stage, to: Stage) {
         let (src_stage, src) = from.flags(true);
-        let (dst_stage, dst) = to.flags(false);
+        let (dst_stage, mut dst) = to.flags(false);
+        if let Stage::Shader = to {
+            dst |= vk::AccessFlags::SHADER_WRITE;
+        }
+        self.memory_barrier((src_stage, src), (dst_stage, dst));
+    }
+
+    /// Zeroes the first `size` bytes of `buf` (a multiple of 4; nothing for 0) after the shader
+    /// work of earlier submissions and before the shader work recorded next, which may read and
+    /// write them.
+    pub fn fill_zero(&self, buf: &Buffer, size: u64) {
+        if size == 0 {
+            return;
+        }
+        let (shader, transfer) = (vk::PipelineStageFlags::COMPUTE_SHADER, vk::PipelineStageFlags::TRANSFER);
+        self.memory_barrier((shader, vk::AccessFlags::SHADER_WRITE), (transfer, vk::AccessFlags::TRANSFER_WRITE));
+        unsafe { self.device.cmd_fill_buffer(self.cmd, buf.handle(), 0, size, 0) };
+        let read_write = vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE;
+        self.memory_barrier((transfer, vk::AccessFlags::TRANSFER_WRITE), (shader, read_write));
+    }
+
+    fn memory_barrier(
+        &self,
+        (src_stage, src): (vk::PipelineStageFlags, vk::AccessFlags),
+        (dst_stage, dst): (vk::PipelineStageFlags, vk::AccessFlags),
+    ) {
         let mb = [vk::MemoryBarrier::default().src_access_mask(src).dst_access_mask(dst)];
         unsafe {
             self.device.cmd_pipeline_barrier(
@@ -60,29 +86,6 @@ impl Recorder<'_> {
                 &[],
             )
         };
-    }
-
-    /// Zeroes the first `size` bytes of `buf` (a multiple of 4; nothing for 0) before the shader
-    /// work recorded next, which may read and write them.
-    pub fn fill_zero(&self, buf: &Buffer, size: u64) {
-        if size == 0 {
-            return;
-        }
-        let mb = [vk::MemoryBarrier::default()
-            .src_access_mask(vk::AccessFlags::TRANSFER_WRITE)
-            .dst_access_mask(vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE)];
-        unsafe {
-            self.device.cmd_fill_buffer(self.cmd, buf.handle(), 0, size, 0);
-            self.device.cmd_pipeline_barrier(
-                self.cmd,
-                vk::PipelineStageFlags::TRANSFER,
-                vk::PipelineStageFlags::COMPUTE_SHADER,
-                vk::DependencyFlags::empty(),
-                &mb,
-                &[],
-                &[],
-            );
-        }
     }
 
     /// The command buffer being recorded, for commands this recorder has no method for (the

@@ -1,7 +1,7 @@
 //! The two kinds of buffer data crosses to and from the device in: inputs uploaded once (written
 //! in place where device memory is host-visible, otherwise through staging copies in one
 //! submission) and outputs read back (likewise). Each is checked against the device's storage
-//! buffer range first, so a scene or frame too large says so (`TooLarge`) instead of failing in
+//! buffer range and allocation limit first, so a scene or frame too large says so (`TooLarge`) instead of failing in
 //! the driver.
 
 use super::buffer::Buffer;
@@ -13,7 +13,7 @@ use ash::vk;
 use std::sync::Arc;
 
 fn check_size(ctx: &Context, size: u64, what: &str, hint: &'static str) -> Result<()> {
-    let limit = ctx.info.max_storage_buffer_range as u64;
+    let limit = ctx.info.buffer_limit();
     if size > limit {
         let device = ctx.info.name.clone();
         return Err(TooLarge { what: what.into(), size, limit, device, hint }.into());

@@ -151,7 +151,7 @@ impl Kernels {
         let start = Instant::now();
         let complete = self.full.render_rows(frame, &mut r.image, r.rows)?;
         if complete {
-            self.full.finish(frame, &mut r.image);
+            self.full.finish(frame, &mut r.image)?;
         }
         let took = start.elapsed();
         r.took += took;
