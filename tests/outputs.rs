@@ -287,9 +287,20 @@ fn frames_equal_however_the_submissions_cut_them() {
                 (b, r)
             })
             .collect();
+        // The measured pace aiming at 1 ms a submission: the bands it chooses, the same frame.
+        let mut paced = Renderer::new(&ctx, &data).unwrap();
+        paced.set_submission_target(std::time::Duration::from_millis(1));
         let one = Renderer::new(&ctx, &data).unwrap();
         let whole = one.render(frame).unwrap();
         assert_eq!(one.submissions(), 1, "{scene}: a small frame is one submission at the default pace");
+        // The first frame's first band is the estimate's; the second frame is cut by the pace
+        // the first one measured.
+        assert!(paced.render(frame).unwrap() == whole, "{scene}: the paced bands give another frame");
+        let before = paced.submissions();
+        assert!(paced.render(frame).unwrap() == whole, "{scene}: the paced bands give another frame");
+        let n = paced.submissions() - before;
+        assert!(n > 1, "{scene}: 1 ms a submission took one submission");
+        eprintln!("{scene}: {n} submissions aiming at 1 ms");
         for (budget, r) in &cut {
             let f = r.render(frame).unwrap();
             let least = (w as u64 * h as u64 * spp as u64).div_ceil(*budget);

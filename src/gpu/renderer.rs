@@ -374,6 +374,13 @@ impl<R: KernelReal> Renderer<R> {
         self.fixed_band = samples;
     }
 
+    /// The time each submission aims at from now on (`VKRAY_SUBMISSION_MS` otherwise); tests
+    /// take the measured pace through many bands this way.
+    #[doc(hidden)]
+    pub fn set_submission_target(&mut self, target: std::time::Duration) {
+        self.pace.set(super::band::Pace::new(target));
+    }
+
     /// Rows a tile holds (the frame's height where its targets fit the device's target limit).
     pub fn tile_rows(&self) -> u32 {
         self.tile
