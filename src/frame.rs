@@ -18,6 +18,16 @@ impl Outputs {
     /// The 8-bit colour only: what a PNG needs.
     pub const IMAGE: Outputs = Outputs { linear: false, object: false, depth: false, normal: false };
     pub const ALL: Outputs = Outputs { linear: true, object: true, depth: true, normal: true };
+
+    /// Both sets: what either asks for.
+    pub fn with(self, other: Outputs) -> Outputs {
+        Outputs {
+            linear: self.linear || other.linear,
+            object: self.object || other.object,
+            depth: self.depth || other.depth,
+            normal: self.normal || other.normal,
+        }
+    }
 }
 
 /// A pixel's outputs, each as the kernel writes it (f32 whatever the working precision), and its

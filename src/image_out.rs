@@ -99,23 +99,28 @@ pub fn write_png_atomic(img: &image::RgbaImage, path: &Path) -> Result<()> {
 /// held once (the frame), not again as its compressed image.
 pub fn encode_png(rgba: &[u8], width: u32, height: u32, path: &Path) -> Result<AtomicFile> {
     let mut out = AtomicFile::new(path, ".png.tmp")?;
-    let cannot = || format!("cannot write {}", path.display());
-    {
-        let mut buf = std::io::BufWriter::new(out.file());
-        let mut encoder = png::Encoder::new(&mut buf, width, height);
-        encoder.set_color(png::ColorType::Rgba);
-        encoder.set_depth(png::BitDepth::Eight);
-        // What image's PngEncoder chooses by default (fdeflate): zlib's level 6 was several times
-        // slower for files about half the size (docs/kernel-speed.md has the figures).
-        encoder.set_compression(png::Compression::Fast);
-        let mut writer = encoder.write_header().with_context(cannot)?;
-        let mut stream = writer.stream_writer().with_context(cannot)?;
-        stream.write_all(rgba).with_context(cannot)?;
-        stream.finish().with_context(cannot)?;
-        writer.finish().with_context(cannot)?;
-        buf.flush().with_context(cannot)?;
-    }
+    let mut buf = std::io::BufWriter::new(out.file());
+    write_png(&mut buf, rgba, width, height)
+        .and_then(|()| buf.flush().map_err(Into::into))
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    drop(buf);
     Ok(out)
+}
+
+/// `rgba` as a PNG into `w`, streamed (a file's or standard output's writer).
+pub fn write_png(w: &mut impl Write, rgba: &[u8], width: u32, height: u32) -> Result<()> {
+    let mut encoder = png::Encoder::new(w, width, height);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    // What image's PngEncoder chooses by default (fdeflate): zlib's level 6 was several times
+    // slower for files about half the size (docs/kernel-speed.md has the figures).
+    encoder.set_compression(png::Compression::Fast);
+    let mut writer = encoder.write_header()?;
+    let mut stream = writer.stream_writer()?;
+    stream.write_all(rgba)?;
+    stream.finish()?;
+    writer.finish()?;
+    Ok(())
 }
 
 /// Reads an image as 8-bit RGBA, however large: the image crate's default decoding limit (512

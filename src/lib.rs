@@ -19,6 +19,7 @@ pub mod fuzzing;
 pub mod gpu;
 pub mod hardcases;
 pub mod host_memory;
+pub mod image_format;
 pub mod image_out;
 pub mod invariants;
 pub mod layout;

@@ -642,3 +642,125 @@ fn accel_hw_needs_ray_queries_and_says_what_is_missing() {
     );
     assert!(!std::path::Path::new(&out("old.png")).exists());
 }
+
+/// `render -o` writes what its name says (issue 24): each format decodes with a reader vkray does
+/// not write with (the image crate's JPEG decoder, the exr crate's reader) to the right size;
+/// the EXR's linear colour quantises (the kernel's `quantize`) to the PNG's bytes; `-o -` is the
+/// PNG on standard output with the summary on stderr; the JPEG is the PNG within JPEG's loss.
+#[test]
+fn render_writes_the_format_its_name_says() {
+    let dir = tempfile::tempdir().unwrap();
+    let size = ["--width", "40", "--height", "30", "--backend", "cpu"];
+    let render = |out: &str, extra: &[&str]| {
+        let mut args = vec!["render", "scenes/primitives.json", "-o", out];
+        args.extend_from_slice(&size);
+        args.extend_from_slice(extra);
+        let o = vkray(&args, &[]);
+        assert!(o.status.success(), "{out}: {}", text(&o));
+        o
+    };
+    let path = |n: &str| dir.path().join(n).to_string_lossy().into_owned();
+    render(&path("a.png"), &[]);
+    render(&path("a.jpg"), &["--quality", "95"]);
+    render(&path("a.exr"), &[]);
+    let piped = render("-", &["--quiet"]);
+    let png = image::open(path("a.png")).unwrap().into_rgba8();
+    assert_eq!(png.dimensions(), (40, 30));
+    assert_eq!(&std::fs::read(path("a.png")).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+
+    let jpg = std::fs::read(path("a.jpg")).unwrap();
+    assert_eq!(&jpg[..2], b"\xff\xd8", "a JPEG's start-of-image marker");
+    let jpg = image::load_from_memory_with_format(&jpg, image::ImageFormat::Jpeg).unwrap().into_rgb8();
+    assert_eq!(jpg.dimensions(), (40, 30));
+    // Lossy, so not byte for byte: a swapped channel or a shifted row would be tens of levels off.
+    let diff: u64 =
+        png.pixels().zip(jpg.pixels()).map(|(a, b)| (0..3).map(|k| a[k].abs_diff(b[k]) as u64).sum::<u64>()).sum();
+    let mean = diff as f64 / (40.0 * 30.0 * 3.0);
+    assert!(mean < 4.0, "the JPEG is {mean:.2} levels a channel from the PNG");
+
+    let exr = exr::prelude::read_first_rgba_layer_from_file(
+        path("a.exr"),
+        |size, _| vec![[0f32; 3]; size.width() * size.height()],
+        |px: &mut Vec<[f32; 3]>, p, (r, g, b, _a): (f32, f32, f32, f32)| px[p.y() * 40 + p.x()] = [r, g, b],
+    )
+    .unwrap();
+    assert_eq!((exr.layer_data.size.width(), exr.layer_data.size.height()), (40, 30));
+    let linear = &exr.layer_data.channel_data.pixels;
+    for (i, (c, p)) in linear.iter().zip(png.pixels()).enumerate() {
+        let q = c.map(vkray::reference::output::quantize);
+        assert_eq!(q, [p[0], p[1], p[2]], "pixel {i}: the EXR's {c:?} does not quantise to the PNG's bytes");
+    }
+    assert!(
+        linear.iter().any(|c| c.iter().any(|&v| v > 0.0 && v < 1.0 && v * 255.0 != (v * 255.0).round())),
+        "linear values, not bytes"
+    );
+
+    let from_pipe = image::load_from_memory_with_format(&piped.stdout, image::ImageFormat::Png).unwrap().into_rgba8();
+    assert!(from_pipe == png, "-o - gives another image");
+    assert!(String::from_utf8_lossy(&piped.stderr).contains("-> standard output"), "{}", text(&piped));
+}
+
+/// An unknown extension is refused before anything renders (no summary line), with the list of
+/// what `render` writes, and leaves no file; `--quality` off a JPEG and `-o -` with `--aov` are
+/// refused too.
+#[test]
+fn render_refuses_an_unknown_image_kind_before_rendering() {
+    let dir = tempfile::tempdir().unwrap();
+    for (out, extra, want) in [
+        ("a.jpg.txt", vec![], "unknown image kind .txt; expected .png, .jpg or .jpeg"),
+        ("a", vec![], "no extension; expected .png"),
+        ("a.png", vec!["--quality", "50"], "--quality applies to .jpg/.jpeg outputs only"),
+        ("-", vec!["--aov", "depth"], "needs -o FILE, not -o -"),
+    ] {
+        let target = if out == "-" { out.to_string() } else { dir.path().join(out).to_string_lossy().into_owned() };
+        let mut args = vec!["render", "scenes/primitives.json", "-o", &target, "--width", "8", "--height", "8"];
+        args.extend(extra);
+        let o = vkray(&args, &[]);
+        assert!(!o.status.success(), "{out}: {}", text(&o));
+        assert!(String::from_utf8_lossy(&o.stderr).contains(want), "{out}: {}", text(&o));
+        assert!(o.stdout.is_empty(), "{out}: rendered before refusing: {}", text(&o));
+    }
+    assert_eq!(leftovers(dir.path()), Vec::<String>::new());
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "a refused output left a file");
+}
+
+/// One bad path on every subcommand that reads one (issue 24 item 3): a non-zero exit, the path
+/// named first, the cause said once (not "(os error 2): … (os error 2)"), and for an output
+/// folder that does not exist, said before anything renders.
+#[test]
+fn every_subcommand_names_a_bad_path_once() {
+    let missing = "no/such/thing.json";
+    let cases: Vec<(Vec<&str>, &str, &str)> = vec![
+        (vec!["render", missing, "-o", "/tmp/vkray-x.png"], missing, "cannot read scene"),
+        (vec!["animate", missing, "-o", "/tmp/vkray-x/"], missing, "cannot read scene"),
+        (vec!["probe", missing, "--rays", "scenes/default.json"], missing, "cannot read scene"),
+        (vec!["probe", "scenes/default.json", "--rays", missing], missing, "cannot read rays"),
+        (vec!["compare", "no/such.png", "scenes/default.json"], "no/such.png", "cannot read image"),
+        (vec!["bench", missing, "--quick", "--out", "/tmp/vkray-bench-x"], missing, "cannot read scene"),
+        (vec!["view", missing], missing, "cannot read scene"),
+        (
+            vec!["animate", "--from-frames", "no/such/", "-o", "/tmp/vkray-x.mp4"],
+            "no/such",
+            "cannot read the frames folder",
+        ),
+        (
+            vec!["render", "scenes/default.json", "-o", "no/such/dir/a.png"],
+            "no/such/dir/a.png",
+            "the folder no/such/dir does not exist",
+        ),
+        (
+            vec!["animate", "scenes/bounce.json", "-o", "no/such/dir/m.gif"],
+            "no/such/dir/m.gif",
+            "the folder no/such/dir does not exist",
+        ),
+    ];
+    for (args, path, what) in cases {
+        // A display that is not there: `view` must name the scene before it asks for one.
+        let o = vkray(&args, &[("DISPLAY", ":9999")]);
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(!o.status.success(), "{args:?}: {}", text(&o));
+        assert!(err.contains(&format!("vkray: error: {path}: {what}")), "{args:?}: {err}");
+        assert_eq!(err.matches("os error").count(), err.contains("os error") as usize, "{args:?}: said twice: {err}");
+        assert!(o.stdout.is_empty(), "{args:?}: {}", text(&o));
+    }
+}

@@ -73,7 +73,8 @@ impl FramePattern {
         let name_prefix = prefix.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let name_prefix = &name_prefix[..name_prefix.len() - self.width.max(1) - suffix.len()];
         let mut out = vec![];
-        let entries = std::fs::read_dir(&dir).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", dir.display()))?;
+        let entries = std::fs::read_dir(&dir)
+            .map_err(|e| anyhow::anyhow!("{}: cannot read the frames folder: {e}", dir.display()))?;
         for e in entries.flatten() {
             let name = e.file_name().to_string_lossy().into_owned();
             if let Some(digits) = name.strip_prefix(name_prefix).and_then(|r| r.strip_suffix(suffix)) {
@@ -101,6 +102,10 @@ pub fn output_kind(out: &Path, frames: u32) -> Result<OutputKind> {
         return Ok(OutputKind::Sequence(FramePattern::in_folder(out)));
     }
     let ext = out.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+    if ext.is_some() {
+        // A file's folder must exist (said before any frame renders); a frame folder is made.
+        crate::image_format::check_folder(out)?;
+    }
     Ok(match ext.as_deref() {
         Some("mp4") => OutputKind::Video(out.into(), Container::Mp4),
         Some("mkv") => OutputKind::Video(out.into(), Container::Mkv),

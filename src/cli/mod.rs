@@ -52,10 +52,25 @@ pub fn main() -> ExitCode {
             ExitCode::from(130)
         }
         Err(e) => {
-            eprintln!("vkray: error: {e:#}");
+            eprintln!("vkray: error: {}", describe_error(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// An error and its causes, "what: why: why", each cause only where the text before does not
+/// already say it (a cause a message quotes, such as an OS error, is not said twice).
+pub fn describe_error(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let part = cause.to_string();
+        if text.is_empty() {
+            text = part;
+        } else if !text.contains(&part) {
+            text = format!("{text}: {part}");
+        }
+    }
+    text
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -98,4 +113,16 @@ fn info() -> Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_cause_the_message_already_quotes_is_not_said_twice() {
+        let os = std::io::Error::new(std::io::ErrorKind::NotFound, "No such file or directory (os error 2)");
+        let quoted = anyhow::Error::new(crate::scene::SceneError::Io { file: "a.json".into(), source: os });
+        assert_eq!(super::describe_error(&quoted), "a.json: cannot read scene: No such file or directory (os error 2)");
+        let chained = anyhow::anyhow!("disk full").context("writing a.png");
+        assert_eq!(super::describe_error(&chained), "writing a.png: disk full");
+    }
 }

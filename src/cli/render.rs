@@ -1,9 +1,11 @@
-//! `vkray render`: one frame to a PNG (and AOVs beside it).
+//! `vkray render`: one frame to an image named by its extension (src/image_format.rs), and AOVs
+//! beside it.
 
 use super::render_flags::RenderFlags;
 use crate::backend::{self, RenderOptions};
+use crate::image_format::{ImageFormat, ImageTarget};
 use crate::scene::load_scene_warning;
-use anyhow::{Context as _, Result};
+use anyhow::{bail, Context as _, Result};
 use clap::Args;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -12,9 +14,13 @@ use std::time::Instant;
 pub struct RenderArgs {
     /// Scene file (COS 426 JSON).
     scene: PathBuf,
-    /// Output PNG (written atomically).
+    /// Output image, its kind from its extension: .png, .jpg/.jpeg (8-bit), .exr (linear colour,
+    /// f32), or - for a PNG on standard output. Written atomically.
     #[arg(short, long)]
     output: PathBuf,
+    /// JPEG quality, 1-100 (default 90); .jpg/.jpeg outputs only.
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=100))]
+    quality: Option<u8>,
     /// Animation frame number.
     #[arg(long, default_value_t = 0)]
     frame: u32,
@@ -27,12 +33,18 @@ pub struct RenderArgs {
 }
 
 pub fn run(a: RenderArgs) -> Result<()> {
-    let RenderArgs { scene, output, frame, aov, flags } = a;
+    let RenderArgs { scene, output, quality, frame, aov, flags } = a;
+    // Refused before the scene is read or anything renders.
+    let target = ImageTarget::from_path(&output, quality)?;
+    if target == ImageTarget::Stdout && !aov.is_empty() {
+        bail!("--aov writes files beside the image (OUTPUT.depth.exr, …), so it needs -o FILE, not -o -");
+    }
     let load = Instant::now();
     let mut s = load_scene_warning(&scene)?;
     let load = load.elapsed();
     flags.apply(&mut s)?;
-    let opts = RenderOptions { outputs: crate::aov::outputs(&aov), ..flags.options(frame) };
+    let outputs = crate::aov::outputs(&aov).with(target.outputs());
+    let opts = RenderOptions { outputs, ..flags.options(frame) };
     let start = Instant::now();
     let spinner = crate::progress::spinner(flags.quiet);
     spinner.set_message(format!("rendering {} at {}x{}", scene.display(), s.settings.width, s.settings.height));
@@ -54,7 +66,10 @@ pub fn run(a: RenderArgs) -> Result<()> {
         );
     }
     let write = Instant::now();
-    write_outputs(rendered.frame, &aov, &output)?;
+    match &target {
+        ImageTarget::File(path, format) => write_outputs(rendered.frame, *format, &aov, path)?,
+        ImageTarget::Stdout => crate::image_format::write_stdout_png(&rendered.frame)?,
+    }
     if flags.timings {
         let bvh = match rendered.bvh {
             Some(b) => {
@@ -69,25 +84,35 @@ pub fn run(a: RenderArgs) -> Result<()> {
             write.elapsed().as_secs_f64()
         );
     }
-    println!(
+    let summary = format!(
         "{}: {}x{} on {} in {:.3} s -> {}",
         scene.display(),
         s.settings.width,
         s.settings.height,
         rendered.device,
         elapsed.as_secs_f64(),
-        output.display()
+        target.describe()
     );
+    // Standard output holds the image itself under `-o -`.
+    match target {
+        ImageTarget::Stdout => eprintln!("{summary}"),
+        ImageTarget::File(..) => println!("{summary}"),
+    }
     Ok(())
 }
 
 /// The image and its AOVs, each encoded on a thread of its own, then all committed (or none).
-fn write_outputs(frame: crate::frame::Frame, aovs: &[crate::aov::Aov], output: &std::path::Path) -> Result<()> {
+fn write_outputs(
+    frame: crate::frame::Frame,
+    format: ImageFormat,
+    aovs: &[crate::aov::Aov],
+    output: &std::path::Path,
+) -> Result<()> {
     let files = std::thread::scope(|scope| {
         let frame = &frame;
         let aov_jobs: Vec<_> =
             aovs.iter().map(|&a| scope.spawn(move || crate::aov::encode(frame, a, output))).collect();
-        let image = crate::image_out::encode_png(&frame.rgba8, frame.width, frame.height, output);
+        let image = crate::image_format::encode(frame, format, output);
         let mut files = vec![image];
         files.extend(aov_jobs.into_iter().map(|j| j.join().expect("an AOV encoder panicked")));
         files.into_iter().collect::<Result<Vec<_>>>()

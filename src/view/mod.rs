@@ -29,14 +29,15 @@ fn has_display() -> bool {
 }
 
 pub fn run(opts: ViewOptions) -> Result<()> {
-    if !has_display() {
-        anyhow::bail!(NO_DISPLAY);
-    }
+    // Bad input fails before a window opens, and before the display is asked for, so a bad path
+    // is named the same way on every subcommand.
     let steps = opts.script.as_deref().map(script::read).transpose()?;
-    // Bad input fails before a window opens.
     let loaded = crate::scene::load_scene_warning(&opts.scene)?;
     let mut scene = loaded.clone();
     (opts.apply)(&mut scene, None)?;
+    if !has_display() {
+        anyhow::bail!(NO_DISPLAY);
+    }
     let event_loop = winit::event_loop::EventLoop::new().map_err(|e| {
         // winit's text starts with the source location of its error; the reason follows it.
         let text = e.to_string();
