@@ -249,19 +249,44 @@ fn muxing_a_folder_names_missing_frames() {
     assert!(!out2.exists());
 }
 
-fn interrupt_after(mut child: std::process::Child, dir: &Path, frames: usize) -> Output {
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
-    while files(dir).iter().filter(|n| n.ends_with(".png")).count() < frames {
-        assert!(std::time::Instant::now() < deadline, "no progress");
-        assert!(child.try_wait().unwrap().is_none(), "finished before the interrupt");
-        std::thread::sleep(std::time::Duration::from_millis(20));
+/// `vkray animate ARGS` held after `frames` frames (VKRAY_TEST_HOLD_AFTER_FRAMES: the render loop
+/// says so on stderr and waits for the signal there), interrupted once that line is read, and
+/// its output. No sleep races the renderer: it cannot finish, nor be interrupted early.
+fn interrupted(args: &[&str], frames: u32) -> Output {
+    use std::io::BufRead;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_vkray"))
+        .args(args)
+        .env("VKRAY_TEST_HOLD_AFTER_FRAMES", frames.to_string())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    let stderr = std::io::BufReader::new(child.stderr.take().unwrap());
+    let reader = std::thread::spawn(move || {
+        let mut all = String::new();
+        for line in stderr.lines().map_while(Result::ok) {
+            if line.contains("holding after") {
+                let _ = tx.send(());
+            }
+            all += &line;
+            all.push('\n');
+        }
+        all
+    });
+    // A generous deadline as the last guard only: the wait is for the line.
+    if rx.recv_timeout(std::time::Duration::from_secs(120)).is_err() {
+        let _ = child.kill();
+        panic!("never held after {frames} frames: {}", reader.join().unwrap());
     }
     let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
     assert!(kill.success());
-    child.wait_with_output().unwrap()
+    let mut out = child.wait_with_output().unwrap();
+    out.stderr = reader.join().unwrap().into_bytes();
+    out
 }
 
-/// Ctrl-C (SIGINT) mid-sequence (200 frames of about 10 ms each: the signal comes after 3) leaves only complete frames and exits 130; `--resume` renders
+/// Ctrl-C (SIGINT) mid-sequence (after frame 3 of 200) leaves only complete frames and exits 130; `--resume` renders
 /// the rest, and the folder then equals an uninterrupted run, file for file.
 #[test]
 fn an_interrupted_sequence_resumes_to_the_same_frames() {
@@ -279,17 +304,13 @@ fn an_interrupted_sequence_resumes_to_the_same_frames() {
         a
     };
     std::fs::create_dir_all(&cut).unwrap();
-    let child = Command::new(env!("CARGO_BIN_EXE_vkray"))
-        .args(args(&cut, false))
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let o = interrupt_after(child, &cut, 3);
+    let cut_args = args(&cut, false);
+    let cut_args: Vec<&str> = cut_args.iter().map(String::as_str).collect();
+    let o = interrupted(&cut_args, 3);
     assert_eq!(o.status.code(), Some(130), "{}", text(&o));
-    assert!(text(&o).contains("interrupted"), "{}", text(&o));
+    assert!(text(&o).contains("interrupted: 3 frames done"), "{}", text(&o));
     let done = files(&cut);
-    assert!(done.len() < 200 && done.iter().all(|n| n.starts_with("frame_") && n.ends_with(".png")), "{done:?}");
+    assert!(done.len() == 3 && done.iter().all(|n| n.starts_with("frame_") && n.ends_with(".png")), "{done:?}");
     for n in &done {
         assert!(image::open(cut.join(n)).is_ok(), "{n} is complete");
     }
@@ -304,7 +325,8 @@ fn an_interrupted_sequence_resumes_to_the_same_frames() {
     }
 }
 
-/// An interrupted video is finished with the frames done: a file ffprobe reads in full.
+/// An interrupted video is finished with the frames done: a file ffprobe reads in full, holding
+/// exactly the 12 frames rendered before Ctrl-C.
 #[test]
 fn an_interrupted_video_is_finished_not_corrupt() {
     if !ffmpeg() {
@@ -312,37 +334,43 @@ fn an_interrupted_video_is_finished_not_corrupt() {
     }
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("v.mp4");
-    // Far more frames than can be rendered before the interrupt: the CPU reference renders this
-    // size at ~800 frames/s on two idle cores, which finished 400 frames before the signal came.
-    let total = 20_000;
-    let frames = format!("0..{total}");
-    let child = Command::new(env!("CARGO_BIN_EXE_vkray"))
-        .args(["animate", &bounce(), "-o", s(&out), "--frames", &frames, "--width", "96", "--height", "72"])
-        .args(["--backend", "cpu", "--threads", "1"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // ffmpeg's temporary output appears once the renderer is up; then frames flow.
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
-    while !files(dir.path()).iter().any(|n| n.starts_with(".vkray-")) {
-        assert!(std::time::Instant::now() < deadline, "ffmpeg never started");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    std::thread::sleep(std::time::Duration::from_millis(500));
-    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    let o = child.wait_with_output().unwrap();
+    let args = ["animate", &bounce(), "-o", s(&out), "--frames", "0..200", "--width", "96", "--height", "72"];
+    let args = [&args[..], &["--backend", "cpu", "--threads", "1"]].concat();
+    let o = interrupted(&args, 12);
     assert_eq!(o.status.code(), Some(130), "{}", text(&o));
-    let msg = text(&o);
-    let done: u32 = msg
-        .split("interrupted: ")
-        .nth(1)
-        .and_then(|r| r.split_whitespace().next())
-        .and_then(|n| n.parse().ok())
-        .unwrap_or_else(|| panic!("{msg}"));
-    assert!(done > 0 && done < total, "{msg}");
-    assert_eq!(probe(&out).0, done, "the video holds exactly the frames done");
+    assert!(text(&o).contains("interrupted: 12 frames done"), "{}", text(&o));
+    assert_eq!(probe(&out).0, 12, "the video holds exactly the frames done");
     assert_eq!(files(dir.path()), ["v.mp4"]);
+}
+
+/// Ctrl-C on a GIF finishes it with the frames done (a GIF needs no frame count up front); on an
+/// APNG, whose header declares every frame, nothing is written and the message says why; neither
+/// leaves a temporary.
+#[test]
+fn an_interrupted_gif_is_finished_and_an_interrupted_apng_not_written() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, frames) in [("a.gif", 5u32), ("a.apng", 4)] {
+        let out = dir.path().join(name);
+        let args = ["animate", &bounce(), "-o", s(&out), "--frames", "0..100", "--width", "32", "--height", "24"];
+        let args = [&args[..], &["--backend", "cpu", "--threads", "1", "--quiet"]].concat();
+        let o = interrupted(&args, frames);
+        assert_eq!(o.status.code(), Some(130), "{name}: {}", text(&o));
+        assert!(text(&o).contains(&format!("interrupted: {frames} frames done")), "{name}: {}", text(&o));
+        if name.ends_with(".gif") {
+            let file = std::fs::File::open(&out).unwrap();
+            let mut decoder = gif::DecodeOptions::new().read_info(file).unwrap();
+            let mut n = 0;
+            while decoder.read_next_frame().unwrap().is_some() {
+                n += 1;
+            }
+            assert_eq!(n, frames, "the GIF holds the frames done");
+        } else {
+            assert!(!out.exists(), "an interrupted APNG was written");
+            assert!(text(&o).contains("was not written (an APNG declares its frame count first)"), "{}", text(&o));
+        }
+        assert!(!files(dir.path()).iter().any(|n| n.starts_with(".vkray-")), "a temporary was left");
+        let _ = std::fs::remove_file(&out);
+    }
 }
 
 /// A moving camera (an orbit, and keys with a changing field of view) renders each frame as

@@ -29,29 +29,32 @@ const H: u32 = 120;
 
 #[test]
 fn gpu_f32_is_the_bitwise_twin_of_cpu_f32() {
-    let Some(ctx) = common::gpu() else { return };
-    // The twin is exact only on a device that neither fuses nor reorders: lavapipe (llvmpipe).
-    // Elsewhere the parity test's tolerance applies (README, "Where the twin is exact").
-    if !ctx.info.name.contains("llvmpipe") {
-        eprintln!("SKIPPED: {} may fuse multiply-adds; the bitwise twin is checked on lavapipe", ctx.info.name);
-        return;
-    }
+    // The twin is exact only on a device that neither fuses nor reorders: lavapipe (llvmpipe),
+    // chosen by name whatever else the machine has. Elsewhere the parity test's tolerance applies
+    // (README, "Where the twin is exact").
+    let Some(ctx) = common::lavapipe() else { return };
+    println!("bitwise twin checked on {} ({})", ctx.info.name, ctx.info.driver);
     let mut scenes = common::scenes_under(&common::project().join("scenes"));
     if let Some(dir) = common::cos426_dir() {
         scenes.extend(common::scenes_under(&dir));
     }
     assert!(!scenes.is_empty());
     let mut failures = vec![];
-    for path in &scenes {
+    // Every scene at frame 0, and the animated ones again at frame 7 (spheres moved, a moving
+    // camera elsewhere): the twin holds at every frame, not only the first.
+    let mut runs: Vec<(&std::path::PathBuf, u32)> = scenes.iter().map(|p| (p, 0)).collect();
+    runs.extend(scenes.iter().filter(|p| load_scene(p).unwrap().settings.animation.is_some()).map(|p| (p, 7)));
+    assert!(runs.iter().any(|r| r.1 == 7), "no animated scene");
+    for (path, frame) in runs {
         let mut scene = load_scene(path).unwrap();
         scene.settings.width = W;
         scene.settings.height = H;
-        let gpu = render_gpu_precision(&ctx, &scene, 0, Precision::F32).unwrap();
-        let cpu = render_cpu(&scene, Precision::F32, None, 0).unwrap();
+        let gpu = render_gpu_precision(&ctx, &scene, frame, Precision::F32).unwrap();
+        let cpu = render_cpu(&scene, Precision::F32, None, frame).unwrap();
         let perturbed = |down: bool| -> Frame {
             PERTURB_DOWN.store(down, Ordering::Relaxed);
             PERTURB_TRANSCENDENTALS.store(true, Ordering::Relaxed);
-            let f = render_cpu(&scene, Precision::F32, None, 0).unwrap();
+            let f = render_cpu(&scene, Precision::F32, None, frame).unwrap();
             PERTURB_TRANSCENDENTALS.store(false, Ordering::Relaxed);
             f
         };
@@ -80,7 +83,7 @@ fn gpu_f32_is_the_bitwise_twin_of_cpu_f32() {
         let objects_differ = (0..cpu.object.len()).filter(|&i| gpu.object[i] != cpu.object[i]).count();
         let pixels = cpu.color.len();
         println!(
-            "{}: {differ} of {pixels} pixels differ bitwise ({:.3} %): {} among the {transcendental} that depend on \
+            "{} frame {frame}: {differ} of {pixels} pixels differ bitwise ({:.3} %): {} among the {transcendental} that depend on \
              pow/sin/cos, {subnormal} by a flushed subnormal, {} unexplained; primary object differs on {objects_differ}",
             path.display(),
             100.0 * differ as f64 / pixels as f64,
@@ -89,7 +92,7 @@ fn gpu_f32_is_the_bitwise_twin_of_cpu_f32() {
         );
         if !unexplained.is_empty() || objects_differ > 0 || differ as f64 > 0.05 * pixels as f64 {
             failures.push(format!(
-                "{}: {differ} differing pixels, {objects_differ} differing primary objects, {} not explained by a \
+                "{} frame {frame}: {differ} differing pixels, {objects_differ} differing primary objects, {} not explained by a \
                  transcendental (first: {})",
                 path.display(),
                 unexplained.len(),

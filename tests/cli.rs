@@ -307,7 +307,7 @@ fn a_mesh_over_the_buffer_limit_is_refused_or_rendered_on_the_cpu() {
     let limit = ctx.info.max_storage_buffer_range as u64;
     let side = 837usize; // cells per side: 2·837² triangles
     if 2 * (side * side) as u64 * 96 <= limit {
-        eprintln!("SKIPPED: {} holds {} bytes per buffer", ctx.info.name, limit);
+        common::skip(&format!("{} holds {} bytes per buffer: the mesh fits", ctx.info.name, limit));
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -472,7 +472,9 @@ fn a_hung_device_is_an_error_or_a_fallback() {
     drop(ctx);
     let dir = tempfile::tempdir().unwrap();
     let out = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
-    let hung = [("VKRAY_GPU_TIMEOUT_MS", "1"), ("VKRAY_VALIDATION", "1")];
+    // The wait times out at once (a test hook: a fast GPU could finish within any real timeout),
+    // and every path after the timeout is the real one.
+    let hung = [("VKRAY_GPU_TIMEOUT_MS", "1"), ("VKRAY_TEST_SIMULATE_HANG", "1"), ("VKRAY_VALIDATION", "1")];
     let args = |backend: &str, o: &str| {
         [
             "render",
@@ -762,5 +764,104 @@ fn every_subcommand_names_a_bad_path_once() {
         assert!(err.contains(&format!("vkray: error: {path}: {what}")), "{args:?}: {err}");
         assert_eq!(err.matches("os error").count(), err.contains("os error") as usize, "{args:?}: said twice: {err}");
         assert!(o.stdout.is_empty(), "{args:?}: {}", text(&o));
+    }
+}
+
+/// `--device` that matches nothing (README: "picks a device by its index or part of its name"):
+/// an error naming the devices there are, with `--backend gpu` and with `auto` alike (a mistyped
+/// name must not quietly render on the CPU); nothing is written.
+#[test]
+fn an_unmatched_device_is_an_error_naming_the_devices() {
+    let Some(ctx) = common::gpu() else { return };
+    let name = ctx.info.name.clone();
+    drop(ctx);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("a.png");
+    let args = |backend: &str| {
+        vec!["render", "scenes/primitives.json", "-o", out.to_str().unwrap(), "--width", "16", "--height", "12"]
+            .into_iter()
+            .chain(["--device", "no-such-gpu", "--backend", backend])
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    let run = |a: Vec<String>| vkray(&a.iter().map(String::as_str).collect::<Vec<_>>(), &[]);
+    let o = run(args("gpu"));
+    assert!(!o.status.success(), "{}", text(&o));
+    assert!(
+        text(&o).contains("no Vulkan device matches --device \"no-such-gpu\"") && text(&o).contains(&name),
+        "{}",
+        text(&o)
+    );
+    assert!(!out.exists());
+    let o = run(args("auto"));
+    assert!(!o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("no Vulkan device matches --device \"no-such-gpu\""), "{}", text(&o));
+    assert!(!out.exists());
+}
+
+/// A device older than Vulkan 1.1 (the kernels are SPIR-V 1.3): described so through a test
+/// hook, since no such device is at hand. `info` marks it, `--backend gpu` refuses it naming the
+/// version, `auto` renders on the CPU.
+#[test]
+fn a_vulkan_1_0_device_is_refused_with_its_version() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let old = [("VKRAY_TEST_DEVICE_API", "1.0"), ("VKRAY_AUTO_PROBE_VULKAN", "1")];
+    let o = vkray(&["info"], &old);
+    assert!(text(&o).contains("Vulkan 1.0.0"), "{}", text(&o));
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("a.png");
+    let base = ["render", "scenes/primitives.json", "-o", out.to_str().unwrap(), "--width", "16", "--height", "12"];
+    let o = vkray(&[&base[..], &["--backend", "gpu"]].concat(), &old);
+    assert!(!o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("supports Vulkan 1.0.0 only; vkray's kernels need Vulkan 1.1"), "{}", text(&o));
+    // Named, the same refusal.
+    let o = vkray(&[&base[..], &["--backend", "gpu", "--device", "0"]].concat(), &old);
+    assert!(text(&o).contains("supports Vulkan 1.0.0 only"), "{}", text(&o));
+    assert!(!out.exists());
+    let o = vkray(&base, &old);
+    assert!(o.status.success() && text(&o).contains("cpu reference"), "{}", text(&o));
+}
+
+/// An atomic write that fails after its temporary exists (README: "an error never leaves a
+/// partial file or clobbers an existing one"): the output path is a folder, so the final rename
+/// fails once the image is encoded; the error names the path, the folder and its contents are
+/// untouched, and no temporary is left beside it.
+#[test]
+fn a_failed_rename_leaves_no_temporary_and_clobbers_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("a.png");
+    std::fs::create_dir(&target).unwrap();
+    std::fs::write(target.join("keep.txt"), "mine").unwrap();
+    let o = vkray(
+        &[
+            "render",
+            "scenes/primitives.json",
+            "-o",
+            target.to_str().unwrap(),
+            "--width",
+            "16",
+            "--height",
+            "12",
+            "--backend",
+            "cpu",
+        ],
+        &[],
+    );
+    assert!(!o.status.success(), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains(target.to_str().unwrap()), "{}", text(&o));
+    assert!(target.is_dir() && std::fs::read_to_string(target.join("keep.txt")).unwrap() == "mine");
+    assert_eq!(leftovers(dir.path()), Vec::<String>::new());
+}
+
+/// tests/common's rule for "in CI" (issue 25): any value but "", "false" or "0".
+#[test]
+fn every_ci_spelling_counts_and_only_false_ones_do_not() {
+    for yes in ["true", "1", "TRUE", "yes", "github"] {
+        assert!(common::ci_value(Some(yes)), "{yes}");
+    }
+    for no in [None, Some(""), Some("false"), Some("0"), Some("False")] {
+        assert!(!common::ci_value(no), "{no:?}");
     }
 }

@@ -32,10 +32,23 @@ fn staging_path_matches_mapped_path() {
     assert_eq!(direct.validation_errors() + staged.validation_errors(), 0);
 }
 
+/// The layer the GPU tests rely on is there and its reports are counted: an invalid call (a
+/// buffer of size 0, VUID-VkBufferCreateInfo-size-00912) raises the context's error count, which
+/// every GPU test asserts is 0. Without the layer, or with its messages dropped, this fails.
 #[test]
-fn validation_layer_is_active() {
+fn validation_reports_an_invalid_call() {
+    use ash::vk;
     let Some(ctx) = common::gpu() else { return };
-    assert!(ctx.validation_enabled(), "tests must run under VK_LAYER_KHRONOS_validation");
+    let before = ctx.validation_errors();
+    let info = vk::BufferCreateInfo::default()
+        .size(0)
+        .usage(vk::BufferUsageFlags::STORAGE_BUFFER)
+        .sharing_mode(vk::SharingMode::EXCLUSIVE);
+    // SAFETY: an invalid create-info on purpose; whatever the driver returns is destroyed.
+    if let Ok(b) = unsafe { ctx.device.create_buffer(&info, None) } {
+        unsafe { ctx.device.destroy_buffer(b, None) };
+    }
+    assert!(ctx.validation_errors() > before, "a size-0 buffer was not reported: validation is not on");
 }
 
 #[test]
@@ -259,7 +272,7 @@ fn an_allocation_beyond_the_heap_is_a_clear_error() {
 fn unwritten_pixels_without_a_loop_cap_are_an_error() {
     let Some(ctx) = common::gpu() else { return };
     if vkray::gpu::loop_budget::truncates_loops(&ctx.info) {
-        eprintln!("{}: its loops are capped, so alpha 0 is the reference's to finish", ctx.info.name);
+        common::skip(&format!("{}: its loops are capped, so alpha 0 is the reference's to finish", ctx.info.name));
         return;
     }
     let scene = small("primitives.json");

@@ -334,10 +334,10 @@ fn frames_equal_however_the_submissions_cut_them() {
                 == (&whole.rgba8, &whole.object, &whole.depth, &whole.normal);
             assert!(same, "{scene}: a loop-capped frame in bands of samples differs");
         } else {
-            eprintln!(
+            common::skip(&format!(
                 "{}: not llvmpipe, so not the reference's bitwise twin: the loop-capped check is lavapipe's",
                 ctx.info.name
-            );
+            ));
         }
     }
     assert_eq!(ctx.validation_errors(), 0);

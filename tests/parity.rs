@@ -20,15 +20,61 @@ use vkray::scene::load_scene;
 const W: u32 = 256;
 const H: u32 = 192;
 const MAX_SHARE: f64 = 0.005;
+/// The most pixels of a parity frame the reference may finish for a loop-capped driver (Mesa
+/// 22.3): beyond it parity would be comparing the CPU with itself. Measured on 22.3.6 at 256x192
+/// (2026-12-18): at most 0.51 % of a scene's pixels (turntable.json at frame 23, f64 kernel; the
+/// soft-shadow scenes 0.09–0.10 %), so 2 % leaves a margin of four; no pixel on Mesa 25.
+const MAX_CPU_SHARE: f64 = 0.02;
 
-fn check_scene(ctx: &std::sync::Arc<vkray::gpu::Context>, path: &Path, precision: Precision) -> Result<String, String> {
+/// The kernel's frame at precision `precision`, and how many of its pixels the reference
+/// finished (the loop cap's, on a truncating driver).
+fn render_gpu_counted(
+    ctx: &std::sync::Arc<vkray::gpu::Context>,
+    scene: &vkray::scene::Scene,
+    frame: u32,
+    precision: Precision,
+) -> anyhow::Result<(vkray::frame::Frame, usize)> {
+    use vkray::backend::scene_data;
+    use vkray::gpu::Renderer;
+    Ok(match precision {
+        Precision::F32 => {
+            let r = Renderer::new(ctx, &scene_data::<f32>(scene, frame))?;
+            (r.render(frame)?, r.finished_on_cpu())
+        }
+        Precision::F64 => {
+            let r = Renderer::new(ctx, &scene_data::<f64>(scene, frame))?;
+            (r.render(frame)?, r.finished_on_cpu())
+        }
+    })
+}
+
+fn check_scene(
+    ctx: &std::sync::Arc<vkray::gpu::Context>,
+    path: &Path,
+    frame: u32,
+    precision: Precision,
+) -> Result<String, String> {
     let mut scene = load_scene(path).map_err(|e| e.to_string())?;
     scene.settings.width = W;
     scene.settings.height = H;
-    let gpu = render_gpu_precision(ctx, &scene, 0, precision).map_err(|e| format!("{e:#}"))?;
-    let cpu = render_cpu(&scene, Precision::F64, None, 0).map_err(|e| format!("{e:#}"))?;
+    let (gpu, finished) = render_gpu_counted(ctx, &scene, frame, precision).map_err(|e| format!("{e:#}"))?;
+    let cpu = render_cpu(&scene, Precision::F64, None, frame).map_err(|e| format!("{e:#}"))?;
     let stats = compare_frames(&gpu, &cpu);
-    let mut report = format!("{} [gpu {precision:?}]: {stats}", path.display());
+    let cpu_share = finished as f64 / stats.pixels as f64;
+    let mut report = format!(
+        "{} frame {frame} [gpu {precision:?}]: {stats}; {finished} pixels ({:.3} %) finished on the CPU",
+        path.display(),
+        100.0 * cpu_share
+    );
+    if cpu_share > MAX_CPU_SHARE {
+        report += &format!(
+            "\n    more than {:.1} % finished on the CPU: parity would compare the CPU with itself",
+            100.0 * MAX_CPU_SHARE
+        );
+    }
+    if finished > 0 && !vkray::gpu::loop_budget::truncates_loops(&ctx.info) {
+        report += "\n    pixels finished on the CPU on a driver that does not truncate loops";
+    }
     let mismatches: Vec<String> = (0..gpu.object.len())
         .filter(|&i| gpu.object[i] != cpu.object[i])
         .take(5)
@@ -41,7 +87,10 @@ fn check_scene(ctx: &std::sync::Arc<vkray::gpu::Context>, path: &Path, precision
         );
     }
     let object_share = stats.object_mismatch as f64 / stats.pixels as f64;
-    let failed = stats.share_over_2() > MAX_SHARE || object_share > MAX_SHARE;
+    let failed = stats.share_over_2() > MAX_SHARE
+        || object_share > MAX_SHARE
+        || cpu_share > MAX_CPU_SHARE
+        || (finished > 0 && !vkray::gpu::loop_budget::truncates_loops(&ctx.info));
     // VKRAY_PARITY_IMAGES=1 writes the images for passing scenes too, to inspect the residue.
     if failed || std::env::var("VKRAY_PARITY_IMAGES").is_ok_and(|v| v == "1") {
         let name = path.file_stem().unwrap().to_string_lossy().to_string();
@@ -64,11 +113,15 @@ fn check_scene(ctx: &std::sync::Arc<vkray::gpu::Context>, path: &Path, precision
 }
 
 fn check_all(scenes: Vec<std::path::PathBuf>, precision: Precision) {
+    check_frames(scenes.into_iter().map(|p| (p, 0)).collect(), precision)
+}
+
+fn check_frames(scenes: Vec<(std::path::PathBuf, u32)>, precision: Precision) {
     let Some(ctx) = common::gpu() else { return };
     assert!(!scenes.is_empty(), "no scenes found");
     let mut failures = vec![];
-    for path in scenes {
-        match check_scene(&ctx, &path, precision) {
+    for (path, frame) in scenes {
+        match check_scene(&ctx, &path, frame, precision) {
             Ok(report) => println!("{report}"),
             Err(report) => {
                 println!("FAIL {report}");
@@ -93,6 +146,24 @@ fn parity_cos426_scenes() {
 
 /// The double build of the kernel against the same f64 reference, same bound. It differs from
 /// the reference only where GLSL's float-only pow and sin/cos round differently.
+/// Parity at an animation frame other than 0: every animated scene at frame 13 (spheres moved up
+/// their bounce, a moving camera elsewhere), both kernels. One frame each: the binary runs twice.
+#[test]
+fn parity_at_later_animation_frames() {
+    let mut scenes = common::scenes_under(&common::project().join("scenes"));
+    if let Some(dir) = common::cos426_dir() {
+        scenes.extend(common::scenes_under(&dir));
+    }
+    let animated: Vec<(std::path::PathBuf, u32)> = scenes
+        .into_iter()
+        .filter(|p| load_scene(p).is_ok_and(|s| s.settings.animation.is_some()))
+        .map(|p| (p, 13))
+        .collect();
+    assert!(!animated.is_empty(), "no animated scene");
+    check_frames(animated.clone(), Precision::F32);
+    check_frames(animated, Precision::F64);
+}
+
 #[test]
 fn parity_f64_kernel() {
     let mut scenes = common::scenes_under(&common::project().join("scenes"));
@@ -111,7 +182,7 @@ fn parity_f64_kernel() {
 fn f64_kernel_reads_the_unrounded_scene() {
     let Some(ctx) = common::gpu() else { return };
     if !ctx.info.float64 {
-        eprintln!("SKIPPED: {} has no shaderFloat64", ctx.info.name);
+        common::skip(&format!("{} has no shaderFloat64", ctx.info.name));
         return;
     }
     let text = r#"{

@@ -15,6 +15,10 @@ fn resident_kib() -> u64 {
     line.split_whitespace().nth(1).unwrap().parse().unwrap()
 }
 
+/// Held by each test for its whole run: the memory test reads the whole process's resident
+/// memory, which a sibling test making and dropping a device context would move.
+static ALONE: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn frames() -> u32 {
     std::env::var("VKRAY_SOAK_FRAMES").ok().and_then(|v| v.parse().ok()).unwrap_or(100)
 }
@@ -22,6 +26,7 @@ fn frames() -> u32 {
 #[test]
 fn resident_memory_stays_flat_over_many_frames() {
     use vkray::gpu::Renderer;
+    let _alone = ALONE.lock().unwrap_or_else(|e| e.into_inner());
     let Some(ctx) = common::gpu() else { return };
     let scene = common::scene_at(std::path::Path::new("scenes/bounce.json"), 96, 72);
     let data = vkray::backend::scene_data::<f32>(&scene, 0);
@@ -54,6 +59,7 @@ fn resident_memory_stays_flat_over_many_frames() {
 
 #[test]
 fn a_long_animation_ends_validation_clean() {
+    let _alone = ALONE.lock().unwrap_or_else(|e| e.into_inner());
     if common::gpu().is_none() {
         return;
     }

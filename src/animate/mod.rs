@@ -124,6 +124,20 @@ where
     Ok(sink)
 }
 
+/// `VKRAY_TEST_HOLD_AFTER_FRAMES=N`: after N frames the render loop waits for Ctrl-C (at most a
+/// minute), so a test interrupts it at a known frame instead of racing a sleep against the
+/// renderer's speed.
+fn hold_after() -> Option<u32> {
+    std::env::var("VKRAY_TEST_HOLD_AFTER_FRAMES").ok().and_then(|v| v.parse().ok())
+}
+
+fn wait_for_stop(stop: &AtomicBool) {
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while !stop.load(Ordering::SeqCst) && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
 pub fn animate(job: &Job, stop: &AtomicBool) -> Result<Report> {
     let start = Instant::now();
     let (w, h) = (job.scene.settings.width, job.scene.settings.height);
@@ -182,6 +196,12 @@ pub fn animate(job: &Job, stop: &AtomicBool) -> Result<Report> {
             }
             rendered += 1;
             bar.inc(1);
+            if hold_after() == Some(rendered) {
+                bar.suspend(|| {
+                    eprintln!("vkray: holding after {rendered} frames until Ctrl-C (VKRAY_TEST_HOLD_AFTER_FRAMES)")
+                });
+                wait_for_stop(stop);
+            }
         }
         Ok(())
     })?;

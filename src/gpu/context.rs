@@ -177,6 +177,9 @@ pub struct Context {
     /// The longest a submission may take.
     pub timeout: std::time::Duration,
     pub force_staging: bool,
+    /// VKRAY_TEST_SIMULATE_HANG=1: every submission's wait times out at once, as on a hung
+    /// device (tests of the timeout's handling that no fast GPU can pass by finishing in time).
+    pub(crate) simulate_hang: bool,
     /// ContextOptions::max_target_bytes, if given.
     max_target_bytes: Option<u64>,
     /// The window's surface, when made with `ContextOptions::present`.
@@ -306,11 +309,18 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
     let both = vk::MemoryPropertyFlags::DEVICE_LOCAL | vk::MemoryPropertyFlags::HOST_VISIBLE;
     let host_visible_device_local =
         mem.memory_types[..mem.memory_type_count as usize].iter().any(|t| t.property_flags.contains(both));
+    // VKRAY_TEST_DEVICE_API=1.0: every device described as that version (tests of the refusal
+    // of a device older than MIN_API on a machine that has none).
+    let described = std::env::var("VKRAY_TEST_DEVICE_API").ok().and_then(|v| {
+        let (major, minor) = v.split_once('.')?;
+        Some(vk::make_api_version(0, major.parse().ok()?, minor.parse().ok()?, 0))
+    });
+    let version = described.unwrap_or(p.api_version);
     let api = format!(
         "{}.{}.{}",
-        vk::api_version_major(p.api_version),
-        vk::api_version_minor(p.api_version),
-        vk::api_version_patch(p.api_version)
+        vk::api_version_major(version),
+        vk::api_version_minor(version),
+        vk::api_version_patch(version)
     );
     let driver_name = driver.driver_info_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let driver_name = if driver_name.is_empty() { format!("version {:#x}", p.driver_version) } else { driver_name };
@@ -328,7 +338,7 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
         max_workgroup_count: p.limits.max_compute_work_group_count,
         host_visible_device_local,
         pipeline_cache_uuid: p.pipeline_cache_uuid,
-        supported: p.api_version >= MIN_API,
+        supported: version >= MIN_API,
         ray_query: super::ray_query::query(instance, pd, p.api_version),
         max_allocation: if maintenance3.max_memory_allocation_size > 0 {
             maintenance3.max_memory_allocation_size
@@ -480,11 +490,9 @@ impl Context {
             if candidates.is_empty() {
                 bail!("no Vulkan device matches --device {want:?}; devices: [{}]", all.join(", "));
             }
-            if let Some((old, _, _)) = candidates.iter().find(|c| !c.0.supported) {
-                if candidates.iter().all(|c| !c.0.supported) {
-                    bail!("{} supports Vulkan {} only; vkray's kernels need Vulkan 1.1", old.name, old.api);
-                }
-            }
+        }
+        if let Some((old, _, _)) = candidates.first().filter(|_| candidates.iter().all(|c| !c.0.supported)) {
+            return Err(NoDevice::TooOld(old.name.clone(), old.api.clone()).into());
         }
         candidates.retain(|c| c.0.supported);
         // An f64 render prefers a device with shaderFloat64 (an Intel Arc has none) over a more
@@ -581,6 +589,7 @@ impl Context {
             ),
             force_staging: options.force_staging || env_flag("VKRAY_FORCE_STAGING"),
             max_target_bytes: options.max_target_bytes,
+            simulate_hang: env_flag("VKRAY_TEST_SIMULATE_HANG"),
             surface,
             accel,
         }))

@@ -12,6 +12,10 @@ pub enum NoDevice {
         "no Vulkan device with a compute queue found; install `mesa-vulkan-drivers` for lavapipe, a CPU Vulkan driver"
     )]
     NoDevice,
+    /// Every device there is predates Vulkan 1.1 (the kernels are SPIR-V 1.3): the first, its
+    /// version.
+    #[error("{0} supports Vulkan {1} only; vkray's kernels need Vulkan 1.1 (update the driver, or render with --backend cpu)")]
+    TooOld(String, String),
     /// `ContextOptions::decline_cpu_driver` was set and the device preferred is a CPU driver.
     #[error("the only Vulkan device, {0}, is a CPU driver")]
     OnlyCpuDriver(String),

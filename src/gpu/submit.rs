@@ -150,7 +150,12 @@ pub fn submit(ctx: &Arc<Context>, record: impl FnOnce(&Recorder)) -> Result<()> 
                 r => r.context("vkQueueSubmit")?,
             }
             let timeout = ctx.timeout.as_nanos().min(u64::MAX as u128) as u64;
-            match device.wait_for_fences(&[fence], true, timeout) {
+            let waited = if ctx.simulate_hang {
+                Err(vk::Result::TIMEOUT)
+            } else {
+                device.wait_for_fences(&[fence], true, timeout)
+            };
+            match waited {
                 Ok(()) => {}
                 Err(vk::Result::TIMEOUT) => {
                     pending = true;

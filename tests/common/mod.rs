@@ -39,8 +39,35 @@ pub fn render_gpu_precision(
     }
 }
 
+/// Whether this is a CI run: `CI` set to anything but "", "false" or "0" (CI services set
+/// `CI=true`, some `CI=1`; `.ci/run` exports `CI=true`). Under CI a skip fails instead.
 pub fn in_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| v == "true")
+    ci_value(std::env::var("CI").ok().as_deref())
+}
+
+pub fn ci_value(v: Option<&str>) -> bool {
+    v.is_some_and(|v| !matches!(v.trim().to_ascii_lowercase().as_str(), "" | "false" | "0"))
+}
+
+/// A test that cannot check what it is for here: outside CI it says so and the caller returns;
+/// under CI it fails (the machine CI runs on must have what every test needs).
+pub fn skip(reason: &str) {
+    assert!(!in_ci(), "{reason}: a test may not skip under CI");
+    eprintln!("SKIPPED: {reason}");
+}
+
+/// The lavapipe (llvmpipe) context, whatever device the machine prefers: the tests of claims
+/// about lavapipe (the bitwise twin) run there and nowhere else. None (a skip, failing under CI)
+/// where there is none.
+pub fn lavapipe() -> Option<Arc<Context>> {
+    let opts = ContextOptions { validation: true, device: Some("llvmpipe".into()), ..Default::default() };
+    match Context::new(&opts) {
+        Ok(ctx) => Some(ctx),
+        Err(e) => {
+            skip(&format!("no lavapipe (llvmpipe) device: {e:#}"));
+            None
+        }
+    }
 }
 
 /// A validated GPU context; None (a skip, with the reason) when no Vulkan device exists outside CI.
