@@ -159,5 +159,6 @@ fn glass_refracts_by_eta_entering_and_its_inverse_leaving_and_tir_both_ways() {
     assert!(r.is_none(), "past the critical angle, `black` ends the path");
     let (_, r) = through(&glass("reflect"), ray_at(45.0, false));
     let r = r.expect("past the critical angle, `reflect` reflects");
-    close(r.dir, DVec3::new(0.7071068, -0.7071068, 0.0), 1e-6, "internal reflection");
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    close(r.dir, DVec3::new(h, -h, 0.0), 1e-12, "internal reflection");
 }
