@@ -287,9 +287,11 @@ fn frames_equal_however_the_submissions_cut_them() {
                 (b, r)
             })
             .collect();
-        // The measured pace aiming at 1 ms a submission: the bands it chooses, the same frame.
+        // The measured pace aiming at no time at all: after the first band every band is the
+        // least the pace gives (one camera sample), whatever the device's speed, so the count is
+        // known; the same frame.
         let mut paced = Renderer::new(&ctx, &data).unwrap();
-        paced.set_submission_target(std::time::Duration::from_millis(1));
+        paced.set_submission_target(std::time::Duration::ZERO);
         let one = Renderer::new(&ctx, &data).unwrap();
         let whole = one.render(frame).unwrap();
         assert_eq!(one.submissions(), 1, "{scene}: a small frame is one submission at the default pace");
@@ -299,8 +301,7 @@ fn frames_equal_however_the_submissions_cut_them() {
         let before = paced.submissions();
         assert!(paced.render(frame).unwrap() == whole, "{scene}: the paced bands give another frame");
         let n = paced.submissions() - before;
-        assert!(n > 1, "{scene}: 1 ms a submission took one submission");
-        eprintln!("{scene}: {n} submissions aiming at 1 ms");
+        assert_eq!(n, w as u64 * h as u64 * spp as u64, "{scene}: submissions aiming at no time");
         for (budget, r) in &cut {
             let f = r.render(frame).unwrap();
             let least = (w as u64 * h as u64 * spp as u64).div_ceil(*budget);

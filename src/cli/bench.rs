@@ -18,13 +18,16 @@ pub struct BenchArgs {
     /// references, no plot.
     #[arg(long)]
     backends_only: bool,
+    /// Width of every measured frame.
     #[arg(long, default_value_t = 640)]
     width: u32,
+    /// Height of every measured frame.
     #[arg(long, default_value_t = 480)]
     height: u32,
     /// Vulkan device: an index from `vkray info` or part of its name.
     #[arg(long)]
     device: Option<String>,
+    /// No progress display (it is drawn only when stderr is a terminal anyway).
     #[arg(short, long)]
     quiet: bool,
 }

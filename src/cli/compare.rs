@@ -7,7 +7,9 @@ use std::path::PathBuf;
 
 #[derive(Args)]
 pub struct CompareArgs {
+    /// The first image (PNG or JPEG).
     a: PathBuf,
+    /// The second image, of the same size.
     b: PathBuf,
     /// Write |a - b| amplified 16x here.
     #[arg(long)]

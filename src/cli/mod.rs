@@ -26,22 +26,66 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Render one frame of a scene to a PNG file.
+    /// Render one frame of a scene to an image: .png, .jpg/.jpeg, .exr (linear colour) or - (PNG to stdout).
+    #[command(after_help = "Examples:
+  vkray render scenes/default.json -o default.png
+  vkray render scenes/bunny.json -o bunny.jpg --quality 85 --spp 4
+  vkray render scenes/bunny.json -o bunny.exr --aov depth,normal
+  vkray render scenes/default.json -o - --width 320 --height 240 | display")]
     Render(render::RenderArgs),
     /// Closest hits of rays (RAYS.json: [{"origin": [..], "direction": [..]}]) as JSON on stdout.
+    #[command(after_help = "Examples:
+  vkray probe scenes/default.json --rays rays.json
+  vkray probe scenes/bunny.json --rays rays.json --backend gpu --t-min 0")]
     Probe(probe::ProbeArgs),
     /// Compare two PNG images: RMSE, PSNR, max error, share of pixels off by > 1/255 and > 2/255.
+    #[command(after_help = "Examples:
+  vkray compare gpu.png cpu.png
+  vkray compare gpu.png cpu.png --diff diff.png")]
     Compare(compare::CompareArgs),
     /// Open a window on the scene: drag to orbit, wheel to zoom, right-drag to pan, space to play,
     /// s to save the frame, c to print the camera; the scene file is watched and reloaded.
+    #[command(after_help = "Examples:
+  vkray view scenes/default.json
+  vkray view scenes/bounce.json --save-dir shots --spp 4")]
     View(view::ViewArgs),
     /// Render a frame range to a video (ffmpeg), GIF, APNG or PNG files; or mux finished frames.
+    #[command(after_help = "Examples:
+  vkray animate scenes/bounce.json -o bounce.mp4
+  vkray animate scenes/bounce.json -o bounce.gif --frames 0..30 --width 320 --height 240
+  vkray animate scenes/bounce.json -o frames/ --shard 0/4 --resume
+  vkray animate --from-frames frames/ -o bounce.webm --fps 24")]
     Animate(animate::AnimateArgs),
     /// Speed against error: time per frame per backend, and every setting's time and error
     /// against a converged CPU f64 reference; writes bench.md, bench.csv and bench.png.
+    #[command(after_help = "Examples:
+  vkray bench --quick
+  vkray bench scenes/bunny.json --out bench-bunny --width 1280 --height 720
+  vkray bench --backends-only")]
     Bench(bench::BenchArgs),
     /// List Vulkan devices and their limits.
+    #[command(after_help = "Example:
+  vkray info")]
     Info,
+    /// Print a shell completion script for vkray (from its command-line definition).
+    #[command(after_help = "Examples:
+  vkray completions bash > ~/.local/share/bash-completion/completions/vkray
+  vkray completions zsh > \"${fpath[1]}/_vkray\"
+  vkray completions fish > ~/.config/fish/completions/vkray.fish")]
+    Completions {
+        /// The shell to write the script for.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print vkray's man page (roff, from its command-line definition).
+    #[command(after_help = "Example:
+  vkray man > vkray.1 && man ./vkray.1")]
+    Man,
+}
+
+/// The command-line definition (completions, the man page and tests read it).
+pub fn command() -> clap::Command {
+    <Cli as clap::CommandFactory>::command()
 }
 
 pub fn main() -> ExitCode {
@@ -50,6 +94,15 @@ pub fn main() -> ExitCode {
         Err(e) if e.downcast_ref::<animate::Interrupted>().is_some() => {
             eprintln!("vkray: {e:#}");
             ExitCode::from(130)
+        }
+        // The reader of standard output went away (`vkray man | head`): stop as Unix tools do on
+        // SIGPIPE, quietly and not successfully.
+        Err(e)
+            if e.chain().any(|c| {
+                c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            }) =>
+        {
+            ExitCode::from(141)
         }
         Err(e) => {
             eprintln!("vkray: error: {}", describe_error(&e));
@@ -76,6 +129,14 @@ pub fn describe_error(e: &anyhow::Error) -> String {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Info => info(),
+        Command::Completions { shell } => {
+            clap_complete::generate(shell, &mut command(), "vkray", &mut std::io::stdout());
+            Ok(())
+        }
+        Command::Man => {
+            clap_mangen::Man::new(command()).render(&mut std::io::stdout())?;
+            Ok(())
+        }
         Command::Animate(a) => animate::run(a),
         Command::View(a) => view::run(a),
         Command::Bench(a) => bench::run(a),
@@ -117,6 +178,25 @@ fn info() -> Result<()> {
 
 #[cfg(test)]
 mod tests {
+    /// Every flag and argument of every subcommand says what it is in `--help`, and every
+    /// subcommand ends its help with examples.
+    #[test]
+    fn every_argument_has_help_and_every_subcommand_examples() {
+        let mut missing = vec![];
+        for sub in super::command().get_subcommands() {
+            if sub.get_after_help().is_none_or(|h| !h.to_string().contains("vkray ")) {
+                missing.push(format!("{}: no examples", sub.get_name()));
+            }
+            for arg in sub.get_arguments() {
+                let id = arg.get_id().as_str();
+                if id != "help" && id != "version" && arg.get_help().is_none() {
+                    missing.push(format!("{} {id}: no help", sub.get_name()));
+                }
+            }
+        }
+        assert!(missing.is_empty(), "{missing:?}");
+    }
+
     #[test]
     fn a_cause_the_message_already_quotes_is_not_said_twice() {
         let os = std::io::Error::new(std::io::ErrorKind::NotFound, "No such file or directory (os error 2)");

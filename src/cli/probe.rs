@@ -15,7 +15,9 @@ pub enum ProbeBackend {
 
 #[derive(Args)]
 pub struct ProbeArgs {
+    /// Scene file (COS 426 JSON).
     scene: PathBuf,
+    /// The rays: a JSON list of {"origin": [x, y, z], "direction": [x, y, z]}.
     #[arg(long)]
     rays: PathBuf,
     /// cpu, or gpu (the renderer's own intersection code in the f32 kernel).
@@ -24,13 +26,16 @@ pub struct ProbeArgs {
     /// Default: f64 on the CPU, f32 (the kernel's) on the GPU.
     #[arg(long, value_enum)]
     precision: Option<Precision>,
+    /// Triangle test (overrides the scene's vkray.triangle).
     #[arg(long, value_enum)]
     triangle: Option<super::render_flags::TriangleFlag>,
     /// Smallest accepted t (default: the scene's eps; 0 for rays spawned by offset origins).
     #[arg(long)]
     t_min: Option<f64>,
+    /// Animation frame number (where the spheres are).
     #[arg(long, default_value_t = 0)]
     frame: u32,
+    /// Vulkan device for --backend gpu: an index from `vkray info` or part of its name.
     #[arg(long)]
     device: Option<String>,
 }

@@ -40,8 +40,10 @@ impl TriangleFlag {
 
 #[derive(Debug, Clone, Args)]
 pub struct RenderFlags {
+    /// Image width in pixels (overrides the scene's vkray.width; default 800).
     #[arg(long)]
     pub width: Option<u32>,
+    /// Image height in pixels (overrides the scene's vkray.height; default 600).
     #[arg(long)]
     pub height: Option<u32>,
     /// auto: the GPU kernel on a GPU; the CPU reference where the only Vulkan device is a CPU
