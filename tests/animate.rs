@@ -417,3 +417,49 @@ fn a_moving_camera_renders_what_render_frame_gives() {
         }
     }
 }
+
+/// A second Ctrl-C quits at once (README: "the first stops after the frame being rendered; a
+/// second one quits at once"): the loop is held busy past the first signal, the second ends the
+/// process with 130 before any clean finish (no "interrupted: … frames done" summary).
+#[test]
+fn a_second_ctrl_c_quits_at_once() {
+    use std::io::BufRead;
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("frames");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_vkray"))
+        .args(["animate", &bounce(), "-o", &format!("{}/", s(&out)), "--frames", "0..50", "--width", "16"])
+        .args(["--height", "12", "--backend", "cpu", "--threads", "1"])
+        .env("VKRAY_TEST_HOLD_AFTER_FRAMES", "2")
+        .env("VKRAY_TEST_HOLD_PAST_STOP", "1")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    let stderr = std::io::BufReader::new(child.stderr.take().unwrap());
+    let reader = std::thread::spawn(move || {
+        let mut all = String::new();
+        for line in stderr.lines().map_while(Result::ok) {
+            let _ = tx.send(line.clone());
+            all += &line;
+            all.push('\n');
+        }
+        all
+    });
+    let wait_for = |what: &str| loop {
+        let line =
+            rx.recv_timeout(std::time::Duration::from_secs(120)).unwrap_or_else(|_| panic!("no line with {what}"));
+        if line.contains(what) {
+            break;
+        }
+    };
+    let int = || assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    wait_for("holding after");
+    int();
+    wait_for("Ctrl-C again to quit at once");
+    int();
+    let status = child.wait().unwrap();
+    let stderr = reader.join().unwrap();
+    assert_eq!(status.code(), Some(130), "{stderr}");
+    assert!(!stderr.contains("frames done"), "the second Ctrl-C let the run finish cleanly: {stderr}");
+}

@@ -136,6 +136,11 @@ fn wait_for_stop(stop: &AtomicBool) {
     while !stop.load(Ordering::SeqCst) && Instant::now() < deadline {
         std::thread::sleep(Duration::from_millis(5));
     }
+    // VKRAY_TEST_HOLD_PAST_STOP=1: still busy after the first Ctrl-C (as a long frame would be),
+    // so a test can send the second, which quits at once.
+    if std::env::var("VKRAY_TEST_HOLD_PAST_STOP").is_ok_and(|v| v == "1") {
+        std::thread::sleep(deadline.saturating_duration_since(Instant::now()));
+    }
 }
 
 pub fn animate(job: &Job, stop: &AtomicBool) -> Result<Report> {
