@@ -508,7 +508,8 @@ fn playing_advances_frames_and_an_obj_edit_reloads() {
     ));
     let scene = dir.join("scene.json");
     std::fs::write(&scene, serde_json::to_string_pretty(&v).unwrap()).unwrap();
-    let script = "key space\nsleep 400\nkey space\nkey s\nwait-reload\nkey s\n";
+    // Play until frame 3 is reached (an event the viewer waits for, not a time), then pause.
+    let script = "key space\nwait-frame 3\nkey space\nkey s\nwait-reload\nkey s\n";
     let mut viewer = Viewer::start(&x, &scene, script, &dir);
     // The file can exist before the line that names its frame is written out whole: wait for both.
     let saved_line = |v: &Viewer| v.stderr().lines().any(|l| l.contains("saved ") && l.trim_end().ends_with(')'));
@@ -519,7 +520,7 @@ fn playing_advances_frames_and_an_obj_edit_reloads() {
         .find_map(|l| l.split("frame ").nth(1))
         .and_then(|f| f.trim_end_matches(')').parse().ok())
         .unwrap_or_else(|| panic!("no saved frame number in:\n{}", viewer.stderr()));
-    assert!(frame > 0, "400 ms of playing did not advance the frame");
+    assert!(frame >= 3, "playing to frame 3 paused at frame {frame}");
     let at = |f: u32, out: &str| {
         let f = f.to_string();
         let out = dir.join(out);

@@ -14,7 +14,7 @@ pub struct ViewArgs {
     #[arg(long, default_value = ".")]
     save_dir: PathBuf,
     /// Requests to run, one a line (orbit DX DY, pan DX DY, zoom STEPS, frame N, key K,
-    /// wait-reload, sleep MS, quit); the viewer quits after the last.
+    /// wait-reload, wait-frame N, sleep MS, quit); the viewer quits after the last.
     #[arg(long)]
     script: Option<PathBuf>,
     /// Animation frame shown first.

@@ -438,6 +438,7 @@ impl Viewer {
     /// there is no script.
     fn next_step(&mut self, now: Instant) -> Option<Option<Action>> {
         let reloads = self.reloads;
+        let frame = self.frame;
         let script = self.script.as_mut()?;
         loop {
             if let Some(t) = script.sleep_until {
@@ -454,6 +455,12 @@ impl Viewer {
                         return None;
                     }
                     script.reloads_waited += 1;
+                    script.steps.pop_front();
+                }
+                Some(Step::WaitFrame(n)) => {
+                    if frame < *n {
+                        return None;
+                    }
                     script.steps.pop_front();
                 }
                 Some(Step::Sleep(d)) => {
@@ -518,7 +525,7 @@ impl Viewer {
         if let Some(s) = &self.script {
             match (s.sleep_until, s.steps.front()) {
                 (Some(t), _) => at = at.min(t),
-                (None, Some(Step::WaitReload)) => {}
+                (None, Some(Step::WaitReload | Step::WaitFrame(_))) => {}
                 (None, _) => return None,
             }
         }

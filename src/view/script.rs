@@ -9,6 +9,7 @@
 //! frame N          # go to animation frame N
 //! key K            # a key: s, c, r, f, 1-4, space, left, right, q, escape
 //! wait-reload      # wait until the scene has been reloaded once more (an edit seen)
+//! wait-frame N     # wait until playback has reached animation frame N or later
 //! sleep MS
 //! quit
 //! ```
@@ -23,6 +24,7 @@ use std::time::Duration;
 pub enum Step {
     Do(Action),
     WaitReload,
+    WaitFrame(u32),
     Sleep(Duration),
 }
 
@@ -83,6 +85,10 @@ fn parse_line(line: &str) -> Result<Step> {
             arity(0)?;
             Step::WaitReload
         }
+        "wait-frame" => {
+            arity(1)?;
+            Step::WaitFrame(words[1].parse().with_context(|| format!("{:?} is not a frame number", words[1]))?)
+        }
         "sleep" => {
             arity(1)?;
             let ms = number(1)?;
@@ -93,7 +99,9 @@ fn parse_line(line: &str) -> Result<Step> {
             arity(0)?;
             Step::Do(Action::Quit)
         }
-        w => bail!("unknown command {w:?}; commands: orbit, pan, zoom, frame, key, wait-reload, sleep, quit"),
+        w => {
+            bail!("unknown command {w:?}; commands: orbit, pan, zoom, frame, key, wait-reload, wait-frame, sleep, quit")
+        }
     })
 }
 
@@ -104,7 +112,7 @@ mod tests {
     #[test]
     fn every_command_parses() {
         let steps = parse(
-            "# moves\norbit 10 -5\npan 3 4\nzoom 2\nframe 7\nkey s\nkey space # toggle\nwait-reload\nsleep 50\nquit\n",
+            "# moves\norbit 10 -5\npan 3 4\nzoom 2\nframe 7\nkey s\nkey space # toggle\nwait-reload\nwait-frame 4\nsleep 50\nquit\n",
         )
         .unwrap();
         assert_eq!(
@@ -117,6 +125,7 @@ mod tests {
                 Step::Do(Action::Save),
                 Step::Do(Action::TogglePlay),
                 Step::WaitReload,
+                Step::WaitFrame(4),
                 Step::Sleep(Duration::from_millis(50)),
                 Step::Do(Action::Quit),
             ]
