@@ -78,7 +78,8 @@ fn submission_target(ctx: &Context) -> std::time::Duration {
     std::env::var("VKRAY_SUBMISSION_MS")
         .ok()
         .and_then(|v| v.parse::<u64>().ok())
-        .map_or(super::band::target(cpu_driver), std::time::Duration::from_millis)
+        // At least 1 ms: 0 would cut every frame into single camera samples.
+        .map_or(super::band::target(cpu_driver), |ms| std::time::Duration::from_millis(ms.max(1)))
 }
 
 impl<R: KernelReal> Renderer<R> {
