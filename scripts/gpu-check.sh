@@ -56,7 +56,7 @@ fence() { echo '```'; cat; echo '```'; }
             echo "$scene: CPU f64 render failed"
             continue
         fi
-        echo "$scene: $(echo "$g" | tail -n 1)"
+        echo "$g" | tail -n 1
         echo "    against CPU f64: $("$vkray" compare "$gpu" "$cpu" 2>&1 | tr '\n' ' ')"
     done | fence
 
