@@ -249,41 +249,72 @@ fn muxing_a_folder_names_missing_frames() {
     assert!(!out2.exists());
 }
 
-/// `vkray animate ARGS` held after `frames` frames (VKRAY_TEST_HOLD_AFTER_FRAMES: the render loop
-/// says so on stderr and waits for the signal there), interrupted once that line is read, and
-/// its output. No sleep races the renderer: it cannot finish, nor be interrupted early.
-fn interrupted(args: &[&str], frames: u32) -> Output {
-    use std::io::BufRead;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_vkray"))
-        .args(args)
-        .env("VKRAY_TEST_HOLD_AFTER_FRAMES", frames.to_string())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let (tx, rx) = std::sync::mpsc::channel();
-    let stderr = std::io::BufReader::new(child.stderr.take().unwrap());
-    let reader = std::thread::spawn(move || {
-        let mut all = String::new();
-        for line in stderr.lines().map_while(Result::ok) {
-            if line.contains("holding after") {
-                let _ = tx.send(());
+/// A `vkray animate` run held after some frames (VKRAY_TEST_HOLD_AFTER_FRAMES: the render loop
+/// says so on stderr and waits for the signal there), its stderr read line by line, so a test
+/// signals it on a line it waits for and no sleep races the renderer.
+struct Held {
+    child: std::process::Child,
+    lines: std::sync::mpsc::Receiver<String>,
+    reader: std::thread::JoinHandle<String>,
+}
+
+impl Held {
+    fn start(args: &[&str], frames: u32, envs: &[(&str, &str)]) -> Held {
+        use std::io::BufRead;
+        let mut child = Command::new(env!("CARGO_BIN_EXE_vkray"))
+            .args(args)
+            .env("VKRAY_TEST_HOLD_AFTER_FRAMES", frames.to_string())
+            .envs(envs.iter().copied())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let (tx, lines) = std::sync::mpsc::channel();
+        let stderr = std::io::BufReader::new(child.stderr.take().unwrap());
+        let reader = std::thread::spawn(move || {
+            let mut all = String::new();
+            for line in stderr.lines().map_while(Result::ok) {
+                let _ = tx.send(line.clone());
+                all += &line;
+                all.push('\n');
             }
-            all += &line;
-            all.push('\n');
-        }
-        all
-    });
-    // A generous deadline as the last guard only: the wait is for the line.
-    if rx.recv_timeout(std::time::Duration::from_secs(120)).is_err() {
-        let _ = child.kill();
-        panic!("never held after {frames} frames: {}", reader.join().unwrap());
+            all
+        });
+        Held { child, lines, reader }
     }
-    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    assert!(kill.success());
-    let mut out = child.wait_with_output().unwrap();
-    out.stderr = reader.join().unwrap().into_bytes();
-    out
+
+    /// Waits for a stderr line containing `what` (a generous deadline as the last guard only).
+    fn wait_for(&mut self, what: &str) {
+        loop {
+            match self.lines.recv_timeout(std::time::Duration::from_secs(120)) {
+                Ok(line) if line.contains(what) => return,
+                Ok(_) => {}
+                Err(_) => {
+                    let _ = self.child.kill();
+                    panic!("no stderr line with {what:?}");
+                }
+            }
+        }
+    }
+
+    fn interrupt(&self) {
+        let kill = Command::new("kill").args(["-INT", &self.child.id().to_string()]).status().unwrap();
+        assert!(kill.success());
+    }
+
+    fn finish(self) -> Output {
+        let mut out = self.child.wait_with_output().unwrap();
+        out.stderr = self.reader.join().unwrap().into_bytes();
+        out
+    }
+}
+
+/// `vkray animate ARGS` held after `frames` frames, interrupted once it says so, and its output.
+fn interrupted(args: &[&str], frames: u32) -> Output {
+    let mut held = Held::start(args, frames, &[]);
+    held.wait_for("holding after");
+    held.interrupt();
+    held.finish()
 }
 
 /// Ctrl-C (SIGINT) mid-sequence (after frame 3 of 200) leaves only complete frames and exits 130; `--resume` renders
@@ -423,43 +454,17 @@ fn a_moving_camera_renders_what_render_frame_gives() {
 /// process with 130 before any clean finish (no "interrupted: … frames done" summary).
 #[test]
 fn a_second_ctrl_c_quits_at_once() {
-    use std::io::BufRead;
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("frames");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_vkray"))
-        .args(["animate", &bounce(), "-o", &format!("{}/", s(&out)), "--frames", "0..50", "--width", "16"])
-        .args(["--height", "12", "--backend", "cpu", "--threads", "1"])
-        .env("VKRAY_TEST_HOLD_AFTER_FRAMES", "2")
-        .env("VKRAY_TEST_HOLD_PAST_STOP", "1")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let (tx, rx) = std::sync::mpsc::channel();
-    let stderr = std::io::BufReader::new(child.stderr.take().unwrap());
-    let reader = std::thread::spawn(move || {
-        let mut all = String::new();
-        for line in stderr.lines().map_while(Result::ok) {
-            let _ = tx.send(line.clone());
-            all += &line;
-            all.push('\n');
-        }
-        all
-    });
-    let wait_for = |what: &str| loop {
-        let line =
-            rx.recv_timeout(std::time::Duration::from_secs(120)).unwrap_or_else(|_| panic!("no line with {what}"));
-        if line.contains(what) {
-            break;
-        }
-    };
-    let int = || assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
-    wait_for("holding after");
-    int();
-    wait_for("Ctrl-C again to quit at once");
-    int();
-    let status = child.wait().unwrap();
-    let stderr = reader.join().unwrap();
-    assert_eq!(status.code(), Some(130), "{stderr}");
+    let args = ["animate", &bounce(), "-o", &format!("{}/", s(&out)), "--frames", "0..50", "--width", "16"];
+    let args = [&args[..], &["--height", "12", "--backend", "cpu", "--threads", "1"]].concat();
+    let mut held = Held::start(&args, 2, &[("VKRAY_TEST_HOLD_PAST_STOP", "1")]);
+    held.wait_for("holding after");
+    held.interrupt();
+    held.wait_for("Ctrl-C again to quit at once");
+    held.interrupt();
+    let o = held.finish();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{stderr}");
     assert!(!stderr.contains("frames done"), "the second Ctrl-C let the run finish cleanly: {stderr}");
 }
