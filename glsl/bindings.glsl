@@ -56,3 +56,6 @@ layout(constant_id = SPEC_ID_SPAWN_OFFSET) const bool SPAWN_OFFSET = true;
 // Acceleration: the BVH (default) or the linear loops over every primitive (kept for tests and
 // the bench; the images are the same).
 layout(constant_id = SPEC_ID_USE_BVH) const bool USE_BVH = true;
+// The BVH's traversal: a restart trail and a short stack (GPUs: src/gpu/traversal.rs), or the
+// 64-entry stack (CPU drivers, where it is faster). The same hit either way.
+layout(constant_id = SPEC_ID_BVH_TRAIL) const bool BVH_TRAIL = false;

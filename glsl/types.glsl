@@ -7,9 +7,11 @@
 #ifdef VKRAY_F64
 #define real double
 #define vec3r dvec3
+#define vec4r dvec4
 #else
 #define real float
 #define vec3r vec3
+#define vec4r vec4
 #endif
 
 // INF, PI and the other real constants come from codes.glsl (src/layout.rs REAL_CONSTANTS).

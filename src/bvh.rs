@@ -174,10 +174,12 @@ impl Bvh {
         self.nodes.len() * std::mem::size_of::<GpuBvhNode>() + self.refs.len() * 4
     }
 
-    /// Whether the kernel's traversal stack (BVH_STACK entries; an inner node keeps at most one
-    /// child there, the farther, so depth − 1 entries at most) holds this tree.
+    /// Whether both kernel traversals hold this tree: the stack (BVH_STACK entries; an inner node
+    /// keeps at most one child there, the farther, so depth − 1 entries at most), and the restart
+    /// trail (one bit a level below the root, 64 in all; a short-stack entry names its node in
+    /// BVH_TRAIL_DEPTH_SHIFT bits).
     pub fn fits_the_stack(&self) -> bool {
-        self.depth < code::BVH_STACK
+        self.depth < code::BVH_STACK && self.nodes.len() <= code::BVH_TRAIL_NODE_MASK as usize + 1
     }
 }
 

@@ -364,6 +364,8 @@ pub mod spec {
         HAS_REFLECT = 21,
         /// Pixels each invocation renders one after another (glsl/render.comp).
         PIXELS_PER_LANE = 22,
+        /// The BVH traversal with a restart trail and a short stack (src/gpu/traversal.rs).
+        BVH_TRAIL = 23,
     }
 }
 
@@ -409,6 +411,12 @@ pub mod code {
         BVH_INDEX_MASK = (1 << 29) - 1,
         /// The traversal stack's size: the tree's depth must stay below it (checked on the host).
         BVH_STACK = 64,
+        /// traverse_bvh_trail's stack: its entries in registers, the newest first.
+        BVH_SHORT_STACK = 4,
+        /// A trail-stack entry: the node below this bit, its depth − 1 above (so a tree of at
+        /// most 2^26 nodes, checked on the host).
+        BVH_TRAIL_DEPTH_SHIFT = 26,
+        BVH_TRAIL_NODE_MASK = (1 << 26) - 1,
     }
 }
 

@@ -65,46 +65,6 @@ fn a_context_without_ray_queries_cannot_build() {
     assert!(format!("{err:#}").contains("without ray queries"), "{err:#}");
 }
 
-/// Random rays into `data`'s scene: from points on a sphere around its primitives' box (and a
-/// few from inside), aimed at random points of that box.
-fn random_rays(data: &vkray::flat::SceneData<f32>, n: usize, seed: u64) -> Vec<vkray::layout::GpuProbeRay> {
-    let (mut lo, mut hi) = (glam::DVec3::splat(f64::INFINITY), glam::DVec3::splat(f64::NEG_INFINITY));
-    for kind in ShapeKind::BOUNDED {
-        let list = data.shapes(kind);
-        for i in 0..list.len() {
-            let (a, b) = list.shape(i).bounds().unwrap();
-            (lo, hi) = (lo.min(a), hi.max(b));
-        }
-    }
-    if !lo.is_finite() {
-        (lo, hi) = (glam::DVec3::splat(-10.0), glam::DVec3::splat(10.0));
-    }
-    let (centre, radius) = ((lo + hi) / 2.0, (hi - lo).length().max(1.0));
-    let mut state = seed;
-    let mut next = move || {
-        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
-    (0..n)
-        .map(|i| {
-            let target = lo + (hi - lo) * glam::DVec3::new(next(), next(), next());
-            let origin = if i % 8 == 0 {
-                lo + (hi - lo) * glam::DVec3::new(next(), next(), next())
-            } else {
-                let d = glam::DVec3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize_or(glam::DVec3::X);
-                centre + d * radius
-            };
-            let dir = (target - origin).normalize_or(glam::DVec3::Y);
-            vkray::layout::GpuProbeRay {
-                origin: origin.as_vec3().to_array(),
-                _pad0: 0,
-                dir: dir.as_vec3().to_array(),
-                _pad1: 0,
-            }
-        })
-        .collect()
-}
-
 /// Through the ray query, every ray finds what the kernel's own BVH traversal finds: in the exact
 /// mode the same hit bit for bit (t, object, normal, point, spawn error: the same intersectors
 /// and the same tie rule); with the device's triangle test the same object, and t within the
@@ -116,7 +76,7 @@ fn ray_queries_find_what_the_bvh_finds() {
         let scene = vkray::scene::load_scene(std::path::Path::new(path)).unwrap();
         let mut data = scene_data::<f32>(&scene, 0);
         data.frame = 3; // an animated sphere away from its rest
-        let rays = random_rays(&data, 4096, 7);
+        let rays = common::random_rays(&data, 4096, 7);
         let want = vkray::gpu::probe::probe_rays(&ctx, &data, &rays).unwrap();
         assert!(
             want.iter().filter(|h| h.object != vkray::layout::NO_OBJECT).count() > rays.len() / 4,

@@ -1,10 +1,9 @@
 //! The `vkray` command line.
 
-use crate::gpu::list_devices;
-
 mod animate;
 mod bench;
 mod compare;
+mod info;
 mod probe;
 mod render;
 mod render_flags;
@@ -63,10 +62,13 @@ enum Command {
   vkray bench scenes/bunny.json --out bench-bunny --width 1280 --height 720
   vkray bench --backends-only")]
     Bench(bench::BenchArgs),
-    /// List Vulkan devices and their limits.
-    #[command(after_help = "Example:
-  vkray info")]
-    Info,
+    /// List Vulkan devices and their limits; with --kernels SCENE, what a device's compiler makes
+    /// of the render kernels (registers, spills, scratch, occupancy).
+    #[command(after_help = "Examples:
+  vkray info
+  vkray info --kernels scenes/bunny.json --device 0
+  vkray info --kernels scenes/default.json --soft-shadows 4 --json")]
+    Info(info::InfoArgs),
     /// Print a shell completion script for vkray (from its command-line definition).
     #[command(after_help = "Examples:
   vkray completions bash > ~/.local/share/bash-completion/completions/vkray
@@ -128,7 +130,7 @@ pub fn describe_error(e: &anyhow::Error) -> String {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Info => info(),
+        Command::Info(a) => info::run(a),
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut command(), "vkray", &mut std::io::stdout());
             Ok(())
@@ -144,36 +146,6 @@ fn run(cli: Cli) -> Result<()> {
         Command::Compare(a) => compare::run(a),
         Command::Render(a) => render::run(a),
     }
-}
-
-fn info() -> Result<()> {
-    let devices = list_devices()?;
-    if devices.is_empty() {
-        println!("no Vulkan devices (install mesa-vulkan-drivers for lavapipe)");
-    }
-    for d in devices {
-        let unsupported = if d.supported { "" } else { " - unsupported: vkray needs Vulkan 1.1" };
-        println!("{}: {} ({:?}), Vulkan {}, driver {}{unsupported}", d.index, d.name, d.kind, d.api, d.driver);
-        println!(
-            "   shaderFloat64 {}, subgroup {}, maxStorageBufferRange {} MiB, push constants {} B, workgroup invocations {}, workgroup count {:?}, host-visible device-local memory {}",
-            d.float64,
-            d.subgroup_size,
-            d.max_storage_buffer_range >> 20,
-            d.max_push_constants,
-            d.max_workgroup_invocations,
-            d.max_workgroup_count,
-            d.host_visible_device_local
-        );
-        println!("   {}", d.ray_query.describe());
-        println!("   {}", d.float_controls.describe());
-        println!(
-            "   maxMemoryAllocationSize {} MiB, device memory {} MiB, render targets up to {} MiB each (larger frames render in tiles)",
-            d.max_allocation.min(u64::MAX >> 1) >> 20,
-            d.device_memory >> 20,
-            d.target_limit() >> 20
-        );
-    }
-    Ok(())
 }
 
 #[cfg(test)]

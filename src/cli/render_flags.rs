@@ -146,7 +146,7 @@ impl RenderFlags {
     }
 }
 
-fn parse_soft_shadows(arg: &str) -> Result<(u32, Option<ShadowPattern>), String> {
+pub fn parse_soft_shadows(arg: &str) -> Result<(u32, Option<ShadowPattern>), String> {
     let (k, pattern) = match arg.split_once(':') {
         Some((k, p)) => (k, Some(p)),
         None => (arg, None),

@@ -45,6 +45,9 @@ pub struct ContextOptions {
     pub ray_query: bool,
     /// The render will run the f64 kernel: without a named device, prefer one with shaderFloat64.
     pub float64: bool,
+    /// Enable VK_KHR_pipeline_executable_properties where the device offers it, so
+    /// `Context::kernel_statistics` can read what its compiler made of a kernel.
+    pub kernel_statistics: bool,
     /// A lower limit for one render target's bytes than the device's (DeviceInfo::target_limit):
     /// tests render in tiles on lavapipe this way.
     #[doc(hidden)]
@@ -92,6 +95,8 @@ pub struct DeviceInfo {
     pub ray_query: super::ray_query::RayQuerySupport,
     /// Whether the kernels can be told to keep infinity and NaN (gpu/float_controls.rs).
     pub float_controls: super::float_controls::FloatControls,
+    /// Whether its compiler reports kernel statistics (VK_KHR_pipeline_executable_properties).
+    pub kernel_statistics: bool,
     /// maxMemoryAllocationSize: the largest single allocation (a buffer is one).
     pub max_allocation: u64,
     /// The largest device-local heap, or what VK_EXT_memory_budget says this process may still
@@ -138,6 +143,7 @@ impl DeviceInfo {
             supported,
             ray_query: Default::default(),
             float_controls: Default::default(),
+            kernel_statistics: false,
             max_allocation: 1 << 30,
             device_memory: 8 << 30,
         }
@@ -186,6 +192,11 @@ pub struct Context {
     pub surface: Option<Surface>,
     /// The acceleration-structure functions, when made with `ContextOptions::ray_query`.
     pub accel: Option<ash::khr::acceleration_structure::Device>,
+    /// VK_KHR_pipeline_executable_properties, where `ContextOptions::kernel_statistics` asked for
+    /// it and the device offers it.
+    pub(crate) executable_properties: Option<ash::khr::pipeline_executable_properties::Device>,
+    /// Whether anything was ever submitted (`submission`).
+    queue_used: std::sync::atomic::AtomicBool,
 }
 
 /// Whether `--device want` selects the device at `index` named `name`: a number is an index
@@ -347,6 +358,7 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
         },
         device_memory,
         float_controls: super::float_controls::query(instance, pd, p.api_version),
+        kernel_statistics: super::kernel_stats::offered(instance, pd, p.api_version),
     }
 }
 
@@ -529,6 +541,12 @@ impl Context {
             }
             device_extensions.extend(super::ray_query::EXTENSIONS.map(|e| e.as_ptr()));
         }
+        let statistics = options.kernel_statistics && info.kernel_statistics;
+        if statistics {
+            device_extensions.push(ash::khr::pipeline_executable_properties::NAME.as_ptr());
+        }
+        let mut executable_info =
+            vk::PhysicalDevicePipelineExecutablePropertiesFeaturesKHR::default().pipeline_executable_info(true);
         let mut v12 = vk::PhysicalDeviceVulkan12Features::default().buffer_device_address(true);
         let mut accel = vk::PhysicalDeviceAccelerationStructureFeaturesKHR::default().acceleration_structure(true);
         let mut query = vk::PhysicalDeviceRayQueryFeaturesKHR::default().ray_query(true);
@@ -538,6 +556,9 @@ impl Context {
             .enabled_extension_names(&device_extensions);
         if options.ray_query {
             device_info = device_info.push_next(&mut v12).push_next(&mut accel).push_next(&mut query);
+        }
+        if statistics {
+            device_info = device_info.push_next(&mut executable_info);
         }
         let device = unsafe { instance.create_device(physical, &device_info, None) }.context("vkCreateDevice")?;
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
@@ -563,6 +584,8 @@ impl Context {
         };
         let memory = unsafe { instance.get_physical_device_memory_properties(physical) };
         let accel = options.ray_query.then(|| ash::khr::acceleration_structure::Device::new(&instance, &device));
+        let executable_properties =
+            statistics.then(|| ash::khr::pipeline_executable_properties::Device::new(&instance, &device));
         let cpu_driver = info.kind == vk::PhysicalDeviceType::CPU;
         let (instance, debug, surface) = partial.release();
         Ok(Arc::new(Context {
@@ -592,6 +615,8 @@ impl Context {
             simulate_hang: env_flag("VKRAY_TEST_SIMULATE_HANG"),
             surface,
             accel,
+            executable_properties,
+            queue_used: Default::default(),
         }))
     }
 
@@ -610,7 +635,8 @@ impl Context {
         }
         let spirv = ash::util::read_spv(&mut std::io::Cursor::new(spv)).context("embedded SPIR-V")?;
         let spirv = super::float_controls::apply(&spirv, &self.info.float_controls);
-        let desc = PipelineDesc { spirv: &spirv, sets, push_size, spec: &key.spec };
+        let desc =
+            PipelineDesc { spirv: &spirv, sets, push_size, spec: &key.spec, flags: vk::PipelineCreateFlags::empty() };
         let p = Arc::new(Pipeline::new(&self.device, self.pipeline_cache.handle, &desc)?);
         cache.insert(key, p.clone());
         Ok(p)
@@ -632,6 +658,7 @@ impl Context {
     pub(crate) fn submission(&self) -> Submission<'_> {
         // A panic while holding it leaves no Vulkan state half-changed that the next job relies on.
         let guard = self.submit_lock.lock().unwrap_or_else(|e| e.into_inner());
+        self.queue_used.store(true, Ordering::SeqCst);
         Submission { _guard: guard, queue: self.queue, command_pool: self.command_pool }
     }
 
@@ -731,7 +758,11 @@ impl Drop for Partial {
 impl Drop for Context {
     fn drop(&mut self) {
         unsafe {
-            let _ = self.device.device_wait_idle();
+            // A context that never used its queue has nothing to wait for (and RADV's null
+            // devices, which only compile, crash in the wait: docs/real-gpus.md).
+            if *self.queue_used.get_mut() {
+                let _ = self.device.device_wait_idle();
+            }
             for f in self.abandoned.get_mut().unwrap_or_else(|e| e.into_inner()).drain(..) {
                 self.device.destroy_fence(f, None);
             }

@@ -8,6 +8,7 @@ pub mod context;
 pub mod descriptor;
 pub mod error;
 pub mod float_controls;
+pub mod kernel_stats;
 pub mod lane_work;
 pub mod loop_budget;
 pub mod pack;
@@ -19,6 +20,7 @@ pub mod ray_query;
 pub mod renderer;
 pub mod submit;
 pub mod transfer;
+pub mod traversal;
 
 pub use context::{list_devices, preferred_device, Context, ContextOptions, DeviceInfo, DeviceLost, NoDevice};
-pub use renderer::{render_gpu, Renderer};
+pub use renderer::{render_gpu, RenderKernel, Renderer};

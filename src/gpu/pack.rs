@@ -17,6 +17,11 @@ pub trait KernelReal: Real {
     const SCENE_BINDINGS: &'static [(u32, BindingKind)];
     /// The render kernel's targets, its partial sums in this precision.
     const TARGET_BINDINGS: &'static [(u32, BindingKind)];
+    /// The render kernel's binding tables per set; with ray queries, ACCEL_SET's after them.
+    const SETS: &'static [&'static [&'static [(u32, BindingKind)]]] =
+        &[&[Self::SCENE_BINDINGS], &[Self::TARGET_BINDINGS]];
+    const RQ_SETS: &'static [&'static [&'static [(u32, BindingKind)]]] =
+        &[&[Self::SCENE_BINDINGS], &[Self::TARGET_BINDINGS], &[crate::layout::ACCEL_BINDINGS]];
     /// The scene set's buffers, Perlin's permutation table included: (binding number, bytes).
     fn scene_buffers(s: &SceneData<Self>) -> Vec<(u32, Vec<u8>)>;
     /// The GLOBALS struct of this precision's layout.
@@ -205,6 +210,7 @@ pub fn spec_constants<R: Real>(
     loop_cap: u32,
     pixels_per_lane: u32,
     outputs: Outputs,
+    traversal: super::traversal::Traversal,
 ) -> Vec<(u32, u32)> {
     // A generic pipeline (`--pipeline generic`, for measurement) keeps every path.
     let uses = |used: bool| used || !s.specialise;
@@ -231,6 +237,7 @@ pub fn spec_constants<R: Real>(
         (spec::HAS_PHONG, material(&|m| m.kind == MaterialKind::Phong)),
         (spec::HAS_SOFT_SHADOWS, uses(s.shadow_samples > 0)),
         (spec::HAS_REFLECT, material(&|m| m.reflect_type != ReflectType::None)),
+        (spec::BVH_TRAIL, traversal == super::traversal::Traversal::Trail),
     ]
     .map(|(id, on)| (id, u32::from(on)))
     .to_vec();
@@ -255,7 +262,11 @@ mod tests {
     fn spec_constants_cover_every_id_once() {
         let scene = parse_scene(r#"{"lights": [], "objects": []}"#, Path::new("empty.json")).unwrap();
         let data = SceneData::<f32>::new(&scene, 4, 4);
-        let mut ids: Vec<u32> = spec_constants(&data, u32::MAX, 1, Outputs::ALL).iter().map(|(id, _)| *id).collect();
+        let mut ids: Vec<u32> =
+            spec_constants(&data, u32::MAX, 1, Outputs::ALL, crate::gpu::traversal::Traversal::Stack)
+                .iter()
+                .map(|(id, _)| *id)
+                .collect();
         ids.sort_unstable();
         let mut want: Vec<u32> = spec::ALL.iter().map(|(_, id)| *id).collect();
         want.sort_unstable();

@@ -31,6 +31,8 @@ pub(crate) struct PipelineDesc<'a> {
     pub push_size: u32,
     /// (constant id, 32-bit value).
     pub spec: &'a [(u32, u32)],
+    /// CAPTURE_STATISTICS_KHR where the compiler's statistics are wanted (gpu/kernel_stats.rs).
+    pub flags: vk::PipelineCreateFlags,
 }
 
 /// The descriptor type of a binding of `kind`.
@@ -59,7 +61,7 @@ impl Pipeline {
     }
 
     fn build(&mut self, device: &ash::Device, cache: vk::PipelineCache, desc: &PipelineDesc) -> Result<()> {
-        let PipelineDesc { spirv, sets, push_size, spec } = *desc;
+        let PipelineDesc { spirv, sets, push_size, spec, flags } = *desc;
         self.module = unsafe { device.create_shader_module(&vk::ShaderModuleCreateInfo::default().code(spirv), None) }
             .context("vkCreateShaderModule")?;
         for tables in sets {
@@ -105,7 +107,7 @@ impl Pipeline {
             .module(self.module)
             .name(c"main")
             .specialization_info(&spec_info);
-        let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(self.layout);
+        let info = vk::ComputePipelineCreateInfo::default().flags(flags).stage(stage).layout(self.layout);
         self.pipeline = unsafe { device.create_compute_pipelines(cache, &[info], None) }
             .map_err(|(_, e)| e)
             .context("vkCreateComputePipelines")?[0];

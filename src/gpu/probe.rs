@@ -8,6 +8,7 @@ use super::pipeline::PipelineKey;
 use super::renderer::scene_set;
 use super::submit::{submit, Stage};
 use super::transfer::{upload, Output};
+use super::traversal::Traversal;
 use crate::flat::SceneData;
 use crate::layout::{
     probe_binding, ray_binding, set, BindingKind, GpuProbeHit, GpuProbePush, GpuProbeRay, GpuPush,
@@ -70,7 +71,19 @@ static RAY_PROBE_RQ_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/ray_p
 
 /// Closest hits of `rays` through the renderer's intersect_scene, with t_min = `scene.eps`.
 pub fn probe_rays(ctx: &Arc<Context>, scene: &SceneData<f32>, rays: &[GpuProbeRay]) -> Result<Vec<GpuProbeHit>> {
-    ray_probe(ctx, scene, rays, None)
+    ray_probe(ctx, scene, rays, None, Traversal::for_device(&ctx.info))
+}
+
+/// As `probe_rays` with the BVH traversal given, whatever the device would take (tests hold the
+/// two traversals to one hit on any device).
+#[doc(hidden)]
+pub fn probe_rays_traversal(
+    ctx: &Arc<Context>,
+    scene: &SceneData<f32>,
+    rays: &[GpuProbeRay],
+    traversal: Traversal,
+) -> Result<Vec<GpuProbeHit>> {
+    ray_probe(ctx, scene, rays, None, traversal)
 }
 
 /// As `probe_rays`, through the device's acceleration structures (`accel`, built from `scene` on
@@ -81,7 +94,7 @@ pub fn probe_rays_rq(
     accel: &super::accel::SceneAccel,
     rays: &[GpuProbeRay],
 ) -> Result<Vec<GpuProbeHit>> {
-    ray_probe(ctx, scene, rays, Some(accel))
+    ray_probe(ctx, scene, rays, Some(accel), Traversal::for_device(&ctx.info))
 }
 
 /// The ray probe, through the BVH or (with `accel`) through ray queries.
@@ -90,6 +103,7 @@ fn ray_probe(
     scene: &SceneData<f32>,
     rays: &[GpuProbeRay],
     accel: Option<&super::accel::SceneAccel>,
+    traversal: Traversal,
 ) -> Result<Vec<GpuProbeHit>> {
     let push_size = std::mem::size_of::<GpuPush>() as u32;
     let (kernel, spv, loop_cap) = match accel {
@@ -97,7 +111,7 @@ fn ray_probe(
         // Only drivers without the loop limit have ray queries (Mesa 25 on).
         Some(_) => ("ray_probe_rq.spv", RAY_PROBE_RQ_SPV, u32::MAX),
     };
-    let key = PipelineKey { kernel, spec: spec_constants(scene, loop_cap, 1, crate::frame::Outputs::IMAGE) };
+    let key = PipelineKey { kernel, spec: spec_constants(scene, loop_cap, 1, crate::frame::Outputs::IMAGE, traversal) };
     let sets: &[&[&[(u32, crate::layout::BindingKind)]]] = match accel {
         None => &[&[f32::SCENE_BINDINGS], &[RAY_PROBE_BINDINGS]],
         Some(_) => &[&[f32::SCENE_BINDINGS], &[RAY_PROBE_BINDINGS], &[crate::layout::ACCEL_BINDINGS]],

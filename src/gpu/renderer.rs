@@ -10,6 +10,7 @@ use super::pack::{spec_constants, KernelReal};
 use super::pipeline::{Pipeline, PipelineKey};
 use super::submit::{submit, Stage};
 use super::transfer::{upload, Output};
+use super::traversal::Traversal;
 use crate::flat::SceneData;
 use crate::frame::Pixel;
 use crate::frame::{Frame, Outputs};
@@ -82,6 +83,37 @@ fn submission_target(ctx: &Context) -> std::time::Duration {
         .map_or(super::band::target(cpu_driver), |ms| std::time::Duration::from_millis(ms.max(1)))
 }
 
+/// The render kernel a scene runs: its SPIR-V, its specialisation (the pipeline's key), its
+/// binding tables per set and its push-constant size. The renderer makes its pipeline from it;
+/// `vkray info --kernels` compiles the same one to read the device compiler's statistics.
+pub struct RenderKernel {
+    pub key: PipelineKey,
+    pub spv: &'static [u8],
+    pub sets: &'static [&'static [&'static [(u32, crate::layout::BindingKind)]]],
+    pub push_size: u32,
+    /// Tracing through ray queries (`--accel hw`, f32 only).
+    pub ray_query: bool,
+}
+
+impl RenderKernel {
+    pub fn for_scene<R: KernelReal>(
+        data: &SceneData<R>,
+        loop_cap: u32,
+        pixels_per_lane: u32,
+        outputs: Outputs,
+        traversal: Traversal,
+    ) -> Self {
+        // Acceleration structures are f32: the f64 kernel traces its BVH (backend.rs says so).
+        let ray_query = data.accel.is_hardware() && R::NAME == "f32";
+        let (kernel, spv) =
+            if ray_query { ("render_rq.spv", RENDER_RQ_SPV) } else { (R::RENDER_KERNEL, R::RENDER_SPV) };
+        let key = PipelineKey { kernel, spec: spec_constants(data, loop_cap, pixels_per_lane, outputs, traversal) };
+        let sets: &'static [&'static [&'static [(u32, crate::layout::BindingKind)]]] =
+            if ray_query { R::RQ_SETS } else { R::SETS };
+        RenderKernel { key, spv, sets, push_size: std::mem::size_of::<GpuPush>() as u32, ray_query }
+    }
+}
+
 impl<R: KernelReal> Renderer<R> {
     /// Uploads `data` (at its resolution: the camera basis depends on it) for the kernel of
     /// precision R (f64 needs shaderFloat64), reading back every output (`Outputs::ALL`).
@@ -98,14 +130,14 @@ impl<R: KernelReal> Renderer<R> {
     /// wrong images. Only the test that shows the limit is real uses it.
     #[doc(hidden)]
     pub fn with_loop_cap(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs, loop_cap: u32) -> Result<Self> {
-        Self::build(ctx, data, outputs, loop_cap, None, None)
+        Self::build(ctx, data, outputs, loop_cap, None, None, None)
     }
 
     /// As `with_outputs`, in tiles of at most `rows` rows (whole workgroups; tests compare tiled
     /// and untiled frames at sizes both can do).
     #[doc(hidden)]
     pub fn with_tile_rows(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs, rows: u32) -> Result<Self> {
-        Self::build(ctx, data, outputs, super::loop_budget::loop_cap(&ctx.info), Some(rows), None)
+        Self::build(ctx, data, outputs, super::loop_budget::loop_cap(&ctx.info), Some(rows), None, None)
     }
 
     /// As `with_outputs` with each invocation rendering up to `pixels` pixels: tests compare frames
@@ -117,7 +149,19 @@ impl<R: KernelReal> Renderer<R> {
         outputs: Outputs,
         pixels: u32,
     ) -> Result<Self> {
-        Self::build(ctx, data, outputs, super::loop_budget::loop_cap(&ctx.info), None, Some(pixels))
+        Self::build(ctx, data, outputs, super::loop_budget::loop_cap(&ctx.info), None, Some(pixels), None)
+    }
+
+    /// As `with_outputs` with the BVH traversal given, whatever the device would take: tests
+    /// hold both traversals to one image on any device.
+    #[doc(hidden)]
+    pub fn with_traversal(
+        ctx: &Arc<Context>,
+        data: &SceneData<R>,
+        outputs: Outputs,
+        traversal: Traversal,
+    ) -> Result<Self> {
+        Self::build(ctx, data, outputs, super::loop_budget::loop_cap(&ctx.info), None, None, Some(traversal))
     }
 
     fn build(
@@ -127,6 +171,7 @@ impl<R: KernelReal> Renderer<R> {
         loop_cap: u32,
         tile_rows: Option<u32>,
         pixels_per_lane: Option<u32>,
+        traversal: Option<Traversal>,
     ) -> Result<Self> {
         if R::NAME == "f64" && !ctx.info.float64 {
             bail!(
@@ -136,18 +181,10 @@ impl<R: KernelReal> Renderer<R> {
         }
         let (w, h) = (data.width, data.height);
         let pixels_per_lane = super::lane_work::pixels_per_lane(&ctx.info, pixels_per_lane)?;
-        // Acceleration structures are f32: the f64 kernel traces its BVH (backend.rs says so).
-        let ray_query = data.accel.is_hardware() && R::NAME == "f32";
-        let (kernel, spv) =
-            if ray_query { ("render_rq.spv", RENDER_RQ_SPV) } else { (R::RENDER_KERNEL, R::RENDER_SPV) };
-        let key = PipelineKey { kernel, spec: spec_constants(data, loop_cap, pixels_per_lane, outputs) };
-        let push_size = std::mem::size_of::<GpuPush>() as u32;
-        let sets: &[&[&[(u32, crate::layout::BindingKind)]]] = if ray_query {
-            &[&[R::SCENE_BINDINGS], &[R::TARGET_BINDINGS], &[crate::layout::ACCEL_BINDINGS]]
-        } else {
-            &[&[R::SCENE_BINDINGS], &[R::TARGET_BINDINGS]]
-        };
-        let pipeline = ctx.pipeline(key, spv, sets, push_size)?;
+        let traversal = traversal.unwrap_or(Traversal::for_device(&ctx.info));
+        let kernel = RenderKernel::for_scene(data, loop_cap, pixels_per_lane, outputs, traversal);
+        let ray_query = kernel.ray_query;
+        let pipeline = ctx.pipeline(kernel.key, kernel.spv, kernel.sets, kernel.push_size)?;
         let scene = scene_set::<R>(ctx, &pipeline, data)?;
         let accel = if ray_query { Some(accel_set(ctx, &pipeline, data)?) } else { None };
         // A frame whose widest target passes the device's target limit (DeviceInfo::target_limit)

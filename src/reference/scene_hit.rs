@@ -235,6 +235,111 @@ pub fn traverse_bvh<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, any: 
     }
 }
 
+/// The restart trail of traverse_bvh_trail (see glsl/scene_hit.glsl): bit 64 − d for depth d.
+pub fn trail_bit(trail: u64, d: u32) -> bool {
+    (trail >> (64 - d)) & 1 != 0
+}
+
+pub fn trail_set(trail: u64, d: u32) -> u64 {
+    trail | 1 << (64 - d)
+}
+
+/// The trail once the subtree at depth d is finished, and the depth whose last child comes next
+/// (0: the whole tree is done, as it is when the subtree was the root's).
+pub fn trail_pop(trail: u64, d: u32) -> (u64, u32) {
+    if d == 0 {
+        return (trail, 0);
+    }
+    let step = 1u64 << (64 - d);
+    // The bits below d cleared, one added at d.
+    let (sum, out_of_root) = (trail & !(step - 1)).overflowing_add(step);
+    if out_of_root {
+        return (sum, 0);
+    }
+    (sum, 64 - sum.trailing_zeros())
+}
+
+/// traverse_bvh with a restart trail and a stack of `SHORT` entries (the kernel's on GPUs, with
+/// BVH_SHORT_STACK; see glsl/scene_hit.glsl): the same hit as traverse_bvh. The CPU backend runs
+/// traverse_bvh; this twin holds the kernel's trail to it, with stacks short enough to restart
+/// often.
+pub fn traverse_bvh_trail<R: Real, const SHORT: usize>(
+    scene: &SceneData<R>,
+    ray: &Ray<R>,
+    t_min: R,
+    any: bool,
+    best: &mut Hit<R>,
+) {
+    let (nodes, refs) = (&scene.bvh.nodes, &scene.bvh.refs);
+    if node_reached(ray, &nodes[0], t_min, best.t).is_none() {
+        return;
+    }
+    let (mut trail, mut depth, mut index) = (0u64, 0u32, 0u32);
+    // (node, its depth, its t_near), the newest first.
+    let mut kept: [(u32, u32, R); SHORT] = [(0, 0, R::ZERO); SHORT];
+    let mut kept_n = 0;
+    loop {
+        let node = &nodes[index as usize];
+        if node.count == 0 {
+            let (first, second) = (node.first, node.first + 1);
+            let hit0 = node_reached(ray, &nodes[first as usize], t_min, best.t);
+            let hit1 = node_reached(ray, &nodes[second as usize], t_min, best.t);
+            let d = depth + 1;
+            let last = trail_bit(trail, d);
+            match (hit0, hit1) {
+                (Some(t0), Some(t1)) => {
+                    let second_first = t1 < t0;
+                    let (near, far) = if second_first { (second, first) } else { (first, second) };
+                    if last {
+                        index = far;
+                    } else {
+                        kept.copy_within(0..SHORT - 1, 1);
+                        kept[0] = (far, d, if second_first { t0 } else { t1 });
+                        kept_n = (kept_n + 1).min(SHORT);
+                        index = near;
+                    }
+                    depth = d;
+                    continue;
+                }
+                (Some(_), None) | (None, Some(_)) => {
+                    trail = trail_set(trail, d);
+                    index = if hit0.is_some() { first } else { second };
+                    depth = d;
+                    continue;
+                }
+                (None, None) => {}
+            }
+        } else {
+            for &r in &refs[node.first as usize..(node.first + node.count) as usize] {
+                let (kind, i) = (r >> code::BVH_KIND_SHIFT, (r & code::BVH_INDEX_MASK) as usize);
+                let kind = ShapeKind::from_code(kind).expect("a BVH reference's kind is a SHAPE_* code");
+                hit_kind(scene, kind, ray, t_min, i, best);
+                if any && best.object != NO_OBJECT {
+                    return;
+                }
+            }
+        }
+        // The next level with work left: its last child from the short stack, or from the root.
+        loop {
+            (trail, depth) = trail_pop(trail, depth);
+            if depth == 0 {
+                return;
+            }
+            if kept_n == 0 || kept[0].1 != depth {
+                (index, depth) = (0, 0);
+                break;
+            }
+            let (node, _, t) = kept[0];
+            kept.copy_within(1.., 0);
+            kept_n -= 1;
+            index = node;
+            if t <= best.t {
+                break;
+            }
+        }
+    }
+}
+
 /// The hit with t in (t_min, t_max) that consider_hit keeps (`any`: the first one found), without
 /// its spawn error (see glsl/scene_hit.glsl).
 pub fn find_hit<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_max: R, any: bool) -> Hit<R> {
@@ -294,6 +399,125 @@ mod tests {
             assert_eq!(forward.point, backward.point, "the same hit record wins both ways");
             let want = (object_a, prim_a).min((object_b, prim_b));
             assert_eq!((forward.object, forward.primitive), want);
+        }
+    }
+
+    #[test]
+    fn the_trail_counts_levels_as_a_binary_number() {
+        // Depth 3 finished on its first child: its last child comes next; the bits below cleared.
+        let t = trail_set(trail_set(0, 2), 5);
+        assert_eq!(trail_pop(t, 3), (trail_set(trail_set(0, 2), 3), 3));
+        // Finished on its last child, as was its parent: the carry clears both and sets bit 1,
+        // the next level with work left.
+        let t = trail_set(trail_set(trail_set(0, 2), 3), 5);
+        assert_eq!(trail_pop(t, 3), (trail_set(0, 1), 1), "bits below 3 cleared, the carry stops at 1");
+        // Across the two words the kernel holds (depths 32 and 33).
+        assert_eq!(trail_pop(trail_set(0, 33), 33), (trail_set(0, 32), 32));
+        assert_eq!(trail_pop(0, 64), (1, 64));
+        // Every level below the root on its last child: the tree is done.
+        let all = (1..=40).fold(0, trail_set);
+        assert_eq!(trail_pop(all, 40).1, 0);
+        assert_eq!(trail_pop(trail_set(0, 1), 1).1, 0);
+        assert_eq!(trail_pop(0, 0).1, 0, "the root's subtree is the tree");
+    }
+
+    /// A fixed LCG's numbers in [0, 1).
+    fn uniform() -> impl FnMut() -> f64 {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        move || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Random rays from around and inside the scene's bounds, in every direction.
+    fn rays<R: Real>(lo: DVec3, hi: DVec3, n: usize) -> Vec<Ray<R>> {
+        let mut next = uniform();
+        let size = hi - lo;
+        (0..n)
+            .map(|_| {
+                let o = lo - size * 0.25 + DVec3::new(next(), next(), next()) * size * 1.5;
+                let d = DVec3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize_or(DVec3::Z);
+                Ray { origin: R::V::from_dvec3(o), dir: R::V::from_dvec3(d) }
+            })
+            .collect()
+    }
+
+    /// Rays that start between two spheres of a chain (centres `xs` on the x axis) and run along
+    /// it either way, so they meet the spheres deep in the tree.
+    fn chain_rays<R: Real>(xs: &[f64], n: usize) -> Vec<Ray<R>> {
+        let mut next = uniform();
+        (0..n)
+            .map(|_| {
+                let i = ((next() * (xs.len() - 1) as f64) as usize).min(xs.len() - 2);
+                let o = DVec3::new(xs[i] + (xs[i + 1] - xs[i]) * next(), next() - 0.5, next() - 0.5);
+                let along = if next() < 0.5 { -1.0 } else { 1.0 };
+                let d = DVec3::new(along, (next() - 0.5) * 0.2, (next() - 0.5) * 0.2).normalize();
+                Ray { origin: R::V::from_dvec3(o), dir: R::V::from_dvec3(d) }
+            })
+            .collect()
+    }
+
+    /// The restart trail with stacks of 1, 2 and the kernel's BVH_SHORT_STACK entries finds the
+    /// very hit the 64-entry stack finds, closest and any, on a mesh, on every bounded kind, and
+    /// on a tree deeper than 32 levels (the kernel keeps the trail in two words).
+    #[test]
+    fn the_trail_finds_the_stacks_hit() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let bunny = crate::scene::load_scene(&root.join("scenes/bunny.json")).unwrap();
+        // Spheres at 1.5^i: a chain of a tree, each level splitting one sphere off.
+        let xs: Vec<f64> = (0..100).map(|i| 1.4f64.powi(i) - 1.0).collect();
+        let chain: Vec<String> =
+            xs.iter().map(|x| format!(r#"{{"type": "sphere", "center": [{x}, 0, 0], "radius": 0.4}}"#)).collect();
+        let chain = format!(r#"{{"lights": [], "objects": [{}]}}"#, chain.join(","));
+        let chain = crate::scene::parse_scene(&chain, std::path::Path::new("chain.json")).unwrap();
+        let kinds = r#"{"lights": [], "objects": [
+            {"type": "sphere", "center": [1, 2, 3], "radius": 0.5},
+            {"type": "sphere", "center": [1.2, 2, 3], "radius": 0.5},
+            {"type": "triangle", "t1": [0, 0, 0], "t2": [1, 0, 0], "t3": [0, 1, 0]},
+            {"type": "triangle", "t1": [0, 0, 0], "t2": [1, 0, 0], "t3": [0, 1, 0]},
+            {"type": "box", "minCorner": [-3, -3, -3], "maxCorner": [-2, -2, -2]},
+            {"type": "cylinder", "bottomCenter": [5, 0, 0], "topCenter": [5, 0, 4], "radius": 1},
+            {"type": "cone", "bottomCenter": [0, 5, 0], "topCenter": [1, 8, 1], "radius": 2}]}"#;
+        let kinds = crate::scene::parse_scene(kinds, std::path::Path::new("kinds.json")).unwrap();
+        for (name, scene) in [("bunny", &bunny), ("chain", &chain), ("kinds", &kinds)] {
+            let data = SceneData::<f32>::new(scene, 8, 8);
+            assert!(data.use_bvh, "{name}: the BVH is in use");
+            if name == "chain" {
+                assert!(data.bvh.depth > 34, "chain: depth {} crosses the trail's word", data.bvh.depth);
+            }
+            let root = &data.bvh.nodes[0];
+            let (lo, hi) = (root.min_corner.map(f64::from), root.max_corner.map(f64::from));
+            let t_min = data.eps;
+            let mut hits = 0;
+            let rays = if name == "chain" {
+                chain_rays::<f32>(&xs, 3000)
+            } else {
+                rays::<f32>(DVec3::from(lo), DVec3::from(hi), 3000)
+            };
+            for ray in rays {
+                for any in [false, true] {
+                    let mut want = no_hit(f32::INF);
+                    traverse_bvh(&data, &ray, t_min, any, &mut want);
+                    let mut got = [no_hit(f32::INF), no_hit(f32::INF), no_hit(f32::INF)];
+                    traverse_bvh_trail::<f32, 1>(&data, &ray, t_min, any, &mut got[0]);
+                    traverse_bvh_trail::<f32, 2>(&data, &ray, t_min, any, &mut got[1]);
+                    traverse_bvh_trail::<f32, { code::BVH_SHORT_STACK as usize }>(&data, &ray, t_min, any, &mut got[2]);
+                    for g in got {
+                        if any {
+                            assert_eq!(g.object == NO_OBJECT, want.object == NO_OBJECT, "{name}: any {ray:?}");
+                        } else {
+                            assert_eq!(
+                                (g.t.to_bits(), g.object, g.primitive, g.point, g.normal),
+                                (want.t.to_bits(), want.object, want.primitive, want.point, want.normal),
+                                "{name}: {ray:?}"
+                            );
+                        }
+                    }
+                    hits += usize::from(want.object != NO_OBJECT);
+                }
+            }
+            assert!(hits > 300, "{name}: {hits} hits of 6000 queries; the rays must meet the scene");
         }
     }
 }
