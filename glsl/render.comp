@@ -19,8 +19,9 @@ layout(std430, set = IO_SET, binding = TARGET_BINDING_COLOR_OUT) buffer ColorBuf
 layout(std430, set = IO_SET, binding = TARGET_BINDING_OBJECT_OUT) buffer ObjectBuffer { uint out_object[]; };
 layout(std430, set = IO_SET, binding = TARGET_BINDING_DEPTH_OUT) buffer DepthBuffer { float out_depth[]; };
 layout(std430, set = IO_SET, binding = TARGET_BINDING_NORMAL_OUT) buffer NormalBuffer { vec4 out_normal[]; };
-// A pixel's partial colour sum between submissions (src/gpu/band.rs): per column of the row, r, g,
-// b and the count of samples summed (exact: spp <= MAX_SPP), in the working precision.
+// A pixel's partial colour sum between submissions (src/gpu/band.rs): per pixel of the band, from
+// its first row (sums_index), r, g, b and the count of samples summed (exact: spp <= MAX_SPP), in
+// the working precision.
 layout(std430, set = IO_SET, binding = TARGET_BINDING_ACCUM) buffer AccumBuffer { real accum[]; };
 layout(constant_id = SPEC_ID_OUT_LINEAR) const bool OUT_LINEAR = true;
 layout(constant_id = SPEC_ID_OUT_OBJECT) const bool OUT_OBJECT = true;
@@ -60,18 +61,26 @@ uvec2 lane_pixel(uint j) {
     return uvec2(gl_GlobalInvocationID.x, push.row_offset + gl_GlobalInvocationID.y + j * stride);
 }
 
-// Column x's partial sum of `count` samples, for the band that sums its next samples.
-void put_partial(uint x, vec3r color, uint count) {
+// Where pixel `index`'s partial sum is kept: its place in the band, counted from the band's first
+// row (a run of sample passes covers the same rows in every band).
+uint sums_index(uint index) {
+    return index - push.row_offset * push.width;
+}
+
+// Pixel `index`'s partial sum of `count` samples, for the band that sums its next samples.
+void put_partial(uint index, vec3r color, uint count) {
+    uint x = sums_index(index);
     accum[4u * x] = color.r;
     accum[4u * x + 1u] = color.g;
     accum[4u * x + 2u] = color.b;
     accum[4u * x + 3u] = real(count);
 }
 
-// Column x's partial sum, if it holds the `count` samples before this band's: the host zeroes a
-// row's sums before its first pass, so a pixel whose earlier band the loop cap stopped does not,
+// Pixel `index`'s partial sum, if it holds the `count` samples before this band's: the host zeroes
+// a run's sums before its first pass, so a pixel whose earlier band the loop cap stopped does not,
 // and stays alpha 0 for the reference.
-bool get_partial(uint x, uint count, out vec3r color) {
+bool get_partial(uint index, uint count, out vec3r color) {
+    uint x = sums_index(index);
     color = vec3r(accum[4u * x], accum[4u * x + 1u], accum[4u * x + 2u]);
     return accum[4u * x + 3u] == real(count);
 }
@@ -88,7 +97,7 @@ void store_pixel(uint index, vec3r color, uint spp, Primary first) {
         if (OUT_NORMAL) out_normal[at] = vec4(vec3(first.normal), 0.0);
     }
     if (push.sample_end < spp) {
-        put_partial(index % push.width, color, push.sample_end);
+        put_partial(index, color, push.sample_end);
         return;
     }
     vec3 c = vec3(color / real(spp));
@@ -111,7 +120,7 @@ void main() {
     uint s = push.sample_begin;
     uint index = px.y * push.width + px.x;
     vec3r color = vec3r(0.0);
-    if (s > 0u && !get_partial(px.x, s, color)) return;
+    if (s > 0u && !get_partial(index, s, color)) return;
     Primary first = none;
     Primary primary = none;
     PathState p;
@@ -135,7 +144,7 @@ void main() {
                     index = px.y * push.width + px.x;
                     s = push.sample_begin;
                     color = vec3r(0.0);
-                    if (s > 0u && !get_partial(px.x, s, color)) break;
+                    if (s > 0u && !get_partial(index, s, color)) break;
                     first = none;
                 }
             }

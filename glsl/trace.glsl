@@ -58,7 +58,9 @@ Surface surface_facing(Ray ray, Hit hit) {
 // the segment being traced (ray, depth, weight), the colour gathered so far, and how far the
 // shading of the surface the segment met has got: its surface and material, the surface colour,
 // the lights summed so far (`local`), the light being sampled, its next shadow sample, how many
-// of its samples were unblocked, and where its shadow rays start and look.
+// of its samples were unblocked. Where a light's shadow rays start and the axis its samples are
+// drawn around are recomputed for each sample (the same bits each time), not kept: on a GPU every
+// word kept here is a register through the whole traversal.
 struct PathState {
     Ray ray;
     uint depth;
@@ -71,15 +73,12 @@ struct PathState {
     uint light;
     uint shadow_sample;
     uint unblocked;
-    vec3r shadow_origin;
-    vec3r axis;
 };
 
 // A path that starts along `ray` (the camera's) with nothing gathered.
 PathState path_start(Ray ray) {
     Surface none = Surface(vec3r(0.0), vec3r(0.0), false, vec3r(0.0), SHAPE_PLANE, real(0.0));
-    return PathState(ray, 0u, real(1.0), vec3r(0.0), none, 0u, vec3r(0.0), vec3r(0.0), 0u, 0u, 0u, vec3r(0.0),
-                     vec3r(0.0));
+    return PathState(ray, 0u, real(1.0), vec3r(0.0), none, 0u, vec3r(0.0), vec3r(0.0), 0u, 0u, 0u);
 }
 
 // The path's segment met `hit` (its closest): the surface to shade, whose lights start at 0.
@@ -112,15 +111,13 @@ bool next_query(inout PathState p, uint pixel, out Query q) {
         real dist = length(to_light);
         if (dist != real(0.0)) {
             if (p.shadow_sample < samples) {
-                if (p.shadow_sample == 0u) {
-                    p.shadow_origin = shadow_origin(p.s, vec3r(light.pos));
-                    // A light at p itself has no direction: any axis serves, n is at hand.
-                    if (soft.k != 0u) p.axis = safe_normalize(to_light, p.s.normal);
-                }
+                vec3r origin = shadow_origin(p.s, vec3r(light.pos));
+                // A light at p itself has no direction: any axis serves, n is at hand.
+                vec3r axis = soft.k != 0u ? safe_normalize(to_light, p.s.normal) : vec3r(0.0);
                 RandomKey key = RandomKey(pixel, push.frame, p.light | (p.depth << 16u));
-                vec3r target = shadow_target(vec3r(light.pos), p.axis, soft, p.shadow_sample, key);
+                vec3r target = shadow_target(vec3r(light.pos), axis, soft, p.shadow_sample, key);
                 p.shadow_sample++;
-                if (shadow_query(p.shadow_origin, target, spawn_t_min(eps), q)) return true;
+                if (shadow_query(origin, target, spawn_t_min(eps), q)) return true;
                 p.unblocked++;
                 continue;
             }

@@ -100,8 +100,8 @@ gpu_structs! {
     /// targets hold (a tile of a frame too large for one buffer); `row_end`: the row after the
     /// dispatch's last (a lane's later pixels stop there, glsl/render.comp). A submission is a band
     /// (src/gpu/band.rs): whole rows with columns 0..width, or columns `col_offset..col_end` of
-    /// one row; samples `sample_begin..sample_end` of each pixel's spp (all of them unless one
-    /// row's pixels are too costly for one submission: then the partial sums wait in ACCUM).
+    /// one row; samples `sample_begin..sample_end` of each pixel's spp (all of them unless the
+    /// band's pixels are too costly for one submission: then the partial sums wait in ACCUM).
     struct GpuPush as "Push" {
         frame: u32, width: u32, height: u32, row_offset: u32,
         target_row: u32, row_end: u32, col_offset: u32, col_end: u32,

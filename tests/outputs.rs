@@ -287,6 +287,19 @@ fn frames_equal_however_the_submissions_cut_them() {
                 (b, r)
             })
             .collect();
+        // A GPU's floor (band::floor) on this device: no band under `floor` pixels, so costly
+        // bands become sample passes over several rows (a floor over a row: 2 rows and a pixel,
+        // widened to the rest where fewer than that would trail) or over the rest of a row (4
+        // pixels), and the whole tile where the floor passes it.
+        let floored: Vec<(u64, u64, Renderer<f32>)> = [4, 2 * w as u64 + 1, 2 * (w * h) as u64]
+            .into_iter()
+            .flat_map(|floor| [1, per_row / 2, 3 * per_row].map(|b| (floor, b)))
+            .map(|(floor, b)| {
+                let mut r = Renderer::with_band_floor(&ctx, &data, Outputs::ALL, floor).unwrap();
+                r.set_band_samples(Some(b));
+                (floor, b, r)
+            })
+            .collect();
         // The measured pace aiming at no time at all: after the first band every band is the
         // least the pace gives (one camera sample), whatever the device's speed, so the count is
         // known; the same frame.
@@ -308,13 +321,20 @@ fn frames_equal_however_the_submissions_cut_them() {
             assert!(r.submissions() >= least, "{scene}: {} submissions for bands of {budget}", r.submissions());
             assert!(f == whole, "{scene}: bands of {budget} camera samples give another frame");
         }
+        for (floor, budget, r) in &floored {
+            let f = r.render(frame).unwrap();
+            assert!(f == whole, "{scene}: bands of {budget} camera samples over a floor of {floor} give another frame");
+        }
         if ctx.info.float64 {
             let data = scene_data::<f64>(&s, frame);
             let mut cut = Renderer::new(&ctx, &data).unwrap();
             cut.set_band_samples(Some(per_row / 2 - 1));
             let one = Renderer::new(&ctx, &data).unwrap();
+            let mut floored = Renderer::with_band_floor(&ctx, &data, Outputs::ALL, 2 * w as u64 + 1).unwrap();
+            floored.set_band_samples(Some(per_row / 2 - 1));
             let (a, b) = (cut.render(frame).unwrap(), one.render(frame).unwrap());
             assert!(a == b, "{scene}: f64 bands of samples give another frame");
+            assert!(floored.render(frame).unwrap() == b, "{scene}: f64 passes over rows give another frame");
         }
         if ctx.info.name.contains("llvmpipe") {
             let mut capped = Renderer::with_loop_cap(&ctx, &data, Outputs::ALL, 24).unwrap();

@@ -46,7 +46,13 @@ fn devices() -> Result<()> {
         writeln!(out, "no Vulkan devices (install mesa-vulkan-drivers for lavapipe)")?;
     }
     for d in devices {
-        let unsupported = if d.supported { "" } else { " - unsupported: vkray needs Vulkan 1.1" };
+        let unsupported = if !d.supported {
+            " - unsupported: vkray needs Vulkan 1.1"
+        } else if d.is_null_device() {
+            " - a null device (RADV_FORCE_FAMILY): compiles kernels for --kernels, renders nothing"
+        } else {
+            ""
+        };
         writeln!(out, "{}: {} ({:?}), Vulkan {}, driver {}{unsupported}", d.index, d.name, d.kind, d.api, d.driver)?;
         writeln!(
             out,
@@ -67,6 +73,12 @@ fn devices() -> Result<()> {
             "kernel statistics no (no VK_KHR_pipeline_executable_properties)"
         };
         writeln!(out, "   {stats}")?;
+        let floor = crate::gpu::band::floor(&d);
+        let resident = match d.resident_lanes {
+            Some(n) => format!("{n} invocations resident at once (its driver's shader-core properties)"),
+            None => "resident invocations not reported".to_string(),
+        };
+        writeln!(out, "   {resident}; a submission's band has at least {floor} pixels")?;
         writeln!(
             out,
             "   maxMemoryAllocationSize {} MiB, device memory {} MiB, render targets up to {} MiB each (larger frames render in tiles)",

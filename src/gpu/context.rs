@@ -102,6 +102,9 @@ pub struct DeviceInfo {
     /// The largest device-local heap, or what VK_EXT_memory_budget says this process may still
     /// use of it where the device has that extension.
     pub device_memory: u64,
+    /// Invocations it holds at once where its driver says (gpu/shader_cores.rs): the floor under
+    /// a band on a GPU.
+    pub resident_lanes: Option<u64>,
 }
 
 /// The most bytes one render target (and its readback) may hold, whatever the device allows: at
@@ -114,6 +117,13 @@ impl DeviceInfo {
     /// and TARGET_CEILING, the least of them. A frame whose targets are larger renders in tiles.
     pub fn target_limit(&self) -> u64 {
         (self.max_storage_buffer_range as u64).min(self.max_allocation).min(self.device_memory / 16).min(TARGET_CEILING)
+    }
+
+    /// Whether this is a null device: RADV, when RADV_FORCE_FAMILY names an AMD family, makes a
+    /// device of that family with no hardware behind it. Pipelines compile for it (what
+    /// tests/gpu_compilers.rs reads); a submission crashes. Only `vkray info --kernels` opens one.
+    pub fn is_null_device(&self) -> bool {
+        self.name.contains("RADV") && std::env::var_os("RADV_FORCE_FAMILY").is_some_and(|f| !f.is_empty())
     }
 
     /// The most bytes of one scene buffer: the storage-buffer range and the allocation limit.
@@ -146,6 +156,7 @@ impl DeviceInfo {
             kernel_statistics: false,
             max_allocation: 1 << 30,
             device_memory: 8 << 30,
+            resident_lanes: None,
         }
     }
 }
@@ -359,6 +370,7 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
         device_memory,
         float_controls: super::float_controls::query(instance, pd, p.api_version),
         kernel_statistics: super::kernel_stats::offered(instance, pd, p.api_version),
+        resident_lanes: super::shader_cores::resident_lanes(instance, pd, p.api_version),
     }
 }
 
@@ -507,6 +519,13 @@ impl Context {
             return Err(NoDevice::TooOld(old.name.clone(), old.api.clone()).into());
         }
         candidates.retain(|c| c.0.supported);
+        if !options.kernel_statistics {
+            let null = candidates.iter().find(|c| c.0.is_null_device()).map(|c| c.0.name.clone());
+            candidates.retain(|c| !c.0.is_null_device());
+            if let (Some(name), true) = (null, candidates.is_empty()) {
+                return Err(NoDevice::NullDevice(name).into());
+            }
+        }
         // An f64 render prefers a device with shaderFloat64 (an Intel Arc has none) over a more
         // preferred kind without it; a named device is taken as named.
         candidates.sort_by_key(|c| rank(&c.0, options.float64));

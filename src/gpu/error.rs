@@ -19,6 +19,9 @@ pub enum NoDevice {
     /// `ContextOptions::decline_cpu_driver` was set and the device preferred is a CPU driver.
     #[error("the only Vulkan device, {0}, is a CPU driver")]
     OnlyCpuDriver(String),
+    /// The only device is a compiler without hardware (`DeviceInfo::is_null_device`).
+    #[error("the only Vulkan device, {0}, is a null device RADV makes because RADV_FORCE_FAMILY is set: it compiles kernels (vkray info --kernels) but cannot run them; unset RADV_FORCE_FAMILY to render")]
+    NullDevice(String),
 }
 
 /// The device can no longer run work: it was lost (a driver crash or reset) or a submission did

@@ -18,6 +18,7 @@ pub mod portability;
 pub mod probe;
 pub mod ray_query;
 pub mod renderer;
+pub mod shader_cores;
 pub mod submit;
 pub mod transfer;
 pub mod traversal;

@@ -8,7 +8,7 @@ use super::context::Context;
 use super::descriptor::DescriptorSet;
 use super::pack::{spec_constants, KernelReal};
 use super::pipeline::{Pipeline, PipelineKey};
-use super::submit::{submit, Stage};
+use super::submit::{Stage, Stream};
 use super::transfer::{upload, Output};
 use super::traversal::Traversal;
 use crate::flat::SceneData;
@@ -50,6 +50,8 @@ pub struct Renderer<R: KernelReal> {
     /// band, kept from frame to frame.
     sample_cost: f64,
     pace: std::cell::Cell<super::band::Pace>,
+    /// The fewest pixels a band has (band::floor): what the device holds at once.
+    floor: u64,
     /// A fixed band size in camera samples instead of the pace (tests: many bands, one image).
     fixed_band: Option<u64>,
     /// Submissions made since the renderer was built.
@@ -114,6 +116,32 @@ impl RenderKernel {
     }
 }
 
+/// Bands a renderer keeps submitted at once: two, so the device never waits on the host between
+/// bands; each stays within the submission target, so the queue holds twice that at most, far
+/// below a watchdog.
+const BANDS_IN_FLIGHT: usize = 2;
+
+/// What a renderer is built with: the device's own choices unless a test gives others.
+struct Build {
+    loop_cap: u32,
+    tile_rows: Option<u32>,
+    pixels_per_lane: Option<u32>,
+    traversal: Option<Traversal>,
+    band_floor: u64,
+}
+
+impl Build {
+    fn new(ctx: &Context) -> Build {
+        Build {
+            loop_cap: super::loop_budget::loop_cap(&ctx.info),
+            tile_rows: None,
+            pixels_per_lane: None,
+            traversal: None,
+            band_floor: super::band::floor(&ctx.info),
+        }
+    }
+}
+
 impl<R: KernelReal> Renderer<R> {
     /// Uploads `data` (at its resolution: the camera basis depends on it) for the kernel of
     /// precision R (f64 needs shaderFloat64), reading back every output (`Outputs::ALL`).
@@ -130,14 +158,14 @@ impl<R: KernelReal> Renderer<R> {
     /// wrong images. Only the test that shows the limit is real uses it.
     #[doc(hidden)]
     pub fn with_loop_cap(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs, loop_cap: u32) -> Result<Self> {
-        Self::build(ctx, data, outputs, loop_cap, None, None, None)
+        Self::build(ctx, data, outputs, Build { loop_cap, ..Build::new(ctx) })
     }
 
     /// As `with_outputs`, in tiles of at most `rows` rows (whole workgroups; tests compare tiled
     /// and untiled frames at sizes both can do).
     #[doc(hidden)]
     pub fn with_tile_rows(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs, rows: u32) -> Result<Self> {
-        Self::build(ctx, data, outputs, super::loop_budget::loop_cap(&ctx.info), Some(rows), None, None)
+        Self::build(ctx, data, outputs, Build { tile_rows: Some(rows), ..Build::new(ctx) })
     }
 
     /// As `with_outputs` with each invocation rendering up to `pixels` pixels: tests compare frames
@@ -149,7 +177,7 @@ impl<R: KernelReal> Renderer<R> {
         outputs: Outputs,
         pixels: u32,
     ) -> Result<Self> {
-        Self::build(ctx, data, outputs, super::loop_budget::loop_cap(&ctx.info), None, Some(pixels), None)
+        Self::build(ctx, data, outputs, Build { pixels_per_lane: Some(pixels), ..Build::new(ctx) })
     }
 
     /// As `with_outputs` with the BVH traversal given, whatever the device would take: tests
@@ -161,18 +189,18 @@ impl<R: KernelReal> Renderer<R> {
         outputs: Outputs,
         traversal: Traversal,
     ) -> Result<Self> {
-        Self::build(ctx, data, outputs, super::loop_budget::loop_cap(&ctx.info), None, None, Some(traversal))
+        Self::build(ctx, data, outputs, Build { traversal: Some(traversal), ..Build::new(ctx) })
     }
 
-    fn build(
-        ctx: &Arc<Context>,
-        data: &SceneData<R>,
-        outputs: Outputs,
-        loop_cap: u32,
-        tile_rows: Option<u32>,
-        pixels_per_lane: Option<u32>,
-        traversal: Option<Traversal>,
-    ) -> Result<Self> {
+    /// As `with_outputs` with no band under `pixels` pixels, whatever the device's floor
+    /// (band::floor): tests cut frames on a CPU driver into the shapes a GPU gets.
+    #[doc(hidden)]
+    pub fn with_band_floor(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs, pixels: u64) -> Result<Self> {
+        Self::build(ctx, data, outputs, Build { band_floor: pixels.max(1), ..Build::new(ctx) })
+    }
+
+    fn build(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs, build: Build) -> Result<Self> {
+        let Build { loop_cap, tile_rows, pixels_per_lane, traversal, band_floor: floor } = build;
         if R::NAME == "f64" && !ctx.info.float64 {
             bail!(
                 "{} has no shaderFloat64, so the f64 kernel cannot run on it; use --precision f32 or --backend cpu",
@@ -196,7 +224,6 @@ impl<R: KernelReal> Renderer<R> {
             (target_binding::DEPTH_OUT, outputs.depth),
             (target_binding::NORMAL_OUT, outputs.normal),
         ];
-        // ACCUM holds one row's partial sums, whatever the tile.
         let widest = written_bindings.iter().filter(|(_, on)| *on).map(|(b, _)| target_bytes(*b)).max().unwrap_or(4);
         let fit = ctx.target_limit() / (w as u64 * widest);
         let fit = tile_rows.map_or(fit, |r| fit.min(r as u64)) / WORKGROUP.1 as u64 * WORKGROUP.1 as u64;
@@ -225,7 +252,9 @@ impl<R: KernelReal> Renderer<R> {
                 bound.push((binding, Buffer::new(ctx, 16, vk::BufferUsageFlags::STORAGE_BUFFER, false)?));
             }
         }
-        let sums = w as u64 * accum_words::<R>() * 4;
+        // ACCUM holds the partial sums of the most rows a run of sample passes covers (band.rs).
+        let sums_rows = super::band::Bands::sums_rows(w, floor).min(tile);
+        let sums = w as u64 * sums_rows as u64 * accum_words::<R>() * 4;
         let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
         bound.push((target_binding::ACCUM, Buffer::new(ctx, sums, usage, false)?));
         let targets = DescriptorSet::new(ctx, &pipeline, set::IO_SET, bound)?;
@@ -255,6 +284,7 @@ impl<R: KernelReal> Renderer<R> {
                 R::NAME == "f64",
             ),
             pace: std::cell::Cell::new(super::band::Pace::new(submission_target(ctx))),
+            floor,
             fixed_band: None,
             submissions: Default::default(),
         })
@@ -334,18 +364,33 @@ impl<R: KernelReal> Renderer<R> {
     }
 
     /// Rows first..first + rows into the targets: bands sized by the pace (src/gpu/band.rs), one
-    /// submission each, the last one reading the tile back.
+    /// submission each, two in flight (the device starts a band while the host records the next),
+    /// the last one reading the tile back.
     fn render_tile(&self, frame_number: u32, first: u32, rows: u32) -> Result<()> {
         let w = self.width;
-        let mut bands = super::band::Bands::new(w, self.spp, first, first + rows);
+        let mut bands = super::band::Bands::new(w, self.spp, first, first + rows, self.floor);
         let mut pace = self.pace.get();
         let mut first_band = true;
+        let mut stream = Stream::new(&self.ctx)?;
+        // Each band in flight: its budget units and when it was submitted. A band's time runs
+        // from its submission or the end of the band before it, whichever is later.
+        let mut flying = std::collections::VecDeque::new();
+        let mut last_end = std::time::Instant::now();
+        let mut landed = |stream: &mut Stream, flying: &mut std::collections::VecDeque<(f64, std::time::Instant)>,
+                          pace: &mut super::band::Pace|
+         -> Result<()> {
+            stream.wait_oldest()?;
+            let (units, submitted) = flying.pop_front().expect("a band in flight");
+            let end = std::time::Instant::now();
+            pace.measured(units, end - submitted.max(last_end));
+            last_end = end;
+            Ok(())
+        };
         loop {
             let budget = self.fixed_band.unwrap_or((pace.units() / self.sample_cost) as u64);
             let Some(band) = bands.next(budget) else { break };
             let last = bands.done();
-            let started = std::time::Instant::now();
-            submit(&self.ctx, |rec| {
+            stream.submit(|rec| {
                 // Alpha 0 marks a pixel for the reference to finish (Renderer::finish): a pixel no
                 // lane completed, one the loop cap stopped included, stays so. The tile's first
                 // band clears the whole tile before any lane writes.
@@ -353,7 +398,9 @@ impl<R: KernelReal> Renderer<R> {
                     rec.fill_zero(self.targets.buffer(target_binding::RGBA8_OUT), w as u64 * rows as u64 * 4);
                 }
                 if band.clears_sums {
-                    rec.fill_zero(self.targets.buffer(target_binding::ACCUM), w as u64 * accum_words::<R>() * 4);
+                    // The run's sums are indexed from its first row's column 0 (render.comp).
+                    let sums = band.rows as u64 * w as u64 * accum_words::<R>() * 4;
+                    rec.fill_zero(self.targets.buffer(target_binding::ACCUM), sums);
                 } else if band.uses_sums(self.spp) {
                     // The sums the band before wrote (submission order alone makes no memory
                     // dependency).
@@ -399,8 +446,15 @@ impl<R: KernelReal> Renderer<R> {
             })?;
             first_band = false;
             self.submissions.set(self.submissions.get() + 1);
-            pace.measured(band.camera_samples() as f64 * self.sample_cost, started.elapsed());
+            flying.push_back((band.camera_samples() as f64 * self.sample_cost, std::time::Instant::now()));
+            if stream.in_flight() >= BANDS_IN_FLIGHT {
+                landed(&mut stream, &mut flying, &mut pace)?;
+            }
         }
+        while !flying.is_empty() {
+            landed(&mut stream, &mut flying, &mut pace)?;
+        }
+        stream.finish()?;
         self.pace.set(pace);
         Ok(())
     }
@@ -411,6 +465,7 @@ impl<R: KernelReal> Renderer<R> {
     pub fn set_band_samples(&mut self, samples: Option<u64>) {
         self.fixed_band = samples;
     }
+
 
     /// The time each submission aims at from now on (`VKRAY_SUBMISSION_MS` otherwise); tests
     /// take the measured pace through many bands this way.

@@ -1,10 +1,11 @@
 //! Recording and submitting work: one command buffer per submission, recorded while holding the
-//! context's submission lock and waited for before it returns, so the queue, the pool and every
-//! descriptor set it uses are this submission's alone. Moving data to and from the device is
+//! context's submission lock (`submit` waits for it before it returns; a `Stream` keeps several
+//! in flight under one hold of the lock), so the queue, the pool and every descriptor set it uses
+//! are the caller's alone. Moving data to and from the device is
 //! `gpu/transfer.rs`.
 
 use super::buffer::Buffer;
-use super::context::Context;
+use super::context::{Context, Submission};
 use super::pipeline::Pipeline;
 use anyhow::{anyhow, bail, Context as _, Result};
 use ash::vk;
@@ -120,75 +121,150 @@ impl Recorder<'_> {
 /// Records `record` into one command buffer, submits it and waits. Fails on the validation
 /// errors reported meanwhile (an earlier submission's errors do not fail this one).
 pub fn submit(ctx: &Arc<Context>, record: impl FnOnce(&Recorder)) -> Result<()> {
-    let device = &ctx.device;
-    let submission = ctx.submission();
-    if let Some(lost) = ctx.lost() {
-        return Err(lost.into());
+    let mut stream = Stream::new(ctx)?;
+    stream.submit(record)?;
+    stream.finish()
+}
+
+/// Submissions one after another on the queue, up to as many in flight as the caller lets wait
+/// (the renderer's bands, two at a time: the device starts a band while the host records the
+/// next). Holds the context's submission lock throughout, so the queue and the pool are its
+/// alone; later submissions follow earlier ones in submission order (a barrier in a later one
+/// orders it after the earlier ones' work). Dropped unfinished, it waits for what it submitted.
+pub struct Stream<'a> {
+    ctx: &'a Arc<Context>,
+    submission: Submission<'a>,
+    errors_before: u32,
+    /// Submitted and not yet waited for, oldest first.
+    pending: std::collections::VecDeque<(vk::CommandBuffer, vk::Fence)>,
+}
+
+impl<'a> Stream<'a> {
+    pub fn new(ctx: &'a Arc<Context>) -> Result<Stream<'a>> {
+        let submission = ctx.submission();
+        if let Some(lost) = ctx.lost() {
+            return Err(lost.into());
+        }
+        Ok(Stream { ctx, submission, errors_before: ctx.validation_errors(), pending: Default::default() })
     }
-    let errors_before = ctx.validation_errors();
-    let cmd_info = vk::CommandBufferAllocateInfo::default()
-        .command_pool(submission.command_pool)
-        .level(vk::CommandBufferLevel::PRIMARY)
-        .command_buffer_count(1);
-    let cmd = unsafe { device.allocate_command_buffers(&cmd_info) }.context("vkAllocateCommandBuffers")?[0];
-    let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) };
-    // Set when the submission is still pending on return: its fence and command buffer stay.
-    let mut pending = false;
-    let result = (|| -> Result<()> {
-        let fence = *fence.as_ref().map_err(|e| anyhow!("vkCreateFence: {e}"))?;
-        unsafe {
-            let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-            device.begin_command_buffer(cmd, &begin).context("vkBeginCommandBuffer")?;
-            record(&Recorder { device, cmd });
-            device.end_command_buffer(cmd).context("vkEndCommandBuffer")?;
-            let cmds = [cmd];
-            let info = vk::SubmitInfo::default().command_buffers(&cmds);
-            match device.queue_submit(submission.queue, &[info], fence) {
-                Err(vk::Result::ERROR_DEVICE_LOST) => {
-                    return Err(ctx.mark_lost("was lost (VK_ERROR_DEVICE_LOST at submission)".into()).into())
-                }
-                r => r.context("vkQueueSubmit")?,
+
+    /// Submissions not yet waited for.
+    pub fn in_flight(&self) -> usize {
+        self.pending.len()
+    }
+
+    /// Records `record` into a command buffer of its own and submits it, not waiting.
+    pub fn submit(&mut self, record: impl FnOnce(&Recorder)) -> Result<()> {
+        let device = &self.ctx.device;
+        let pool = self.submission.command_pool;
+        let cmd_info = vk::CommandBufferAllocateInfo::default()
+            .command_pool(pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        let cmd = unsafe { device.allocate_command_buffers(&cmd_info) }.context("vkAllocateCommandBuffers")?[0];
+        let fence = match unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) } {
+            Ok(f) => f,
+            Err(e) => {
+                unsafe { device.free_command_buffers(pool, &[cmd]) };
+                return Err(anyhow!("vkCreateFence: {e}"));
             }
-            let timeout = ctx.timeout.as_nanos().min(u64::MAX as u128) as u64;
-            let waited = if ctx.simulate_hang {
-                Err(vk::Result::TIMEOUT)
-            } else {
-                device.wait_for_fences(&[fence], true, timeout)
-            };
-            match waited {
-                Ok(()) => {}
-                Err(vk::Result::TIMEOUT) => {
-                    pending = true;
-                    let why = format!(
-                        "did not finish a submission within {:.3} s (VKRAY_GPU_TIMEOUT_MS)",
-                        ctx.timeout.as_secs_f64()
-                    );
-                    return Err(ctx.mark_lost(why).into());
+        };
+        let submitted = (|| -> Result<()> {
+            unsafe {
+                let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+                device.begin_command_buffer(cmd, &begin).context("vkBeginCommandBuffer")?;
+                record(&Recorder { device, cmd });
+                device.end_command_buffer(cmd).context("vkEndCommandBuffer")?;
+                let cmds = [cmd];
+                let info = vk::SubmitInfo::default().command_buffers(&cmds);
+                match device.queue_submit(self.submission.queue, &[info], fence) {
+                    Err(vk::Result::ERROR_DEVICE_LOST) => {
+                        Err(self.ctx.mark_lost("was lost (VK_ERROR_DEVICE_LOST at submission)".into()).into())
+                    }
+                    r => r.context("vkQueueSubmit"),
                 }
-                Err(vk::Result::ERROR_DEVICE_LOST) => {
-                    return Err(ctx.mark_lost("was lost (VK_ERROR_DEVICE_LOST)".into()).into())
-                }
-                Err(e) => return Err(anyhow!(e).context("vkWaitForFences")),
             }
+        })();
+        match submitted {
+            Ok(()) => {
+                self.pending.push_back((cmd, fence));
+                Ok(())
+            }
+            Err(e) => {
+                unsafe {
+                    device.destroy_fence(fence, None);
+                    device.free_command_buffers(pool, &[cmd]);
+                }
+                Err(e)
+            }
+        }
+    }
+
+    /// Waits for the oldest submission in flight (none: returns at once).
+    pub fn wait_oldest(&mut self) -> Result<()> {
+        let Some(&(cmd, fence)) = self.pending.front() else { return Ok(()) };
+        let device = &self.ctx.device;
+        let timeout = self.ctx.timeout.as_nanos().min(u64::MAX as u128) as u64;
+        let waited =
+            if self.ctx.simulate_hang { Err(vk::Result::TIMEOUT) } else { unsafe { device.wait_for_fences(&[fence], true, timeout) } };
+        match waited {
+            Ok(()) => {
+                self.pending.pop_front();
+                unsafe {
+                    device.destroy_fence(fence, None);
+                    device.free_command_buffers(self.submission.command_pool, &[cmd]);
+                }
+                Ok(())
+            }
+            Err(vk::Result::TIMEOUT) => {
+                self.abandon();
+                let why = format!(
+                    "did not finish a submission within {:.3} s (VKRAY_GPU_TIMEOUT_MS)",
+                    self.ctx.timeout.as_secs_f64()
+                );
+                Err(self.ctx.mark_lost(why).into())
+            }
+            Err(vk::Result::ERROR_DEVICE_LOST) => {
+                self.abandon();
+                Err(self.ctx.mark_lost("was lost (VK_ERROR_DEVICE_LOST)".into()).into())
+            }
+            Err(e) => {
+                self.abandon();
+                Err(anyhow!(e).context("vkWaitForFences"))
+            }
+        }
+    }
+
+    /// Waits for every submission, then fails on the validation errors reported since the stream
+    /// began.
+    pub fn finish(mut self) -> Result<()> {
+        while !self.pending.is_empty() {
+            self.wait_oldest()?;
+        }
+        let errors = self.ctx.validation_errors() - self.errors_before;
+        if errors > 0 {
+            bail!("{errors} Vulkan validation error(s) in this submission (printed above)");
         }
         Ok(())
-    })();
-    unsafe {
-        match fence {
-            // A pending command buffer may not be freed, nor its fence destroyed: the context
-            // destroys the fence once the device is idle, the pool frees the buffer.
-            Ok(f) if pending => ctx.abandoned.lock().unwrap_or_else(|e| e.into_inner()).push(f),
-            Ok(f) => {
-                device.destroy_fence(f, None);
-                device.free_command_buffers(submission.command_pool, &[cmd]);
+    }
+
+    /// Gives up on the submissions in flight: a pending command buffer may not be freed, nor its
+    /// fence destroyed; the context destroys the fences once the device is idle, the pool frees
+    /// the buffers.
+    fn abandon(&mut self) {
+        let mut abandoned = self.ctx.abandoned.lock().unwrap_or_else(|e| e.into_inner());
+        abandoned.extend(self.pending.drain(..).map(|(_, f)| f));
+    }
+}
+
+impl Drop for Stream<'_> {
+    fn drop(&mut self) {
+        // An error between submissions (or a panic) leaves work in flight that uses the caller's
+        // buffers: wait for it before they can go.
+        while !self.pending.is_empty() {
+            if self.wait_oldest().is_err() {
+                break;
             }
-            Err(_) => device.free_command_buffers(submission.command_pool, &[cmd]),
         }
     }
-    result?;
-    let errors = ctx.validation_errors() - errors_before;
-    if errors > 0 {
-        bail!("{errors} Vulkan validation error(s) in this submission (printed above)");
-    }
-    Ok(())
 }

@@ -84,9 +84,6 @@ pub struct PathState<R: Real> {
     pub light: u32,
     pub shadow_sample: u32,
     pub unblocked: u32,
-    /// Where the light's shadow rays start, and the axis its soft-shadow samples are drawn around.
-    pub shadow_origin: R::V,
-    pub axis: R::V,
 }
 
 /// A path that starts along `ray` (the camera's) with nothing gathered.
@@ -112,8 +109,6 @@ pub fn path_start<R: Real>(ray: Ray<R>) -> PathState<R> {
         light: 0,
         shadow_sample: 0,
         unblocked: 0,
-        shadow_origin: zero,
-        axis: zero,
     }
 }
 
@@ -142,17 +137,15 @@ pub fn next_query<R: Real>(scene: &SceneData<R>, p: &mut PathState<R>, pixel: u3
         let dist = to_light.length();
         if dist != R::ZERO {
             if p.shadow_sample < samples {
-                if p.shadow_sample == 0 {
-                    p.shadow_origin = shadow_origin(scene, &p.s, light.pos);
-                    // A light at p itself has no direction: any axis serves, n is at hand.
-                    if soft.k != 0 {
-                        p.axis = safe_normalize::<R>(to_light, p.s.normal);
-                    }
-                }
+                // Recomputed for each sample, as the kernel does (see glsl/trace.glsl).
+                let origin = shadow_origin(scene, &p.s, light.pos);
+                // A light at p itself has no direction: any axis serves, n is at hand.
+                let axis =
+                    if soft.k != 0 { safe_normalize::<R>(to_light, p.s.normal) } else { R::V::splat(R::ZERO) };
                 let key = RandomKey { pixel, frame: scene.frame, stream: p.light | (p.depth << 16) };
-                let target = shadow_target(light.pos, p.axis, &soft, p.shadow_sample, key);
+                let target = shadow_target(light.pos, axis, &soft, p.shadow_sample, key);
                 p.shadow_sample += 1;
-                if let Some(q) = shadow_query(p.shadow_origin, target, spawn_t_min(eps, offset)) {
+                if let Some(q) = shadow_query(origin, target, spawn_t_min(eps, offset)) {
                     return Some(q);
                 }
                 p.unblocked += 1;
