@@ -8,7 +8,8 @@
 # not under CI=true, so a test that needs what the machine lacks, such as Mesa 22.3 or Xvfb, says
 # SKIPPED instead of failing); renders every COS 426 scene (../shared/cos426, else scenes/) on the
 # GPU and with the CPU f64 reference and compares them (the parity bar: <= 0.5 % of pixels off by
-# more than 2/255); runs `vkray bench --quick`. Everything goes to REPORT.md (default
+# more than 2/255); prints the device compiler's statistics for the kernels (`vkray info
+# --kernels`, and on RADV a wave32 bench); runs `vkray bench --quick`. Everything goes to REPORT.md (default
 # gpu-check-<host>-<date>.md) as well as the terminal. Needs cargo and the Vulkan loader; the
 # validation layers (vulkan-validationlayers, or the Vulkan SDK) for the tests.
 set -uo pipefail
@@ -37,6 +38,23 @@ fence() { echo '```'; cat; echo '```'; }
 
     section "vkray info"
     "$vkray" info 2>&1 | fence
+
+    section "The device compiler's statistics for the kernels (vkray info --kernels)"
+    # Registers, spills, scratch and occupancy as the driver reports them (docs/real-gpus.md).
+    for scene in scenes/default.json scenes/bunny.json; do
+        "$vkray" info --kernels "$scene" "${dev_args[@]}" 2>&1
+    done | fence
+    if "$vkray" info "${dev_args[@]}" 2>/dev/null | grep -q RADV; then
+        # RADV compiles compute for wave64; wave32 left the f32 kernel's registers and waves
+        # unchanged on navi21/31 (docs/real-gpus.md). Only hardware can say which runs faster.
+        section "RADV: the quick bench with compute in wave32 (RADV_PERFTEST=cswave32)"
+        if RADV_PERFTEST=cswave32 "$vkray" bench --quick --quiet --out "$scratch/bench32" "${dev_args[@]}" \
+            >"$scratch/bench32.log" 2>&1; then
+            cat "$scratch/bench32/bench.md"
+        else
+            fence <"$scratch/bench32.log"
+        fi
+    fi
 
     section "Test suite against the device"
     # A per-test list and the summary lines; failures keep their panic message.
