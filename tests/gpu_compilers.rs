@@ -128,7 +128,8 @@ fn a_null_device_is_never_rendered_on() {
     let out_png = dir.path().join("out.png");
     let out_arg = out_png.to_str().unwrap();
     for backend in ["auto", "gpu"] {
-        let args = ["render", "scenes/default.json", "--backend", backend, "--width", "16", "--height", "16", "-o", out_arg];
+        let args =
+            ["render", "scenes/default.json", "--backend", backend, "--width", "16", "--height", "16", "-o", out_arg];
         let out = vkray_on_radv(icd, Some("navi31"), &args);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(out.status.code().is_some(), "--backend {backend} on a null device crashed: {stderr}");

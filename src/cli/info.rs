@@ -78,7 +78,12 @@ fn devices() -> Result<()> {
             Some(n) => format!("{n} invocations resident at once (its driver's shader-core properties)"),
             None => "resident invocations not reported".to_string(),
         };
-        writeln!(out, "   {resident}; a submission's band has at least {floor} pixels")?;
+        let floor = if floor == 1 {
+            "no floor under a submission's band (a CPU driver)".to_string()
+        } else {
+            format!("a submission's band has at least {floor} pixels")
+        };
+        writeln!(out, "   {resident}; {floor}")?;
         writeln!(
             out,
             "   maxMemoryAllocationSize {} MiB, device memory {} MiB, render targets up to {} MiB each (larger frames render in tiles)",

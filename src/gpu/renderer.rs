@@ -376,7 +376,8 @@ impl<R: KernelReal> Renderer<R> {
         // from its submission or the end of the band before it, whichever is later.
         let mut flying = std::collections::VecDeque::new();
         let mut last_end = std::time::Instant::now();
-        let mut landed = |stream: &mut Stream, flying: &mut std::collections::VecDeque<(f64, std::time::Instant)>,
+        let mut landed = |stream: &mut Stream,
+                          flying: &mut std::collections::VecDeque<(f64, std::time::Instant)>,
                           pace: &mut super::band::Pace|
          -> Result<()> {
             stream.wait_oldest()?;
@@ -465,7 +466,6 @@ impl<R: KernelReal> Renderer<R> {
     pub fn set_band_samples(&mut self, samples: Option<u64>) {
         self.fixed_band = samples;
     }
-
 
     /// The time each submission aims at from now on (`VKRAY_SUBMISSION_MS` otherwise); tests
     /// take the measured pace through many bands this way.

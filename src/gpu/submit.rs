@@ -205,8 +205,11 @@ impl<'a> Stream<'a> {
         let Some(&(cmd, fence)) = self.pending.front() else { return Ok(()) };
         let device = &self.ctx.device;
         let timeout = self.ctx.timeout.as_nanos().min(u64::MAX as u128) as u64;
-        let waited =
-            if self.ctx.simulate_hang { Err(vk::Result::TIMEOUT) } else { unsafe { device.wait_for_fences(&[fence], true, timeout) } };
+        let waited = if self.ctx.simulate_hang {
+            Err(vk::Result::TIMEOUT)
+        } else {
+            unsafe { device.wait_for_fences(&[fence], true, timeout) }
+        };
         match waited {
             Ok(()) => {
                 self.pending.pop_front();

@@ -140,8 +140,7 @@ pub fn next_query<R: Real>(scene: &SceneData<R>, p: &mut PathState<R>, pixel: u3
                 // Recomputed for each sample, as the kernel does (see glsl/trace.glsl).
                 let origin = shadow_origin(scene, &p.s, light.pos);
                 // A light at p itself has no direction: any axis serves, n is at hand.
-                let axis =
-                    if soft.k != 0 { safe_normalize::<R>(to_light, p.s.normal) } else { R::V::splat(R::ZERO) };
+                let axis = if soft.k != 0 { safe_normalize::<R>(to_light, p.s.normal) } else { R::V::splat(R::ZERO) };
                 let key = RandomKey { pixel, frame: scene.frame, stream: p.light | (p.depth << 16) };
                 let target = shadow_target(light.pos, axis, &soft, p.shadow_sample, key);
                 p.shadow_sample += 1;
