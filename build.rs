@@ -25,8 +25,8 @@ struct Kernel {
     float64: bool,
     /// Binding tables per descriptor set (index = set number), each set's tables concatenated.
     sets: &'static [&'static [&'static [(u32, layout::BindingKind)]]],
-    /// Where its structs' Rust twins are, searched in order.
-    structs: &'static [&'static [layout::StructLayout]],
+    /// The layout its structs have: the f64 kernel's records (true) or the f32 one's.
+    f64_records: bool,
     workgroup: [u32; 3],
     /// A ray-query kernel (GL_EXT_ray_query): SPIR-V 1.4 for Vulkan 1.2, which naga cannot read.
     /// Its bindings are checked against its tables by their SPIR-V decorations instead
@@ -41,7 +41,7 @@ const KERNELS: &[Kernel] = &[
         defines: &[],
         float64: false,
         sets: &[&[layout::SCENE_BINDINGS], &[layout::RENDER_TARGET_BINDINGS]],
-        structs: &[layout::STRUCT_LAYOUTS],
+        f64_records: false,
         workgroup: [layout::WORKGROUP.0, layout::WORKGROUP.1, 1],
         ray_query: false,
     },
@@ -51,7 +51,7 @@ const KERNELS: &[Kernel] = &[
         defines: &[("VKRAY_F64", None)],
         float64: true,
         sets: &[&[layout::SCENE_BINDINGS_F64], &[layout::RENDER_TARGET_BINDINGS_F64]],
-        structs: &[layout::f64_layout::STRUCT_LAYOUTS, layout::STRUCT_LAYOUTS],
+        f64_records: true,
         workgroup: [layout::WORKGROUP.0, layout::WORKGROUP.1, 1],
         ray_query: false,
     },
@@ -61,7 +61,7 @@ const KERNELS: &[Kernel] = &[
         defines: &[],
         float64: false,
         sets: &[&[layout::SCENE_BINDINGS], &[layout::RAY_PROBE_BINDINGS]],
-        structs: &[layout::STRUCT_LAYOUTS],
+        f64_records: false,
         workgroup: [layout::PROBE_WORKGROUP, 1, 1],
         ray_query: false,
     },
@@ -71,7 +71,7 @@ const KERNELS: &[Kernel] = &[
         defines: &[],
         float64: false,
         sets: &[&[layout::OPTICS_PROBE_BINDINGS]],
-        structs: &[layout::STRUCT_LAYOUTS],
+        f64_records: false,
         workgroup: [layout::PROBE_WORKGROUP, 1, 1],
         ray_query: false,
     },
@@ -81,7 +81,7 @@ const KERNELS: &[Kernel] = &[
         defines: &[],
         float64: false,
         sets: &[&[layout::TEXTURE_PROBE_BINDINGS]],
-        structs: &[layout::STRUCT_LAYOUTS],
+        f64_records: false,
         workgroup: [layout::PROBE_WORKGROUP, 1, 1],
         ray_query: false,
     },
@@ -91,7 +91,7 @@ const KERNELS: &[Kernel] = &[
         defines: &[("VKRAY_RAY_QUERY", None)],
         float64: false,
         sets: &[&[layout::SCENE_BINDINGS], &[layout::RAY_PROBE_BINDINGS], &[layout::ACCEL_BINDINGS]],
-        structs: &[layout::STRUCT_LAYOUTS],
+        f64_records: false,
         workgroup: [layout::PROBE_WORKGROUP, 1, 1],
         ray_query: true,
     },
@@ -101,13 +101,13 @@ const KERNELS: &[Kernel] = &[
         defines: &[("VKRAY_RAY_QUERY", None)],
         float64: false,
         sets: &[&[layout::SCENE_BINDINGS], &[layout::RENDER_TARGET_BINDINGS], &[layout::ACCEL_BINDINGS]],
-        structs: &[layout::STRUCT_LAYOUTS],
+        f64_records: false,
         workgroup: [layout::WORKGROUP.0, layout::WORKGROUP.1, 1],
         ray_query: true,
     },
 ];
 
-/// Serves `#include "x.glsl"` from `glsl/`, plus the generated `codes.glsl`.
+/// Serves `#include "x.glsl"` from `glsl/`, plus the generated `codes.glsl` and `records.glsl`.
 struct Includer {
     dir: PathBuf,
 }
@@ -118,6 +118,12 @@ impl IncludeHandler for Includer {
             return Some(IncludeResult {
                 name: "codes.glsl (generated from src/layout.rs)".into(),
                 data: codes_glsl(),
+            });
+        }
+        if name == "records.glsl" {
+            return Some(IncludeResult {
+                name: "records.glsl (generated from the records of src/layout.rs)".into(),
+                data: layout::records_glsl(),
             });
         }
         let path = self.dir.join(name);
@@ -233,10 +239,9 @@ fn check_struct(k: &Kernel, module: &naga::Module, ty: naga::Handle<naga::Type>)
     let TypeInner::Struct { members, span } = &module.types[ty].inner else {
         return;
     };
-    let rust = k
-        .structs
+    let layouts = layout::struct_layouts(k.f64_records);
+    let rust = layouts
         .iter()
-        .flat_map(|t| t.iter())
         .find(|l| l.glsl == name)
         .unwrap_or_else(|| fail(format!("{kernel}: GLSL struct {name} has no Rust twin in src/layout.rs")));
     if *span as usize != rust.size {

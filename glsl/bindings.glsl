@@ -17,18 +17,8 @@ layout(std430, set = SCENE_SET, binding = BINDING_PERM_TABLE) readonly buffer Pe
 layout(std430, set = SCENE_SET, binding = BINDING_BVH_NODES) readonly buffer BvhNodeBuffer { BvhNode bvh_nodes[]; };
 layout(std430, set = SCENE_SET, binding = BINDING_BVH_REFS) readonly buffer BvhRefBuffer { uint bvh_refs[]; };
 
-layout(push_constant) uniform Push {
-    uint frame;
-    uint width;
-    uint height;
-    uint row_offset;
-    uint target_row;
-    uint row_end;
-    uint col_offset;
-    uint col_end;
-    uint sample_begin;
-    uint sample_end;
-} push;
+// The dispatch's values (src/layout.rs GpuPush).
+layout(push_constant) uniform Push { RECORD_MEMBERS_Push } push;
 
 // Per-scene specialisation: a pipeline only contains the loops and the triangle test its scene
 // uses. Plain boolean uses only: naga 31 cannot parse arithmetic on specialisation constants.

@@ -13,8 +13,6 @@ layout(local_size_x = 64, local_size_y = 1, local_size_z = 1) in;
 #include "types.glsl"
 #include "bindings.glsl"
 
-struct ProbeRay { vec3 origin; vec3 dir; };
-struct ProbeHit { vec3 point; float t; vec3 normal; uint object; float err; };
 layout(std430, set = IO_SET, binding = RAY_BINDING_RAYS) readonly buffer ProbeRays { ProbeRay probe_rays[]; };
 layout(std430, set = IO_SET, binding = RAY_BINDING_HITS) buffer ProbeHits { ProbeHit probe_hits[]; };
 

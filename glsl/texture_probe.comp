@@ -11,7 +11,7 @@ layout(local_size_x = 64, local_size_y = 1, local_size_z = 1) in;
 layout(std430, set = 0, binding = PROBE_BINDING_INPUT) readonly buffer ProbeIn { vec4 probe_in[]; };
 layout(std430, set = 0, binding = PROBE_BINDING_OUTPUT) buffer ProbeOut { vec4 probe_out[]; };
 layout(std430, set = 0, binding = PROBE_BINDING_PERM_TABLE) readonly buffer PermBuffer { uint perm_table[]; };
-layout(push_constant) uniform ProbePush { uint count; } probe_push;
+layout(push_constant) uniform ProbePush { RECORD_MEMBERS_ProbePush } probe_push;
 
 #include "loop_cap.glsl"
 #include "textures.glsl"

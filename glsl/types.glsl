@@ -1,6 +1,6 @@
-// Scalar types, uploaded structs, the ray/hit records and the small vector helpers every file
-// uses (selects, unit). Struct layouts must match src/layout.rs member for member (build.rs checks
-// them through naga's reflection); the helpers' twins are in src/real.rs.
+// Scalar types, the uploaded records (generated: records.glsl), the ray/hit records and the small
+// vector helpers every file uses (selects, unit). build.rs holds the compiled layouts to
+// src/layout.rs through naga's reflection; the helpers' twins are in src/real.rs.
 #include "codes.glsl"
 
 // `real` is the working precision; a double kernel is the same source built with VKRAY_F64.
@@ -16,40 +16,10 @@
 
 // INF, PI and the other real constants come from codes.glsl (src/layout.rs REAL_CONSTANTS).
 
-// Scene values are `real`: the double kernel reads doubles (src/layout.rs f64_layout), the very
-// numbers the f64 reference renders. `shininess` stays float: pow has no double overload.
-struct Globals {
-    vec3r eye; real eps;
-    vec3r forward; uint max_depth;
-    vec3r right; uint num_lights;
-    vec3r up; uint tir_reflect;
-    uint counts[SHAPE_KINDS];  // primitives of each kind, by SHAPE_* code
-    uint shadow_samples; uint shadow_pattern;
-    real shadow_radius; uint spp; uint spp_columns;
-};
-
-struct Material {
-    vec3r color; uint kind;
-    vec3r specular; float shininess;
-    uint reflect_type; real reflectivity; real refraction_ratio; uint special;
-    real checker_size; real noise_frequency; uint noise_octaves;
-};
-
-struct Light {
-    vec3r pos; real intensity;
-    vec3r color; real attenuate;
-};
-
-struct Plane { vec3r normal; real dist; uint material; uint object; };
-struct Sphere { vec3r center; real radius; uint material; uint object; real bounce_k1; real bounce_k2; };
-struct Triangle { vec3r v0; uint material; vec3r v1; uint object; vec3r v2; };
-struct Cuboid { vec3r min_corner; uint material; vec3r max_corner; uint object; };
-// A BVH node (src/bvh.rs; pbrt-v4's LinearBVHNode, 32 bytes): the box rounded outward to float in
-// both kernels; `count` 0: an inner node whose children are nodes `first` and `first + 1`; else a
-// leaf of `count` primitive references from bvh_refs[first].
-struct BvhNode { vec3 min_corner; uint first; vec3 max_corner; uint count; };
-// A capped cylinder, or a cone whose `top` is its apex.
-struct Capped { vec3r bottom; real radius; vec3r top; uint material; uint object; };
+// The uploaded records (scene values are `real`: the double kernel reads doubles, the very
+// numbers the f64 reference renders), generated from their one declaration in src/layout.rs. The
+// BVH node (pbrt-v4's LinearBVHNode, 32 bytes) keeps float boxes, rounded outward, in both kernels.
+#include "records.glsl"
 
 struct Ray { vec3r origin; vec3r dir; };
 // One traversal of the scene (twin: src/reference/scene_hit.rs `Query`): the hit with t in

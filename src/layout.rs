@@ -4,35 +4,359 @@
 // array strides, binding numbers and specialisation-constant ids. A std430 mismatch is therefore a
 // build error, never a wrong image. Keep it free of crate-internal paths so both sides compile it.
 //
-// Rules: field names equal the GLSL member names; padding fields start with `_pad` and exist only
-// on the Rust side; `vec3` members are followed by a 4-byte scalar so no hidden padding appears.
+// Each record is declared once, below: a scene record (`scene_records!`) by its GLSL field types,
+// from which the f32 and the f64 kernel's std430 layouts (offsets, padding, size), the host's
+// writer of those bytes and the GLSL struct (build.rs emits it into the generated
+// `records.glsl`) all follow; a single-precision record (`gpu_structs!`: BVH nodes, push
+// constants, probe rays) as a `Pod` Rust struct whose padding fields start with `_pad`, from
+// which its GLSL follows the same way.
 
-/// One reflected-layout record per uploaded struct.
+/// One reflected-layout record per uploaded struct: what build.rs holds naga's reflection to.
 #[derive(Debug)]
 pub struct StructLayout {
     pub rust: &'static str,
     pub glsl: &'static str,
     pub size: usize,
-    pub members: &'static [(&'static str, usize)],
+    pub members: Vec<(&'static str, usize)>,
 }
 
+/// A record field's GLSL type. `Real` and `Vec3r` are the kernel's working precision (`real`,
+/// `vec3r`: float and vec3 in the f32 kernel, double and dvec3 in the f64 one); the rest are the
+/// same in both.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FieldType {
+    Real,
+    Vec3r,
+    Uint,
+    Float,
+    Vec3,
+    /// `uint name[N]`.
+    UintArray(usize),
+}
+
+impl FieldType {
+    /// std430's (size, alignment) in bytes, in the f64 kernel or the f32 one.
+    pub const fn size_align(self, f64: bool) -> (usize, usize) {
+        match (self, f64) {
+            (FieldType::Real, false) | (FieldType::Uint, _) | (FieldType::Float, _) => (4, 4),
+            (FieldType::Real, true) => (8, 8),
+            (FieldType::Vec3r, false) | (FieldType::Vec3, _) => (12, 16),
+            (FieldType::Vec3r, true) => (24, 32),
+            (FieldType::UintArray(n), _) => (4 * n, 4),
+        }
+    }
+
+    /// The type as types.glsl spells it (an array's length goes after the name).
+    pub const fn glsl(self) -> &'static str {
+        match self {
+            FieldType::Real => "real",
+            FieldType::Vec3r => "vec3r",
+            FieldType::Uint | FieldType::UintArray(_) => "uint",
+            FieldType::Float => "float",
+            FieldType::Vec3 => "vec3",
+        }
+    }
+}
+
+/// How a record's GLSL is emitted: a struct, or the members of a push-constant block
+/// (`#define <NAME>_MEMBERS`, which the block's declaration spells out).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RecordUse {
+    Struct,
+    PushBlock,
+}
+
+/// A record as declared: its GLSL name, its fields in order, and whether it is written in the
+/// kernel's working precision (a scene record) or in f32 only.
+#[derive(Debug)]
+pub struct Record {
+    pub rust: &'static str,
+    pub glsl: &'static str,
+    pub fields: &'static [(&'static str, FieldType)],
+    pub emit: RecordUse,
+    pub per_precision: bool,
+}
+
+impl Record {
+    /// Each field's std430 offset and the record's size (rounded to its alignment: an array
+    /// element's stride), in the f64 kernel's layout or the f32 one.
+    pub fn offsets(&self, f64: bool) -> (Vec<usize>, usize) {
+        let (mut at, mut align) = (0usize, 4usize);
+        let mut offsets = Vec::with_capacity(self.fields.len());
+        for (_, ty) in self.fields {
+            let (size, a) = ty.size_align(f64 && self.per_precision);
+            at = at.div_ceil(a) * a;
+            offsets.push(at);
+            at += size;
+            align = align.max(a);
+        }
+        (offsets, at.div_ceil(align) * align)
+    }
+
+    /// What build.rs checks the kernel's reflected struct against.
+    pub fn layout(&self, f64: bool) -> StructLayout {
+        let (offsets, size) = self.offsets(f64);
+        let members = self.fields.iter().zip(offsets).map(|((n, _), o)| (*n, o)).collect();
+        StructLayout { rust: self.rust, glsl: self.glsl, size, members }
+    }
+
+    /// The GLSL members, `type name;` each.
+    pub fn glsl_members(&self) -> String {
+        let member = |(name, ty): &(&str, FieldType)| match ty {
+            FieldType::UintArray(n) => format!("{} {name}[{n}];", ty.glsl()),
+            _ => format!("{} {name};", ty.glsl()),
+        };
+        self.fields.iter().filter(|(n, _)| !n.starts_with("_pad")).map(member).collect::<Vec<_>>().join(" ")
+    }
+
+    /// The size `offsets` gives, for the binding tables' strides.
+    pub const fn size(&self, f64: bool) -> usize {
+        let (mut at, mut align, mut i) = (0usize, 4usize, 0usize);
+        while i < self.fields.len() {
+            let (size, a) = self.fields[i].1.size_align(f64 && self.per_precision);
+            at = at.div_ceil(a) * a + size;
+            if a > align {
+                align = a;
+            }
+            i += 1;
+        }
+        at.div_ceil(align) * align
+    }
+}
+
+/// The working precision a scene record is written in: the f32 kernel's or the f64 one's.
+pub trait RecordReal: Copy + std::fmt::Debug + PartialEq + 'static {
+    const F64: bool;
+}
+impl RecordReal for f32 {
+    const F64: bool = false;
+}
+impl RecordReal for f64 {
+    const F64: bool = true;
+}
+
+/// A scene record field's value, written as its std430 bytes (little-endian, as every Vulkan
+/// device this runs on is) at the start of `out`.
+pub trait Put {
+    fn put(&self, out: &mut [u8]);
+}
+impl Put for u32 {
+    fn put(&self, out: &mut [u8]) {
+        out[..4].copy_from_slice(&self.to_le_bytes());
+    }
+}
+impl Put for f32 {
+    fn put(&self, out: &mut [u8]) {
+        out[..4].copy_from_slice(&self.to_le_bytes());
+    }
+}
+impl Put for f64 {
+    fn put(&self, out: &mut [u8]) {
+        out[..8].copy_from_slice(&self.to_le_bytes());
+    }
+}
+impl<T: Put, const N: usize> Put for [T; N] {
+    fn put(&self, out: &mut [u8]) {
+        let step = std::mem::size_of::<T>();
+        for (i, v) in self.iter().enumerate() {
+            v.put(&mut out[i * step..]);
+        }
+    }
+}
+
+/// The Rust type of a scene record field of GLSL type `$ft` in precision `$r`.
+macro_rules! scene_field {
+    ($r:ident, real) => {
+        $r
+    };
+    ($r:ident, vec3r) => {
+        [$r; 3]
+    };
+    ($r:ident, uint) => {
+        u32
+    };
+    ($r:ident, float) => {
+        f32
+    };
+    ($r:ident, vec3) => {
+        [f32; 3]
+    };
+    ($r:ident, uint [$n:expr]) => {
+        [u32; $n]
+    };
+}
+
+macro_rules! scene_field_type {
+    (real) => {
+        FieldType::Real
+    };
+    (vec3r) => {
+        FieldType::Vec3r
+    };
+    (uint) => {
+        FieldType::Uint
+    };
+    (float) => {
+        FieldType::Float
+    };
+    (vec3) => {
+        FieldType::Vec3
+    };
+    (uint [$n:expr]) => {
+        FieldType::UintArray($n)
+    };
+}
+
+/// Scene records, each declared once by its GLSL members: a Rust struct generic over the
+/// working precision with exactly those fields (so a construction that forgets one does not
+/// compile), its Record, and `bytes`, its std430 form in that precision's layout.
+macro_rules! scene_records {
+    ($( $(#[$meta:meta])* record $name:ident as $glsl:literal { $($field:ident : $ft:ident $([$n:expr])?),* $(,)? } )*) => {
+        $(
+            $(#[$meta])*
+            pub struct $name<R> { $(pub $field: scene_field!(R, $ft $([$n])?)),* }
+
+            // By hand: a derive cannot see through the field types' macro.
+            impl<R: Copy> Clone for $name<R> {
+                fn clone(&self) -> Self {
+                    *self
+                }
+            }
+            impl<R: Copy> Copy for $name<R> {}
+            impl<R: std::fmt::Debug> std::fmt::Debug for $name<R> {
+                fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                    f.debug_struct(stringify!($name))$(.field(stringify!($field), &self.$field))*.finish()
+                }
+            }
+
+            impl<R: RecordReal> $name<R> {
+                pub const RECORD: Record = Record {
+                    rust: stringify!($name),
+                    glsl: $glsl,
+                    fields: &[$((stringify!($field), scene_field_type!($ft $([$n])?))),*],
+                    emit: RecordUse::Struct,
+                    per_precision: true,
+                };
+
+                /// `items` in std430, each at its stride, padding zero.
+                pub fn bytes(items: &[Self]) -> Vec<u8>
+                where
+                    R: Put,
+                {
+                    let (offsets, size) = Self::RECORD.offsets(R::F64);
+                    let mut out = vec![0u8; items.len() * size];
+                    for (item, dst) in items.iter().zip(out.chunks_exact_mut(size)) {
+                        let mut at = offsets.iter();
+                        $( item.$field.put(&mut dst[*at.next().expect("an offset a field")..]); )*
+                    }
+                    out
+                }
+            }
+        )*
+        /// Every scene record.
+        pub const SCENE_RECORDS: &[Record] = &[$($name::<f32>::RECORD),*];
+    };
+}
+
+scene_records! {
+    /// Per-scene constants: camera basis, counts (`counts[SHAPE_*]`: primitives of each kind),
+    /// tolerances.
+    record GpuGlobals as "Globals" {
+        eye: vec3r, eps: real,
+        forward: vec3r, max_depth: uint,
+        right: vec3r, num_lights: uint,
+        up: vec3r, tir_reflect: uint,
+        counts: uint[code::SHAPE_KINDS as usize], shadow_samples: uint, shadow_pattern: uint,
+        shadow_radius: real, spp: uint, spp_columns: uint,
+    }
+    /// `shininess` stays float: pow has no double overload.
+    record GpuMaterial as "Material" {
+        color: vec3r, kind: uint,
+        specular: vec3r, shininess: float,
+        reflect_type: uint, reflectivity: real, refraction_ratio: real, special: uint,
+        checker_size: real, noise_frequency: real, noise_octaves: uint,
+    }
+    record GpuLight as "Light" {
+        pos: vec3r, intensity: real,
+        color: vec3r, attenuate: real,
+    }
+    record GpuPlane as "Plane" {
+        normal: vec3r, dist: real,
+        material: uint, object: uint,
+    }
+    /// `bounce_k1`, `bounce_k2`: the animation's triangle wave (k1 = 0: the sphere stays put).
+    record GpuSphere as "Sphere" {
+        center: vec3r, radius: real,
+        material: uint, object: uint, bounce_k1: real, bounce_k2: real,
+    }
+    record GpuTriangle as "Triangle" {
+        v0: vec3r, material: uint,
+        v1: vec3r, object: uint,
+        v2: vec3r,
+    }
+    record GpuCuboid as "Cuboid" {
+        min_corner: vec3r, material: uint,
+        max_corner: vec3r, object: uint,
+    }
+    /// Cylinders and cones share one layout: for a cone `top` is the apex.
+    record GpuCapped as "Capped" {
+        bottom: vec3r, radius: real,
+        top: vec3r, material: uint,
+        object: uint,
+    }
+}
+
+/// A Rust field type's GLSL type, for the single-precision records (`gpu_structs!`).
+pub trait GlslField {
+    const TYPE: FieldType;
+}
+impl GlslField for u32 {
+    const TYPE: FieldType = FieldType::Uint;
+}
+impl GlslField for f32 {
+    const TYPE: FieldType = FieldType::Float;
+}
+impl GlslField for [f32; 3] {
+    const TYPE: FieldType = FieldType::Vec3;
+}
+
+/// Single-precision records: `Pod` Rust structs with their padding spelled out, and their
+/// Record (the fields whose names do not start with `_pad`).
 macro_rules! gpu_structs {
-    ($( $(#[$meta:meta])* struct $name:ident as $glsl:literal { $($field:ident : $ty:ty),* $(,)? } )*) => {
+    ($( $(#[$meta:meta])* struct $name:ident as $use:ident $glsl:literal { $($field:ident : $ty:ty),* $(,)? } )*) => {
         $(
             $(#[$meta])*
             #[repr(C)]
             #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
             pub struct $name { $(pub $field: $ty),* }
         )*
-        pub const STRUCT_LAYOUTS: &[StructLayout] = &[$(
-            StructLayout {
-                rust: stringify!($name),
-                glsl: $glsl,
-                size: std::mem::size_of::<$name>(),
-                members: &[$((stringify!($field), std::mem::offset_of!($name, $field))),*],
-            }
+        /// Every single-precision record, and where its Rust fields lie (padding included).
+        pub const POD_RECORDS: &[(Record, &[(&str, usize)], usize)] = &[$(
+            (
+                Record {
+                    rust: stringify!($name),
+                    glsl: $glsl,
+                    fields: &[$((stringify!($field), <$ty as PodField>::TYPE)),*],
+                    emit: RecordUse::$use,
+                    per_precision: false,
+                },
+                &[$((stringify!($field), std::mem::offset_of!($name, $field))),*],
+                std::mem::size_of::<$name>(),
+            )
         ),*];
     };
+}
+
+/// A field of a single-precision record: its GLSL type, or padding (`[u32; N]` appears only as
+/// padding there, so its type is never emitted).
+pub trait PodField {
+    const TYPE: FieldType;
+}
+impl<T: GlslField> PodField for T {
+    const TYPE: FieldType = T::TYPE;
+}
+impl<const N: usize> PodField for [u32; N] {
+    const TYPE: FieldType = FieldType::UintArray(N);
 }
 
 /// `pub const NAME: u32 = value;` for each entry, and `ALL`, the table of (name, value) that
@@ -45,54 +369,10 @@ macro_rules! named_u32s {
 }
 
 gpu_structs! {
-    /// Per-scene constants: camera basis, counts (`counts[SHAPE_*]`: primitives of each kind),
-    /// tolerances.
-    struct GpuGlobals as "Globals" {
-        eye: [f32; 3], eps: f32,
-        forward: [f32; 3], max_depth: u32,
-        right: [f32; 3], num_lights: u32,
-        up: [f32; 3], tir_reflect: u32,
-        counts: [u32; code::SHAPE_KINDS as usize], shadow_samples: u32, shadow_pattern: u32,
-        shadow_radius: f32, spp: u32, spp_columns: u32, _pad2: u32,
-    }
-    struct GpuMaterial as "Material" {
-        color: [f32; 3], kind: u32,
-        specular: [f32; 3], shininess: f32,
-        reflect_type: u32, reflectivity: f32, refraction_ratio: f32, special: u32,
-        checker_size: f32, noise_frequency: f32, noise_octaves: u32, _pad0: u32,
-    }
-    struct GpuLight as "Light" {
-        pos: [f32; 3], intensity: f32,
-        color: [f32; 3], attenuate: f32,
-    }
-    struct GpuPlane as "Plane" {
-        normal: [f32; 3], dist: f32,
-        material: u32, object: u32, _pad0: u32, _pad1: u32,
-    }
-    /// `bounce_k1`, `bounce_k2`: the animation's triangle wave (k1 = 0: the sphere stays put).
-    struct GpuSphere as "Sphere" {
-        center: [f32; 3], radius: f32,
-        material: u32, object: u32, bounce_k1: f32, bounce_k2: f32,
-    }
-    struct GpuTriangle as "Triangle" {
-        v0: [f32; 3], material: u32,
-        v1: [f32; 3], object: u32,
-        v2: [f32; 3], _pad0: u32,
-    }
-    struct GpuCuboid as "Cuboid" {
-        min_corner: [f32; 3], material: u32,
-        max_corner: [f32; 3], object: u32,
-    }
-    /// Cylinders and cones share one layout: for a cone `top` is the apex.
-    struct GpuCapped as "Capped" {
-        bottom: [f32; 3], radius: f32,
-        top: [f32; 3], material: u32,
-        object: u32, _pad0: u32, _pad1: u32, _pad2: u32,
-    }
     /// A BVH node (src/bvh.rs): `count` 0 for an inner node whose children are nodes `first` and
     /// `first + 1`, else a leaf of `count` references from `bvh_refs[first]`. 32 bytes, in both
     /// kernels (the f64 kernel reads the same outward-rounded float boxes).
-    struct GpuBvhNode as "BvhNode" {
+    struct GpuBvhNode as Struct "BvhNode" {
         min_corner: [f32; 3], first: u32,
         max_corner: [f32; 3], count: u32,
     }
@@ -102,75 +382,25 @@ gpu_structs! {
     /// (src/gpu/band.rs): whole rows with columns 0..width, or columns `col_offset..col_end` of
     /// one row; samples `sample_begin..sample_end` of each pixel's spp (all of them unless the
     /// band's pixels are too costly for one submission: then the partial sums wait in ACCUM).
-    struct GpuPush as "Push" {
+    struct GpuPush as PushBlock "Push" {
         frame: u32, width: u32, height: u32, row_offset: u32,
         target_row: u32, row_end: u32, col_offset: u32, col_end: u32,
         sample_begin: u32, sample_end: u32,
     }
     /// A probe ray (direction need not be unit: the kernel normalises it).
-    struct GpuProbeRay as "ProbeRay" {
+    struct GpuProbeRay as Struct "ProbeRay" {
         origin: [f32; 3], _pad0: u32,
         dir: [f32; 3], _pad1: u32,
     }
     /// A probe result: object NO_OBJECT when nothing was hit.
     /// `err`: the hit's spawn error bound (glsl/spawn.glsl), for spawning rays from it.
-    struct GpuProbeHit as "ProbeHit" {
+    struct GpuProbeHit as Struct "ProbeHit" {
         point: [f32; 3], t: f32,
         normal: [f32; 3], object: u32,
         err: f32, _pad0: u32, _pad1: u32, _pad2: u32,
     }
-    struct GpuProbePush as "ProbePush" {
+    struct GpuProbePush as PushBlock "ProbePush" {
         count: u32,
-    }
-}
-
-/// The scene structs of the double kernel (render.comp built with VKRAY_F64, where types.glsl's
-/// `real` and `vec3r` are double and dvec3): the same members as the f32 structs above, at
-/// std430's double offsets (a dvec3 is 24 bytes aligned to 32, so a struct holding one is a
-/// multiple of 32 bytes). The f64 kernel reads the very numbers the f64 reference renders.
-pub mod f64_layout {
-    use super::StructLayout;
-
-    gpu_structs! {
-        struct GpuGlobals as "Globals" {
-            eye: [f64; 3], eps: f64,
-            forward: [f64; 3], max_depth: u32, _pad0: u32,
-            right: [f64; 3], num_lights: u32, _pad1: u32,
-            up: [f64; 3], tir_reflect: u32,
-            counts: [u32; super::code::SHAPE_KINDS as usize], shadow_samples: u32, shadow_pattern: u32, _pad2: u32,
-            shadow_radius: f64, spp: u32, spp_columns: u32, _pad3: [f64; 2],
-        }
-        struct GpuMaterial as "Material" {
-            color: [f64; 3], kind: u32, _pad0: u32,
-            specular: [f64; 3], shininess: f32, reflect_type: u32,
-            reflectivity: f64, refraction_ratio: f64, special: u32, _pad1: u32,
-            checker_size: f64, noise_frequency: f64, noise_octaves: u32, _pad2: u32, _pad3: [f64; 2],
-        }
-        struct GpuLight as "Light" {
-            pos: [f64; 3], intensity: f64,
-            color: [f64; 3], attenuate: f64,
-        }
-        struct GpuPlane as "Plane" {
-            normal: [f64; 3], dist: f64,
-            material: u32, object: u32, _pad0: [f64; 3],
-        }
-        struct GpuSphere as "Sphere" {
-            center: [f64; 3], radius: f64,
-            material: u32, object: u32, bounce_k1: f64, bounce_k2: f64, _pad0: f64,
-        }
-        struct GpuTriangle as "Triangle" {
-            v0: [f64; 3], material: u32, _pad0: u32,
-            v1: [f64; 3], object: u32, _pad1: u32,
-            v2: [f64; 3], _pad2: f64,
-        }
-        struct GpuCuboid as "Cuboid" {
-            min_corner: [f64; 3], material: u32, _pad0: u32,
-            max_corner: [f64; 3], object: u32, _pad1: u32,
-        }
-        struct GpuCapped as "Capped" {
-            bottom: [f64; 3], radius: f64,
-            top: [f64; 3], material: u32, object: u32,
-        }
     }
 }
 
@@ -185,23 +415,27 @@ pub mod set {
     }
 }
 
-/// Binding numbers of the scene set, emitted as `BINDING_<NAME>`.
+/// Binding numbers of the scene set, emitted as `BINDING_<NAME>`: each kind's primitives at
+/// SHAPES + its SHAPE_* code (a new kind takes the next number), the tables after them.
 pub mod binding {
+    use super::code;
+    /// The first kind's binding.
+    pub const SHAPES: u32 = 3;
     named_u32s! {
         GLOBALS = 0,
         MATERIALS = 1,
         LIGHTS = 2,
-        PLANES = 3,
-        SPHERES = 4,
-        TRIANGLES = 5,
-        CUBOIDS = 6,
-        CYLINDERS = 7,
-        CONES = 8,
+        PLANES = SHAPES + code::SHAPE_PLANE,
+        SPHERES = SHAPES + code::SHAPE_SPHERE,
+        TRIANGLES = SHAPES + code::SHAPE_TRIANGLE,
+        CUBOIDS = SHAPES + code::SHAPE_CUBOID,
+        CYLINDERS = SHAPES + code::SHAPE_CYLINDER,
+        CONES = SHAPES + code::SHAPE_CONE,
         /// Perlin's permutation table (256 entries), a constant the scene set carries.
-        PERM_TABLE = 9,
-        BVH_NODES = 10,
+        PERM_TABLE = SHAPES + code::SHAPE_KINDS,
+        BVH_NODES = SHAPES + code::SHAPE_KINDS + 1,
         /// BVH leaves' primitive references, SHAPE_* << BVH_KIND_SHIFT | index.
-        BVH_REFS = 11,
+        BVH_REFS = SHAPES + code::SHAPE_KINDS + 2,
     }
 }
 
@@ -270,31 +504,57 @@ pub const ACCEL_BINDINGS: &[(u32, BindingKind)] = &[
     (accel_binding::BOX_REFS, BindingKind::Array("uint", 4)),
 ];
 
-/// The scene bindings of the render and ray-probe kernels, for the scene structs of one precision
-/// (`$m`: this module or `f64_layout`).
+/// The scene bindings of the render and ray-probe kernels, with the strides of the f64 kernel's
+/// records or the f32 one's.
 macro_rules! scene_bindings {
-    ($m:path) => {{
-        use $m as m;
+    ($f64:literal) => {
         &[
             (binding::GLOBALS, BindingKind::Single("Globals")),
-            (binding::MATERIALS, BindingKind::Array("Material", std::mem::size_of::<m::GpuMaterial>())),
-            (binding::LIGHTS, BindingKind::Array("Light", std::mem::size_of::<m::GpuLight>())),
-            (binding::PLANES, BindingKind::Array("Plane", std::mem::size_of::<m::GpuPlane>())),
-            (binding::SPHERES, BindingKind::Array("Sphere", std::mem::size_of::<m::GpuSphere>())),
-            (binding::TRIANGLES, BindingKind::Array("Triangle", std::mem::size_of::<m::GpuTriangle>())),
-            (binding::CUBOIDS, BindingKind::Array("Cuboid", std::mem::size_of::<m::GpuCuboid>())),
-            (binding::CYLINDERS, BindingKind::Array("Capped", std::mem::size_of::<m::GpuCapped>())),
-            (binding::CONES, BindingKind::Array("Capped", std::mem::size_of::<m::GpuCapped>())),
+            (binding::MATERIALS, BindingKind::Array("Material", GpuMaterial::<f32>::RECORD.size($f64))),
+            (binding::LIGHTS, BindingKind::Array("Light", GpuLight::<f32>::RECORD.size($f64))),
+            (binding::PLANES, BindingKind::Array("Plane", GpuPlane::<f32>::RECORD.size($f64))),
+            (binding::SPHERES, BindingKind::Array("Sphere", GpuSphere::<f32>::RECORD.size($f64))),
+            (binding::TRIANGLES, BindingKind::Array("Triangle", GpuTriangle::<f32>::RECORD.size($f64))),
+            (binding::CUBOIDS, BindingKind::Array("Cuboid", GpuCuboid::<f32>::RECORD.size($f64))),
+            (binding::CYLINDERS, BindingKind::Array("Capped", GpuCapped::<f32>::RECORD.size($f64))),
+            (binding::CONES, BindingKind::Array("Capped", GpuCapped::<f32>::RECORD.size($f64))),
             (binding::PERM_TABLE, BindingKind::Array("uint", 4)),
             (binding::BVH_NODES, BindingKind::Array("BvhNode", std::mem::size_of::<GpuBvhNode>())),
             (binding::BVH_REFS, BindingKind::Array("uint", 4)),
         ]
-    }};
+    };
 }
 
-pub const SCENE_BINDINGS: &[(u32, BindingKind)] = scene_bindings!(self);
-/// The double kernel's scene bindings: the same numbers, with f64_layout's strides.
-pub const SCENE_BINDINGS_F64: &[(u32, BindingKind)] = scene_bindings!(f64_layout);
+pub const SCENE_BINDINGS: &[(u32, BindingKind)] = scene_bindings!(false);
+/// The double kernel's scene bindings: the same numbers, with the f64 records' strides.
+pub const SCENE_BINDINGS_F64: &[(u32, BindingKind)] = scene_bindings!(true);
+
+/// Every record's layout in the f32 kernel (`f64`: false) or the f64 one: what build.rs holds the
+/// kernels' reflected structs to.
+pub fn struct_layouts(f64: bool) -> Vec<StructLayout> {
+    let scene = SCENE_RECORDS.iter().map(|r| r.layout(f64));
+    let pod = POD_RECORDS.iter().map(|(r, members, size)| StructLayout {
+        rust: r.rust,
+        glsl: r.glsl,
+        size: *size,
+        members: members.to_vec(),
+    });
+    scene.chain(pod).collect()
+}
+
+/// The GLSL of every record (build.rs serves it as `records.glsl`, which types.glsl includes
+/// after defining `real` and `vec3r`): a struct each, or for a push-constant block
+/// `RECORD_MEMBERS_<name>`, its members for the block's declaration.
+pub fn records_glsl() -> String {
+    let mut s = String::from("// Generated by build.rs from the records of src/layout.rs.\n");
+    for r in SCENE_RECORDS.iter().chain(POD_RECORDS.iter().map(|(r, _, _)| r)) {
+        match r.emit {
+            RecordUse::Struct => s += &format!("struct {} {{ {} }};\n", r.glsl, r.glsl_members()),
+            RecordUse::PushBlock => s += &format!("#define RECORD_MEMBERS_{} {}\n", r.glsl, r.glsl_members()),
+        }
+    }
+    s
+}
 
 /// The render kernel's IO set (its targets), with ACCUM's reals of the kernel's precision.
 macro_rules! render_target_bindings {
@@ -334,14 +594,19 @@ pub const PROBE_WORKGROUP: u32 = 64;
 
 /// Specialisation constant ids of the render kernel, by GLSL name (emitted as `SPEC_ID_<NAME>`).
 pub mod spec {
+    use super::code;
+    /// The first kind's HAS_* id.
+    pub const HAS_SHAPE: u32 = 64;
     named_u32s! {
         TRIANGLE_GEOMETRIC = 0,
-        HAS_PLANES = 1,
-        HAS_SPHERES = 2,
-        HAS_TRIANGLES = 3,
-        HAS_CUBOIDS = 4,
-        HAS_CYLINDERS = 5,
-        HAS_CONES = 6,
+        /// Whether the scene has primitives of a kind: HAS_SHAPE + its SHAPE_* code (a new kind
+        /// takes the next id, clear of the ids below).
+        HAS_PLANES = HAS_SHAPE + code::SHAPE_PLANE,
+        HAS_SPHERES = HAS_SHAPE + code::SHAPE_SPHERE,
+        HAS_TRIANGLES = HAS_SHAPE + code::SHAPE_TRIANGLE,
+        HAS_CUBOIDS = HAS_SHAPE + code::SHAPE_CUBOID,
+        HAS_CYLINDERS = HAS_SHAPE + code::SHAPE_CYLINDER,
+        HAS_CONES = HAS_SHAPE + code::SHAPE_CONE,
         TRIANGLE_WATERTIGHT = 7,
         SPHERE_STABLE = 8,
         QUADRIC_SHIFT = 9,

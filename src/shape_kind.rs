@@ -37,14 +37,7 @@ impl ShapeKind {
 
     /// The scene set's binding that holds this kind's primitives.
     pub const fn binding(self) -> u32 {
-        match self {
-            Self::Plane => binding::PLANES,
-            Self::Sphere => binding::SPHERES,
-            Self::Triangle => binding::TRIANGLES,
-            Self::Cuboid => binding::CUBOIDS,
-            Self::Cylinder => binding::CYLINDERS,
-            Self::Cone => binding::CONES,
-        }
+        binding::SHAPES + self.code()
     }
 
     pub fn from_code(c: u32) -> Option<ShapeKind> {

@@ -5,7 +5,8 @@
 //! `ShapeKind::code` and `binding`, the upload's `shape_bytes`, flattening) are exhaustive
 //! `match`es, and a kind's list in `SceneData::shapes` needs its shape to implement
 //! `FlatShape` (bounds and checks, which the BVH build and the invariants loop over): the
-//! compiler checks those.
+//! compiler checks those. A kind's binding number and HAS_* specialisation id are derived from its
+//! SHAPE_* code (src/layout.rs), and the upload sets each HAS_* from `ShapeKind::ALL`.
 //! docs/architecture.md lists the whole checklist.
 
 use std::path::Path;
@@ -107,7 +108,6 @@ fn missing_places(kind: ShapeKind, files: &dyn Fn(&str) -> String) -> Vec<String
             format!("binding::{up}S is not in the scene set's binding table"),
         ),
         ("src/layout.rs", format!("        HAS_{up}S = "), format!("no spec::HAS_{up}S")),
-        ("src/gpu/pack.rs", format!("(spec::HAS_{up}S, uses("), format!("spec::HAS_{up}S is not set from the scene")),
         ("src/reference/scene_hit.rs", format!("pub fn hit_{n}<"), format!("no twin `pub fn hit_{n}`")),
     ];
     for (file, text, what) in texts {
@@ -137,7 +137,6 @@ fn a_kind_left_out_is_named_with_its_place() {
         ),
         ("glsl/scene_hit.glsl", "if (HAS_CONES) {", "find_hit has no linear loop `if (HAS_CONES)"),
         ("glsl/bindings.glsl", "SPEC_ID_HAS_CONES", "no specialisation constant HAS_CONES"),
-        ("src/gpu/pack.rs", "(spec::HAS_CONES, uses(", "spec::HAS_CONES is not set from the scene"),
     ];
     for (file, cut, named) in cuts {
         let files = |rel: &str| {

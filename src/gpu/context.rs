@@ -369,7 +369,7 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
         },
         device_memory,
         float_controls: super::float_controls::query(instance, pd, p.api_version),
-        kernel_statistics: super::kernel_stats::offered(instance, pd, p.api_version),
+        kernel_statistics: super::executable_properties::offered(instance, pd, p.api_version),
         resident_lanes: super::shader_cores::resident_lanes(instance, pd, p.api_version),
     }
 }

@@ -60,20 +60,6 @@ impl Executable {
     }
 }
 
-/// Whether `pd` offers VK_KHR_pipeline_executable_properties with its pipelineExecutableInfo
-/// feature.
-pub fn offered(instance: &ash::Instance, pd: vk::PhysicalDevice, api: u32) -> bool {
-    let name = ash::khr::pipeline_executable_properties::NAME;
-    let extensions = unsafe { instance.enumerate_device_extension_properties(pd) }.unwrap_or_default();
-    if api < vk::API_VERSION_1_1 || !extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(name)) {
-        return false;
-    }
-    let mut feature = vk::PhysicalDevicePipelineExecutablePropertiesFeaturesKHR::default();
-    let mut features = vk::PhysicalDeviceFeatures2::default().push_next(&mut feature);
-    unsafe { instance.get_physical_device_features2(pd, &mut features) };
-    feature.pipeline_executable_info == vk::TRUE
-}
-
 fn text(chars: &[std::ffi::c_char]) -> String {
     let bytes: Vec<u8> = chars.iter().take_while(|&&c| c != 0).map(|&c| c as u8).collect();
     String::from_utf8_lossy(&bytes).trim().to_string()

@@ -7,6 +7,7 @@ pub mod buffer;
 pub mod context;
 pub mod descriptor;
 pub mod error;
+pub mod executable_properties;
 pub mod float_controls;
 pub mod kernel_stats;
 pub mod lane_work;

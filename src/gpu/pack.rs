@@ -1,5 +1,5 @@
-//! `SceneData<f32>` and `SceneData<f64>` packed into the std430 structs of src/layout.rs (the
-//! f32 kernel's, and `f64_layout`'s for the double kernel), one byte vector per binding number.
+//! `SceneData<f32>` and `SceneData<f64>` packed into the records of src/layout.rs (each written
+//! in its precision's std430 layout), one byte vector per binding number.
 
 use crate::flat::{Prim, SceneData};
 use crate::frame::Outputs;
@@ -8,8 +8,9 @@ use crate::real::{Real, Vector};
 use crate::scene::{MaterialKind, ReflectType, ShadowPattern, Special, TirMode, TriangleTest};
 use crate::shape_kind::ShapeKind;
 
-/// A precision the render kernel is built in: its SPIR-V, its bindings and its scene upload.
-pub trait KernelReal: Real {
+/// A precision the render kernel is built in: its SPIR-V and its bindings; its scene upload is
+/// `scene_buffers`, the same code in both (the records write each precision's layout).
+pub trait KernelReal: Real + RecordReal + Put {
     /// The render kernel of this precision, and its name (the pipeline cache's key).
     const RENDER_SPV: &'static [u8];
     const RENDER_KERNEL: &'static str;
@@ -22,185 +23,155 @@ pub trait KernelReal: Real {
         &[&[Self::SCENE_BINDINGS], &[Self::TARGET_BINDINGS]];
     const RQ_SETS: &'static [&'static [&'static [(u32, BindingKind)]]] =
         &[&[Self::SCENE_BINDINGS], &[Self::TARGET_BINDINGS], &[crate::layout::ACCEL_BINDINGS]];
-    /// The scene set's buffers, Perlin's permutation table included: (binding number, bytes).
-    fn scene_buffers(s: &SceneData<Self>) -> Vec<(u32, Vec<u8>)>;
-    /// The GLOBALS struct of this precision's layout.
-    type Globals: bytemuck::Pod;
-    /// The GLOBALS buffer alone (camera, counts, tolerances): rewritten when the camera moves.
-    fn globals(s: &SceneData<Self>) -> Self::Globals;
-    /// `g` looking from camera `c` (a basis at the frame's size), as SceneData::set_camera does.
-    fn aim(g: &mut Self::Globals, c: &crate::scene::CameraBasis);
 }
 
-macro_rules! kernel_real {
-    ($r:ty, $layout:ident, $spv:literal, $bindings:expr, $targets:expr) => {
-        impl KernelReal for $r {
-            const RENDER_SPV: &'static [u8] = include_bytes!(concat!(env!("OUT_DIR"), "/", $spv));
-            const RENDER_KERNEL: &'static str = $spv;
-            const SCENE_BINDINGS: &'static [(u32, BindingKind)] = $bindings;
-            const TARGET_BINDINGS: &'static [(u32, BindingKind)] = $targets;
+impl KernelReal for f32 {
+    const RENDER_SPV: &'static [u8] = include_bytes!(concat!(env!("OUT_DIR"), "/render.spv"));
+    const RENDER_KERNEL: &'static str = "render.spv";
+    const SCENE_BINDINGS: &'static [(u32, BindingKind)] = SCENE_BINDINGS;
+    const TARGET_BINDINGS: &'static [(u32, BindingKind)] = RENDER_TARGET_BINDINGS;
+}
 
-            type Globals = $layout::GpuGlobals;
+// The same kernel source built with VKRAY_F64, over f64 buffers.
+impl KernelReal for f64 {
+    const RENDER_SPV: &'static [u8] = include_bytes!(concat!(env!("OUT_DIR"), "/render_f64.spv"));
+    const RENDER_KERNEL: &'static str = "render_f64.spv";
+    const SCENE_BINDINGS: &'static [(u32, BindingKind)] = SCENE_BINDINGS_F64;
+    const TARGET_BINDINGS: &'static [(u32, BindingKind)] = RENDER_TARGET_BINDINGS_F64;
+}
 
-            #[allow(clippy::needless_update)]
-            fn globals(s: &SceneData<$r>) -> Self::Globals {
-                use $layout as l;
-                l::GpuGlobals {
-                    eye: arr(s.eye),
-                    eps: s.eps,
-                    forward: arr(s.forward),
-                    max_depth: s.max_depth,
-                    right: arr(s.right),
-                    num_lights: s.lights.len() as u32,
-                    up: arr(s.up),
-                    tir_reflect: u32::from(s.tir == TirMode::Reflect),
-                    counts: ShapeKind::ALL.map(|k| s.count(k) as u32),
-                    shadow_samples: s.shadow_samples,
-                    shadow_pattern: match s.shadow_pattern {
-                        ShadowPattern::Grid => code::PATTERN_GRID,
-                        ShadowPattern::Jittered => code::PATTERN_JITTERED,
-                        ShadowPattern::SphereAngles => code::PATTERN_SPHERE_ANGLES,
-                        ShadowPattern::SphereSolidAngle => code::PATTERN_SPHERE_SOLID_ANGLE,
-                    },
-                    shadow_radius: s.shadow_radius,
-                    spp: s.spp,
-                    spp_columns: s.spp_columns,
-                    ..Default::default()
-                }
-            }
+/// The GLOBALS record (camera, counts, tolerances): rewritten alone when the camera moves.
+pub fn globals<R: KernelReal>(s: &SceneData<R>) -> GpuGlobals<R> {
+    GpuGlobals {
+        eye: arr(s.eye),
+        eps: s.eps,
+        forward: arr(s.forward),
+        max_depth: s.max_depth,
+        right: arr(s.right),
+        num_lights: s.lights.len() as u32,
+        up: arr(s.up),
+        tir_reflect: u32::from(s.tir == TirMode::Reflect),
+        counts: ShapeKind::ALL.map(|k| s.count(k) as u32),
+        shadow_samples: s.shadow_samples,
+        shadow_pattern: match s.shadow_pattern {
+            ShadowPattern::Grid => code::PATTERN_GRID,
+            ShadowPattern::Jittered => code::PATTERN_JITTERED,
+            ShadowPattern::SphereAngles => code::PATTERN_SPHERE_ANGLES,
+            ShadowPattern::SphereSolidAngle => code::PATTERN_SPHERE_SOLID_ANGLE,
+        },
+        shadow_radius: s.shadow_radius,
+        spp: s.spp,
+        spp_columns: s.spp_columns,
+    }
+}
 
-            fn aim(g: &mut Self::Globals, c: &crate::scene::CameraBasis) {
-                let v = |d: glam::DVec3| arr(<$r as Real>::V::from_dvec3(d));
-                (g.eye, g.forward, g.right, g.up) = (v(c.eye), v(c.forward), v(c.right), v(c.up));
-            }
+/// `g` looking from camera `c` (a basis at the frame's size), as SceneData::set_camera does.
+pub fn aim<R: KernelReal>(g: &mut GpuGlobals<R>, c: &crate::scene::CameraBasis) {
+    let v = |d: glam::DVec3| arr(R::V::from_dvec3(d));
+    (g.eye, g.forward, g.right, g.up) = (v(c.eye), v(c.forward), v(c.right), v(c.up));
+}
 
-            // The f64 structs carry padding that the f32 ones do not: one body serves both.
-            #[allow(clippy::needless_update)]
-            fn scene_buffers(s: &SceneData<$r>) -> Vec<(u32, Vec<u8>)> {
-                use $layout as l;
-                let materials: Vec<l::GpuMaterial> = s
-                    .materials
-                    .iter()
-                    .map(|m| l::GpuMaterial {
-                        color: arr(m.color),
-                        kind: match m.kind {
-                            MaterialKind::Basic => code::KIND_BASIC,
-                            MaterialKind::Lambert => code::KIND_LAMBERT,
-                            MaterialKind::Phong => code::KIND_PHONG,
-                        },
-                        specular: arr(m.specular),
-                        shininess: m.shininess,
-                        reflect_type: match m.reflect_type {
-                            ReflectType::None => code::REFLECT_NONE,
-                            ReflectType::Mirror => code::REFLECT_MIRROR,
-                            ReflectType::Glass => code::REFLECT_GLASS,
-                        },
-                        reflectivity: m.reflectivity,
-                        refraction_ratio: m.refraction_ratio,
-                        special: match m.special {
-                            Special::None => code::SPECIAL_NONE,
-                            Special::Checkerboard => code::SPECIAL_CHECKERBOARD,
-                            Special::Perlin => code::SPECIAL_PERLIN,
-                        },
-                        checker_size: m.checker_size,
-                        noise_frequency: m.noise_frequency,
-                        noise_octaves: m.noise_octaves,
-                        ..Default::default()
-                    })
-                    .collect();
-                let lights: Vec<l::GpuLight> = s
-                    .lights
-                    .iter()
-                    .map(|l| l::GpuLight {
-                        pos: arr(l.pos),
-                        intensity: l.intensity,
-                        color: arr(l.color),
-                        attenuate: l.attenuate,
-                    })
-                    .collect();
-                // Each kind's GPU form, packed into its binding: one arm per kind, checked by
-                // the compiler (the kernel's layout by build.rs).
-                fn pack<G, T: bytemuck::Pod>(list: &[Prim<G>], form: impl Fn(&Prim<G>) -> T) -> Vec<u8> {
-                    bytemuck::cast_slice(&list.iter().map(form).collect::<Vec<T>>()).to_vec()
-                }
-                // Cylinders and cones share the kernel's Capped (a cone's top is its apex).
-                let capped = |bottom, top, radius, material, object| l::GpuCapped {
-                    bottom: arr(bottom),
-                    radius,
-                    top: arr(top),
-                    material,
-                    object,
-                    ..Default::default()
-                };
-                let shape_bytes = |kind: ShapeKind| match kind {
-                    ShapeKind::Plane => pack(&s.planes, |p| l::GpuPlane {
-                        normal: arr(p.geom.normal),
-                        dist: p.geom.dist,
-                        material: p.material,
-                        object: p.object,
-                        ..Default::default()
-                    }),
-                    ShapeKind::Sphere => pack(&s.spheres, |p| l::GpuSphere {
-                        center: arr(p.geom.center),
-                        radius: p.geom.radius,
-                        material: p.material,
-                        object: p.object,
-                        bounce_k1: p.geom.bounce_k1,
-                        bounce_k2: p.geom.bounce_k2,
-                        ..Default::default()
-                    }),
-                    ShapeKind::Triangle => pack(&s.triangles, |p| l::GpuTriangle {
-                        v0: arr(p.geom.v0),
-                        material: p.material,
-                        v1: arr(p.geom.v1),
-                        object: p.object,
-                        v2: arr(p.geom.v2),
-                        ..Default::default()
-                    }),
-                    ShapeKind::Cuboid => pack(&s.cuboids, |p| l::GpuCuboid {
-                        min_corner: arr(p.geom.min),
-                        material: p.material,
-                        max_corner: arr(p.geom.max),
-                        object: p.object,
-                        ..Default::default()
-                    }),
-                    ShapeKind::Cylinder => {
-                        pack(&s.cylinders, |p| capped(p.geom.bottom, p.geom.top, p.geom.radius, p.material, p.object))
-                    }
-                    ShapeKind::Cone => {
-                        pack(&s.cones, |p| capped(p.geom.bottom, p.geom.top, p.geom.radius, p.material, p.object))
-                    }
-                };
-                let mut buffers = vec![
-                    (binding::GLOBALS, bytemuck::bytes_of(&Self::globals(s)).to_vec()),
-                    (binding::MATERIALS, bytemuck::cast_slice(&materials).to_vec()),
-                    (binding::LIGHTS, bytemuck::cast_slice(&lights).to_vec()),
-                ];
-                buffers.extend(ShapeKind::ALL.map(|kind| (kind.binding(), shape_bytes(kind))));
-                buffers.extend([
-                    (binding::PERM_TABLE, bytemuck::cast_slice(&perm_table()).to_vec()),
-                    (binding::BVH_NODES, bytemuck::cast_slice(&s.bvh.nodes).to_vec()),
-                    (binding::BVH_REFS, bytemuck::cast_slice(&s.bvh.refs).to_vec()),
-                ]);
-                buffers
-            }
+/// The scene set's buffers, Perlin's permutation table included: (binding number, bytes).
+pub fn scene_buffers<R: KernelReal>(s: &SceneData<R>) -> Vec<(u32, Vec<u8>)> {
+    let materials: Vec<GpuMaterial<R>> = s
+        .materials
+        .iter()
+        .map(|m| GpuMaterial {
+            color: arr(m.color),
+            kind: match m.kind {
+                MaterialKind::Basic => code::KIND_BASIC,
+                MaterialKind::Lambert => code::KIND_LAMBERT,
+                MaterialKind::Phong => code::KIND_PHONG,
+            },
+            specular: arr(m.specular),
+            shininess: m.shininess,
+            reflect_type: match m.reflect_type {
+                ReflectType::None => code::REFLECT_NONE,
+                ReflectType::Mirror => code::REFLECT_MIRROR,
+                ReflectType::Glass => code::REFLECT_GLASS,
+            },
+            reflectivity: m.reflectivity,
+            refraction_ratio: m.refraction_ratio,
+            special: match m.special {
+                Special::None => code::SPECIAL_NONE,
+                Special::Checkerboard => code::SPECIAL_CHECKERBOARD,
+                Special::Perlin => code::SPECIAL_PERLIN,
+            },
+            checker_size: m.checker_size,
+            noise_frequency: m.noise_frequency,
+            noise_octaves: m.noise_octaves,
+        })
+        .collect();
+    let lights: Vec<GpuLight<R>> = s
+        .lights
+        .iter()
+        .map(|l| GpuLight { pos: arr(l.pos), intensity: l.intensity, color: arr(l.color), attenuate: l.attenuate })
+        .collect();
+    // Each kind's record, packed into its binding: one arm per kind, checked by the compiler.
+    // Cylinders and cones share the kernel's Capped (a cone's top is its apex).
+    let capped = |bottom, top, radius, material, object| GpuCapped {
+        bottom: arr(bottom),
+        radius,
+        top: arr(top),
+        material,
+        object,
+    };
+    let shape_bytes = |kind: ShapeKind| match kind {
+        ShapeKind::Plane => GpuPlane::bytes(&map(&s.planes, |p| GpuPlane {
+            normal: arr(p.geom.normal),
+            dist: p.geom.dist,
+            material: p.material,
+            object: p.object,
+        })),
+        ShapeKind::Sphere => GpuSphere::bytes(&map(&s.spheres, |p| GpuSphere {
+            center: arr(p.geom.center),
+            radius: p.geom.radius,
+            material: p.material,
+            object: p.object,
+            bounce_k1: p.geom.bounce_k1,
+            bounce_k2: p.geom.bounce_k2,
+        })),
+        ShapeKind::Triangle => GpuTriangle::bytes(&map(&s.triangles, |p| GpuTriangle {
+            v0: arr(p.geom.v0),
+            material: p.material,
+            v1: arr(p.geom.v1),
+            object: p.object,
+            v2: arr(p.geom.v2),
+        })),
+        ShapeKind::Cuboid => GpuCuboid::bytes(&map(&s.cuboids, |p| GpuCuboid {
+            min_corner: arr(p.geom.min),
+            material: p.material,
+            max_corner: arr(p.geom.max),
+            object: p.object,
+        })),
+        ShapeKind::Cylinder => GpuCapped::bytes(&map(&s.cylinders, |p| {
+            capped(p.geom.bottom, p.geom.top, p.geom.radius, p.material, p.object)
+        })),
+        ShapeKind::Cone => {
+            GpuCapped::bytes(&map(&s.cones, |p| capped(p.geom.bottom, p.geom.top, p.geom.radius, p.material, p.object)))
         }
     };
+    let mut buffers = vec![
+        (binding::GLOBALS, GpuGlobals::bytes(&[globals(s)])),
+        (binding::MATERIALS, GpuMaterial::bytes(&materials)),
+        (binding::LIGHTS, GpuLight::bytes(&lights)),
+    ];
+    buffers.extend(ShapeKind::ALL.map(|kind| (kind.binding(), shape_bytes(kind))));
+    buffers.extend([
+        (binding::PERM_TABLE, bytemuck::cast_slice(&perm_table()).to_vec()),
+        (binding::BVH_NODES, bytemuck::cast_slice(&s.bvh.nodes).to_vec()),
+        (binding::BVH_REFS, bytemuck::cast_slice(&s.bvh.refs).to_vec()),
+    ]);
+    buffers
+}
+
+fn map<G, T>(list: &[Prim<G>], form: impl Fn(&Prim<G>) -> T) -> Vec<T> {
+    list.iter().map(form).collect()
 }
 
 fn arr<V: crate::real::Vector<R>, R: Real>(v: V) -> [R; 3] {
     [v.get(0), v.get(1), v.get(2)]
 }
-
-/// The f32 kernel's structs under one name, as `f64_layout` holds the double kernel's (every
-/// `Gpu*` struct, so a new one needs no line here).
-mod f32_structs {
-    pub use crate::layout::*;
-}
-
-kernel_real!(f32, f32_structs, "render.spv", SCENE_BINDINGS, RENDER_TARGET_BINDINGS);
-// The same kernel source built with VKRAY_F64, over f64 buffers.
-kernel_real!(f64, f64_layout, "render_f64.spv", SCENE_BINDINGS_F64, RENDER_TARGET_BINDINGS_F64);
 
 /// The render kernel's specialisation constants for this scene and the device's loop cap
 /// (gpu::loop_budget::loop_cap) and pixels a lane (gpu::lane_work): (id, value), VkBool32 values
@@ -217,12 +188,6 @@ pub fn spec_constants<R: Real>(
     let material = |f: &dyn Fn(&crate::flat::Material<R>) -> bool| uses(s.materials.iter().any(f));
     let mut spec: Vec<(u32, u32)> = [
         (spec::TRIANGLE_GEOMETRIC, s.triangle == TriangleTest::Geometric),
-        (spec::HAS_PLANES, uses(!s.planes.is_empty())),
-        (spec::HAS_SPHERES, uses(!s.spheres.is_empty())),
-        (spec::HAS_TRIANGLES, uses(!s.triangles.is_empty())),
-        (spec::HAS_CUBOIDS, uses(!s.cuboids.is_empty())),
-        (spec::HAS_CYLINDERS, uses(!s.cylinders.is_empty())),
-        (spec::HAS_CONES, uses(!s.cones.is_empty())),
         (spec::TRIANGLE_WATERTIGHT, s.triangle == TriangleTest::Watertight),
         (spec::SPHERE_STABLE, s.numerics.sphere_stable),
         (spec::QUADRIC_SHIFT, s.numerics.quadric_shift),
@@ -241,6 +206,8 @@ pub fn spec_constants<R: Real>(
     ]
     .map(|(id, on)| (id, u32::from(on)))
     .to_vec();
+    // HAS_<kind>s: whether the scene has any (ids derived from the kinds' codes).
+    spec.extend(ShapeKind::ALL.map(|k| (spec::HAS_SHAPE + k.code(), u32::from(uses(s.count(k) > 0)))));
     spec.push((spec::LOOP_CAP, loop_cap));
     spec.push((spec::PIXELS_PER_LANE, pixels_per_lane));
     spec
@@ -273,15 +240,42 @@ mod tests {
         assert_eq!(ids, want);
     }
 
+    /// The records' layouts follow std430 as the hand-written structs they replaced did (a
+    /// dvec3 aligned to 32, a double to 8, the struct rounded to its largest alignment), and
+    /// `bytes` puts each field there with zero padding.
+    #[test]
+    fn records_follow_std430_in_both_precisions() {
+        let material = |f64| GpuMaterial::<f32>::RECORD.offsets(f64);
+        assert_eq!(material(false), (vec![0, 12, 16, 28, 32, 36, 40, 44, 48, 52, 56], 64));
+        assert_eq!(material(true), (vec![0, 24, 32, 56, 60, 64, 72, 80, 88, 96, 104], 128));
+        let globals = GpuGlobals::<f32>::RECORD.offsets(true);
+        assert_eq!(globals.0, [0, 24, 32, 56, 64, 88, 96, 120, 124, 148, 152, 160, 168, 172]);
+        assert_eq!(globals.1, 192);
+        assert_eq!(GpuCapped::<f32>::RECORD.offsets(false), (vec![0, 12, 16, 28, 32], 48));
+        assert_eq!(GpuCapped::<f32>::RECORD.size(true), 64);
+        let light = GpuLight { pos: [1.0f64, 2.0, 3.0], intensity: 4.0, color: [5.0, 6.0, 7.0], attenuate: 8.0 };
+        let bytes = GpuLight::bytes(&[light, light]);
+        assert_eq!(bytes.len(), 2 * 64);
+        let at = |o: usize| f64::from_le_bytes(bytes[o..o + 8].try_into().unwrap());
+        assert_eq!(
+            [at(0), at(8), at(16), at(24), at(32), at(40), at(48), at(56)],
+            [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]
+        );
+        assert_eq!(at(64 + 56), 8.0, "the second record at the stride");
+        let plane = GpuPlane { normal: [1.0f32, 2.0, 3.0], dist: 4.0, material: 5, object: 6 };
+        let bytes = GpuPlane::bytes(&[plane]);
+        assert_eq!(bytes.len(), 32);
+        assert_eq!(&bytes[16..24], &[5, 0, 0, 0, 6, 0, 0, 0]);
+        assert!(bytes[24..].iter().all(|&b| b == 0), "padding is zero");
+    }
+
     /// The scene upload fills exactly the scene bindings of its precision's table.
     #[test]
     fn scene_buffers_fill_the_scene_bindings() {
         let scene = parse_scene(r#"{"lights": [], "objects": []}"#, Path::new("empty.json")).unwrap();
         let numbers = |t: &[(u32, BindingKind)]| t.iter().map(|(n, _)| *n).collect::<Vec<_>>();
-        let got32: Vec<u32> =
-            f32::scene_buffers(&SceneData::<f32>::new(&scene, 4, 4)).iter().map(|(n, _)| *n).collect();
-        let got64: Vec<u32> =
-            f64::scene_buffers(&SceneData::<f64>::new(&scene, 4, 4)).iter().map(|(n, _)| *n).collect();
+        let got32: Vec<u32> = scene_buffers(&SceneData::<f32>::new(&scene, 4, 4)).iter().map(|(n, _)| *n).collect();
+        let got64: Vec<u32> = scene_buffers(&SceneData::<f64>::new(&scene, 4, 4)).iter().map(|(n, _)| *n).collect();
         assert_eq!(got32, numbers(SCENE_BINDINGS));
         assert_eq!(got64, numbers(SCENE_BINDINGS_F64));
     }

@@ -42,7 +42,7 @@ pub struct Renderer<R: KernelReal> {
     /// Pixels each invocation renders (src/gpu/lane_work.rs).
     pixels_per_lane: u32,
     /// The GLOBALS buffer's contents: a camera move rewrites its basis and nothing else.
-    globals: R::Globals,
+    globals: crate::layout::GpuGlobals<R>,
     /// Tracing through ray queries (`--accel hw`): the scene's acceleration structures and the
     /// ACCEL_SET that points at them.
     accel: Option<(super::accel::SceneAccel, DescriptorSet)>,
@@ -275,7 +275,7 @@ impl<R: KernelReal> Renderer<R> {
             spp: data.spp.max(1),
             tile,
             pixels_per_lane,
-            globals: R::globals(data),
+            globals: super::pack::globals(data),
             accel,
             sample_cost: super::band::sample_cost(
                 data.lights.len(),
@@ -487,8 +487,9 @@ impl<R: KernelReal> Renderer<R> {
     /// Points the camera: `camera` is a basis for this renderer's size. The GLOBALS buffer is
     /// rewritten, nothing else.
     pub fn set_camera(&mut self, camera: &crate::scene::CameraBasis) -> Result<()> {
-        R::aim(&mut self.globals, camera);
-        self.scene.rewrite(crate::layout::binding::GLOBALS, bytemuck::bytes_of(&self.globals))?;
+        super::pack::aim(&mut self.globals, camera);
+        let bytes = crate::layout::GpuGlobals::bytes(std::slice::from_ref(&self.globals));
+        self.scene.rewrite(crate::layout::binding::GLOBALS, &bytes)?;
         if let Some(kept) = &self.data {
             kept.lock().unwrap_or_else(|e| e.into_inner()).set_camera(camera);
         }
@@ -530,7 +531,7 @@ pub(crate) fn scene_set<R: KernelReal>(
     pipeline: &Pipeline,
     data: &SceneData<R>,
 ) -> Result<DescriptorSet> {
-    let bytes = R::scene_buffers(data);
+    let bytes = super::pack::scene_buffers(data);
     let names: Vec<String> = bytes.iter().map(|(n, _)| scene_buffer_name::<R>(*n)).collect();
     let inputs: Vec<(u32, &[u8], &str)> =
         bytes.iter().zip(&names).map(|((n, b), what)| (*n, b.as_slice(), what.as_str())).collect();
