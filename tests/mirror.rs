@@ -39,12 +39,6 @@ const RUST_ONLY: &[(&str, &str, &str)] = &[
     ),
 ];
 
-/// GLSL structs checked elsewhere: the uploaded ones (build.rs compares them with src/layout.rs).
-const UPLOADED: &[&str] = &[
-    "Globals", "Material", "Light", "Plane", "Sphere", "Triangle", "Cuboid", "Capped", "BvhNode", "ProbeRay",
-    "ProbeHit",
-];
-
 fn project() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
@@ -209,9 +203,6 @@ fn every_glsl_struct_has_its_twin() {
     for entry in std::fs::read_dir(project().join("glsl")).unwrap() {
         let path = entry.unwrap().path();
         for (name, members) in glsl_structs(&std::fs::read_to_string(&path).unwrap()) {
-            if UPLOADED.contains(&name.as_str()) {
-                continue;
-            }
             checked += 1;
             match sources.iter().find_map(|s| rust_struct(s, &name)) {
                 None => problems.push(format!("{}: struct {name} has no Rust twin", path.display())),

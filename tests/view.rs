@@ -264,6 +264,30 @@ fn the_saved_frame_is_what_render_gives_for_the_printed_camera() {
     assert!(pixels(&saved(&dir, 1)).as_raw() == unmoved.as_raw(), "r did not restore the scene's camera");
 }
 
+/// `--accel hw` in the viewer traces through ray queries as `vkray render --accel hw` does (it
+/// once failed: its context was made without them). Mesa 25's lavapipe has ray queries; a device
+/// without them is a skip, which CI (Mesa 25) never takes.
+#[test]
+fn the_viewer_traces_through_ray_queries_with_accel_hw() {
+    let Some(x) = xvfb() else { return };
+    let (dir, scene) = workspace("accel-hw");
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
+    v.as_object_mut().unwrap().insert("vkray".into(), serde_json::json!({"accel": "hw"}));
+    std::fs::write(&scene, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let has_rq = vkray::gpu::list_devices().unwrap_or_default().iter().any(|d| d.ray_query.supported());
+    if !has_rq {
+        common::skip("no Vulkan device with ray queries (lavapipe from Mesa 25 has them)");
+        return;
+    }
+    let (_, stderr) = Viewer::start(&x, &scene, "key s\n", &dir).finish();
+    let viewed = pixels(&saved(&dir, 0));
+    let rendered = render(&scene, &dir.join("render.png"));
+    assert!(
+        viewed.as_raw() == rendered.as_raw(),
+        "the viewer's --accel hw frame differs from vkray render's:\n{stderr}"
+    );
+}
+
 /// An X window dump (xwd's format: a big-endian header, a colour map, then rows of pixels) as
 /// RGB rows of `width` x `height` from the top-left corner.
 fn xwd_corner(dump: &[u8], width: usize, height: usize) -> Vec<[u8; 3]> {

@@ -162,6 +162,8 @@ impl Viewer {
         let ctx = Context::new(&ContextOptions {
             device: self.opts.device.clone(),
             present: Some(target),
+            // `--accel hw` (flag or scene block) traces through ray queries, as `vkray render` does.
+            ray_query: self.scene.settings.accel.is_hardware(),
             ..Default::default()
         })?;
         let presenter = Presenter::new(&ctx)?;
