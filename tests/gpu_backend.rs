@@ -284,3 +284,30 @@ fn unwritten_pixels_without_a_loop_cap_are_an_error() {
     let err = renderer.finish(0, &mut frame).expect_err("an unwritten pixel is an error").to_string();
     assert!(err.contains("1 of 6144 pixels unwritten") && err.contains(&ctx.info.name), "{err}");
 }
+
+/// Renderers of one scene on the device (DeviceScene: uploaded once, as the viewer's full-size and
+/// preview renderers and every resize share it) render what renderers with their own upload
+/// render, at their own sizes, and each keeps its own camera: moving one leaves the other's frame
+/// as it was (a shared GLOBALS would move both).
+#[test]
+fn renderers_sharing_one_scene_render_as_their_own_uploads() {
+    use vkray::flat::SceneData;
+    use vkray::gpu::{DeviceScene, Renderer};
+    let Some(ctx) = common::gpu() else { return };
+    let scene = small("primitives.json");
+    let at = |w: u32, h: u32| SceneData::<f32>::new(&scene, w, h);
+    let (big, little) = (at(24, 18), at(12, 9));
+    let on_device = DeviceScene::upload(&ctx, &big, false).unwrap();
+    let mut a = Renderer::with_scene(&ctx, &on_device, &big, vkray::frame::Outputs::ALL).unwrap();
+    let b = Renderer::with_scene(&ctx, &on_device, &little, vkray::frame::Outputs::ALL).unwrap();
+    let own_a = Renderer::new(&ctx, &big).unwrap().render(0).unwrap();
+    let own_b = Renderer::new(&ctx, &little).unwrap().render(0).unwrap();
+    assert!(a.render(0).unwrap() == own_a, "the shared scene's full-size frame differs");
+    assert!(b.render(0).unwrap() == own_b, "the shared scene's small frame differs");
+    let mut basis = scene.camera_at(0).basis(24, 18);
+    basis.eye += glam::DVec3::new(3.0, 1.0, 0.0);
+    a.set_camera(&basis).unwrap();
+    assert!(a.render(0).unwrap() != own_a, "the camera did not move");
+    assert!(b.render(0).unwrap() == own_b, "moving one renderer's camera moved the other's");
+    assert_eq!(ctx.validation_errors(), 0);
+}

@@ -1,12 +1,13 @@
 //! A descriptor set of storage buffers, allocated for one set of a pipeline's layout from a pool
-//! of its own, and the buffers it points at, which it owns: the scene's set lives as long as the
-//! uploaded scene, a target's as long as the target. Released on drop.
+//! of its own, and the buffers it points at, which it holds: its own, or buffers shared with other
+//! sets (a scene's, gpu/device_scene.rs, shared by every renderer of it). Released on drop.
 
 use super::buffer::Buffer;
 use super::context::Context;
 use super::pipeline::Pipeline;
 use anyhow::{bail, Context as _, Result};
 use ash::vk;
+use std::rc::Rc;
 use std::sync::Arc;
 
 pub struct DescriptorSet {
@@ -14,7 +15,7 @@ pub struct DescriptorSet {
     pool: vk::DescriptorPool,
     pub(crate) set: vk::DescriptorSet,
     /// (binding number, buffer), one per binding of the layout.
-    buffers: Vec<(u32, Buffer)>,
+    buffers: Vec<(u32, Rc<Buffer>)>,
     /// The staging buffer `rewrite` copies through where device memory is not host-visible, kept
     /// for the next rewrite (a camera move rewrites GLOBALS every frame the viewer draws).
     staging: Option<Buffer>,
@@ -27,13 +28,34 @@ impl DescriptorSet {
         Self::with_structure(ctx, pipeline, index, buffers, None)
     }
 
+    /// As `new`, some of the buffers shared with other sets (only a set's own buffer can be
+    /// rewritten).
+    pub fn with_shared(
+        ctx: &Arc<Context>,
+        pipeline: &Pipeline,
+        index: u32,
+        buffers: Vec<(u32, Rc<Buffer>)>,
+    ) -> Result<Self> {
+        Self::make(ctx, pipeline, index, buffers, None)
+    }
+
     /// As `new`, with binding `structure.0` pointing at the acceleration structure `structure.1`
     /// (the ray-query kernels' ACCEL_SET; its owner keeps it alive as long as this set).
     pub fn with_structure(
         ctx: &Arc<Context>,
         pipeline: &Pipeline,
         index: u32,
-        mut buffers: Vec<(u32, Buffer)>,
+        buffers: Vec<(u32, Buffer)>,
+        structure: Option<(u32, vk::AccelerationStructureKHR)>,
+    ) -> Result<Self> {
+        Self::make(ctx, pipeline, index, buffers.into_iter().map(|(n, b)| (n, Rc::new(b))).collect(), structure)
+    }
+
+    fn make(
+        ctx: &Arc<Context>,
+        pipeline: &Pipeline,
+        index: u32,
+        mut buffers: Vec<(u32, Rc<Buffer>)>,
         structure: Option<(u32, vk::AccelerationStructureKHR)>,
     ) -> Result<Self> {
         let (layout, numbers) = &pipeline.set_layouts[index as usize];
@@ -102,7 +124,8 @@ impl DescriptorSet {
     /// submission here has finished when `submit` returns).
     pub fn rewrite(&mut self, n: u32, bytes: &[u8]) -> Result<()> {
         let ctx = self.ctx.clone();
-        let buf = &mut self.buffers.iter_mut().find(|(b, _)| *b == n).expect("a binding of this set").1;
+        let shared = &mut self.buffers.iter_mut().find(|(b, _)| *b == n).expect("a binding of this set").1;
+        let Some(buf) = Rc::get_mut(shared) else { bail!("binding {n} is shared with another set: not rewritten") };
         if bytes.len() as u64 > buf.size() {
             bail!("binding {n} holds {} bytes, not {}", buf.size(), bytes.len());
         }

@@ -6,6 +6,7 @@ pub mod band;
 pub mod buffer;
 pub mod context;
 pub mod descriptor;
+pub mod device_scene;
 pub mod error;
 pub mod executable_properties;
 pub mod float_controls;
@@ -25,4 +26,5 @@ pub mod transfer;
 pub mod traversal;
 
 pub use context::{list_devices, preferred_device, Context, ContextOptions, DeviceInfo, DeviceLost, NoDevice};
+pub use device_scene::DeviceScene;
 pub use renderer::{render_gpu, RenderKernel, Renderer};

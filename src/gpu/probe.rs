@@ -3,9 +3,9 @@
 
 use super::context::Context;
 use super::descriptor::DescriptorSet;
+use super::device_scene::scene_set;
 use super::pack::{perm_table, spec_constants, KernelReal};
 use super::pipeline::PipelineKey;
-use super::renderer::scene_set;
 use super::submit::{submit, Stage};
 use super::transfer::{upload, Output};
 use super::traversal::Traversal;

@@ -6,10 +6,12 @@
 use super::buffer::Buffer;
 use super::context::Context;
 use super::descriptor::DescriptorSet;
+use super::device_scene::DeviceScene;
+use std::rc::Rc;
 use super::pack::{spec_constants, KernelReal};
 use super::pipeline::{Pipeline, PipelineKey};
 use super::submit::{Stage, Stream};
-use super::transfer::{upload, Output};
+use super::transfer::Output;
 use super::traversal::Traversal;
 use crate::flat::SceneData;
 use crate::frame::Pixel;
@@ -43,9 +45,12 @@ pub struct Renderer<R: KernelReal> {
     pixels_per_lane: u32,
     /// The GLOBALS buffer's contents: a camera move rewrites its basis and nothing else.
     globals: crate::layout::GpuGlobals<R>,
-    /// Tracing through ray queries (`--accel hw`): the scene's acceleration structures and the
-    /// ACCEL_SET that points at them.
-    accel: Option<(super::accel::SceneAccel, DescriptorSet)>,
+    /// The scene on the device, shared with every renderer of it (its buffers, and the
+    /// acceleration structures the ACCEL_SET points at).
+    _device_scene: Rc<DeviceScene>,
+    /// Tracing through ray queries (`--accel hw`): the ACCEL_SET that points at the scene's
+    /// acceleration structures.
+    accel: Option<DescriptorSet>,
     /// A camera sample's estimated work (src/gpu/band.rs), and the measured pace of the last
     /// band, kept from frame to frame.
     sample_cost: f64,
@@ -105,8 +110,7 @@ impl RenderKernel {
         outputs: Outputs,
         traversal: Traversal,
     ) -> Self {
-        // Acceleration structures are f32: the f64 kernel traces its BVH (backend.rs says so).
-        let ray_query = data.accel.is_hardware() && R::NAME == "f32";
+        let ray_query = Renderer::<R>::traces_ray_queries(data);
         let (kernel, spv) =
             if ray_query { ("render_rq.spv", RENDER_RQ_SPV) } else { (R::RENDER_KERNEL, R::RENDER_SPV) };
         let key = PipelineKey { kernel, spec: spec_constants(data, loop_cap, pixels_per_lane, outputs, traversal) };
@@ -128,6 +132,8 @@ struct Build {
     pixels_per_lane: Option<u32>,
     traversal: Option<Traversal>,
     band_floor: u64,
+    /// The scene already on the device (DeviceScene), else uploaded for this renderer.
+    scene: Option<Rc<DeviceScene>>,
 }
 
 impl Build {
@@ -138,6 +144,7 @@ impl Build {
             pixels_per_lane: None,
             traversal: None,
             band_floor: super::band::floor(&ctx.info),
+            scene: None,
         }
     }
 }
@@ -192,6 +199,25 @@ impl<R: KernelReal> Renderer<R> {
         Self::build(ctx, data, outputs, Build { traversal: Some(traversal), ..Build::new(ctx) })
     }
 
+    /// As `with_outputs`, on `scene` (already on the device, uploaded from data of any size by
+    /// `DeviceScene::upload` with ray queries where `data` traces through them): nothing of the
+    /// scene is uploaded again, only this renderer's GLOBALS (camera) and targets.
+    pub fn with_scene(
+        ctx: &Arc<Context>,
+        scene: &Rc<DeviceScene>,
+        data: &SceneData<R>,
+        outputs: Outputs,
+    ) -> Result<Self> {
+        Self::build(ctx, data, outputs, Build { scene: Some(scene.clone()), ..Build::new(ctx) })
+    }
+
+    /// Whether this renderer's kernel traces through ray queries (its DeviceScene needs the
+    /// acceleration structures).
+    pub fn traces_ray_queries(data: &SceneData<R>) -> bool {
+        // Acceleration structures are f32: the f64 kernel traces its BVH (backend.rs says so).
+        data.accel.is_hardware() && R::NAME == "f32"
+    }
+
     /// As `with_outputs` with no band under `pixels` pixels, whatever the device's floor
     /// (band::floor): tests cut frames on a CPU driver into the shapes a GPU gets.
     #[doc(hidden)]
@@ -200,7 +226,7 @@ impl<R: KernelReal> Renderer<R> {
     }
 
     fn build(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs, build: Build) -> Result<Self> {
-        let Build { loop_cap, tile_rows, pixels_per_lane, traversal, band_floor: floor } = build;
+        let Build { loop_cap, tile_rows, pixels_per_lane, traversal, band_floor: floor, scene } = build;
         if R::NAME == "f64" && !ctx.info.float64 {
             bail!(
                 "{} has no shaderFloat64, so the f64 kernel cannot run on it; use --precision f32 or --backend cpu",
@@ -213,8 +239,19 @@ impl<R: KernelReal> Renderer<R> {
         let kernel = RenderKernel::for_scene(data, loop_cap, pixels_per_lane, outputs, traversal);
         let ray_query = kernel.ray_query;
         let pipeline = ctx.pipeline(kernel.key, kernel.spv, kernel.sets, kernel.push_size)?;
-        let scene = scene_set::<R>(ctx, &pipeline, data)?;
-        let accel = if ray_query { Some(accel_set(ctx, &pipeline, data)?) } else { None };
+        let device_scene = match scene {
+            Some(shared) => shared,
+            None => DeviceScene::upload(ctx, data, ray_query)?,
+        };
+        let globals = super::pack::globals(data);
+        let scene = device_scene.scene_set(&pipeline, &globals)?;
+        let accel = match (&device_scene.accel, ray_query) {
+            (Some(structures), true) => Some(structures.descriptor_set(ctx, &pipeline)?),
+            (None, true) => {
+                bail!("the scene was put on the device without acceleration structures, for another kernel")
+            }
+            (_, false) => None,
+        };
         // A frame whose widest target passes the device's target limit (DeviceInfo::target_limit)
         // renders in tiles of whole workgroup rows, each target holding one tile.
         let written_bindings = [
@@ -275,7 +312,8 @@ impl<R: KernelReal> Renderer<R> {
             spp: data.spp.max(1),
             tile,
             pixels_per_lane,
-            globals: super::pack::globals(data),
+            globals,
+            _device_scene: device_scene,
             accel,
             sample_cost: super::band::sample_cost(
                 data.lights.len(),
@@ -408,7 +446,7 @@ impl<R: KernelReal> Renderer<R> {
                     rec.barrier(Stage::Shader, Stage::Shader);
                 }
                 match &self.accel {
-                    Some((_, set)) => rec.bind(&self.pipeline, &[self.scene.set, self.targets.set, set.set]),
+                    Some(set) => rec.bind(&self.pipeline, &[self.scene.set, self.targets.set, set.set]),
                     None => rec.bind(&self.pipeline, &[self.scene.set, self.targets.set]),
                 }
                 let push = GpuPush {
@@ -523,41 +561,6 @@ impl<R: KernelReal> crate::frame_renderer::FrameRenderer for Renderer<R> {
         Renderer::finish(self, frame_number, frame)?;
         Ok(self.finished_on_cpu())
     }
-}
-
-/// The scene's descriptor set for `pipeline`: the buffers of `data`, uploaded.
-pub(crate) fn scene_set<R: KernelReal>(
-    ctx: &Arc<Context>,
-    pipeline: &Pipeline,
-    data: &SceneData<R>,
-) -> Result<DescriptorSet> {
-    let bytes = super::pack::scene_buffers(data);
-    let names: Vec<String> = bytes.iter().map(|(n, _)| scene_buffer_name::<R>(*n)).collect();
-    let inputs: Vec<(u32, &[u8], &str)> =
-        bytes.iter().zip(&names).map(|((n, b), what)| (*n, b.as_slice(), what.as_str())).collect();
-    DescriptorSet::new(ctx, pipeline, set::SCENE_SET, upload(ctx, &inputs)?)
-}
-
-/// `data`'s acceleration structures (built on the device) and the ACCEL_SET of `pipeline` that
-/// points at them.
-fn accel_set<R: KernelReal>(
-    ctx: &Arc<Context>,
-    pipeline: &Pipeline,
-    data: &SceneData<R>,
-) -> Result<(super::accel::SceneAccel, DescriptorSet)> {
-    let mode = match data.accel {
-        crate::scene::Accel::HwExact => super::accel::TriangleMode::Exact,
-        _ => super::accel::TriangleMode::Hardware,
-    };
-    let structures = super::accel::build(ctx, data, mode)?;
-    let set = structures.descriptor_set(ctx, pipeline)?;
-    Ok((structures, set))
-}
-
-/// What a scene binding holds, for messages: "the f32 kernel's TRIANGLES buffer".
-fn scene_buffer_name<R: KernelReal>(binding: u32) -> String {
-    let name = crate::layout::binding::ALL.iter().find(|(_, n)| *n == binding).map_or("?", |(name, _)| name);
-    format!("the {} kernel's {name} buffer", R::NAME)
 }
 
 /// Renders animation frame `data.frame` once (a renderer made and dropped; the pipeline stays

@@ -6,7 +6,7 @@ use crate::flat::SceneData;
 use crate::frame::{Frame, Outputs};
 use crate::frame_renderer::FrameRenderer;
 use crate::gpu::pack::KernelReal;
-use crate::gpu::{Context, Renderer};
+use crate::gpu::{Context, DeviceScene, Renderer};
 use crate::scene::{CameraSpec, Scene};
 use anyhow::Result;
 use std::sync::Arc;
@@ -80,25 +80,27 @@ pub struct Kernels {
     refining: Option<Refine>,
 }
 
-/// The GPU kernel of precision R for `scene` at any size: flattened once, the flattened data
-/// resized (only the camera depends on the size, and it is set at each render) and uploaded.
-fn gpu_renderers<R: KernelReal>(ctx: &Arc<Context>, scene: &Scene) -> MakeRenderer {
+/// The GPU kernel of precision R for `scene` at any size: flattened and put on the device once
+/// (DeviceScene: buffers and acceleration structures), each renderer of it only its camera and
+/// targets at its size (only the camera depends on the size, and it is set at each render).
+fn gpu_renderers<R: KernelReal>(ctx: &Arc<Context>, scene: &Scene) -> Result<MakeRenderer> {
     let (w, h) = (scene.settings.width, scene.settings.height);
     let data = SceneData::<R>::new(scene, w, h);
+    let on_device = DeviceScene::upload(ctx, &data, Renderer::<R>::traces_ray_queries(&data))?;
     let ctx = ctx.clone();
-    Box::new(move |width, height| {
+    Ok(Box::new(move |width, height| {
         let mut at_size = data.clone();
         (at_size.width, at_size.height) = (width, height);
-        Ok(Box::new(Renderer::with_outputs(&ctx, &at_size, Outputs::IMAGE)?) as Box<dyn FrameRenderer>)
-    })
+        Ok(Box::new(Renderer::with_scene(&ctx, &on_device, &at_size, Outputs::IMAGE)?) as Box<dyn FrameRenderer>)
+    }))
 }
 
 impl Kernels {
-    /// Flattens `scene` (its settings final: size, soft shadows) and uploads it twice.
+    /// Flattens `scene` (its settings final: size, soft shadows) and uploads it once for both.
     pub fn new(ctx: &Arc<Context>, scene: &Scene, precision: Precision) -> Result<Kernels> {
         let make = match precision {
-            Precision::F32 => gpu_renderers::<f32>(ctx, scene),
-            Precision::F64 => gpu_renderers::<f64>(ctx, scene),
+            Precision::F32 => gpu_renderers::<f32>(ctx, scene)?,
+            Precision::F64 => gpu_renderers::<f64>(ctx, scene)?,
         };
         let (w, h) = (scene.settings.width, scene.settings.height);
         let full = make(w, h)?;
