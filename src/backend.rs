@@ -34,29 +34,7 @@ impl std::fmt::Display for Phases {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum BackendChoice {
-    /// The GPU kernel on a GPU; the CPU reference where the only Vulkan device is a CPU driver
-    /// (crate::auto_backend) or none exists.
-    Auto,
-    Gpu,
-    Cpu,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Precision {
-    F32,
-    F64,
-}
-
-impl Precision {
-    pub fn name(self) -> &'static str {
-        match self {
-            Precision::F32 => "f32",
-            Precision::F64 => "f64",
-        }
-    }
-}
+pub use crate::choices::{BackendChoice, Precision};
 
 #[derive(Debug, Clone)]
 pub struct RenderOptions {

@@ -8,6 +8,7 @@ pub mod auto_backend;
 pub mod backend;
 pub mod bench;
 pub mod bvh;
+pub mod choices;
 pub mod cli;
 pub mod compare;
 pub mod cpu_renderer;

@@ -2,6 +2,7 @@
 
 mod animate;
 mod bench;
+mod choices;
 mod compare;
 mod info;
 mod probe;

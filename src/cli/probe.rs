@@ -28,7 +28,7 @@ pub struct ProbeArgs {
     precision: Option<Precision>,
     /// Triangle test (overrides the scene's vkray.triangle).
     #[arg(long, value_enum)]
-    triangle: Option<super::render_flags::TriangleFlag>,
+    triangle: Option<crate::scene::TriangleTest>,
     /// Smallest accepted t (default: the scene's eps; 0 for rays spawned by offset origins).
     #[arg(long)]
     t_min: Option<f64>,
@@ -44,7 +44,7 @@ pub fn run(a: ProbeArgs) -> Result<()> {
     let ProbeArgs { scene, rays, backend, precision, triangle, t_min, frame, device } = a;
     let mut s = load_scene_warning(&scene)?;
     if let Some(t) = triangle {
-        s.settings.triangle = t.test();
+        s.settings.triangle = t;
     }
     let rays = crate::probe::read_rays(&rays)?;
     let ctx = match backend {

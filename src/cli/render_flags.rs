@@ -5,38 +5,7 @@ use crate::backend::{BackendChoice, Precision, RenderOptions};
 use crate::gpu::ContextOptions;
 use crate::scene::{Accel, PipelineChoice, Scene, ShadowPattern, SoftShadows, TriangleTest};
 use anyhow::Result;
-use clap::{Args, ValueEnum};
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum AccelFlag {
-    Bvh,
-    None,
-    Hw,
-    HwExact,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum PipelineFlag {
-    Specialised,
-    Generic,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum TriangleFlag {
-    Algebraic,
-    Geometric,
-    Watertight,
-}
-
-impl TriangleFlag {
-    pub fn test(self) -> TriangleTest {
-        match self {
-            TriangleFlag::Algebraic => TriangleTest::Algebraic,
-            TriangleFlag::Geometric => TriangleTest::Geometric,
-            TriangleFlag::Watertight => TriangleTest::Watertight,
-        }
-    }
-}
+use clap::Args;
 
 #[derive(Debug, Clone, Args)]
 pub struct RenderFlags {
@@ -61,17 +30,17 @@ pub struct RenderFlags {
     pub device: Option<String>,
     /// Triangle test (overrides the scene's vkray.triangle).
     #[arg(long, value_enum)]
-    pub triangle: Option<TriangleFlag>,
+    pub triangle: Option<TriangleTest>,
     /// Acceleration: bvh (the default); none, every ray tests every primitive (the same image,
     /// for measurement); hw, the device's acceleration structures and ray queries (GPU f32, a
     /// device with VK_KHR_ray_query); hw-exact, the same with every primitive resolved by vkray's
     /// own tests (the bvh image bit for bit). Overrides the scene's vkray.accel.
     #[arg(long, value_enum)]
-    pub accel: Option<AccelFlag>,
+    pub accel: Option<Accel>,
     /// GPU pipeline: specialised to what the scene uses (the default) or generic, every path kept
     /// (the same image, for measurement; overrides the scene's vkray.pipeline).
     #[arg(long, value_enum)]
-    pub pipeline: Option<PipelineFlag>,
+    pub pipeline: Option<PipelineChoice>,
     /// Soft shadows: K x K shadow rays per light, optionally with a pattern
     /// (grid, jittered, sphereAngles, sphereSolidAngle), e.g. `5:jittered`; 0 for hard shadows.
     #[arg(long, value_name = "K[:PATTERN]", value_parser = parse_soft_shadows)]
@@ -108,23 +77,9 @@ impl RenderFlags {
         }
         s.settings.width = self.width.unwrap_or(s.settings.width);
         s.settings.height = self.height.unwrap_or(s.settings.height);
-        if let Some(t) = self.triangle {
-            s.settings.triangle = t.test();
-        }
-        if let Some(a) = self.accel {
-            s.settings.accel = match a {
-                AccelFlag::Bvh => Accel::Bvh,
-                AccelFlag::None => Accel::None,
-                AccelFlag::Hw => Accel::Hw,
-                AccelFlag::HwExact => Accel::HwExact,
-            };
-        }
-        if let Some(p) = self.pipeline {
-            s.settings.pipeline = match p {
-                PipelineFlag::Specialised => PipelineChoice::Specialised,
-                PipelineFlag::Generic => PipelineChoice::Generic,
-            };
-        }
+        s.settings.triangle = self.triangle.unwrap_or(s.settings.triangle);
+        s.settings.accel = self.accel.unwrap_or(s.settings.accel);
+        s.settings.pipeline = self.pipeline.unwrap_or(s.settings.pipeline);
         if let Some((k, pattern)) = self.soft_shadows {
             s.settings.soft_shadows = (k > 0).then(|| {
                 let base = s.settings.soft_shadows.unwrap_or(SoftShadows::DEFAULT);
@@ -157,13 +112,13 @@ pub fn parse_soft_shadows(arg: &str) -> Result<(u32, Option<ShadowPattern>), Str
     }
     let pattern = match pattern {
         None => None,
-        Some("grid") => Some(ShadowPattern::Grid),
-        Some("jittered") => Some(ShadowPattern::Jittered),
-        Some("sphereAngles") => Some(ShadowPattern::SphereAngles),
-        Some("sphereSolidAngle") => Some(ShadowPattern::SphereSolidAngle),
-        Some(p) => {
-            return Err(format!("unknown pattern {p:?}; expected grid, jittered, sphereAngles or sphereSolidAngle"))
-        }
+        Some(p) => match ShadowPattern::NAMES.iter().find(|(name, _)| *name == p) {
+            Some((_, v)) => Some(*v),
+            None => {
+                let names: Vec<&str> = ShadowPattern::NAMES.iter().map(|(n, _)| *n).collect();
+                return Err(format!("unknown pattern {p:?}; expected one of {}", names.join(", ")));
+            }
+        },
     };
     Ok((k, pattern))
 }

@@ -7,7 +7,6 @@ use super::buffer::Buffer;
 use super::context::Context;
 use super::descriptor::DescriptorSet;
 use super::device_scene::DeviceScene;
-use std::rc::Rc;
 use super::pack::{spec_constants, KernelReal};
 use super::pipeline::{Pipeline, PipelineKey};
 use super::submit::{Stage, Stream};
@@ -20,6 +19,7 @@ use crate::layout::{set, target_binding, GpuPush, WORKGROUP};
 use anyhow::{bail, Result};
 use ash::vk;
 use rayon::prelude::*;
+use std::rc::Rc;
 use std::sync::Arc;
 
 pub struct Renderer<R: KernelReal> {

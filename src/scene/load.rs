@@ -344,24 +344,13 @@ fn read_settings(r: &mut Reader, n: &Node) -> Result<SettingsRead, SceneError> {
         s.eps = r.positive(&v)?;
     }
     if let Some(v) = r.field(n, m, "triangle") {
-        s.triangle = r.choice(
-            &v,
-            &[
-                ("algebraic", TriangleTest::Algebraic),
-                ("geometric", TriangleTest::Geometric),
-                ("watertight", TriangleTest::Watertight),
-            ],
-        )?;
+        s.triangle = r.choice(&v, TriangleTest::NAMES)?;
     }
     if let Some(v) = r.field(n, m, "accel") {
-        s.accel = r.choice(
-            &v,
-            &[("bvh", Accel::Bvh), ("none", Accel::None), ("hw", Accel::Hw), ("hw-exact", Accel::HwExact)],
-        )?;
+        s.accel = r.choice(&v, Accel::NAMES)?;
     }
     if let Some(v) = r.field(n, m, "pipeline") {
-        s.pipeline =
-            r.choice(&v, &[("specialised", PipelineChoice::Specialised), ("generic", PipelineChoice::Generic)])?;
+        s.pipeline = r.choice(&v, PipelineChoice::NAMES)?;
     }
     if let Some(v) = r.field(n, m, "numerics") {
         let nm = r.object(&v, &["sphere", "quadrics", "spawn"])?;
@@ -391,15 +380,7 @@ fn read_settings(r: &mut Reader, n: &Node) -> Result<SettingsRead, SceneError> {
             soft.radius = r.non_negative(&x)?;
         }
         if let Some(x) = r.field(&v, sm, "pattern") {
-            soft.pattern = r.choice(
-                &x,
-                &[
-                    ("grid", ShadowPattern::Grid),
-                    ("jittered", ShadowPattern::Jittered),
-                    ("sphereAngles", ShadowPattern::SphereAngles),
-                    ("sphereSolidAngle", ShadowPattern::SphereSolidAngle),
-                ],
-            )?;
+            soft.pattern = r.choice(&x, ShadowPattern::NAMES)?;
         }
         s.soft_shadows = Some(soft);
     }

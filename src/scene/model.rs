@@ -171,39 +171,7 @@ pub enum Bounce {
     },
 }
 
-/// How rays find the primitives they hit: through the BVH (the default), by testing every
-/// primitive (kept for tests and the bench; the images are the same), or through the device's
-/// acceleration structures and ray queries (the GPU f32 kernel; `HwExact` resolves every
-/// primitive, triangles included, with vkray's own tests: the BVH's image bit for bit).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Accel {
-    Bvh,
-    None,
-    Hw,
-    HwExact,
-}
-
-impl Accel {
-    /// Whether it traces through ray queries.
-    pub fn is_hardware(self) -> bool {
-        matches!(self, Accel::Hw | Accel::HwExact)
-    }
-}
-
-/// Whether the GPU pipeline is specialised to what the scene uses (the default) or keeps every
-/// shape, texture and shading path (kept for the bench; the images are the same).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PipelineChoice {
-    Specialised,
-    Generic,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TriangleTest {
-    Algebraic,
-    Geometric,
-    Watertight,
-}
+pub use crate::choices::{Accel, PipelineChoice, ShadowPattern, TriangleTest};
 
 /// Each robust method beside the naive one it replaced (numerics.md), so both can be measured.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -226,14 +194,6 @@ impl Default for Numerics {
 pub enum TirMode {
     Black,
     Reflect,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ShadowPattern {
-    Grid,
-    Jittered,
-    SphereAngles,
-    SphereSolidAngle,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
