@@ -312,7 +312,7 @@ mod tests {
             // Over it only by less than the floor's least band (a short tail joined to the band),
             // or as the least band itself.
             let per = (band.samples.1 - band.samples.0) as u64;
-            let tail = band.camera_samples() < budget + least * per;
+            let tail = band.camera_samples() < budget.saturating_add(least * per);
             assert!(
                 !steady || !over || tail || band.pixels() < 2 * least,
                 "{band:?} over its budget {budget} (floor {floor})"

@@ -1,19 +1,23 @@
-//! The Vulkan device context: loader, instance, optional validation messenger, one compute queue
-//! and, for `vkray view`, the window's surface (its queue can also present to it). It owns its
-//! handles and destroys them in `Drop`; buffers, pipelines and swapchains hold an `Arc` to it so
-//! they are always released first.
+//! The Vulkan device context: the instance (gpu/instance.rs) with its optional validation
+//! messenger, the device chosen among their descriptions (gpu/device_info.rs), one compute queue
+//! with its command pool and submission lock, the pipelines and their cache, the lost-device
+//! state and, for `vkray view`, the window's surface (its queue can also present to it). It owns
+//! its handles and destroys them in `Drop`; buffers, pipelines and swapchains hold an `Arc` to it
+//! so they are always released first.
 
 pub use super::error::{DeviceLost, NoDevice};
 use anyhow::{anyhow, bail, Context as _, Result};
 use ash::vk;
-use std::ffi::{c_void, CStr};
+use std::ffi::c_void;
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::Arc;
 
+use super::device_info::{describe, rank};
+pub use super::device_info::{device_matches, preferred_device, DeviceInfo, MIN_API, TARGET_CEILING};
+pub use super::instance::list_devices;
+use super::instance::{create_instance, load_entry, on_message};
 use super::pipeline::{Pipeline, PipelineDesc, PipelineKey};
 use super::pipeline_cache::PipelineCache;
-
-const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 
 /// How long one submission may run before the device counts as hung (VKRAY_GPU_TIMEOUT_MS
 /// overrides). A band of 2²⁰ camera samples takes milliseconds on a GPU and a fraction of a
@@ -72,95 +76,6 @@ pub struct Surface {
     pub handle: vk::SurfaceKHR,
 }
 
-/// What `vkray info` prints about one device.
-#[derive(Debug, Clone)]
-pub struct DeviceInfo {
-    pub index: usize,
-    pub name: String,
-    pub kind: vk::PhysicalDeviceType,
-    pub api: String,
-    pub driver: String,
-    pub float64: bool,
-    pub subgroup_size: u32,
-    pub max_storage_buffer_range: u32,
-    pub max_push_constants: u32,
-    pub max_workgroup_invocations: u32,
-    pub max_workgroup_count: [u32; 3],
-    pub host_visible_device_local: bool,
-    /// Names the device's pipeline-cache data (its file on disk).
-    pub pipeline_cache_uuid: [u8; 16],
-    /// Vulkan 1.1 or later (MIN_API): the only devices vkray renders on.
-    pub supported: bool,
-    /// Whether it can trace through Vulkan ray queries, or what it lacks for them.
-    pub ray_query: super::ray_query::RayQuerySupport,
-    /// Whether the kernels can be told to keep infinity and NaN (gpu/float_controls.rs).
-    pub float_controls: super::float_controls::FloatControls,
-    /// Whether its compiler reports kernel statistics (VK_KHR_pipeline_executable_properties).
-    pub kernel_statistics: bool,
-    /// maxMemoryAllocationSize: the largest single allocation (a buffer is one).
-    pub max_allocation: u64,
-    /// The largest device-local heap, or what VK_EXT_memory_budget says this process may still
-    /// use of it where the device has that extension.
-    pub device_memory: u64,
-    /// Invocations it holds at once where its driver says (gpu/shader_cores.rs): the floor under
-    /// a band on a GPU.
-    pub resident_lanes: Option<u64>,
-}
-
-/// The most bytes one render target (and its readback) may hold, whatever the device allows: at
-/// 16K with every AOV, five targets and five host readbacks of this size.
-pub const TARGET_CEILING: u64 = 256 << 20;
-
-impl DeviceInfo {
-    /// The most bytes of one render target: the storage-buffer range, the allocation limit, a
-    /// sixteenth of the device's memory (five targets, their readbacks and the scene share it)
-    /// and TARGET_CEILING, the least of them. A frame whose targets are larger renders in tiles.
-    pub fn target_limit(&self) -> u64 {
-        (self.max_storage_buffer_range as u64).min(self.max_allocation).min(self.device_memory / 16).min(TARGET_CEILING)
-    }
-
-    /// Whether this is a null device: RADV, when RADV_FORCE_FAMILY names an AMD family, makes a
-    /// device of that family with no hardware behind it. Pipelines compile for it (what
-    /// tests/gpu_compilers.rs reads); a submission crashes. Only `vkray info --kernels` opens one.
-    pub fn is_null_device(&self) -> bool {
-        self.name.contains("RADV") && std::env::var_os("RADV_FORCE_FAMILY").is_some_and(|f| !f.is_empty())
-    }
-
-    /// The most bytes of one scene buffer: the storage-buffer range and the allocation limit.
-    pub fn buffer_limit(&self) -> u64 {
-        (self.max_storage_buffer_range as u64).min(self.max_allocation)
-    }
-}
-
-#[cfg(test)]
-impl DeviceInfo {
-    /// A device described by hand, for unit tests of the rules that read DeviceInfo.
-    pub(crate) fn for_tests(index: usize, name: &str, kind: vk::PhysicalDeviceType, supported: bool) -> DeviceInfo {
-        DeviceInfo {
-            index,
-            name: name.into(),
-            kind,
-            api: "1.3".into(),
-            driver: "a driver".into(),
-            float64: true,
-            subgroup_size: 8,
-            max_storage_buffer_range: 1 << 27,
-            max_push_constants: 128,
-            max_workgroup_invocations: 1024,
-            max_workgroup_count: [65535; 3],
-            host_visible_device_local: true,
-            pipeline_cache_uuid: [0; 16],
-            supported,
-            ray_query: Default::default(),
-            float_controls: Default::default(),
-            kernel_statistics: false,
-            max_allocation: 1 << 30,
-            device_memory: 8 << 30,
-            resident_lanes: None,
-        }
-    }
-}
-
 pub struct Context {
     _entry: ash::Entry,
     pub instance: ash::Instance,
@@ -210,16 +125,6 @@ pub struct Context {
     queue_used: std::sync::atomic::AtomicBool,
 }
 
-/// Whether `--device want` selects the device at `index` named `name`: a number is an index
-/// (`vkray info` lists them) and nothing else, so "1" does not pick llvmpipe for its "15.0.6";
-/// anything else is a case-insensitive part of the name.
-pub fn device_matches(want: &str, index: usize, name: &str) -> bool {
-    match want.trim().parse::<usize>() {
-        Ok(i) => i == index,
-        Err(_) => name.to_lowercase().contains(&want.to_lowercase()),
-    }
-}
-
 /// The queue and command pool, lent to one job at a time.
 pub(crate) struct Submission<'a> {
     _guard: std::sync::MutexGuard<'a, ()>,
@@ -227,175 +132,8 @@ pub(crate) struct Submission<'a> {
     pub command_pool: vk::CommandPool,
 }
 
-unsafe extern "system" fn on_message(
-    severity: vk::DebugUtilsMessageSeverityFlagsEXT,
-    _types: vk::DebugUtilsMessageTypeFlagsEXT,
-    data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
-    user: *mut c_void,
-) -> vk::Bool32 {
-    if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
-        let counter = unsafe { &*(user as *const AtomicU32) };
-        counter.fetch_add(1, Ordering::SeqCst);
-        let msg = unsafe { data.as_ref() }
-            .and_then(|d| unsafe { d.message_as_c_str() })
-            .map(|m| m.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        eprintln!("vulkan validation error: {msg}");
-    }
-    vk::FALSE
-}
-
 fn env_flag(name: &str) -> bool {
     std::env::var(name).is_ok_and(|v| v == "1")
-}
-
-fn load_entry() -> Result<ash::Entry, NoDevice> {
-    super::portability::load_entry().map_err(NoDevice::NoLoader)
-}
-
-/// `surface_extensions`: what `ash_window::enumerate_required_extensions` asks for (none when not
-/// presenting).
-fn create_instance(
-    entry: &ash::Entry,
-    validation: bool,
-    surface_extensions: &[*const std::ffi::c_char],
-) -> Result<ash::Instance> {
-    let app = vk::ApplicationInfo::default()
-        .application_name(c"vkray")
-        .engine_name(c"vkray")
-        // 1.2 is the most any kernel uses (the ray-query path's buffer device addresses); the
-        // device's own version still decides what is used (MIN_API for the rest).
-        .api_version(vk::API_VERSION_1_2);
-    let mut layers = vec![];
-    let mut extensions = surface_extensions.to_vec();
-    let mut flags = vk::InstanceCreateFlags::empty();
-    let offered = unsafe { entry.enumerate_instance_extension_properties(None) }.unwrap_or_default();
-    if super::portability::enumeration_offered(&offered) {
-        extensions.push(ash::khr::portability_enumeration::NAME.as_ptr());
-        flags |= vk::InstanceCreateFlags::ENUMERATE_PORTABILITY_KHR;
-    }
-    if validation {
-        let available =
-            unsafe { entry.enumerate_instance_layer_properties() }.context("vkEnumerateInstanceLayerProperties")?;
-        if !available.iter().any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER)) {
-            bail!("validation requested but VK_LAYER_KHRONOS_validation is not installed (apt-get install vulkan-validationlayers)");
-        }
-        layers.push(VALIDATION_LAYER.as_ptr());
-        extensions.push(ash::ext::debug_utils::NAME.as_ptr());
-        // Synchronisation validation too: a missing or wrong barrier is an error like any other.
-        let layer_extensions = unsafe { entry.enumerate_instance_extension_properties(Some(VALIDATION_LAYER)) }
-            .context("vkEnumerateInstanceExtensionProperties")?;
-        if !layer_extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::ext::validation_features::NAME)) {
-            bail!("the validation layer lacks VK_EXT_validation_features, needed for synchronisation validation");
-        }
-        extensions.push(ash::ext::validation_features::NAME.as_ptr());
-    }
-    let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
-    let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
-    let mut info = vk::InstanceCreateInfo::default()
-        .flags(flags)
-        .application_info(&app)
-        .enabled_layer_names(&layers)
-        .enabled_extension_names(&extensions);
-    if validation {
-        info = info.push_next(&mut features);
-    }
-    match unsafe { entry.create_instance(&info, None) } {
-        // The loader found no driver at all: the same situation as a machine without devices.
-        Err(vk::Result::ERROR_INCOMPATIBLE_DRIVER) => Err(NoDevice::NoDevice.into()),
-        r => r.context("vkCreateInstance"),
-    }
-}
-
-/// The kernels are SPIR-V 1.3, which needs Vulkan 1.1.
-pub const MIN_API: u32 = vk::API_VERSION_1_1;
-
-fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> DeviceInfo {
-    let mut p = unsafe { instance.get_physical_device_properties(pd) };
-    let mut subgroup = vk::PhysicalDeviceSubgroupProperties::default();
-    let mut maintenance3 = vk::PhysicalDeviceMaintenance3Properties::default();
-    let mut driver = vk::PhysicalDeviceDriverProperties::default();
-    // Each properties struct only where the device's version defines it: subgroup properties are
-    // Vulkan 1.1, driver properties 1.2 (the query itself is 1.1).
-    if p.api_version >= MIN_API {
-        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroup).push_next(&mut maintenance3);
-        if p.api_version >= vk::API_VERSION_1_2 {
-            props2 = props2.push_next(&mut driver);
-        }
-        unsafe { instance.get_physical_device_properties2(pd, &mut props2) };
-        p = props2.properties;
-    }
-    let features = unsafe { instance.get_physical_device_features(pd) };
-    let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
-    let device_memory = device_memory(instance, pd, p.api_version, &mem);
-    let both = vk::MemoryPropertyFlags::DEVICE_LOCAL | vk::MemoryPropertyFlags::HOST_VISIBLE;
-    let host_visible_device_local =
-        mem.memory_types[..mem.memory_type_count as usize].iter().any(|t| t.property_flags.contains(both));
-    // VKRAY_TEST_DEVICE_API=1.0: every device described as that version (tests of the refusal
-    // of a device older than MIN_API on a machine that has none).
-    let described = std::env::var("VKRAY_TEST_DEVICE_API").ok().and_then(|v| {
-        let (major, minor) = v.split_once('.')?;
-        Some(vk::make_api_version(0, major.parse().ok()?, minor.parse().ok()?, 0))
-    });
-    let version = described.unwrap_or(p.api_version);
-    let api = format!(
-        "{}.{}.{}",
-        vk::api_version_major(version),
-        vk::api_version_minor(version),
-        vk::api_version_patch(version)
-    );
-    let driver_name = driver.driver_info_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let driver_name = if driver_name.is_empty() { format!("version {:#x}", p.driver_version) } else { driver_name };
-    DeviceInfo {
-        index,
-        name: p.device_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
-        kind: p.device_type,
-        api,
-        driver: driver_name,
-        float64: features.shader_float64 == vk::TRUE,
-        subgroup_size: subgroup.subgroup_size,
-        max_storage_buffer_range: p.limits.max_storage_buffer_range,
-        max_push_constants: p.limits.max_push_constants_size,
-        max_workgroup_invocations: p.limits.max_compute_work_group_invocations,
-        max_workgroup_count: p.limits.max_compute_work_group_count,
-        host_visible_device_local,
-        pipeline_cache_uuid: p.pipeline_cache_uuid,
-        supported: version >= MIN_API,
-        ray_query: super::ray_query::query(instance, pd, p.api_version),
-        max_allocation: if maintenance3.max_memory_allocation_size > 0 {
-            maintenance3.max_memory_allocation_size
-        } else {
-            u64::MAX
-        },
-        device_memory,
-        float_controls: super::float_controls::query(instance, pd, p.api_version),
-        kernel_statistics: super::executable_properties::offered(instance, pd, p.api_version),
-        resident_lanes: super::shader_cores::resident_lanes(instance, pd, p.api_version),
-    }
-}
-
-/// The largest device-local heap's size, or its budget where VK_EXT_memory_budget is there.
-fn device_memory(
-    instance: &ash::Instance,
-    pd: vk::PhysicalDevice,
-    api: u32,
-    mem: &vk::PhysicalDeviceMemoryProperties,
-) -> u64 {
-    let heaps = &mem.memory_heaps[..mem.memory_heap_count as usize];
-    let local = |i: usize| heaps[i].flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL);
-    let largest = (0..heaps.len()).filter(|&i| local(i)).max_by_key(|&i| heaps[i].size);
-    let Some(largest) = largest else { return heaps.iter().map(|h| h.size).max().unwrap_or(0) };
-    let extensions = unsafe { instance.enumerate_device_extension_properties(pd) }.unwrap_or_default();
-    let budgeted = extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::ext::memory_budget::NAME));
-    if api >= MIN_API && budgeted {
-        let mut budget = vk::PhysicalDeviceMemoryBudgetPropertiesEXT::default();
-        let mut props = vk::PhysicalDeviceMemoryProperties2::default().push_next(&mut budget);
-        unsafe { instance.get_physical_device_memory_properties2(pd, &mut props) };
-        if budget.heap_budget[largest] > 0 {
-            return budget.heap_budget[largest].min(heaps[largest].size);
-        }
-    }
-    heaps[largest].size
 }
 
 /// A compute queue family of `pd`; with a surface, one that can also present to it and do
@@ -420,40 +158,6 @@ fn compute_family(instance: &ash::Instance, pd: vk::PhysicalDevice, surface: Opt
             flags.contains(vk::QueueFlags::COMPUTE) && graphics && presents(i)
         })
         .map(|i| i as u32)
-}
-
-/// Discrete, then integrated, then virtual GPUs, then CPU drivers such as lavapipe.
-fn preference(kind: vk::PhysicalDeviceType) -> u32 {
-    match kind {
-        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
-        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
-        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
-        vk::PhysicalDeviceType::CPU => 3,
-        _ => 4,
-    }
-}
-
-/// The device `Context::new` takes from `devices` when none is named: the supported one of the
-/// most preferred kind (`preference`), the lowest index first.
-pub fn preferred_device(devices: &[DeviceInfo]) -> Option<&DeviceInfo> {
-    devices.iter().filter(|d| d.supported).min_by_key(|d| rank(d, false))
-}
-
-/// The order devices are chosen in: with `float64` (an f64 render) one with shaderFloat64 before
-/// any without (an Intel Arc has none), then by kind (`preference`), the lowest index first.
-fn rank(d: &DeviceInfo, float64: bool) -> (bool, u32, usize) {
-    (float64 && !d.float64, preference(d.kind), d.index)
-}
-
-/// Lists the devices the loader sees, without creating a logical device.
-pub fn list_devices() -> Result<Vec<DeviceInfo>> {
-    let entry = load_entry()?;
-    let instance = create_instance(&entry, false, &[])?;
-    let result = unsafe { instance.enumerate_physical_devices() }
-        .context("vkEnumeratePhysicalDevices")
-        .map(|pds| pds.iter().enumerate().map(|(i, pd)| describe(&instance, i, *pd)).collect());
-    unsafe { instance.destroy_instance(None) };
-    result
 }
 
 impl Context {
@@ -808,20 +512,7 @@ impl Drop for Context {
 
 #[cfg(test)]
 mod tests {
-    use super::device_matches;
     use super::*;
-
-    #[test]
-    fn an_f64_render_prefers_a_device_with_float64() {
-        let mut arc = DeviceInfo::for_tests(0, "Intel Arc", vk::PhysicalDeviceType::DISCRETE_GPU, true);
-        arc.float64 = false;
-        let igpu = DeviceInfo::for_tests(1, "integrated", vk::PhysicalDeviceType::INTEGRATED_GPU, true);
-        let mut both = [arc.clone(), igpu.clone()];
-        both.sort_by_key(|d| rank(d, true));
-        assert_eq!(both[0].name, "integrated");
-        both.sort_by_key(|d| rank(d, false));
-        assert_eq!(both[0].name, "Intel Arc");
-    }
 
     #[test]
     fn protected_and_device_coherent_types_are_never_picked() {
@@ -837,15 +528,5 @@ mod tests {
         assert_eq!(pick_memory_type(&types, 0b1111, none, local), Some(3));
         assert_eq!(pick_memory_type(&types, 0b0111, none, local), Some(2), "the plain host type, not a shunned one");
         assert_eq!(pick_memory_type(&types, 0b0011, none, local), None);
-    }
-
-    #[test]
-    fn a_device_number_is_an_index_only() {
-        let llvmpipe = "llvmpipe (LLVM 15.0.6, 256 bits)";
-        assert!(!device_matches("1", 0, llvmpipe), "\"1\" must not match a name containing a 1");
-        assert!(device_matches("0", 0, llvmpipe));
-        assert!(device_matches(" 1 ", 1, "NVIDIA H100"));
-        assert!(device_matches("LLVM", 0, llvmpipe));
-        assert!(!device_matches("nvidia", 0, llvmpipe));
     }
 }
