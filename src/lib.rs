@@ -31,4 +31,5 @@ pub mod reference;
 pub mod scene;
 pub mod scene_data;
 pub mod shape_kind;
+pub mod test_hooks;
 pub mod view;

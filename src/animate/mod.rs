@@ -128,7 +128,7 @@ where
 /// minute), so a test interrupts it at a known frame instead of racing a sleep against the
 /// renderer's speed.
 fn hold_after() -> Option<u32> {
-    std::env::var("VKRAY_TEST_HOLD_AFTER_FRAMES").ok().and_then(|v| v.parse().ok())
+    crate::test_hooks::var("VKRAY_TEST_HOLD_AFTER_FRAMES").and_then(|v| v.parse().ok())
 }
 
 fn wait_for_stop(stop: &AtomicBool) {
@@ -138,7 +138,7 @@ fn wait_for_stop(stop: &AtomicBool) {
     }
     // VKRAY_TEST_HOLD_PAST_STOP=1: still busy after the first Ctrl-C (as a long frame would be),
     // so a test can send the second, which quits at once.
-    if std::env::var("VKRAY_TEST_HOLD_PAST_STOP").is_ok_and(|v| v == "1") {
+    if crate::test_hooks::flag("VKRAY_TEST_HOLD_PAST_STOP") {
         std::thread::sleep(deadline.saturating_duration_since(Instant::now()));
     }
 }

@@ -335,7 +335,7 @@ impl Context {
             ),
             force_staging: options.force_staging || env_flag("VKRAY_FORCE_STAGING"),
             max_target_bytes: options.max_target_bytes,
-            simulate_hang: env_flag("VKRAY_TEST_SIMULATE_HANG"),
+            simulate_hang: crate::test_hooks::flag("VKRAY_TEST_SIMULATE_HANG"),
             surface,
             accel,
             executable_properties,

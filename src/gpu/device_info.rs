@@ -130,7 +130,7 @@ pub(crate) fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalD
         mem.memory_types[..mem.memory_type_count as usize].iter().any(|t| t.property_flags.contains(both));
     // VKRAY_TEST_DEVICE_API=1.0: every device described as that version (tests of the refusal
     // of a device older than MIN_API on a machine that has none).
-    let described = std::env::var("VKRAY_TEST_DEVICE_API").ok().and_then(|v| {
+    let described = crate::test_hooks::var("VKRAY_TEST_DEVICE_API").and_then(|v| {
         let (major, minor) = v.split_once('.')?;
         Some(vk::make_api_version(0, major.parse().ok()?, minor.parse().ok()?, 0))
     });
