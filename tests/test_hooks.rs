@@ -2,6 +2,8 @@
 //! `test-hooks` feature compiles to "unset": no other file of src/ names a `VKRAY_TEST_*`
 //! variable outside a comment, and this test build has the hooks (the dev-dependency).
 
+mod common;
+
 use std::path::Path;
 
 fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
@@ -45,15 +47,7 @@ fn the_binary_the_tests_spawn_has_its_hooks() {
         .expect("run vkray info");
     let text = String::from_utf8_lossy(&out.stdout);
     if text.contains("no Vulkan devices") || !out.status.success() {
-        return common_skip(&text);
+        return common::skip(&format!("no Vulkan device to describe:\n{text}"));
     }
     assert!(text.contains("unsupported: vkray needs Vulkan 1.1"), "the hook was not read:\n{text}");
-}
-
-fn common_skip(text: &str) {
-    assert!(
-        std::env::var("CI").map_or(true, |v| v.is_empty() || v == "false" || v == "0"),
-        "no device to describe under CI:\n{text}"
-    );
-    eprintln!("SKIPPED: no Vulkan device to describe:\n{text}");
 }
