@@ -13,6 +13,8 @@ use naga::{AddressSpace, ArraySize, TypeInner};
 
 #[allow(dead_code)]
 mod layout {
+    include!("src/material_params.rs");
+    include!("src/shape_table.rs");
     include!("src/layout.rs");
 }
 
@@ -120,6 +122,12 @@ impl IncludeHandler for Includer {
                 data: codes_glsl(),
             });
         }
+        if name == "shape_buffers.glsl" || name == "shape_dispatch.glsl" {
+            return Some(IncludeResult {
+                name: format!("{name} (generated from the kind table, src/shape_table.rs)"),
+                data: layout::shapes_glsl(name == "shape_dispatch.glsl"),
+            });
+        }
         if name == "records.glsl" {
             return Some(IncludeResult {
                 name: "records.glsl (generated from the records of src/layout.rs)".into(),
@@ -139,12 +147,19 @@ fn codes_glsl() -> String {
     for (name, value) in layout::code::ALL {
         s += &format!("#define {name} {value}u\n");
     }
+    for k in layout::ShapeKind::ALL {
+        s += &format!("#define SHAPE_{} {}u\n", k.name().to_uppercase(), k.code());
+    }
+    s += &format!("#define SHAPE_KINDS {}u\n", layout::SHAPE_KINDS);
     // Layout qualifiers want plain integer literals.
     for (name, value) in layout::set::ALL {
         s += &format!("#define {name} {value}\n");
     }
     for (name, value) in layout::binding::ALL {
         s += &format!("#define BINDING_{name} {value}\n");
+    }
+    for k in layout::ShapeKind::ALL {
+        s += &format!("#define BINDING_{} {}\n", k.list().to_uppercase(), k.binding());
     }
     for (name, value) in layout::target_binding::ALL {
         s += &format!("#define TARGET_BINDING_{name} {value}\n");
@@ -160,6 +175,9 @@ fn codes_glsl() -> String {
     }
     for (name, value) in layout::spec::ALL {
         s += &format!("#define SPEC_ID_{name} {value}\n");
+    }
+    for k in layout::ShapeKind::ALL {
+        s += &format!("#define SPEC_ID_HAS_{} {}\n", k.list().to_uppercase(), k.has_spec_id());
     }
     // `{:e}` prints the shortest representation that reads back to the same f64.
     // UNIT_ROUNDOFF is the working precision's own: 2^-53 in the double build, 2^-24 in float.
@@ -334,7 +352,10 @@ fn check_reflection(k: &Kernel, module: &naga::Module) {
     for (_, o) in module.overrides.iter() {
         let id = o.id.map(u32::from);
         let name = o.name.clone().unwrap_or_default();
-        if !layout::spec::ALL.iter().any(|(n, i)| Some(*i) == id && *n == name) {
+        let has_kind = layout::ShapeKind::ALL
+            .iter()
+            .any(|k| Some(k.has_spec_id()) == id && name == format!("HAS_{}", k.list().to_uppercase()));
+        if !has_kind && !layout::spec::ALL.iter().any(|(n, i)| Some(*i) == id && *n == name) {
             fail(format!("{kernel}: specialisation constant {name} (id {id:?}) is not in src/layout.rs spec"));
         }
     }
@@ -383,6 +404,8 @@ fn main() {
     let glsl = manifest.join("glsl");
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap());
     println!("cargo:rerun-if-changed=src/layout.rs");
+    println!("cargo:rerun-if-changed=src/material_params.rs");
+    println!("cargo:rerun-if-changed=src/shape_table.rs");
     println!("cargo:rerun-if-changed=glsl");
     for entry in std::fs::read_dir(&glsl).expect("glsl/ exists") {
         println!("cargo:rerun-if-changed={}", entry.unwrap().path().display());

@@ -32,7 +32,7 @@ fn main() -> Result<()> {
     let ctx = Context::new(&ContextOptions { ray_query: true, ..Default::default() })?;
     print!(
         "{path}: {} triangles; BVH build {bvh_time:.3} s, {:.1} MiB",
-        data.triangles.len(),
+        data.prims.triangles.len(),
         data.bvh.bytes() as f64 / (1 << 20) as f64
     );
     for mode in [TriangleMode::Hardware, TriangleMode::Exact] {

@@ -6,12 +6,8 @@
 layout(std430, set = SCENE_SET, binding = BINDING_GLOBALS) readonly buffer GlobalsBuffer { Globals globals; };
 layout(std430, set = SCENE_SET, binding = BINDING_MATERIALS) readonly buffer MaterialBuffer { Material materials[]; };
 layout(std430, set = SCENE_SET, binding = BINDING_LIGHTS) readonly buffer LightBuffer { Light lights[]; };
-layout(std430, set = SCENE_SET, binding = BINDING_PLANES) readonly buffer PlaneBuffer { Plane planes[]; };
-layout(std430, set = SCENE_SET, binding = BINDING_SPHERES) readonly buffer SphereBuffer { Sphere spheres[]; };
-layout(std430, set = SCENE_SET, binding = BINDING_TRIANGLES) readonly buffer TriangleBuffer { Triangle triangles[]; };
-layout(std430, set = SCENE_SET, binding = BINDING_CUBOIDS) readonly buffer CuboidBuffer { Cuboid cuboids[]; };
-layout(std430, set = SCENE_SET, binding = BINDING_CYLINDERS) readonly buffer CylinderBuffer { Capped cylinders[]; };
-layout(std430, set = SCENE_SET, binding = BINDING_CONES) readonly buffer ConeBuffer { Capped cones[]; };
+// Each kind's primitives and its HAS_* constant (generated from the kind table).
+#include "shape_buffers.glsl"
 layout(std430, set = SCENE_SET, binding = BINDING_PERM_TABLE) readonly buffer PermBuffer { uint perm_table[]; };
 // The BVH over every bounded primitive; a reference is SHAPE_* << BVH_KIND_SHIFT | index.
 layout(std430, set = SCENE_SET, binding = BINDING_BVH_NODES) readonly buffer BvhNodeBuffer { BvhNode bvh_nodes[]; };
@@ -23,12 +19,6 @@ layout(push_constant) uniform Push { RECORD_MEMBERS_Push } push;
 // Per-scene specialisation: a pipeline only contains the loops and the triangle test its scene
 // uses. Plain boolean uses only: naga 31 cannot parse arithmetic on specialisation constants.
 layout(constant_id = SPEC_ID_TRIANGLE_GEOMETRIC) const bool TRIANGLE_GEOMETRIC = false;
-layout(constant_id = SPEC_ID_HAS_PLANES) const bool HAS_PLANES = true;
-layout(constant_id = SPEC_ID_HAS_SPHERES) const bool HAS_SPHERES = true;
-layout(constant_id = SPEC_ID_HAS_TRIANGLES) const bool HAS_TRIANGLES = true;
-layout(constant_id = SPEC_ID_HAS_CUBOIDS) const bool HAS_CUBOIDS = true;
-layout(constant_id = SPEC_ID_HAS_CYLINDERS) const bool HAS_CYLINDERS = true;
-layout(constant_id = SPEC_ID_HAS_CONES) const bool HAS_CONES = true;
 // What the materials and settings use: a pipeline leaves out the textures, highlights, soft-shadow
 // loop and bounces its scene never reaches (the images are the same; `--pipeline generic` keeps
 // them all, for measurement).

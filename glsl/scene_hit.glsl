@@ -19,107 +19,13 @@ void consider_hit(inout Hit best, SurfaceHit h, uint object, uint primitive, uin
     }
 }
 
-// Per coordinate, the magnitude of the numbers that made the hit point there or that the next
-// ray's solve meets there: the point's, and the primitive's coordinates and extent (spawn.glsl).
-// A box face's own coordinate is exact, so along its normal only that coordinate counts.
-vec3r hit_magnitude(Hit h) {
-    vec3r m = abs(h.point);
-    if (h.shape == SHAPE_PLANE) {
-        Plane pl = planes[h.primitive];
-        return m + abs(real(pl.dist) * vec3r(pl.normal));
-    }
-    if (h.shape == SHAPE_SPHERE) {
-        Sphere s = spheres[h.primitive];
-        vec3r center = animated_center(vec3r(s.center), real(s.bounce_k1), real(s.bounce_k2), push.frame);
-        return m + abs(center) + vec3r(real(s.radius));
-    }
-    if (h.shape == SHAPE_TRIANGLE) {
-        Triangle tri = triangles[h.primitive];
-        return m + max_abs3(vec3r(tri.v0), vec3r(tri.v1), vec3r(tri.v2));
-    }
-    if (h.shape == SHAPE_CUBOID) {
-        Cuboid b = cuboids[h.primitive];
-        return m + max_abs3(vec3r(b.min_corner), vec3r(b.max_corner), vec3r(0.0));
-    }
-    if (h.shape == SHAPE_CYLINDER || h.shape == SHAPE_CONE) {
-        Capped c = h.shape == SHAPE_CYLINDER ? cylinders[h.primitive] : cones[h.primitive];
-        return m + abs(vec3r(c.bottom)) + abs(vec3r(c.top)) + vec3r(real(c.radius));
-    }
-    return m;  // not reached: every SHAPE_* returns above (tests/shape_table.rs)
-}
-
-// One primitive of each kind, by its index in its buffer, considered for the closest hit.
-void hit_plane(Ray ray, real t_min, uint i, inout Hit best) {
-    SurfaceHit h;
-    Plane pl = planes[i];
-    if (intersect_plane(ray, vec3r(pl.normal), real(pl.dist), t_min, h))
-        consider_hit(best, h, pl.object, i, pl.material, SHAPE_PLANE);
-}
-
-void hit_sphere(Ray ray, real t_min, uint i, inout Hit best) {
-    SurfaceHit h;
-    Sphere s = spheres[i];
-    vec3r center = animated_center(vec3r(s.center), real(s.bounce_k1), real(s.bounce_k2), push.frame);
-    bool hit = SPHERE_STABLE ? intersect_sphere_stable(ray, center, real(s.radius), t_min, h)
-                             : intersect_sphere_naive(ray, center, real(s.radius), t_min, h);
-    if (hit) consider_hit(best, h, s.object, i, s.material, SHAPE_SPHERE);
-}
-
-void hit_triangle(Ray ray, real t_min, uint i, inout Hit best) {
-    SurfaceHit h;
-    Triangle tri = triangles[i];
-    bool hit;
-    vec3r v0 = vec3r(tri.v0);
-    vec3r v1 = vec3r(tri.v1);
-    vec3r v2 = vec3r(tri.v2);
-    if (TRIANGLE_WATERTIGHT) {
-        hit = intersect_triangle_watertight(ray, v0, v1, v2, t_min, h);
-    } else if (TRIANGLE_GEOMETRIC) {
-        hit = intersect_triangle_geometric(ray, v0, v1, v2, t_min, h);
-    } else {
-        hit = intersect_triangle_algebraic(ray, v0, v1, v2, t_min, h);
-    }
-    if (hit) consider_hit(best, h, tri.object, i, tri.material, SHAPE_TRIANGLE);
-}
-
-void hit_cuboid(Ray ray, real t_min, uint i, inout Hit best) {
-    SurfaceHit h;
-    Cuboid b = cuboids[i];
-    if (intersect_cuboid(ray, vec3r(b.min_corner), vec3r(b.max_corner), t_min, h))
-        consider_hit(best, h, b.object, i, b.material, SHAPE_CUBOID);
-}
-
-void hit_cylinder(Ray ray, real t_min, uint i, inout Hit best) {
-    SurfaceHit h;
-    Capped c = cylinders[i];
-    vec3r b0 = vec3r(c.bottom);
-    vec3r b1 = vec3r(c.top);
-    bool hit = QUADRIC_SHIFT ? intersect_cylinder_shifted(ray, b0, b1, real(c.radius), t_min, h)
-                             : intersect_cylinder(ray, b0, b1, real(c.radius), t_min, h);
-    if (hit) consider_hit(best, h, c.object, i, c.material, SHAPE_CYLINDER);
-}
-
-void hit_cone(Ray ray, real t_min, uint i, inout Hit best) {
-    SurfaceHit h;
-    Capped c = cones[i];
-    vec3r b0 = vec3r(c.bottom);
-    vec3r b1 = vec3r(c.top);
-    bool hit = QUADRIC_SHIFT ? intersect_cone_shifted(ray, b0, b1, real(c.radius), t_min, h)
-                             : intersect_cone(ray, b0, b1, real(c.radius), t_min, h);
-    if (hit) consider_hit(best, h, c.object, i, c.material, SHAPE_CONE);
-}
-
-// Primitive i of `kind`, considered for the closest hit: the one dispatch on a kind (the BVH's
-// leaves; the linear loops below keep one loop per kind, each removed by specialisation when the
-// scene has none).
-void hit_kind(uint kind, Ray ray, real t_min, uint i, inout Hit best) {
-    if (kind == SHAPE_PLANE) hit_plane(ray, t_min, i, best);
-    else if (kind == SHAPE_SPHERE) hit_sphere(ray, t_min, i, best);
-    else if (kind == SHAPE_TRIANGLE) hit_triangle(ray, t_min, i, best);
-    else if (kind == SHAPE_CUBOID) hit_cuboid(ray, t_min, i, best);
-    else if (kind == SHAPE_CYLINDER) hit_cylinder(ray, t_min, i, best);
-    else if (kind == SHAPE_CONE) hit_cone(ray, t_min, i, best);
-}
+// Each kind's file (glsl/shapes/NAME.glsl) and, generated from the kind table: `hit_NAME`, one
+// primitive by its index in its buffer considered for the closest hit; `hit_kind`, the one
+// dispatch on a kind (the BVH's leaves); `hit_magnitude`, per coordinate the magnitude of the
+// numbers that made the hit point there or that the next ray's solve meets there (the point's,
+// and the primitive's coordinates and extent: spawn.glsl); and the linear loops over the unbounded
+// and the bounded kinds, each kind's loop removed by specialisation when the scene has none.
+#include "shape_dispatch.glsl"
 
 // Whether the ray's [t_min, t_max] meets the node's box, and where it enters it (t_near): slabs
 // one axis at a time with explicit compares (no min/max, which GLSL leaves undefined for NaN); an
@@ -330,13 +236,7 @@ void traverse_bvh_trail(Ray ray, real t_min, bool any, inout Hit best) {
 // shadow rays, which only ask whether there is one), without its spawn error.
 Hit find_hit(Ray ray, real t_min, real t_max, bool any) {
     Hit best = no_hit(t_max);
-    if (HAS_PLANES) {
-        for (uint i = 0u; i < globals.counts[SHAPE_PLANE]; i++) {
-            if (!loop_step(1u)) return best;
-            hit_plane(ray, t_min, i, best);
-            if (any && best.object != NO_OBJECT) return best;
-        }
-    }
+    if (hit_linear_unbounded(ray, t_min, any, best)) return best;
     if (USE_BVH) {
         if (BVH_TRAIL) {
             traverse_bvh_trail(ray, t_min, any, best);
@@ -345,41 +245,7 @@ Hit find_hit(Ray ray, real t_min, real t_max, bool any) {
         }
         return best;
     }
-    if (HAS_SPHERES) {
-        for (uint i = 0u; i < globals.counts[SHAPE_SPHERE]; i++) {
-            if (!loop_step(1u)) return best;
-            hit_sphere(ray, t_min, i, best);
-            if (any && best.object != NO_OBJECT) return best;
-        }
-    }
-    if (HAS_TRIANGLES) {
-        for (uint i = 0u; i < globals.counts[SHAPE_TRIANGLE]; i++) {
-            if (!loop_step(1u)) return best;
-            hit_triangle(ray, t_min, i, best);
-            if (any && best.object != NO_OBJECT) return best;
-        }
-    }
-    if (HAS_CUBOIDS) {
-        for (uint i = 0u; i < globals.counts[SHAPE_CUBOID]; i++) {
-            if (!loop_step(4u)) return best;
-            hit_cuboid(ray, t_min, i, best);
-            if (any && best.object != NO_OBJECT) return best;
-        }
-    }
-    if (HAS_CYLINDERS) {
-        for (uint i = 0u; i < globals.counts[SHAPE_CYLINDER]; i++) {
-            if (!loop_step(3u)) return best;
-            hit_cylinder(ray, t_min, i, best);
-            if (any && best.object != NO_OBJECT) return best;
-        }
-    }
-    if (HAS_CONES) {
-        for (uint i = 0u; i < globals.counts[SHAPE_CONE]; i++) {
-            if (!loop_step(3u)) return best;
-            hit_cone(ray, t_min, i, best);
-            if (any && best.object != NO_OBJECT) return best;
-        }
-    }
+    hit_linear_bounded(ray, t_min, any, best);
     return best;
 }
 

@@ -2,7 +2,7 @@
 //! in precision R, meshes expanded into triangles, and the BVH built over its bounded primitives.
 
 use crate::real::{Real, Vector};
-use crate::scene::{Accel, Bounce, PipelineChoice, Scene, ShadowPattern, Shape};
+use crate::scene::{Accel, PipelineChoice, Scene, ShadowPattern, Shape};
 pub use crate::scene_data::*;
 use rayon::prelude::*;
 
@@ -43,12 +43,7 @@ impl<R: Real> SceneData<R> {
                     attenuate: r(l.attenuate),
                 })
                 .collect(),
-            planes: vec![],
-            spheres: vec![],
-            triangles: vec![],
-            cuboids: vec![],
-            cylinders: vec![],
-            cones: vec![],
+            prims: Prims::default(),
             bvh: Bvh::default(),
             use_bvh: false,
             accel: s.accel,
@@ -57,57 +52,19 @@ impl<R: Real> SceneData<R> {
         for (index, obj) in scene.objects.iter().enumerate() {
             let m = &obj.material;
             let material = data.materials.len() as u32;
-            data.materials.push(Material {
-                kind: m.kind,
-                color: v(m.color),
-                specular: v(m.specular),
-                shininess: m.shininess as f32,
-                reflect_type: m.reflect_type,
-                reflectivity: r(m.reflectivity),
-                refraction_ratio: r(m.refraction_ratio),
-                special: m.special,
-                checker_size: r(m.checker_size.unwrap_or(s.checker_size)),
-                noise_frequency: r(m.noise_frequency),
-                noise_octaves: m.noise_octaves,
-            });
+            data.materials.push(Material::new(m));
             let object = index as u32;
-            let tri = |t: &[glam::DVec3; 3]| Prim {
-                geom: Triangle { v0: v(t[0]), v1: v(t[1]), v2: v(t[2]) },
-                object,
-                material,
-            };
             match &obj.shape {
-                Shape::Plane { normal, dist } => {
-                    data.planes.push(Prim { geom: Plane { normal: v(*normal), dist: r(*dist) }, object, material })
-                }
-                Shape::Sphere { center, radius } => {
-                    let (k1, k2) = match (obj.bounce, s.animation) {
-                        (Bounce::Custom { k1, k2 }, _) => (k1, k2),
-                        (Bounce::Scene, Some(a)) => (a.k1, a.k2),
-                        _ => (0.0, 1.0),
-                    };
-                    let geom = Sphere { center: v(*center), radius: r(*radius), bounce_k1: r(k1), bounce_k2: r(k2) };
-                    data.spheres.push(Prim { geom, object, material })
-                }
-                Shape::Triangle(t) => data.triangles.push(tri(t)),
                 // A mesh has millions: both cores, in the file's order.
                 Shape::Mesh { mesh, .. } => {
-                    let corners = |f: &[u32; 3]| tri(&f.map(|i| mesh.vertices[i as usize]));
-                    data.triangles.par_extend(mesh.faces.par_iter().map(corners))
+                    let v = R::V::from_dvec3;
+                    let corners = |f: &[u32; 3]| {
+                        let [v0, v1, v2] = f.map(|i| v(mesh.vertices[i as usize]));
+                        Prim { geom: Triangle { v0, v1, v2 }, object, material }
+                    };
+                    data.prims.triangles.par_extend(mesh.faces.par_iter().map(corners))
                 }
-                Shape::Cuboid { min, max } => {
-                    data.cuboids.push(Prim { geom: Cuboid { min: v(*min), max: v(*max) }, object, material })
-                }
-                Shape::Cylinder { bottom, top, radius } => data.cylinders.push(Prim {
-                    geom: Cylinder { bottom: v(*bottom), top: v(*top), radius: r(*radius) },
-                    object,
-                    material,
-                }),
-                Shape::Cone { base, apex, radius } => data.cones.push(Prim {
-                    geom: Cone { bottom: v(*base), top: v(*apex), radius: r(*radius) },
-                    object,
-                    material,
-                }),
+                shape => data.prims.push(shape, object, material),
             }
         }
         // The hardware modes keep the BVH too: the f64 kernel and the CPU twin trace it.
@@ -118,3 +75,22 @@ impl<R: Real> SceneData<R> {
         data
     }
 }
+
+/// Flattening each kind's shape, generated from the kind table (each kind's `from_model` is in
+/// its file in src/shapes/).
+macro_rules! prims_push {
+    ($( $(#[$meta:meta])* $kind:ident $name:ident $list:ident $rec:ident $json:literal $bounded:ident $cost:literal
+        { $($field:ident : $ft:ident),* $(,)? } )*) => {
+        impl<R: Real> Prims<R> {
+            /// Appends `shape` (not a mesh: its triangles come in parallel) in precision R.
+            fn push(&mut self, shape: &Shape, object: u32, material: u32) {
+                match shape {
+                    $(Shape::$kind(g) => self.$list.push(Prim { geom: $kind::from_model(g), object, material }),)*
+                    Shape::Mesh { .. } => unreachable!("a mesh is flattened by the caller"),
+                }
+            }
+        }
+    };
+}
+
+shape_kinds!(prims_push);

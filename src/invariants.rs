@@ -36,8 +36,7 @@ impl<R: Real> SceneData<R> {
         }
         let materials = self.materials.len() as u32;
         for (i, m) in self.materials.iter().enumerate() {
-            let numbers = [m.reflectivity, m.refraction_ratio, m.checker_size, m.noise_frequency];
-            if !(vec(m.color) && vec(m.specular) && m.shininess.is_finite() && numbers.iter().all(|&x| num(x))) {
+            if !m.is_finite() {
                 fail(format!("material {i} has a number that is not finite"));
             }
         }

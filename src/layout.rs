@@ -211,7 +211,7 @@ macro_rules! scene_field_type {
 /// working precision with exactly those fields (so a construction that forgets one does not
 /// compile), its Record, and `bytes`, its std430 form in that precision's layout.
 macro_rules! scene_records {
-    ($( $(#[$meta:meta])* record $name:ident as $glsl:literal { $($field:ident : $ft:ident $([$n:expr])?),* $(,)? } )*) => {
+    ($( $(#[$meta:meta])* record $name:ident as ($glsl:expr) { $($field:ident : $ft:ident $([$n:expr])?),* $(,)? } )*) => {
         $(
             $(#[$meta])*
             pub struct $name<R> { $(pub $field: scene_field!(R, $ft $([$n])?)),* }
@@ -253,56 +253,188 @@ macro_rules! scene_records {
                 }
             }
         )*
-        /// Every scene record.
-        pub const SCENE_RECORDS: &[Record] = &[$($name::<f32>::RECORD),*];
     };
 }
 
 scene_records! {
     /// Per-scene constants: camera basis, counts (`counts[SHAPE_*]`: primitives of each kind),
     /// tolerances.
-    record GpuGlobals as "Globals" {
+    record GpuGlobals as ("Globals") {
         eye: vec3r, eps: real,
         forward: vec3r, max_depth: uint,
         right: vec3r, num_lights: uint,
         up: vec3r, tir_reflect: uint,
-        counts: uint[code::SHAPE_KINDS as usize], shadow_samples: uint, shadow_pattern: uint,
+        counts: uint[SHAPE_KINDS], shadow_samples: uint, shadow_pattern: uint,
         shadow_radius: real, spp: uint, spp_columns: uint,
     }
-    /// `shininess` stays float: pow has no double overload.
-    record GpuMaterial as "Material" {
-        color: vec3r, kind: uint,
-        specular: vec3r, shininess: float,
-        reflect_type: uint, reflectivity: real, refraction_ratio: real, special: uint,
-        checker_size: real, noise_frequency: real, noise_octaves: uint,
-    }
-    record GpuLight as "Light" {
+    record GpuLight as ("Light") {
         pos: vec3r, intensity: real,
         color: vec3r, attenuate: real,
     }
-    record GpuPlane as "Plane" {
-        normal: vec3r, dist: real,
-        material: uint, object: uint,
-    }
-    /// `bounce_k1`, `bounce_k2`: the animation's triangle wave (k1 = 0: the sphere stays put).
-    record GpuSphere as "Sphere" {
-        center: vec3r, radius: real,
-        material: uint, object: uint, bounce_k1: real, bounce_k2: real,
-    }
-    record GpuTriangle as "Triangle" {
-        v0: vec3r, material: uint,
-        v1: vec3r, object: uint,
-        v2: vec3r,
-    }
-    record GpuCuboid as "Cuboid" {
-        min_corner: vec3r, material: uint,
-        max_corner: vec3r, object: uint,
-    }
-    /// Cylinders and cones share one layout: for a cone `top` is the apex.
-    record GpuCapped as "Capped" {
-        bottom: vec3r, radius: real,
-        top: vec3r, material: uint,
-        object: uint,
+}
+
+/// The material record, its fields as src/material_params.rs declares them.
+macro_rules! material_record {
+    ($($(#[$meta:meta])* $field:ident : $ft:ident $($model:ident)? = $key:literal $read:ident $(($($arg:expr),*))? or $default:expr;)*) => {
+        scene_records! {
+            /// One material: what src/material_params.rs declares, in its order.
+            record GpuMaterial as ("Material") { $($field: $ft),* }
+        }
+    };
+}
+material_params!(material_record);
+
+/// The kinds of primitive, their records and the scene set (src/shape_table.rs declares them).
+macro_rules! shape_table {
+    ($( $(#[$meta:meta])* $kind:ident $name:ident $list:ident $rec:ident $json:literal $bounded:ident $cost:literal
+        { $($field:ident : $ft:ident),* $(,)? } )*) => {
+        /// Which kind of primitive a hit or BVH reference is: its SHAPE_* code is its place in
+        /// the table.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+        #[repr(u32)]
+        pub enum ShapeKind {
+            $($(#[$meta])* $kind,)*
+        }
+
+        impl ShapeKind {
+            /// Every kind, in SHAPE_* code order.
+            pub const ALL: [ShapeKind; SHAPE_KINDS] = [$(ShapeKind::$kind),*];
+            /// The kinds with a bounding box (in the BVH), in the order the linear loops visit them.
+            pub const BOUNDED: [ShapeKind; BOUNDED_KINDS] = {
+                let mut out = [ShapeKind::ALL[0]; BOUNDED_KINDS];
+                let (mut i, mut j) = (0, 0);
+                while i < SHAPE_KINDS {
+                    if ShapeKind::ALL[i].bounded() {
+                        out[j] = ShapeKind::ALL[i];
+                        j += 1;
+                    }
+                    i += 1;
+                }
+                out
+            };
+
+            /// The kernel's SHAPE_* code.
+            pub const fn code(self) -> u32 {
+                self as u32
+            }
+
+            pub fn from_code(c: u32) -> Option<ShapeKind> {
+                ShapeKind::ALL.get(c as usize).copied()
+            }
+
+            /// The scene set's binding that holds this kind's primitives.
+            pub const fn binding(self) -> u32 {
+                binding::SHAPES + self.code()
+            }
+
+            /// Its HAS_* specialisation id: whether the scene has primitives of it.
+            pub const fn has_spec_id(self) -> u32 {
+                spec::HAS_SHAPE + self.code()
+            }
+
+            /// The kind's name in the kernel and the host: `hit_NAME`, `SHAPE_NAME`, its files.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $(ShapeKind::$kind => stringify!($name),)*
+                }
+            }
+
+            /// Its list: the kernel's buffer, `HAS_LIST`, SceneData's field.
+            pub const fn list(self) -> &'static str {
+                match self {
+                    $(ShapeKind::$kind => stringify!($list),)*
+                }
+            }
+
+            /// The kernel's struct for it.
+            pub const fn glsl_struct(self) -> &'static str {
+                match self {
+                    $(ShapeKind::$kind => stringify!($kind),)*
+                }
+            }
+
+            /// The scene file's `"type"` for it (scene-format.md; a mesh's triangles are `"mesh"`).
+            pub const fn json_type(self) -> &'static str {
+                match self {
+                    $(ShapeKind::$kind => $json,)*
+                }
+            }
+
+            /// Whether it has a bounding box, so the BVH holds it.
+            pub const fn bounded(self) -> bool {
+                match self {
+                    $(ShapeKind::$kind => shape_bounded!($bounded),)*
+                }
+            }
+
+            /// The weight of its test in the kernel's linear loops (glsl/loop_cap.glsl).
+            pub const fn loop_cost(self) -> u32 {
+                match self {
+                    $(ShapeKind::$kind => $cost,)*
+                }
+            }
+
+            /// Its record.
+            pub const fn record(self) -> &'static Record {
+                match self {
+                    $(ShapeKind::$kind => &$rec::<f32>::RECORD,)*
+                }
+            }
+        }
+
+        /// How many kinds there are: the length of Globals.counts, the primitives of each kind
+        /// indexed by its SHAPE_* code.
+        pub const SHAPE_KINDS: usize = [$(stringify!($kind)),*].len();
+        const BOUNDED_KINDS: usize = 0 $(+ shape_bounded!($bounded) as usize)*;
+
+        scene_records! {
+            $( $(#[$meta])* record $rec as (stringify!($kind)) { $($field: $ft),* } )*
+        }
+
+        /// Every scene record.
+        pub const SCENE_RECORDS: &[Record] = &[
+            GpuGlobals::<f32>::RECORD,
+            GpuMaterial::<f32>::RECORD,
+            GpuLight::<f32>::RECORD,
+            $($rec::<f32>::RECORD,)*
+        ];
+
+        /// The scene bindings of the render and ray-probe kernels, with the strides of the f64
+        /// kernel's records or the f32 one's.
+        macro_rules! scene_bindings {
+            ($f64:literal) => {
+                &[
+                    (binding::GLOBALS, BindingKind::Single("Globals")),
+                    (binding::MATERIALS, BindingKind::Array("Material", GpuMaterial::<f32>::RECORD.size($f64))),
+                    (binding::LIGHTS, BindingKind::Array("Light", GpuLight::<f32>::RECORD.size($f64))),
+                    (binding::PERM_TABLE, BindingKind::Array("uint", 4)),
+                    (binding::BVH_NODES, BindingKind::Array("BvhNode", std::mem::size_of::<GpuBvhNode>())),
+                    (binding::BVH_REFS, BindingKind::Array("uint", 4)),
+                    $((ShapeKind::$kind.binding(), BindingKind::Array(stringify!($kind), $rec::<f32>::RECORD.size($f64))),)*
+                ]
+            };
+        }
+    };
+}
+
+macro_rules! shape_bounded {
+    (bounded) => {
+        true
+    };
+    (unbounded) => {
+        false
+    };
+}
+
+shape_kinds!(shape_table);
+
+/// A value a record holds as a GLSL `uint`: a count, or an enum by its `code::` number.
+pub trait AsUint: Copy {
+    fn as_uint(self) -> u32;
+}
+impl AsUint for u32 {
+    fn as_uint(self) -> u32 {
+        self
     }
 }
 
@@ -415,28 +547,22 @@ pub mod set {
     }
 }
 
-/// Binding numbers of the scene set, emitted as `BINDING_<NAME>`: each kind's primitives at
-/// SHAPES + its SHAPE_* code (a new kind takes the next number), the tables after them.
+/// Binding numbers of the scene set, emitted as `BINDING_<NAME>`: the tables, then each kind's
+/// primitives at SHAPES + its SHAPE_* code (emitted as `BINDING_<LIST>`), so a new kind takes the
+/// next number and renumbers nothing.
 pub mod binding {
-    use super::code;
-    /// The first kind's binding.
-    pub const SHAPES: u32 = 3;
     named_u32s! {
         GLOBALS = 0,
         MATERIALS = 1,
         LIGHTS = 2,
-        PLANES = SHAPES + code::SHAPE_PLANE,
-        SPHERES = SHAPES + code::SHAPE_SPHERE,
-        TRIANGLES = SHAPES + code::SHAPE_TRIANGLE,
-        CUBOIDS = SHAPES + code::SHAPE_CUBOID,
-        CYLINDERS = SHAPES + code::SHAPE_CYLINDER,
-        CONES = SHAPES + code::SHAPE_CONE,
         /// Perlin's permutation table (256 entries), a constant the scene set carries.
-        PERM_TABLE = SHAPES + code::SHAPE_KINDS,
-        BVH_NODES = SHAPES + code::SHAPE_KINDS + 1,
+        PERM_TABLE = 3,
+        BVH_NODES = 4,
         /// BVH leaves' primitive references, SHAPE_* << BVH_KIND_SHIFT | index.
-        BVH_REFS = SHAPES + code::SHAPE_KINDS + 2,
+        BVH_REFS = 5,
     }
+    /// The first kind's binding.
+    pub const SHAPES: u32 = 6;
 }
 
 /// Binding numbers of the render kernel's IO set (its targets), emitted as `TARGET_BINDING_<NAME>`.
@@ -504,27 +630,6 @@ pub const ACCEL_BINDINGS: &[(u32, BindingKind)] = &[
     (accel_binding::BOX_REFS, BindingKind::Array("uint", 4)),
 ];
 
-/// The scene bindings of the render and ray-probe kernels, with the strides of the f64 kernel's
-/// records or the f32 one's.
-macro_rules! scene_bindings {
-    ($f64:literal) => {
-        &[
-            (binding::GLOBALS, BindingKind::Single("Globals")),
-            (binding::MATERIALS, BindingKind::Array("Material", GpuMaterial::<f32>::RECORD.size($f64))),
-            (binding::LIGHTS, BindingKind::Array("Light", GpuLight::<f32>::RECORD.size($f64))),
-            (binding::PLANES, BindingKind::Array("Plane", GpuPlane::<f32>::RECORD.size($f64))),
-            (binding::SPHERES, BindingKind::Array("Sphere", GpuSphere::<f32>::RECORD.size($f64))),
-            (binding::TRIANGLES, BindingKind::Array("Triangle", GpuTriangle::<f32>::RECORD.size($f64))),
-            (binding::CUBOIDS, BindingKind::Array("Cuboid", GpuCuboid::<f32>::RECORD.size($f64))),
-            (binding::CYLINDERS, BindingKind::Array("Capped", GpuCapped::<f32>::RECORD.size($f64))),
-            (binding::CONES, BindingKind::Array("Capped", GpuCapped::<f32>::RECORD.size($f64))),
-            (binding::PERM_TABLE, BindingKind::Array("uint", 4)),
-            (binding::BVH_NODES, BindingKind::Array("BvhNode", std::mem::size_of::<GpuBvhNode>())),
-            (binding::BVH_REFS, BindingKind::Array("uint", 4)),
-        ]
-    };
-}
-
 pub const SCENE_BINDINGS: &[(u32, BindingKind)] = scene_bindings!(false);
 /// The double kernel's scene bindings: the same numbers, with the f64 records' strides.
 pub const SCENE_BINDINGS_F64: &[(u32, BindingKind)] = scene_bindings!(true);
@@ -552,6 +657,69 @@ pub fn records_glsl() -> String {
             RecordUse::Struct => s += &format!("struct {} {{ {} }};\n", r.glsl, r.glsl_members()),
             RecordUse::PushBlock => s += &format!("#define RECORD_MEMBERS_{} {}\n", r.glsl, r.glsl_members()),
         }
+    }
+    s
+}
+
+/// The kernel's side of the kind table, generated into `shapes.glsl` for build.rs: each kind's
+/// buffer and HAS_* constant (`buffers`), or (`dispatch`) its file glsl/shapes/NAME.glsl (which
+/// defines `bool hit(Kind p, Ray, real t_min, out SurfaceHit)` and `vec3r magnitude(Kind p,
+/// vec3r m)`), `hit_NAME`, and the dispatches over kinds: `hit_kind`, `hit_magnitude`, and the
+/// linear loops over the unbounded and the bounded kinds (true where `find_hit` is done: an `any`
+/// hit, or the loop cap).
+pub fn shapes_glsl(dispatch: bool) -> String {
+    let mut s = String::from("// Generated by build.rs from the kind table (src/shape_table.rs).\n");
+    if !dispatch {
+        for k in ShapeKind::ALL {
+            let (ty, list) = (k.glsl_struct(), k.list());
+            let up = list.to_uppercase();
+            s += &format!(
+                "layout(std430, set = SCENE_SET, binding = BINDING_{up}) readonly buffer {ty}Buffer {{ {ty} {list}[]; }};\n"
+            );
+        }
+        for k in ShapeKind::ALL {
+            let up = k.list().to_uppercase();
+            s += &format!("layout(constant_id = SPEC_ID_HAS_{up}) const bool HAS_{up} = true;\n");
+        }
+        return s;
+    }
+    for k in ShapeKind::ALL {
+        s += &format!("#include \"shapes/{}.glsl\"\n", k.name());
+    }
+    for k in ShapeKind::ALL {
+        let (n, ty, list) = (k.name(), k.glsl_struct(), k.list());
+        let up = n.to_uppercase();
+        s += &format!(
+            "void hit_{n}(Ray ray, real t_min, uint i, inout Hit best) {{\n    SurfaceHit h;\n    {ty} p = {list}[i];\n    \
+             if (hit(p, ray, t_min, h)) consider_hit(best, h, p.object, i, p.material, SHAPE_{up});\n}}\n"
+        );
+    }
+    s += "void hit_kind(uint kind, Ray ray, real t_min, uint i, inout Hit best) {\n";
+    for (j, k) in ShapeKind::ALL.into_iter().enumerate() {
+        let n = k.name();
+        let up = n.to_uppercase();
+        let el = if j == 0 { "" } else { "else " };
+        s += &format!("    {el}if (kind == SHAPE_{up}) hit_{n}(ray, t_min, i, best);\n");
+    }
+    s += "}\nvec3r hit_magnitude(Hit h) {\n    vec3r m = abs(h.point);\n";
+    for k in ShapeKind::ALL {
+        let up = k.name().to_uppercase();
+        s += &format!("    if (h.shape == SHAPE_{up}) return magnitude({}[h.primitive], m);\n", k.list());
+    }
+    s += "    return m;\n}\n";
+    for (name, bounded) in [("unbounded", false), ("bounded", true)] {
+        s += &format!("bool hit_linear_{name}(Ray ray, real t_min, bool any, inout Hit best) {{\n");
+        for k in ShapeKind::ALL.into_iter().filter(|k| k.bounded() == bounded) {
+            let (n, up) = (k.name(), k.name().to_uppercase());
+            s += &format!(
+                "    if (HAS_{}) {{\n        for (uint i = 0u; i < globals.counts[SHAPE_{up}]; i++) {{\n            \
+                 if (!loop_step({}u)) return true;\n            hit_{n}(ray, t_min, i, best);\n            \
+                 if (any && best.object != NO_OBJECT) return true;\n        }}\n    }}\n",
+                k.list().to_uppercase(),
+                k.loop_cost()
+            );
+        }
+        s += "    return false;\n}\n";
     }
     s
 }
@@ -594,19 +762,11 @@ pub const PROBE_WORKGROUP: u32 = 64;
 
 /// Specialisation constant ids of the render kernel, by GLSL name (emitted as `SPEC_ID_<NAME>`).
 pub mod spec {
-    use super::code;
-    /// The first kind's HAS_* id.
+    /// The first kind's HAS_* id (`ShapeKind::has_spec_id`: HAS_SHAPE + its SHAPE_* code,
+    /// emitted as `SPEC_ID_HAS_<LIST>`), clear of the ids below.
     pub const HAS_SHAPE: u32 = 64;
     named_u32s! {
         TRIANGLE_GEOMETRIC = 0,
-        /// Whether the scene has primitives of a kind: HAS_SHAPE + its SHAPE_* code (a new kind
-        /// takes the next id, clear of the ids below).
-        HAS_PLANES = HAS_SHAPE + code::SHAPE_PLANE,
-        HAS_SPHERES = HAS_SHAPE + code::SHAPE_SPHERE,
-        HAS_TRIANGLES = HAS_SHAPE + code::SHAPE_TRIANGLE,
-        HAS_CUBOIDS = HAS_SHAPE + code::SHAPE_CUBOID,
-        HAS_CYLINDERS = HAS_SHAPE + code::SHAPE_CYLINDER,
-        HAS_CONES = HAS_SHAPE + code::SHAPE_CONE,
         TRIANGLE_WATERTIGHT = 7,
         SPHERE_STABLE = 8,
         QUADRIC_SHIFT = 9,
@@ -658,15 +818,6 @@ pub mod code {
         /// The random-number key of camera samples within a pixel (`--spp`); soft shadows key by
         /// light | depth << 16, which never reaches it.
         PIXEL_SAMPLE_KEY = u32::MAX,
-        SHAPE_PLANE = 0,
-        SHAPE_SPHERE = 1,
-        SHAPE_TRIANGLE = 2,
-        SHAPE_CUBOID = 3,
-        SHAPE_CYLINDER = 4,
-        SHAPE_CONE = 5,
-        /// How many kinds there are (src/shape_kind.rs): the length of Globals.counts, the
-        /// primitives of each kind indexed by its SHAPE_* code.
-        SHAPE_KINDS = 6,
         PATTERN_GRID = 0,
         PATTERN_JITTERED = 1,
         PATTERN_SPHERE_ANGLES = 2,

@@ -2,6 +2,12 @@
 //! (glsl/, driven through `ash` in `gpu`); `reference` is a scalar Rust twin used to check it. Both
 //! render the flattened scene of `flat` into a `frame::Frame`.
 
+// First, so that every module below sees the table of material parameters.
+#[macro_use]
+mod material_params;
+#[macro_use]
+mod shape_table;
+
 pub mod animate;
 pub mod aov;
 pub mod auto_backend;
@@ -13,7 +19,6 @@ pub mod cli;
 pub mod compare;
 pub mod cpu_renderer;
 pub mod flat;
-pub mod flat_shape;
 pub mod frame;
 pub mod frame_renderer;
 pub mod fuzzing;
@@ -31,5 +36,6 @@ pub mod reference;
 pub mod scene;
 pub mod scene_data;
 pub mod shape_kind;
+pub mod shapes;
 pub mod test_hooks;
 pub mod view;

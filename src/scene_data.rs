@@ -4,24 +4,93 @@
 //! Both backends read it: the reference renders it, the GPU upload (src/gpu/pack.rs) packs
 //! `SceneData<f32>` (or `<f64>` for the double kernel), so both read the very same numbers.
 
-use crate::layout::GpuBvhNode;
+use crate::layout::{GpuBvhNode, ShapeKind};
 use crate::real::{Real, Vector};
 use crate::scene::{MaterialKind, Numerics, ReflectType, ShadowPattern, Special, TirMode, TriangleTest};
 
-#[derive(Debug, Clone, Copy)]
-pub struct Material<R: Real> {
-    pub kind: MaterialKind,
-    pub color: R::V,
-    pub specular: R::V,
-    pub shininess: f32,
-    pub reflect_type: ReflectType,
-    pub reflectivity: R,
-    pub refraction_ratio: R,
-    pub special: Special,
-    pub checker_size: R,
-    pub noise_frequency: R,
-    pub noise_octaves: u32,
+/// A material parameter's type in precision R: `real` and `vec3r` follow R; `float` stays f32
+/// in both (the kernel's pow); a `uint` keeps the model's type.
+macro_rules! flat_type {
+    ($r:ident, real) => {
+        $r
+    };
+    ($r:ident, vec3r) => {
+        $r::V
+    };
+    ($r:ident, float) => {
+        f32
+    };
+    ($r:ident, uint $t:ident) => {
+        $t
+    };
 }
+
+/// A model parameter's value `$x` in precision R, rounded once.
+macro_rules! flat_value {
+    ($r:ident, real, $x:expr) => {
+        $r::from_f64($x)
+    };
+    ($r:ident, vec3r, $x:expr) => {
+        $r::V::from_dvec3($x)
+    };
+    ($r:ident, float, $x:expr) => {
+        $x as f32
+    };
+    ($r:ident, uint, $x:expr) => {
+        $x
+    };
+}
+
+/// Whether a parameter's value is finite (a count or an enum always is).
+macro_rules! flat_finite {
+    (real, $x:expr) => {
+        $x.to_f64().is_finite()
+    };
+    (vec3r, $x:expr) => {
+        $x.to_dvec3().is_finite()
+    };
+    (float, $x:expr) => {
+        $x.is_finite()
+    };
+    (uint, $x:expr) => {
+        true
+    };
+}
+
+macro_rules! flat_material {
+    ($($(#[$meta:meta])* $field:ident : $ft:ident $($model:ident)? = $key:literal $read:ident $(($($arg:expr),*))? or $default:expr;)*) => {
+        /// A material in precision R, its parameters as src/material_params.rs declares them.
+        pub struct Material<R: Real> {
+            $($(#[$meta])* pub $field: flat_type!(R, $ft $($model)?),)*
+        }
+
+        // By hand: a derive cannot see through the field types' macro.
+        impl<R: Real> Clone for Material<R> {
+            fn clone(&self) -> Self {
+                *self
+            }
+        }
+        impl<R: Real> Copy for Material<R> {}
+        impl<R: Real> std::fmt::Debug for Material<R> {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.debug_struct("Material")$(.field(stringify!($field), &self.$field))*.finish()
+            }
+        }
+
+        impl<R: Real> Material<R> {
+            pub fn new(m: &crate::scene::Material) -> Self {
+                Material { $($field: flat_value!(R, $ft, m.$field)),* }
+            }
+
+            /// Whether every number in it is finite.
+            pub fn is_finite(&self) -> bool {
+                true $(&& flat_finite!($ft, self.$field))*
+            }
+        }
+    };
+}
+
+material_params!(flat_material);
 
 #[derive(Debug, Clone, Copy)]
 pub struct Light<R: Real> {
@@ -39,44 +108,59 @@ pub struct Prim<G> {
     pub material: u32,
 }
 
-#[derive(Debug, Clone, Copy)]
-pub struct Plane<R: Real> {
-    pub normal: R::V,
-    pub dist: R,
+pub use crate::shapes::{Cone, Cuboid, Cylinder, FlatShape, Plane, Sphere, Triangle};
+
+/// The primitives of one kind, whatever their shape's type.
+pub trait ShapeList: Sync {
+    fn len(&self) -> usize;
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    fn shape(&self, i: usize) -> &dyn FlatShape;
+    /// Primitive i's object index (its place in the file) and material index.
+    fn object_material(&self, i: usize) -> (u32, u32);
 }
-#[derive(Debug, Clone, Copy)]
-pub struct Sphere<R: Real> {
-    pub center: R::V,
-    pub radius: R,
-    /// The bounce animation's k1, k2 (k1 = 0: static).
-    pub bounce_k1: R,
-    pub bounce_k2: R,
+
+impl<G: FlatShape> ShapeList for Vec<Prim<G>> {
+    fn len(&self) -> usize {
+        self.as_slice().len()
+    }
+    fn shape(&self, i: usize) -> &dyn FlatShape {
+        &self[i].geom
+    }
+    fn object_material(&self, i: usize) -> (u32, u32) {
+        (self[i].object, self[i].material)
+    }
 }
-#[derive(Debug, Clone, Copy)]
-pub struct Triangle<R: Real> {
-    pub v0: R::V,
-    pub v1: R::V,
-    pub v2: R::V,
+
+/// Each kind's primitives, one list a kind (the kind table's lists), a mesh's triangles in
+/// `triangles`.
+macro_rules! prim_lists {
+    ($( $(#[$meta:meta])* $kind:ident $name:ident $list:ident $rec:ident $json:literal $bounded:ident $cost:literal
+        { $($field:ident : $ft:ident),* $(,)? } )*) => {
+        #[derive(Debug, Clone)]
+        pub struct Prims<R: Real> {
+            $(pub $list: Vec<Prim<$kind<R>>>,)*
+        }
+
+        impl<R: Real> Default for Prims<R> {
+            fn default() -> Self {
+                Prims { $($list: vec![],)* }
+            }
+        }
+
+        impl<R: Real> Prims<R> {
+            /// The primitives of `kind`.
+            pub fn of(&self, kind: ShapeKind) -> &dyn ShapeList {
+                match kind {
+                    $(ShapeKind::$kind => &self.$list,)*
+                }
+            }
+        }
+    };
 }
-#[derive(Debug, Clone, Copy)]
-pub struct Cuboid<R: Real> {
-    pub min: R::V,
-    pub max: R::V,
-}
-/// A capped cylinder between the centres of its end discs.
-#[derive(Debug, Clone, Copy)]
-pub struct Cylinder<R: Real> {
-    pub bottom: R::V,
-    pub top: R::V,
-    pub radius: R,
-}
-/// A capped cone: its base disc's centre as `bottom`, its apex as `top` (the kernel's `Capped`).
-#[derive(Debug, Clone, Copy)]
-pub struct Cone<R: Real> {
-    pub bottom: R::V,
-    pub top: R::V,
-    pub radius: R,
-}
+
+shape_kinds!(prim_lists);
 
 /// A flattened BVH: nodes (root first), leaf references (kind << BVH_KIND_SHIFT | index) and
 /// its depth (the root alone is 1).
@@ -111,12 +195,7 @@ pub struct SceneData<R: Real> {
     pub shadow_pattern: ShadowPattern,
     pub materials: Vec<Material<R>>,
     pub lights: Vec<Light<R>>,
-    pub planes: Vec<Prim<Plane<R>>>,
-    pub spheres: Vec<Prim<Sphere<R>>>,
-    pub triangles: Vec<Prim<Triangle<R>>>,
-    pub cuboids: Vec<Prim<Cuboid<R>>>,
-    pub cylinders: Vec<Prim<Cylinder<R>>>,
-    pub cones: Vec<Prim<Cone<R>>>,
+    pub prims: Prims<R>,
     /// The BVH over the bounded primitives, and whether rays use it (`vkray.accel`; off when
     /// there is nothing to bound or the tree is deeper than the kernel's stack).
     pub bvh: Bvh,
@@ -129,6 +208,16 @@ pub struct SceneData<R: Real> {
 }
 
 impl<R: Real> SceneData<R> {
+    /// The primitives of `kind` (a mesh's triangles included).
+    pub fn shapes(&self, kind: ShapeKind) -> &dyn ShapeList {
+        self.prims.of(kind)
+    }
+
+    /// How many primitives of `kind` the scene has.
+    pub fn count(&self, kind: ShapeKind) -> usize {
+        self.shapes(kind).len()
+    }
+
     /// Points the camera at `b` (an animated camera's frame).
     pub fn set_camera(&mut self, b: &crate::scene::CameraBasis) {
         let v = |d: glam::DVec3| R::V::from_dvec3(d);

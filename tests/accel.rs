@@ -49,7 +49,7 @@ fn structures_build_compact_and_name_every_box_primitive() {
                 .collect();
             assert_eq!(accel.box_refs, want, "{path} {mode:?}");
             assert_eq!(accel.boxes.is_some(), !want.is_empty(), "{path} {mode:?}");
-            let hw_triangles = mode == TriangleMode::Hardware && !data.triangles.is_empty();
+            let hw_triangles = mode == TriangleMode::Hardware && !data.prims.triangles.is_empty();
             assert_eq!(accel.triangles.is_some(), hw_triangles, "{path} {mode:?}");
             assert!(accel.top.address != 0);
         }

@@ -111,6 +111,39 @@ fn rust_struct(text: &str, name: &str) -> Option<Vec<String>> {
     )
 }
 
+/// The GLSL files, by their path under glsl/ (a kind's file is `shapes/NAME.glsl`), sorted; the
+/// twin of `X.glsl` is `src/reference/X.rs`.
+fn glsl_files() -> Vec<(String, std::path::PathBuf)> {
+    let mut files = vec![];
+    for dir in ["", "shapes"] {
+        for e in std::fs::read_dir(project().join("glsl").join(dir)).unwrap() {
+            let path = e.unwrap().path();
+            if path.extension().is_some_and(|x| x == "glsl") {
+                let name = path.file_name().unwrap().to_string_lossy().to_string();
+                let rel = if dir.is_empty() { name } else { format!("{dir}/{name}") };
+                files.push((rel, path));
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+/// The reference's files, by their path under src/reference/.
+fn reference_files() -> Vec<(String, std::path::PathBuf)> {
+    let mut files = vec![];
+    for dir in ["", "shapes"] {
+        for e in std::fs::read_dir(project().join("src/reference").join(dir)).unwrap() {
+            let path = e.unwrap().path();
+            if path.extension().is_some_and(|x| x == "rs") {
+                let name = path.file_name().unwrap().to_string_lossy().to_string();
+                files.push((if dir.is_empty() { name } else { format!("{dir}/{name}") }, path));
+            }
+        }
+    }
+    files
+}
+
 fn read(rel: &str) -> String {
     std::fs::read_to_string(project().join(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"))
 }
@@ -119,12 +152,9 @@ fn read(rel: &str) -> String {
 fn every_glsl_function_has_its_twin_in_order() {
     let mut problems = vec![];
     let mut checked = 0;
-    let mut files: Vec<_> = std::fs::read_dir(project().join("glsl")).unwrap().map(|e| e.unwrap().path()).collect();
-    files.sort();
-    for path in files.iter().filter(|p| p.extension().is_some_and(|x| x == "glsl")) {
-        let file = path.file_name().unwrap().to_string_lossy().to_string();
+    for (file, path) in glsl_files() {
         let twin = format!("src/reference/{}", file.replace(".glsl", ".rs"));
-        let functions = glsl_functions(&std::fs::read_to_string(path).unwrap());
+        let functions = glsl_functions(&std::fs::read_to_string(&path).unwrap());
         let twin_functions = if project().join(&twin).exists() { rust_functions(&read(&twin)) } else { vec![] };
         let mut positions = vec![];
         for f in &functions {
@@ -147,7 +177,7 @@ fn every_glsl_function_has_its_twin_in_order() {
         }
         // The headers name each other (types.glsl's twin is src/real.rs), except in a kernel-only
         // file (every function listed in ELSEWHERE with no twin).
-        let glsl_head: String = std::fs::read_to_string(path).unwrap().lines().take(6).collect::<Vec<_>>().join("\n");
+        let glsl_head: String = std::fs::read_to_string(&path).unwrap().lines().take(6).collect::<Vec<_>>().join("\n");
         let kernel_only = functions
             .iter()
             .all(|f| ELSEWHERE.iter().any(|(g, n, elsewhere, _)| *g == file && n == f && elsewhere.is_empty()));
@@ -171,15 +201,18 @@ fn every_glsl_function_has_its_twin_in_order() {
 #[test]
 fn every_reference_function_has_a_glsl_twin() {
     let mut problems = vec![];
-    for entry in std::fs::read_dir(project().join("src/reference")).unwrap() {
-        let path = entry.unwrap().path();
-        let file = path.file_name().unwrap().to_string_lossy().to_string();
+    for (file, _) in reference_files() {
         let glsl = project().join("glsl").join(file.replace(".rs", ".glsl"));
         if !glsl.exists() {
             continue;
         }
         let rel = format!("src/reference/{file}");
-        let glsl_fns = glsl_functions(&std::fs::read_to_string(&glsl).unwrap());
+        let text = std::fs::read_to_string(&glsl).unwrap();
+        let mut glsl_fns = glsl_functions(&text);
+        // The dispatch over kinds is generated from the kind table on both sides.
+        if text.contains("#include \"shape_dispatch.glsl\"") {
+            glsl_fns.extend(glsl_functions(&vkray::layout::shapes_glsl(true)));
+        }
         for f in rust_functions(before_tests(&read(&rel))) {
             let allowed = RUST_ONLY.iter().any(|(r, n, _)| *r == rel && *n == f);
             if !glsl_fns.contains(&f) && !allowed {
@@ -194,14 +227,11 @@ fn every_reference_function_has_a_glsl_twin() {
 /// same members in the same order, so a field added on one side is missed on the other by no one.
 #[test]
 fn every_glsl_struct_has_its_twin() {
-    let sources: Vec<String> = std::fs::read_dir(project().join("src/reference"))
-        .unwrap()
-        .map(|e| std::fs::read_to_string(e.unwrap().path()).unwrap())
-        .collect();
+    let sources: Vec<String> =
+        reference_files().into_iter().map(|(_, path)| std::fs::read_to_string(path).unwrap()).collect();
     let mut problems = vec![];
     let mut checked = 0;
-    for entry in std::fs::read_dir(project().join("glsl")).unwrap() {
-        let path = entry.unwrap().path();
+    for (_, path) in glsl_files() {
         for (name, members) in glsl_structs(&std::fs::read_to_string(&path).unwrap()) {
             checked += 1;
             match sources.iter().find_map(|s| rust_struct(s, &name)) {
@@ -221,21 +251,24 @@ fn every_glsl_struct_has_its_twin() {
 /// `Option<SurfaceHit<R>>`.
 #[test]
 fn intersectors_return_a_surface_hit() {
-    let glsl = read("glsl/shapes.glsl");
-    let rust = read("src/reference/shapes.rs");
     let mut problems = vec![];
     let mut count = 0;
-    for f in glsl_functions(&glsl).into_iter().filter(|f| f.starts_with("intersect_")) {
-        count += 1;
-        let sig = &glsl[glsl.find(&format!("bool {f}(")).unwrap()..];
-        let sig = &sig[..sig.find('{').unwrap()];
-        if !sig.trim_end().ends_with("out SurfaceHit hit)") {
-            problems.push(format!("glsl/shapes.glsl {f}: not `bool {f}(..., out SurfaceHit hit)`"));
-        }
-        let r = &rust[rust.find(&format!("pub fn {f}<")).unwrap()..];
-        let r = &r[..r.find('{').unwrap()];
-        if !r.contains("-> Option<SurfaceHit<R>>") {
-            problems.push(format!("src/reference/shapes.rs {f}: does not return Option<SurfaceHit<R>>"));
+    for (file, path) in glsl_files().into_iter().filter(|(f, _)| f == "shapes.glsl" || f.starts_with("shapes/")) {
+        let glsl = std::fs::read_to_string(path).unwrap();
+        let twin = format!("src/reference/{}", file.replace(".glsl", ".rs"));
+        let rust = read(&twin);
+        for f in glsl_functions(&glsl).into_iter().filter(|f| f.starts_with("intersect_")) {
+            count += 1;
+            let sig = &glsl[glsl.find(&format!("bool {f}(")).unwrap()..];
+            let sig = &sig[..sig.find('{').unwrap()];
+            if !sig.trim_end().ends_with("out SurfaceHit hit)") {
+                problems.push(format!("glsl/{file} {f}: not `bool {f}(..., out SurfaceHit hit)`"));
+            }
+            let r = &rust[rust.find(&format!("pub fn {f}<")).unwrap()..];
+            let r = &r[..r.find('{').unwrap()];
+            if !r.contains("-> Option<SurfaceHit<R>>") {
+                problems.push(format!("{twin} {f}: does not return Option<SurfaceHit<R>>"));
+            }
         }
     }
     assert!(count >= 12, "too few intersectors found ({count})");

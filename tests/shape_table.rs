@@ -1,15 +1,14 @@
-//! Every kind in `vkray::shape_kind::ShapeKind::ALL` is present in every per-kind place the
-//! compiler cannot check (the GLSL, and host code keyed by name rather than by a `match`), so a
-//! new kind left out of a dispatch fails here with the file and the place, not as a missing
-//! shape in an image. The Rust dispatches (`hit_kind`, `hit_magnitude`, `SceneData::shapes`,
-//! `ShapeKind::code` and `binding`, the upload's `shape_bytes`, flattening) are exhaustive
-//! `match`es, and a kind's list in `SceneData::shapes` needs its shape to implement
-//! `FlatShape` (bounds and checks, which the BVH build and the invariants loop over): the
-//! compiler checks those. A kind's binding number and HAS_* specialisation id are derived from its
-//! SHAPE_* code (src/layout.rs), and the upload sets each HAS_* from `ShapeKind::ALL`.
-//! docs/architecture.md lists the whole checklist.
+//! The kind table (src/shape_table.rs) is the one place a kind is declared: the host's
+//! dispatches are generated from it and checked by the compiler, and so is the kernel's
+//! (src/layout.rs `shapes_glsl`, included by build.rs). What no compiler checks is a kind's own
+//! GLSL file: glsl/shapes/NAME.glsl must define the `hit` and `magnitude` overloads the generated
+//! dispatch calls for its record, and an intersector; the generated GLSL must give every kind its
+//! buffer, its HAS_* constant, its case in each dispatch and its linear loop. A kind left out is
+//! named here with the file and the place, not found as a missing shape in an image.
+//! docs/architecture.md has the checklist.
 
 use std::path::Path;
+use vkray::layout::shapes_glsl;
 use vkray::shape_kind::ShapeKind;
 
 fn read(rel: &str) -> String {
@@ -33,124 +32,137 @@ fn glsl_body<'a>(text: &'a str, name: &str) -> &'a str {
     &rest[..rest.find("\n}").map_or(rest.len(), |e| e + 2)]
 }
 
-/// Each problem as "file: what is missing for the kind".
-fn missing_places(kind: ShapeKind, files: &dyn Fn(&str) -> String) -> Vec<String> {
-    let n = kind.name();
-    let up = n.to_uppercase();
+/// Each problem as "file: what is missing for the kind"; `files` reads a kind's own GLSL file and
+/// `generated` is the kind table's GLSL (buffers, then dispatch).
+fn missing_places(kind: ShapeKind, files: &dyn Fn(&str) -> String, generated: &[String; 2]) -> Vec<String> {
+    let (n, ty, list) = (kind.name(), kind.glsl_struct(), kind.list());
+    let (up, lists) = (n.to_uppercase(), list.to_uppercase());
     let mut problems = vec![];
     let mut want = |file: &str, ok: bool, what: String| {
         if !ok {
             problems.push(format!("{file}: {what} (ShapeKind::{kind:?})"));
         }
     };
-    let scene_hit = files("glsl/scene_hit.glsl");
-    let f = "glsl/scene_hit.glsl";
+    let own = format!("glsl/shapes/{n}.glsl");
+    let text = files(&own);
     want(
-        f,
-        scene_hit.contains(&format!("\nvoid hit_{n}(Ray ray, real t_min, uint i, inout Hit best) {{")),
-        format!("no `void hit_{n}(Ray ray, real t_min, uint i, inout Hit best)`"),
+        &own,
+        text.contains(&format!("\nbool hit({ty} ")) && text.contains("Ray ray, real t_min, out SurfaceHit h) {"),
+        format!("no `bool hit({ty} p, Ray ray, real t_min, out SurfaceHit h)`"),
     );
-    if scene_hit.contains(&format!("void hit_{n}(")) {
-        let body = glsl_body(&scene_hit, &format!("hit_{n}"));
-        want(f, body.contains(&format!("intersect_{n}")), format!("hit_{n} calls no intersect_{n}*"));
-        want(f, body.contains(&format!("SHAPE_{up})")), format!("hit_{n} does not record its hits as SHAPE_{up}"));
+    want(&own, text.contains(&format!("\nvec3r magnitude({ty} ")), format!("no `vec3r magnitude({ty} p, vec3r m)`"));
+    want(&own, text.contains(&format!("\nbool intersect_{n}")), format!("no intersector `bool intersect_{n}...`"));
+    if text.contains(&format!("\nbool hit({ty} ")) {
+        want(&own, glsl_body(&text, "hit").contains(&format!("intersect_{n}")), format!("hit calls no intersect_{n}*"));
     }
-    let dispatch = glsl_body(&scene_hit, "hit_kind");
+    let [buffers, dispatch] = generated;
+    let g = "the generated shapes GLSL";
     want(
-        f,
-        dispatch.contains(&format!("(kind == SHAPE_{up}) hit_{n}(ray, t_min, i, best);")),
+        g,
+        buffers.contains(&format!("binding = BINDING_{lists}) readonly buffer {ty}Buffer {{ {ty} {list}[]; }};")),
+        format!("no storage buffer `{list}[]` at BINDING_{lists}"),
+    );
+    want(
+        g,
+        buffers.contains(&format!("(constant_id = SPEC_ID_HAS_{lists}) const bool HAS_{lists} = true;")),
+        format!("no specialisation constant HAS_{lists}"),
+    );
+    want(g, dispatch.contains(&format!("#include \"shapes/{n}.glsl\"")), format!("no #include of {own}"));
+    want(
+        g,
+        glsl_body(dispatch, &format!("hit_{n}")).contains(&format!("SHAPE_{up});")),
+        format!("hit_{n} does not record its hits as SHAPE_{up}"),
+    );
+    want(
+        g,
+        glsl_body(dispatch, "hit_kind").contains(&format!("(kind == SHAPE_{up}) hit_{n}(ray, t_min, i, best);")),
         format!("hit_kind has no case `kind == SHAPE_{up}` calling hit_{n}"),
     );
-    let magnitude = glsl_body(&scene_hit, "hit_magnitude");
-    want(f, magnitude.contains(&format!("SHAPE_{up}")), format!("hit_magnitude has no case for SHAPE_{up}"));
-    let find = glsl_body(&scene_hit, "find_hit");
-    let block = find.split(&format!("if (HAS_{up}S) {{")).nth(1).map(|b| b.split("\n    }").next().unwrap());
-    match block {
-        None => want(f, false, format!("find_hit has no linear loop `if (HAS_{up}S) {{ ... }}`")),
+    want(
+        g,
+        glsl_body(dispatch, "hit_magnitude")
+            .contains(&format!("SHAPE_{up}) return magnitude({list}[h.primitive], m);")),
+        format!("hit_magnitude has no case for SHAPE_{up}"),
+    );
+    let (inside, outside) = if kind.bounded() { ("bounded", "unbounded") } else { ("unbounded", "bounded") };
+    let loop_head = format!("if (HAS_{lists}) {{");
+    let block = glsl_body(dispatch, &format!("hit_linear_{inside}")).split(&loop_head).nth(1);
+    match block.map(|b| b.split("\n    }").next().unwrap()) {
+        None => want(g, false, format!("hit_linear_{inside} has no loop `{loop_head} ... }}`")),
         Some(b) => {
             want(
-                f,
-                b.contains(&format!("i < globals.counts[SHAPE_{up}];")),
-                format!("find_hit's HAS_{up}S loop does not run to globals.counts[SHAPE_{up}]"),
+                g,
+                b.contains(&format!("i < globals.counts[SHAPE_{up}];"))
+                    && b.contains(&format!("hit_{n}(ray, t_min, i, best);")),
+                format!("the HAS_{lists} loop does not call hit_{n} up to globals.counts[SHAPE_{up}]"),
             );
             want(
-                f,
-                b.contains(&format!("hit_{n}(ray, t_min, i, best);")),
-                format!("find_hit's HAS_{up}S loop does not call hit_{n}"),
-            );
-            want(
-                f,
-                b.contains("loop_step("),
-                format!("find_hit's HAS_{up}S loop counts no loop_step (lavapipe's loop cap)"),
+                g,
+                b.contains(&format!("loop_step({}u)", kind.loop_cost())),
+                format!("the HAS_{lists} loop counts no loop_step({}u) (lavapipe's loop cap)", kind.loop_cost()),
             );
         }
     }
-    let bindings = files("glsl/bindings.glsl");
     want(
-        "glsl/bindings.glsl",
-        bindings
-            .lines()
-            .any(|l| l.contains(&format!("binding = BINDING_{up}S)")) && l.contains(&format!(" {n}s[]; }};"))),
-        format!("no storage buffer `{n}s[]` at BINDING_{up}S"),
+        g,
+        !glsl_body(dispatch, &format!("hit_linear_{outside}")).contains(&loop_head),
+        format!("hit_linear_{outside} loops over it too"),
     );
-    // The places found by one piece of text each: (file, text, what its absence means).
-    let texts = vec![
-        ("glsl/shapes.glsl", format!("\nbool intersect_{n}"), format!("no intersector `bool intersect_{n}...`")),
-        (
-            "glsl/bindings.glsl",
-            format!("(constant_id = SPEC_ID_HAS_{up}S) const bool HAS_{up}S = true;"),
-            format!("no specialisation constant HAS_{up}S"),
-        ),
-        ("src/layout.rs", format!("        {up}S = "), format!("no binding::{up}S")),
-        (
-            "src/layout.rs",
-            format!("(binding::{up}S, BindingKind::Array("),
-            format!("binding::{up}S is not in the scene set's binding table"),
-        ),
-        ("src/layout.rs", format!("        HAS_{up}S = "), format!("no spec::HAS_{up}S")),
-        ("src/reference/scene_hit.rs", format!("pub fn hit_{n}<"), format!("no twin `pub fn hit_{n}`")),
-    ];
-    for (file, text, what) in texts {
-        want(file, files(file).contains(&text), what);
-    }
     problems
 }
 
 #[test]
 fn every_kind_is_in_every_dispatch() {
-    let problems: Vec<String> = ShapeKind::ALL.into_iter().flat_map(|k| missing_places(k, &read)).collect();
+    let generated = [shapes_glsl(false), shapes_glsl(true)];
+    let problems: Vec<String> = ShapeKind::ALL.into_iter().flat_map(|k| missing_places(k, &read, &generated)).collect();
     assert!(problems.is_empty(), "{} places lack a shape kind:\n{}", problems.len(), problems.join("\n"));
-    // And no stale case: the kernel dispatches on exactly the table's kinds.
-    let dispatch = read("glsl/scene_hit.glsl");
-    let cases = glsl_body(&dispatch, "hit_kind").matches("kind == SHAPE_").count();
+    // And no stale case: the kernel dispatches on exactly the table's kinds, and every kind's
+    // file is a kind's.
+    let cases = glsl_body(&generated[1], "hit_kind").matches("kind == SHAPE_").count();
     assert_eq!(cases, ShapeKind::ALL.len(), "hit_kind's cases and ShapeKind::ALL differ");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for folder in ["glsl/shapes", "src/shapes", "src/reference/shapes"] {
+        let mut names: Vec<String> = std::fs::read_dir(dir.join(folder))
+            .unwrap()
+            .map(|e| e.unwrap().path().file_stem().unwrap().to_string_lossy().to_string())
+            .collect();
+        names.sort();
+        let mut kinds: Vec<String> = ShapeKind::ALL.iter().map(|k| k.name().to_string()).collect();
+        kinds.sort();
+        assert_eq!(names, kinds, "{folder} holds one file per kind of the table, named after it");
+    }
 }
 
-/// The check above can fail: each place, removed from a copy of the sources, is named.
+/// The check above can fail: each place, cut from a copy of a kind's file or of the generated
+/// GLSL, is named.
 #[test]
 fn a_kind_left_out_is_named_with_its_place() {
+    let generated = [shapes_glsl(false), shapes_glsl(true)];
     let cuts: &[(&str, &str, &str)] = &[
-        (
-            "glsl/scene_hit.glsl",
-            "    else if (kind == SHAPE_CONE) hit_cone(ray, t_min, i, best);\n",
-            "hit_kind has no case `kind == SHAPE_CONE`",
-        ),
-        ("glsl/scene_hit.glsl", "if (HAS_CONES) {", "find_hit has no linear loop `if (HAS_CONES)"),
-        ("glsl/bindings.glsl", "SPEC_ID_HAS_CONES", "no specialisation constant HAS_CONES"),
+        ("glsl/shapes/cone.glsl", "\nvec3r magnitude(Cone ", "no `vec3r magnitude(Cone"),
+        ("glsl/shapes/cone.glsl", "\nbool hit(Cone ", "no `bool hit(Cone"),
+        ("generated", "    else if (kind == SHAPE_CONE) hit_cone(ray, t_min, i, best);\n", "hit_kind has no case"),
+        ("generated", "    if (HAS_CONES) {", "hit_linear_bounded has no loop"),
+        ("generated", "SPEC_ID_HAS_CONES", "no specialisation constant HAS_CONES"),
     ];
     for (file, cut, named) in cuts {
         let files = |rel: &str| {
             let text = read(rel);
             assert!(rel != *file || text.contains(cut), "{file} no longer holds {cut:?}: update this test");
             if rel == *file {
-                text.replacen(cut, "", 1)
+                text.replacen(cut, "\n", 1)
             } else {
                 text
             }
         };
-        let problems = missing_places(ShapeKind::Cone, &files);
+        let cut_generated = generated.clone().map(|g| if *file == "generated" { g.replacen(cut, "", 1) } else { g });
+        if *file == "generated" {
+            assert_ne!(cut_generated, generated, "the generated GLSL no longer holds {cut:?}: update this test");
+        }
+        let problems = missing_places(ShapeKind::Cone, &files, &cut_generated);
+        let at = if *file == "generated" { "the generated shapes GLSL" } else { file };
         assert!(
-            problems.iter().any(|p| p.starts_with(&format!("{file}: {named}")) && p.ends_with("(ShapeKind::Cone)")),
+            problems.iter().any(|p| p.starts_with(&format!("{at}: {named}")) && p.ends_with("(ShapeKind::Cone)")),
             "cutting {cut:?} from {file} was not named; got {problems:?}"
         );
     }

@@ -13,7 +13,7 @@ use vkray::real::{Real, Vector};
 use vkray::reference::scene_hit::intersect_scene;
 use vkray::reference::shapes::Ray;
 use vkray::reference::trace::{continue_ray, surface_facing};
-use vkray::scene::{parse_scene, Bounce, Scene, ShadowPattern, SoftShadows};
+use vkray::scene::{parse_scene, Scene, ShadowPattern, Shape, SoftShadows};
 
 fn scene(text: &str) -> Scene {
     parse_scene(text, Path::new("inline.json")).unwrap()
@@ -22,8 +22,11 @@ fn scene(text: &str) -> Scene {
 /// bounce.json with every sphere on the scene's animation (k1 = 10, k2 = 30).
 fn bouncing() -> Scene {
     let mut s = vkray::scene::load_scene(&common::project().join("scenes/bounce.json")).unwrap();
+    let a = s.settings.animation.expect("bounce.json is animated");
     for o in &mut s.objects {
-        o.bounce = Bounce::Scene;
+        if let Shape::Sphere(g) = &mut o.shape {
+            (g.bounce_k1, g.bounce_k2) = (a.k1, a.k2);
+        }
     }
     s.settings.width = 64;
     s.settings.height = 48;
@@ -59,7 +62,7 @@ fn per_object_bounce_overrides_the_scene() {
     let s = vkray::scene::load_scene(&common::project().join("scenes/bounce.json")).unwrap();
     let d = scene_data::<f64>(&s, 10);
     let y = |i: usize| {
-        let g = d.spheres[i].geom;
+        let g = d.prims.spheres[i].geom;
         vkray::reference::animation::animated_center::<f64>(g.center, g.bounce_k1, g.bounce_k2, 10).y
     };
     // Scene animation k1 = 10, k2 = 30 at frame 10: 10·|0 − 1/3| = 10/3.

@@ -94,7 +94,7 @@ fn variants(scene: &Scene, quick: bool, gpu: bool, ray_query: bool) -> Vec<Varia
         v.push(("exactness", "generic pipeline".into(), Box::new(f), Precision::F32, Reference::Hard));
     }
     let data = crate::backend::scene_data::<f32>(scene, 0);
-    if !data.triangles.is_empty() {
+    if !data.prims.triangles.is_empty() {
         for (name, t) in [("geometric", TriangleTest::Geometric), ("watertight", TriangleTest::Watertight)] {
             let f = move |s: &mut Scene| {
                 s.settings.soft_shadows = None;

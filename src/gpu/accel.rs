@@ -278,7 +278,7 @@ pub fn build<R: Real>(ctx: &Arc<Context>, data: &SceneData<R>, mode: TriangleMod
     };
     let bottom = vk::AccelerationStructureTypeKHR::BOTTOM_LEVEL;
     let mut triangles = None;
-    let tri_count = data.triangles.len();
+    let tri_count = data.prims.triangles.len();
     if mode == TriangleMode::Hardware && tri_count > 0 {
         if tri_count as u64 > max {
             bail!(
@@ -287,6 +287,7 @@ pub fn build<R: Real>(ctx: &Arc<Context>, data: &SceneData<R>, mode: TriangleMod
             );
         }
         let vertices: Vec<[f32; 3]> = data
+            .prims
             .triangles
             .iter()
             .flat_map(|t| [t.geom.v0, t.geom.v1, t.geom.v2].map(|v| v.to_dvec3().as_vec3().to_array()))

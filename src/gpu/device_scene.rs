@@ -71,6 +71,10 @@ pub(crate) fn scene_set<R: KernelReal>(
 
 /// What a scene binding holds, for messages: "the f32 kernel's TRIANGLES buffer".
 fn scene_buffer_name<R: KernelReal>(n: u32) -> String {
-    let name = binding::ALL.iter().find(|(_, b)| *b == n).map_or("?", |(name, _)| name);
+    let kind = crate::layout::ShapeKind::ALL.into_iter().find(|k| k.binding() == n);
+    let name = match kind {
+        Some(k) => k.list().to_uppercase(),
+        None => binding::ALL.iter().find(|(_, b)| *b == n).map_or("?", |(name, _)| name).to_string(),
+    };
     format!("the {} kernel's {name} buffer", R::NAME)
 }

@@ -1,12 +1,13 @@
 //! `SceneData<f32>` and `SceneData<f64>` packed into the records of src/layout.rs (each written
 //! in its precision's std430 layout), one byte vector per binding number.
 
-use crate::flat::{Prim, SceneData};
+use crate::flat::{Material, Prim, SceneData};
 use crate::frame::Outputs;
 use crate::layout::*;
 use crate::real::{Real, Vector};
 use crate::scene::{MaterialKind, ReflectType, ShadowPattern, Special, TirMode, TriangleTest};
 use crate::shape_kind::ShapeKind;
+use crate::shapes::arr;
 
 /// A precision the render kernel is built in: its SPIR-V and its bindings; its scene upload is
 /// `scene_buffers`, the same code in both (the records write each precision's layout).
@@ -39,6 +40,44 @@ impl KernelReal for f64 {
     const SCENE_BINDINGS: &'static [(u32, BindingKind)] = SCENE_BINDINGS_F64;
     const TARGET_BINDINGS: &'static [(u32, BindingKind)] = RENDER_TARGET_BINDINGS_F64;
 }
+
+/// Each kind's records, packed for its binding (each kind's `record` is in its file in
+/// src/shapes/), generated from the kind table.
+macro_rules! shape_bytes {
+    ($( $(#[$meta:meta])* $kind:ident $name:ident $list:ident $rec:ident $json:literal $bounded:ident $cost:literal
+        { $($field:ident : $ft:ident),* $(,)? } )*) => {
+        fn shape_bytes<R: KernelReal>(s: &SceneData<R>, kind: ShapeKind) -> Vec<u8> {
+            match kind {
+                $(ShapeKind::$kind => $rec::bytes(&map(&s.prims.$list, |p| p.geom.record(p.object, p.material))),)*
+            }
+        }
+    };
+}
+
+shape_kinds!(shape_bytes);
+
+/// A material parameter's record value: a vector as an array, a `uint` by its code.
+macro_rules! record_value {
+    (vec3r, $x:expr) => {
+        arr($x)
+    };
+    (uint, $x:expr) => {
+        AsUint::as_uint($x)
+    };
+    ($ft:ident, $x:expr) => {
+        $x
+    };
+}
+
+macro_rules! gpu_material {
+    ($($(#[$meta:meta])* $field:ident : $ft:ident $($model:ident)? = $key:literal $read:ident $(($($arg:expr),*))? or $default:expr;)*) => {
+        fn gpu_material<R: KernelReal>(m: &Material<R>) -> GpuMaterial<R> {
+            GpuMaterial { $($field: record_value!($ft, m.$field)),* }
+        }
+    };
+}
+
+material_params!(gpu_material);
 
 /// The GLOBALS record (camera, counts, tolerances): rewritten alone when the camera moves.
 pub fn globals<R: KernelReal>(s: &SceneData<R>) -> GpuGlobals<R> {
@@ -73,90 +112,18 @@ pub fn aim<R: KernelReal>(g: &mut GpuGlobals<R>, c: &crate::scene::CameraBasis) 
 
 /// The scene set's buffers, Perlin's permutation table included: (binding number, bytes).
 pub fn scene_buffers<R: KernelReal>(s: &SceneData<R>) -> Vec<(u32, Vec<u8>)> {
-    let materials: Vec<GpuMaterial<R>> = s
-        .materials
-        .iter()
-        .map(|m| GpuMaterial {
-            color: arr(m.color),
-            kind: match m.kind {
-                MaterialKind::Basic => code::KIND_BASIC,
-                MaterialKind::Lambert => code::KIND_LAMBERT,
-                MaterialKind::Phong => code::KIND_PHONG,
-            },
-            specular: arr(m.specular),
-            shininess: m.shininess,
-            reflect_type: match m.reflect_type {
-                ReflectType::None => code::REFLECT_NONE,
-                ReflectType::Mirror => code::REFLECT_MIRROR,
-                ReflectType::Glass => code::REFLECT_GLASS,
-            },
-            reflectivity: m.reflectivity,
-            refraction_ratio: m.refraction_ratio,
-            special: match m.special {
-                Special::None => code::SPECIAL_NONE,
-                Special::Checkerboard => code::SPECIAL_CHECKERBOARD,
-                Special::Perlin => code::SPECIAL_PERLIN,
-            },
-            checker_size: m.checker_size,
-            noise_frequency: m.noise_frequency,
-            noise_octaves: m.noise_octaves,
-        })
-        .collect();
+    let materials: Vec<GpuMaterial<R>> = s.materials.iter().map(gpu_material).collect();
     let lights: Vec<GpuLight<R>> = s
         .lights
         .iter()
         .map(|l| GpuLight { pos: arr(l.pos), intensity: l.intensity, color: arr(l.color), attenuate: l.attenuate })
         .collect();
-    // Each kind's record, packed into its binding: one arm per kind, checked by the compiler.
-    // Cylinders and cones share the kernel's Capped (a cone's top is its apex).
-    let capped = |bottom, top, radius, material, object| GpuCapped {
-        bottom: arr(bottom),
-        radius,
-        top: arr(top),
-        material,
-        object,
-    };
-    let shape_bytes = |kind: ShapeKind| match kind {
-        ShapeKind::Plane => GpuPlane::bytes(&map(&s.planes, |p| GpuPlane {
-            normal: arr(p.geom.normal),
-            dist: p.geom.dist,
-            material: p.material,
-            object: p.object,
-        })),
-        ShapeKind::Sphere => GpuSphere::bytes(&map(&s.spheres, |p| GpuSphere {
-            center: arr(p.geom.center),
-            radius: p.geom.radius,
-            material: p.material,
-            object: p.object,
-            bounce_k1: p.geom.bounce_k1,
-            bounce_k2: p.geom.bounce_k2,
-        })),
-        ShapeKind::Triangle => GpuTriangle::bytes(&map(&s.triangles, |p| GpuTriangle {
-            v0: arr(p.geom.v0),
-            material: p.material,
-            v1: arr(p.geom.v1),
-            object: p.object,
-            v2: arr(p.geom.v2),
-        })),
-        ShapeKind::Cuboid => GpuCuboid::bytes(&map(&s.cuboids, |p| GpuCuboid {
-            min_corner: arr(p.geom.min),
-            material: p.material,
-            max_corner: arr(p.geom.max),
-            object: p.object,
-        })),
-        ShapeKind::Cylinder => GpuCapped::bytes(&map(&s.cylinders, |p| {
-            capped(p.geom.bottom, p.geom.top, p.geom.radius, p.material, p.object)
-        })),
-        ShapeKind::Cone => {
-            GpuCapped::bytes(&map(&s.cones, |p| capped(p.geom.bottom, p.geom.top, p.geom.radius, p.material, p.object)))
-        }
-    };
     let mut buffers = vec![
         (binding::GLOBALS, GpuGlobals::bytes(&[globals(s)])),
         (binding::MATERIALS, GpuMaterial::bytes(&materials)),
         (binding::LIGHTS, GpuLight::bytes(&lights)),
     ];
-    buffers.extend(ShapeKind::ALL.map(|kind| (kind.binding(), shape_bytes(kind))));
+    buffers.extend(ShapeKind::ALL.map(|kind| (kind.binding(), shape_bytes(s, kind))));
     buffers.extend([
         (binding::PERM_TABLE, bytemuck::cast_slice(&perm_table()).to_vec()),
         (binding::BVH_NODES, bytemuck::cast_slice(&s.bvh.nodes).to_vec()),
@@ -167,10 +134,6 @@ pub fn scene_buffers<R: KernelReal>(s: &SceneData<R>) -> Vec<(u32, Vec<u8>)> {
 
 fn map<G, T>(list: &[Prim<G>], form: impl Fn(&Prim<G>) -> T) -> Vec<T> {
     list.iter().map(form).collect()
-}
-
-fn arr<V: crate::real::Vector<R>, R: Real>(v: V) -> [R; 3] {
-    [v.get(0), v.get(1), v.get(2)]
 }
 
 /// The render kernel's specialisation constants for this scene and the device's loop cap
@@ -236,6 +199,7 @@ mod tests {
                 .collect();
         ids.sort_unstable();
         let mut want: Vec<u32> = spec::ALL.iter().map(|(_, id)| *id).collect();
+        want.extend(ShapeKind::ALL.map(ShapeKind::has_spec_id));
         want.sort_unstable();
         assert_eq!(ids, want);
     }
@@ -251,8 +215,9 @@ mod tests {
         let globals = GpuGlobals::<f32>::RECORD.offsets(true);
         assert_eq!(globals.0, [0, 24, 32, 56, 64, 88, 96, 120, 124, 148, 152, 160, 168, 172]);
         assert_eq!(globals.1, 192);
-        assert_eq!(GpuCapped::<f32>::RECORD.offsets(false), (vec![0, 12, 16, 28, 32], 48));
-        assert_eq!(GpuCapped::<f32>::RECORD.size(true), 64);
+        assert_eq!(GpuCylinder::<f32>::RECORD.offsets(false), (vec![0, 12, 16, 28, 32], 48));
+        assert_eq!(GpuCylinder::<f32>::RECORD.size(true), 64);
+        assert_eq!(GpuCone::<f32>::RECORD.offsets(true), GpuCylinder::<f32>::RECORD.offsets(true));
         let light = GpuLight { pos: [1.0f64, 2.0, 3.0], intensity: 4.0, color: [5.0, 6.0, 7.0], attenuate: 8.0 };
         let bytes = GpuLight::bytes(&[light, light]);
         assert_eq!(bytes.len(), 2 * 64);
@@ -273,9 +238,13 @@ mod tests {
     #[test]
     fn scene_buffers_fill_the_scene_bindings() {
         let scene = parse_scene(r#"{"lights": [], "objects": []}"#, Path::new("empty.json")).unwrap();
-        let numbers = |t: &[(u32, BindingKind)]| t.iter().map(|(n, _)| *n).collect::<Vec<_>>();
-        let got32: Vec<u32> = scene_buffers(&SceneData::<f32>::new(&scene, 4, 4)).iter().map(|(n, _)| *n).collect();
-        let got64: Vec<u32> = scene_buffers(&SceneData::<f64>::new(&scene, 4, 4)).iter().map(|(n, _)| *n).collect();
+        let sorted = |mut n: Vec<u32>| {
+            n.sort_unstable();
+            n
+        };
+        let numbers = |t: &[(u32, BindingKind)]| sorted(t.iter().map(|(n, _)| *n).collect());
+        let got32 = sorted(scene_buffers(&SceneData::<f32>::new(&scene, 4, 4)).iter().map(|(n, _)| *n).collect());
+        let got64 = sorted(scene_buffers(&SceneData::<f64>::new(&scene, 4, 4)).iter().map(|(n, _)| *n).collect());
         assert_eq!(got32, numbers(SCENE_BINDINGS));
         assert_eq!(got64, numbers(SCENE_BINDINGS_F64));
     }

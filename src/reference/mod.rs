@@ -9,6 +9,7 @@ pub mod random;
 pub mod scene_hit;
 pub mod shading;
 pub mod shadows;
+pub mod shape_hit;
 pub mod shapes;
 pub mod spawn;
 pub mod textures;

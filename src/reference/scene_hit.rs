@@ -1,12 +1,10 @@
 //! Closest hit over the whole scene, mirroring glsl/scene_hit.glsl.
 
-use super::animation::animated_center;
 use super::shapes::*;
 use super::spawn::spawn_error;
 use crate::flat::SceneData;
 use crate::layout::{code, GpuBvhNode};
-use crate::real::{abs3, max_abs3, Real, Vector};
-use crate::scene::TriangleTest;
+use crate::real::{abs3, Real, Vector};
 
 pub use super::types::{no_hit, Hit, Query};
 pub use crate::layout::NO_OBJECT;
@@ -33,119 +31,37 @@ pub fn consider_hit<R: Real>(
     }
 }
 
-/// Per coordinate, the magnitude of the numbers that made the hit point there or that the next
-/// ray's solve meets there (see glsl/scene_hit.glsl).
-pub fn hit_magnitude<R: Real>(scene: &SceneData<R>, h: &Hit<R>) -> R::V {
-    let m = abs3::<R>(h.point);
-    let i = h.primitive as usize;
-    match h.shape {
-        ShapeKind::Plane => {
-            let pl = &scene.planes[i].geom;
-            m + abs3::<R>(pl.normal * pl.dist)
+/// The dispatches over kinds, generated from the kind table as the kernel's are (see
+/// glsl/scene_hit.glsl): each kind's own hit and magnitude are its `ShapeHit` (its file in
+/// src/reference/shapes/).
+macro_rules! reference_dispatch {
+    ($( $(#[$meta:meta])* $kind:ident $name:ident $list:ident $rec:ident $json:literal $bounded:ident $cost:literal
+        { $($field:ident : $ft:ident),* $(,)? } )*) => {
+        /// Primitive i of `kind`, considered for the closest hit: the one dispatch on a kind.
+        pub fn hit_kind<R: Real>(scene: &SceneData<R>, kind: ShapeKind, ray: &Ray<R>, t_min: R, i: usize, best: &mut Hit<R>) {
+            match kind {
+                $(ShapeKind::$kind => {
+                    let p = &scene.prims.$list[i];
+                    if let Some(h) = p.geom.hit(scene, ray, t_min) {
+                        consider_hit(best, h, p.object, i as u32, p.material, kind);
+                    }
+                })*
+            }
         }
-        ShapeKind::Sphere => {
-            let s = &scene.spheres[i].geom;
-            let center = animated_center(s.center, s.bounce_k1, s.bounce_k2, scene.frame);
-            m + abs3::<R>(center) + R::V::splat(s.radius)
-        }
-        ShapeKind::Triangle => {
-            let t = &scene.triangles[i].geom;
-            m + max_abs3::<R>(t.v0, t.v1, t.v2)
-        }
-        ShapeKind::Cuboid => {
-            let b = &scene.cuboids[i].geom;
-            m + max_abs3::<R>(b.min, b.max, R::V::splat(R::ZERO))
-        }
-        // Both read as the kernel's Capped (bottom, top, radius).
-        ShapeKind::Cylinder => {
-            let c = &scene.cylinders[i].geom;
-            m + abs3::<R>(c.bottom) + abs3::<R>(c.top) + R::V::splat(c.radius)
-        }
-        ShapeKind::Cone => {
-            let c = &scene.cones[i].geom;
-            m + abs3::<R>(c.bottom) + abs3::<R>(c.top) + R::V::splat(c.radius)
-        }
-    }
-}
 
-/// One primitive of each kind, by its index in its buffer, considered for the closest hit.
-pub fn hit_plane<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, i: usize, best: &mut Hit<R>) {
-    let p = &scene.planes[i];
-    if let Some(h) = intersect_plane(ray, p.geom.normal, p.geom.dist, t_min) {
-        consider_hit(best, h, p.object, i as u32, p.material, ShapeKind::Plane);
-    }
-}
-
-pub fn hit_sphere<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, i: usize, best: &mut Hit<R>) {
-    let s = &scene.spheres[i];
-    let center = animated_center(s.geom.center, s.geom.bounce_k1, s.geom.bounce_k2, scene.frame);
-    let hit = if scene.numerics.sphere_stable {
-        intersect_sphere_stable(ray, center, s.geom.radius, t_min)
-    } else {
-        intersect_sphere_naive(ray, center, s.geom.radius, t_min)
+        /// Per coordinate, the magnitude of the numbers that made the hit point there or that
+        /// the next ray's solve meets there.
+        pub fn hit_magnitude<R: Real>(scene: &SceneData<R>, h: &Hit<R>) -> R::V {
+            let m = abs3::<R>(h.point);
+            let i = h.primitive as usize;
+            match h.shape {
+                $(ShapeKind::$kind => scene.prims.$list[i].geom.magnitude(scene, m),)*
+            }
+        }
     };
-    if let Some(h) = hit {
-        consider_hit(best, h, s.object, i as u32, s.material, ShapeKind::Sphere);
-    }
 }
 
-pub fn hit_triangle<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, i: usize, best: &mut Hit<R>) {
-    let tri = &scene.triangles[i];
-    let g = &tri.geom;
-    let hit = match scene.triangle {
-        TriangleTest::Watertight => intersect_triangle_watertight(ray, g.v0, g.v1, g.v2, t_min),
-        TriangleTest::Geometric => intersect_triangle_geometric(ray, g.v0, g.v1, g.v2, t_min),
-        TriangleTest::Algebraic => intersect_triangle_algebraic(ray, g.v0, g.v1, g.v2, t_min),
-    };
-    if let Some(h) = hit {
-        consider_hit(best, h, tri.object, i as u32, tri.material, ShapeKind::Triangle);
-    }
-}
-
-pub fn hit_cuboid<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, i: usize, best: &mut Hit<R>) {
-    let b = &scene.cuboids[i];
-    if let Some(h) = intersect_cuboid(ray, b.geom.min, b.geom.max, t_min) {
-        consider_hit(best, h, b.object, i as u32, b.material, ShapeKind::Cuboid);
-    }
-}
-
-pub fn hit_cylinder<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, i: usize, best: &mut Hit<R>) {
-    let c = &scene.cylinders[i];
-    let g = &c.geom;
-    let hit = if scene.numerics.quadric_shift {
-        intersect_cylinder_shifted(ray, g.bottom, g.top, g.radius, t_min)
-    } else {
-        intersect_cylinder(ray, g.bottom, g.top, g.radius, t_min)
-    };
-    if let Some(h) = hit {
-        consider_hit(best, h, c.object, i as u32, c.material, ShapeKind::Cylinder);
-    }
-}
-
-pub fn hit_cone<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, i: usize, best: &mut Hit<R>) {
-    let c = &scene.cones[i];
-    let g = &c.geom;
-    let hit = if scene.numerics.quadric_shift {
-        intersect_cone_shifted(ray, g.bottom, g.top, g.radius, t_min)
-    } else {
-        intersect_cone(ray, g.bottom, g.top, g.radius, t_min)
-    };
-    if let Some(h) = hit {
-        consider_hit(best, h, c.object, i as u32, c.material, ShapeKind::Cone);
-    }
-}
-
-/// Primitive i of `kind`, considered for the closest hit: the one dispatch on a kind.
-pub fn hit_kind<R: Real>(scene: &SceneData<R>, kind: ShapeKind, ray: &Ray<R>, t_min: R, i: usize, best: &mut Hit<R>) {
-    match kind {
-        ShapeKind::Plane => hit_plane(scene, ray, t_min, i, best),
-        ShapeKind::Sphere => hit_sphere(scene, ray, t_min, i, best),
-        ShapeKind::Triangle => hit_triangle(scene, ray, t_min, i, best),
-        ShapeKind::Cuboid => hit_cuboid(scene, ray, t_min, i, best),
-        ShapeKind::Cylinder => hit_cylinder(scene, ray, t_min, i, best),
-        ShapeKind::Cone => hit_cone(scene, ray, t_min, i, best),
-    }
-}
+shape_kinds!(reference_dispatch);
 
 /// Whether the ray's [t_min, t_max] meets the node's box, and where it enters it: Some(t_near)
 /// (see glsl/scene_hit.glsl).
@@ -344,10 +260,12 @@ pub fn traverse_bvh_trail<R: Real, const SHORT: usize>(
 /// its spawn error (see glsl/scene_hit.glsl).
 pub fn find_hit<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_max: R, any: bool) -> Hit<R> {
     let mut best = no_hit(t_max);
-    for i in 0..scene.count(ShapeKind::Plane) {
-        hit_plane(scene, ray, t_min, i, &mut best);
-        if any && best.object != NO_OBJECT {
-            return best;
+    for kind in ShapeKind::ALL.into_iter().filter(|k| !k.bounded()) {
+        for i in 0..scene.count(kind) {
+            hit_kind(scene, kind, ray, t_min, i, &mut best);
+            if any && best.object != NO_OBJECT {
+                return best;
+            }
         }
     }
     if scene.use_bvh {

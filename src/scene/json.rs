@@ -136,6 +136,15 @@ impl Reader {
         Ok(DVec3::from_array(out))
     }
 
+    /// A colour: three components, none negative.
+    pub fn colour(&self, node: &Node) -> Result<DVec3, SceneError> {
+        let c = self.vec3(node)?;
+        if c.min_element() < 0.0 {
+            return Err(self.error(&node.path, format!("components must be >= 0, got {c}")));
+        }
+        Ok(c)
+    }
+
     pub fn nonzero_vec3(&self, node: &Node) -> Result<DVec3, SceneError> {
         let v = self.vec3(node)?;
         if v.length_squared() == 0.0 {

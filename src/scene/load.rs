@@ -9,25 +9,13 @@ use super::json::{Node, Reader};
 use super::model::*;
 use super::obj::load_mesh;
 use crate::shape_kind::ShapeKind;
+use crate::shapes::ReadContext;
 use glam::DVec3;
-use serde_json::Value;
+use serde_json::{Map, Value};
 use std::path::Path;
 
 const TOP_KEYS: &[&str] = &["lights", "objects", "cameraAngle", "camera", "vkray"];
 const LIGHT_KEYS: &[&str] = &["pos", "color", "intensity", "attenuate"];
-const MATERIAL_KEYS: &[&str] = &[
-    "type",
-    "color",
-    "shininess",
-    "specular",
-    "reflectType",
-    "reflectivity",
-    "refractionRatio",
-    "special",
-    "checkerSize",
-    "frequency",
-    "octaves",
-];
 const VKRAY_KEYS: &[&str] = &[
     "width",
     "height",
@@ -100,8 +88,10 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     }
     let objects_node = r.required(&root, top, "objects")?;
     let mut objects = vec![];
+    let material_defaults = Material { checker_size: settings.checker_size, ..Material::default() };
+    let ctx = ReadContext { bounce: settings.animation.map_or((0.0, 1.0), |a| (a.k1, a.k2)) };
     for n in r.array(&objects_node)? {
-        objects.push(read_object(&mut r, &n, path)?);
+        objects.push(read_object(&mut r, &n, path, &material_defaults, &ctx)?);
     }
     if let (Some(motion), Some(a)) = (&camera_motion, settings.animation) {
         // Every frame's camera must form an image (a key path can pass through its lookAt).
@@ -139,188 +129,83 @@ fn read_light(r: &mut Reader, n: &Node) -> Result<Light, SceneError> {
     })
 }
 
-fn read_material(r: &mut Reader, n: &Node) -> Result<Material, SceneError> {
-    let m = r.object(n, MATERIAL_KEYS)?;
-    let mut mat = Material::default();
-    if let Some(v) = r.field(n, m, "type") {
-        mat.kind = r.choice(
-            &v,
-            &[
-                ("LAMBERT_MATERIAL", MaterialKind::Lambert),
-                ("LAMBERTMATERIAL", MaterialKind::Lambert),
-                ("PHONG_MATERIAL", MaterialKind::Phong),
-                ("PHONGMATERIAL", MaterialKind::Phong),
-                ("BASIC_MATERIAL", MaterialKind::Basic),
-                ("BASICMATERIAL", MaterialKind::Basic),
-            ],
-        )?;
-    }
-    if let Some(v) = r.field(n, m, "color") {
-        mat.color = colour(r, &v)?;
-    }
-    if let Some(v) = r.field(n, m, "specular") {
-        mat.specular = colour(r, &v)?;
-    }
-    if let Some(v) = r.field(n, m, "shininess") {
-        mat.shininess = r.non_negative(&v)?;
-    }
-    if let Some(v) = r.field(n, m, "reflectType") {
-        mat.reflect_type = r.choice(
-            &v,
-            &[
-                ("NONE_REFLECT", ReflectType::None),
-                ("NONEREFLECT", ReflectType::None),
-                ("MIRROR_REFLECT", ReflectType::Mirror),
-                ("MIRRORREFLECT", ReflectType::Mirror),
-                ("GLASS_REFLECT", ReflectType::Glass),
-                ("GLASSREFLECT", ReflectType::Glass),
-            ],
-        )?;
-    }
-    if let Some(v) = r.field(n, m, "reflectivity") {
-        mat.reflectivity = r.non_negative(&v)?;
-    }
-    if let Some(v) = r.field(n, m, "refractionRatio") {
-        mat.refraction_ratio = r.positive(&v)?;
-    }
-    if let Some(v) = r.field(n, m, "special") {
-        mat.special = r.choice(
-            &v,
-            &[
-                ("NONE", Special::None),
-                ("CHECKERBOARD", Special::Checkerboard),
-                ("MY_SPECIAL", Special::Perlin),
-                ("MYSPECIAL", Special::Perlin),
-            ],
-        )?;
-    }
-    if let Some(v) = r.field(n, m, "checkerSize") {
-        mat.checker_size = Some(r.positive(&v)?);
-    }
-    if let Some(v) = r.field(n, m, "frequency") {
-        mat.noise_frequency = r.positive(&v)?;
-    }
-    if let Some(v) = r.field(n, m, "octaves") {
-        mat.noise_octaves = r.integer(&v, 1, 16)?;
-    }
-    Ok(mat)
+/// The keys of a mesh object, beside `type` and `material`.
+const MESH_KEYS: &[&str] = &["objFile", "objfile", "scale", "offset"];
+
+/// The reader of each kind's object, generated from the kind table (each kind's keys and reader
+/// are in its file in src/shapes/).
+macro_rules! shape_reader {
+    ($( $(#[$meta:meta])* $kind:ident $name:ident $list:ident $rec:ident $json:literal $bounded:ident $cost:literal
+        { $($field:ident : $ft:ident),* $(,)? } )*) => {
+        /// The keys of an object of scene-file type `ty` (a kind's or the mesh's), beside
+        /// `type` and `material`.
+        fn shape_keys(ty: &str) -> &'static [&'static str] {
+            $(if ty == $json {
+                return <crate::shapes::$kind<f64>>::KEYS;
+            })*
+            MESH_KEYS
+        }
+
+        /// The shape of an object of scene-file type `ty`; None for a mesh.
+        fn read_kind(r: &mut Reader, ty: &str, n: &Node, m: &Map<String, Value>, ctx: &ReadContext) -> Result<Option<Shape>, SceneError> {
+            $(if ty == $json {
+                return Ok(Some(Shape::$kind(<crate::shapes::$kind<f64>>::read(r, n, m, ctx)?)));
+            })*
+            Ok(None)
+        }
+    };
 }
 
-fn colour(r: &Reader, n: &Node) -> Result<DVec3, SceneError> {
-    let c = r.vec3(n)?;
-    if c.min_element() < 0.0 {
-        return Err(r.error(&n.path, format!("components must be >= 0, got {c}")));
-    }
-    Ok(c)
-}
+shape_kinds!(shape_reader);
 
-fn read_object(r: &mut Reader, n: &Node, scene_path: &Path) -> Result<Object, SceneError> {
+/// `defaults`: a material without a key takes its value from here.
+fn read_object(
+    r: &mut Reader,
+    n: &Node,
+    scene_path: &Path,
+    defaults: &Material,
+    ctx: &ReadContext,
+) -> Result<Object, SceneError> {
     let pre = n.value.as_object().ok_or_else(|| r.error(&n.path, "expected an object"))?;
     let ty_node = r.required(n, pre, "type")?;
     let kinds: Vec<(&str, &str)> =
         ShapeKind::ALL.iter().map(|k| k.json_type()).chain(["mesh"]).map(|k| (k, k)).collect();
     let ty = r.choice(&ty_node, &kinds)?;
-    // None: a mesh. Matched exhaustively below, so a kind added to the table without its keys
-    // and its parsing is a compile error, not a mesh.
-    let kind = ShapeKind::ALL.into_iter().find(|k| k.json_type() == ty);
-    let shape_keys: &[&str] = match kind {
-        Some(ShapeKind::Plane) => &["normal", "dist"],
-        Some(ShapeKind::Sphere) => &["center", "radius", "bounce"],
-        Some(ShapeKind::Triangle) => &["t1", "t2", "t3"],
-        Some(ShapeKind::Cuboid) => &["minCorner", "maxCorner"],
-        Some(ShapeKind::Cylinder | ShapeKind::Cone) => &["bottomCenter", "topCenter", "radius"],
-        None => &["objFile", "objfile", "scale", "offset"],
-    };
-    let known: Vec<&str> = ["type", "material"].iter().chain(shape_keys).copied().collect();
+    let known: Vec<&str> = ["type", "material"].iter().chain(shape_keys(ty)).copied().collect();
     let m = r.object(n, &known)?;
     let material = match r.field(n, m, "material") {
-        Some(mn) => read_material(r, &mn)?,
-        None => Material::default(),
+        Some(mn) => defaults.read(r, &mn)?,
+        None => *defaults,
     };
-    let req_vec = |r: &Reader, key: &str| -> Result<DVec3, SceneError> { r.vec3(&r.required(n, m, key)?) };
-    let shape = match kind {
-        Some(ShapeKind::Plane) => {
-            let normal = r.nonzero_vec3(&r.required(n, m, "normal")?)?;
-            let dist = r.number(&r.required(n, m, "dist")?)?;
-            let len = normal.length();
-            Shape::Plane { normal: normal / len, dist: dist / len }
-        }
-        Some(ShapeKind::Sphere) => {
-            Shape::Sphere { center: req_vec(r, "center")?, radius: r.positive(&r.required(n, m, "radius")?)? }
-        }
-        Some(ShapeKind::Triangle) => Shape::Triangle([req_vec(r, "t1")?, req_vec(r, "t2")?, req_vec(r, "t3")?]),
-        Some(ShapeKind::Cuboid) => {
-            let min = req_vec(r, "minCorner")?;
-            let max = req_vec(r, "maxCorner")?;
-            if min.cmpgt(max).any() {
-                return Err(r.error(&n.path, format!("minCorner {min} exceeds maxCorner {max} on some axis")));
-            }
-            Shape::Cuboid { min, max }
-        }
-        Some(ShapeKind::Cylinder | ShapeKind::Cone) => {
-            let bottom = req_vec(r, "bottomCenter")?;
-            let top = req_vec(r, "topCenter")?;
-            let radius = r.positive(&r.required(n, m, "radius")?)?;
-            if bottom == top {
-                return Err(r.error(&n.path, "bottomCenter and topCenter coincide: the axis has no length"));
-            }
-            // The kernel divides by the axis length and squares the radius in f32: ends that
-            // only f64 tells apart (or a radius whose square underflows) would make the object
-            // vanish there, so the check is made as the kernel computes.
-            let axis32 = top.as_vec3() - bottom.as_vec3();
-            if axis32.dot(axis32) == 0.0 {
-                return Err(r.error(
-                    &n.path,
-                    format!(
-                        "bottomCenter {bottom} and topCenter {top} coincide once rounded to f32, the kernel's precision: \
-                         the axis has no length"
-                    ),
-                ));
-            }
-            if (radius as f32) * (radius as f32) == 0.0 {
-                return Err(
-                    r.error(&n.path, format!("radius {radius:e} is too small for the kernel's f32: its square is 0"))
-                );
-            }
-            if kind == Some(ShapeKind::Cylinder) {
-                Shape::Cylinder { bottom, top, radius }
-            } else {
-                Shape::Cone { base: bottom, apex: top, radius }
-            }
-        }
-        None => {
-            let file = r
-                .field_any(n, m, &["objFile", "objfile"])?
-                .ok_or_else(|| r.error(&n.path, "missing required key `objFile`"))?;
-            let scale = match r.field(n, m, "scale") {
-                Some(s) => {
-                    let x = r.number(&s)?;
-                    if x == 0.0 {
-                        return Err(r.error(&s.path, "must not be 0"));
-                    }
-                    x
-                }
-                None => 1.0,
-            };
-            let offset = match r.field(n, m, "offset") {
-                Some(o) => r.vec3(&o)?,
-                None => DVec3::ZERO,
-            };
-            let rel = r.string(&file)?;
-            let (mesh, source) = load_mesh(scene_path, rel, scale, offset).map_err(|e| r.error(&file.path, e))?;
-            Shape::Mesh { mesh, source }
-        }
+    let shape = match read_kind(r, ty, n, m, ctx)? {
+        Some(shape) => shape,
+        None => read_mesh(r, n, m, scene_path)?,
     };
-    let bounce = match r.field(n, m, "bounce") {
-        None => Bounce::Scene,
-        Some(b) if b.value == &Value::Bool(false) => Bounce::Off,
-        Some(b) if b.value == &Value::Bool(true) => Bounce::Scene,
-        Some(b) => {
-            let bm = r.object(&b, &["k1", "k2"])?;
-            Bounce::Custom { k1: r.number(&r.required(&b, bm, "k1")?)?, k2: r.positive(&r.required(&b, bm, "k2")?)? }
+    Ok(Object { shape, material })
+}
+
+/// A mesh object: its OBJ file, scaled and offset.
+fn read_mesh(r: &mut Reader, n: &Node, m: &Map<String, Value>, scene_path: &Path) -> Result<Shape, SceneError> {
+    let file = r
+        .field_any(n, m, &["objFile", "objfile"])?
+        .ok_or_else(|| r.error(&n.path, "missing required key `objFile`"))?;
+    let scale = match r.field(n, m, "scale") {
+        Some(s) => {
+            let x = r.number(&s)?;
+            if x == 0.0 {
+                return Err(r.error(&s.path, "must not be 0"));
+            }
+            x
         }
+        None => 1.0,
     };
-    Ok(Object { shape, material, bounce })
+    let offset = match r.field(n, m, "offset") {
+        Some(o) => r.vec3(&o)?,
+        None => DVec3::ZERO,
+    };
+    let rel = r.string(&file)?;
+    let (mesh, source) = load_mesh(scene_path, rel, scale, offset).map_err(|e| r.error(&file.path, e))?;
+    Ok(Shape::Mesh { mesh, source })
 }
 
 type SettingsRead = (Settings, Option<CameraSpec>, Option<CameraMotion>);

@@ -3,8 +3,9 @@
 pub mod camera;
 pub mod camera_motion;
 pub mod error;
-mod json;
+pub(crate) mod json;
 pub mod load;
+pub mod material;
 pub mod model;
 mod obj;
 pub mod obj_parse;

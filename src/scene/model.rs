@@ -40,43 +40,26 @@ pub struct Light {
 pub struct Object {
     pub shape: Shape,
     pub material: Material,
-    /// Per-object override of the scene's bounce animation (spheres only).
-    pub bounce: Bounce,
 }
 
-#[derive(Debug, Clone, PartialEq)]
-pub enum Shape {
-    /// Points x with normal·x = dist; `normal` is stored unit length (dist scaled to match).
-    Plane {
-        normal: DVec3,
-        dist: f64,
-    },
-    Sphere {
-        center: DVec3,
-        radius: f64,
-    },
-    Triangle([DVec3; 3]),
-    Cuboid {
-        min: DVec3,
-        max: DVec3,
-    },
-    Cylinder {
-        bottom: DVec3,
-        top: DVec3,
-        radius: f64,
-    },
-    /// `apex` is the file's `topCenter`, `base` its `bottomCenter`.
-    Cone {
-        base: DVec3,
-        apex: DVec3,
-        radius: f64,
-    },
-    /// Triangles already scaled and offset; `source` is the OBJ file that was read.
-    Mesh {
-        mesh: TriangleMesh,
-        source: PathBuf,
-    },
+/// Each kind's shape as the file gave it, in f64 (its type and reader are in src/shapes/), and
+/// the mesh, which flattens into triangles.
+macro_rules! model_shape {
+    ($( $(#[$meta:meta])* $kind:ident $name:ident $list:ident $rec:ident $json:literal $bounded:ident $cost:literal
+        { $($field:ident : $ft:ident),* $(,)? } )*) => {
+        #[derive(Debug, Clone, PartialEq)]
+        pub enum Shape {
+            $($kind(crate::shapes::$kind<f64>),)*
+            /// Triangles already scaled and offset; `source` is the OBJ file that was read.
+            Mesh {
+                mesh: TriangleMesh,
+                source: PathBuf,
+            },
+        }
+    };
 }
+
+shape_kinds!(model_shape);
 
 /// A mesh as the scene places it (v·scale + offset): its vertices once, and faces (polygons
 /// already split into fans) that index them, as the OBJ file has them. Only the flattening
@@ -103,73 +86,7 @@ impl TriangleMesh {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MaterialKind {
-    Basic,
-    Lambert,
-    Phong,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ReflectType {
-    None,
-    Mirror,
-    Glass,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Special {
-    None,
-    Checkerboard,
-    Perlin,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Material {
-    pub kind: MaterialKind,
-    pub color: DVec3,
-    pub shininess: f64,
-    pub specular: DVec3,
-    pub reflect_type: ReflectType,
-    pub reflectivity: f64,
-    pub refraction_ratio: f64,
-    pub special: Special,
-    /// Checker tile size; None takes the scene's `vkray.checkerSize`.
-    pub checker_size: Option<f64>,
-    /// Perlin texture: frequency (noise cells per unit) and fractal octaves.
-    pub noise_frequency: f64,
-    pub noise_octaves: u32,
-}
-
-impl Default for Material {
-    /// The defaults of scene-format.md §1, over which a scene's material is merged.
-    fn default() -> Self {
-        Material {
-            kind: MaterialKind::Lambert,
-            color: DVec3::splat(0.5),
-            shininess: 10000.0,
-            specular: DVec3::ZERO,
-            reflect_type: ReflectType::None,
-            reflectivity: 0.0,
-            refraction_ratio: 0.8,
-            special: Special::None,
-            checker_size: None,
-            noise_frequency: 0.2,
-            noise_octaves: 4,
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Bounce {
-    /// Follow the scene's `vkray.animation`.
-    Scene,
-    Off,
-    Custom {
-        k1: f64,
-        k2: f64,
-    },
-}
+pub use super::material::{Material, MaterialKind, ReflectType, Special, DEFAULT_CHECKER_SIZE};
 
 pub use crate::choices::{Accel, PipelineChoice, ShadowPattern, TriangleTest};
 
@@ -249,7 +166,7 @@ impl Default for Settings {
             pipeline: PipelineChoice::Specialised,
             numerics: Numerics::default(),
             tir: TirMode::Black,
-            checker_size: 8.0,
+            checker_size: DEFAULT_CHECKER_SIZE,
             soft_shadows: None,
             animation: None,
             spp: 1,
