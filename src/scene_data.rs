@@ -108,7 +108,8 @@ pub struct Prim<G> {
     pub material: u32,
 }
 
-pub use crate::shapes::{Cone, Cuboid, Cylinder, FlatShape, Plane, Sphere, Triangle};
+pub use crate::shapes::kinds::*;
+pub use crate::shapes::FlatShape;
 
 /// The primitives of one kind, whatever their shape's type.
 pub trait ShapeList: Sync {

@@ -14,6 +14,11 @@ macro_rules! shape_modules {
             pub mod $name;
             pub use $name::$kind;
         )*
+
+        /// Every kind's flat type, for a glob import.
+        pub mod kinds {
+            $(pub use super::$name::$kind;)*
+        }
     };
 }
 

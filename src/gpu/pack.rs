@@ -209,15 +209,56 @@ mod tests {
     /// `bytes` puts each field there with zero padding.
     #[test]
     fn records_follow_std430_in_both_precisions() {
-        let material = |f64| GpuMaterial::<f32>::RECORD.offsets(f64);
-        assert_eq!(material(false), (vec![0, 12, 16, 28, 32, 36, 40, 44, 48, 52, 56], 64));
-        assert_eq!(material(true), (vec![0, 24, 32, 56, 60, 64, 72, 80, 88, 96, 104], 128));
-        let globals = GpuGlobals::<f32>::RECORD.offsets(true);
-        assert_eq!(globals.0, [0, 24, 32, 56, 64, 88, 96, 120, 124, 148, 152, 160, 168, 172]);
-        assert_eq!(globals.1, 192);
-        assert_eq!(GpuCylinder::<f32>::RECORD.offsets(false), (vec![0, 12, 16, 28, 32], 48));
-        assert_eq!(GpuCylinder::<f32>::RECORD.size(true), 64);
-        assert_eq!(GpuCone::<f32>::RECORD.offsets(true), GpuCylinder::<f32>::RECORD.offsets(true));
+        // Records as the hand-written structs stood (the material's and the globals' fields
+        // then, six kinds' counts), so a parameter or a kind added to a table does not move them.
+        use FieldType::*;
+        let record = |fields: &'static [(&'static str, FieldType)]| Record {
+            rust: "T",
+            glsl: "T",
+            fields,
+            emit: RecordUse::Struct,
+            per_precision: true,
+        };
+        let material = record(&[
+            ("color", Vec3r),
+            ("kind", Uint),
+            ("specular", Vec3r),
+            ("shininess", Float),
+            ("reflect_type", Uint),
+            ("reflectivity", Real),
+            ("refraction_ratio", Real),
+            ("special", Uint),
+            ("checker_size", Real),
+            ("noise_frequency", Real),
+            ("noise_octaves", Uint),
+        ]);
+        assert_eq!(material.offsets(false), (vec![0, 12, 16, 28, 32, 36, 40, 44, 48, 52, 56], 64));
+        assert_eq!(material.offsets(true), (vec![0, 24, 32, 56, 60, 64, 72, 80, 88, 96, 104], 128));
+        assert_eq!(material.size(true), 128);
+        let globals = record(&[
+            ("eye", Vec3r),
+            ("eps", Real),
+            ("forward", Vec3r),
+            ("max_depth", Uint),
+            ("right", Vec3r),
+            ("num_lights", Uint),
+            ("up", Vec3r),
+            ("tir_reflect", Uint),
+            ("counts", UintArray(6)),
+            ("shadow_samples", Uint),
+            ("shadow_pattern", Uint),
+            ("shadow_radius", Real),
+            ("spp", Uint),
+            ("spp_columns", Uint),
+        ]);
+        let (offsets, size) = globals.offsets(true);
+        assert_eq!(offsets, [0, 24, 32, 56, 64, 88, 96, 120, 124, 148, 152, 160, 168, 172]);
+        assert_eq!((size, globals.size(true)), (192, 192));
+        let capped =
+            record(&[("bottom", Vec3r), ("radius", Real), ("top", Vec3r), ("material", Uint), ("object", Uint)]);
+        assert_eq!(capped.offsets(false), (vec![0, 12, 16, 28, 32], 48));
+        assert_eq!(capped.size(true), 64);
+        assert_eq!(GpuCylinder::<f32>::RECORD.offsets(true), capped.offsets(true));
         let light = GpuLight { pos: [1.0f64, 2.0, 3.0], intensity: 4.0, color: [5.0, 6.0, 7.0], attenuate: 8.0 };
         let bytes = GpuLight::bytes(&[light, light]);
         assert_eq!(bytes.len(), 2 * 64);
