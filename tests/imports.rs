@@ -183,6 +183,10 @@ fn resolve(mods: &BTreeMap<String, Module>, path: &str, depth: usize) -> Option<
                 if t.defines.contains(item) {
                     return Some(from);
                 }
+                // A glob over a module that re-exports the item by name: follow it on.
+                if t.reexports.iter().any(|(n, _)| n == item) {
+                    return resolve(mods, &format!("{from}::{item}"), depth + 1);
+                }
             }
         }
     }

@@ -1,5 +1,6 @@
 //! Closest hit over the whole scene, mirroring glsl/scene_hit.glsl.
 
+use super::shape_hit::ShapeHit;
 use super::shapes::*;
 use super::spawn::spawn_error;
 use crate::flat::SceneData;

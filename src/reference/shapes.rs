@@ -19,8 +19,6 @@ macro_rules! shape_modules {
 
 shape_kinds!(shape_modules);
 
-pub use super::shape_hit::ShapeHit;
-
 pub use super::types::{Ray, SurfaceHit};
 use crate::real::{abs3, select_max, select_min, Real, Vector};
 

@@ -3,6 +3,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::*;
+use crate::reference::shape_hit::ShapeHit;
 use crate::flat::{Cuboid, SceneData};
 use crate::real::{max_abs3, Real, Vector};
 

@@ -3,6 +3,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::*;
+use crate::reference::shape_hit::ShapeHit;
 use crate::flat::{Cylinder, SceneData};
 use crate::real::{abs3, Real, Vector};
 

@@ -3,6 +3,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::*;
+use crate::reference::shape_hit::ShapeHit;
 use crate::flat::{SceneData, Sphere};
 use crate::real::{abs3, select_max, select_min, Real, Vector};
 use crate::reference::animation::animated_center;
