@@ -1,12 +1,11 @@
 //! The renderers the viewer draws with: `vkray render`'s GPU renderer (the same kernel, the same
 //! scene data), once at the full size and once at the preview size shown while the camera moves.
 
-use crate::backend::Precision;
+use crate::backend::{open_gpu, MakeRenderer, Precision};
 use crate::flat::SceneData;
 use crate::frame::{Frame, Outputs};
 use crate::frame_renderer::FrameRenderer;
-use crate::gpu::pack::KernelReal;
-use crate::gpu::{Context, DeviceScene, Renderer};
+use crate::gpu::Context;
 use crate::scene::{CameraSpec, Scene};
 use anyhow::Result;
 use std::sync::Arc;
@@ -62,9 +61,6 @@ fn next_divisor(divisor: u32, took: Duration) -> u32 {
     }
 }
 
-/// Makes the viewer's renderer at a size, in the precision chosen once (`Kernels::new`).
-type MakeRenderer = Box<dyn Fn(u32, u32) -> Result<Box<dyn FrameRenderer>>>;
-
 /// As `vkray render` sets a frame's camera (backend::Source::render): the basis at its size.
 fn aim(renderer: &mut dyn FrameRenderer, camera: &CameraSpec) -> Result<()> {
     let (w, h) = renderer.size();
@@ -80,29 +76,15 @@ pub struct Kernels {
     refining: Option<Refine>,
 }
 
-/// The GPU kernel of precision R for `scene` at any size: flattened and put on the device once
-/// (DeviceScene: buffers and acceleration structures), each renderer of it only its camera and
-/// targets at its size (only the camera depends on the size, and it is set at each render).
-fn gpu_renderers<R: KernelReal>(ctx: &Arc<Context>, scene: &Scene) -> Result<MakeRenderer> {
-    let (w, h) = (scene.settings.width, scene.settings.height);
-    let data = SceneData::<R>::new(scene, w, h);
-    let on_device = DeviceScene::upload(ctx, &data, Renderer::<R>::traces_ray_queries(&data))?;
-    let ctx = ctx.clone();
-    Ok(Box::new(move |width, height| {
-        let mut at_size = data.clone();
-        (at_size.width, at_size.height) = (width, height);
-        Ok(Box::new(Renderer::with_scene(&ctx, &on_device, &at_size, Outputs::IMAGE)?) as Box<dyn FrameRenderer>)
-    }))
-}
-
 impl Kernels {
     /// Flattens `scene` (its settings final: size, soft shadows) and uploads it once for both.
     pub fn new(ctx: &Arc<Context>, scene: &Scene, precision: Precision) -> Result<Kernels> {
-        let make = match precision {
-            Precision::F32 => gpu_renderers::<f32>(ctx, scene)?,
-            Precision::F64 => gpu_renderers::<f64>(ctx, scene)?,
-        };
+        // As `vkray render` opens it (backend::open_gpu): flattened and on the device once.
         let (w, h) = (scene.settings.width, scene.settings.height);
+        let make = match precision {
+            Precision::F32 => open_gpu(ctx, SceneData::<f32>::new(scene, w, h), Outputs::IMAGE)?,
+            Precision::F64 => open_gpu(ctx, SceneData::<f64>::new(scene, w, h), Outputs::IMAGE)?,
+        };
         let full = make(w, h)?;
         let (pw, ph) = preview_size(w, h, 2);
         let preview = make(pw, ph)?;
