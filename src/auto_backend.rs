@@ -31,10 +31,10 @@ pub fn has_gpu_nodes(dev: &Path) -> bool {
     non_empty(&dev.join("dri")) || ["nvidiactl", "nvidia0", "dxg"].iter().any(|n| dev.join(n).exists())
 }
 
-/// Where auto can decide without Vulkan (Linux, no GPU device node, no device named): the line
-/// that says why it renders on the CPU backend.
-pub fn no_gpu_here(named_device: Option<&str>, threads: usize) -> Option<String> {
-    let probe_anyway = std::env::var_os("VKRAY_AUTO_PROBE_VULKAN").is_some_and(|v| !v.is_empty() && v != "0");
+/// Where auto can decide without Vulkan (Linux, no GPU device node, no device named, no
+/// `probe_anyway`: EnvSettings::auto_probe_vulkan): the line that says why it renders on the CPU
+/// backend.
+pub fn no_gpu_here(named_device: Option<&str>, probe_anyway: bool, threads: usize) -> Option<String> {
     if named_device.is_some() || probe_anyway || !cfg!(target_os = "linux") || has_gpu_nodes(Path::new("/dev")) {
         return None;
     }

@@ -205,7 +205,9 @@ impl Source {
             return cpu(None, None, phases);
         }
         if opts.backend == BackendChoice::Auto && !hardware {
-            if let Some(why) = crate::auto_backend::no_gpu_here(opts.gpu.device.as_deref(), threads) {
+            if let Some(why) =
+                crate::auto_backend::no_gpu_here(opts.gpu.device.as_deref(), opts.gpu.env.auto_probe_vulkan, threads)
+            {
                 return cpu(None, Some(why), phases);
             }
         }

@@ -35,6 +35,7 @@ pub mod real;
 pub mod reference;
 pub mod scene;
 pub mod scene_data;
+pub mod settings;
 pub mod shape_kind;
 pub mod shapes;
 pub mod test_hooks;

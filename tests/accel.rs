@@ -23,6 +23,7 @@ fn ray_query_context() -> Option<Arc<Context>> {
         validation: true,
         device: std::env::var("VKRAY_TEST_DEVICE").ok(),
         ray_query: true,
+        env: vkray::settings::EnvSettings::from_env(),
         ..Default::default()
     };
     Some(Context::new(&opts).expect("a context with ray queries on a device that has them"))

@@ -146,7 +146,7 @@ fn auto_prefers_the_cpu_backend_over_a_cpu_vulkan_driver() {
         assert!(stdout.contains("(gpu f32)") && !stderr.contains("auto: "), "{}", text(&o));
     }
     // Without the probe: no GPU device node means the CPU backend, said on one line, the same image.
-    let no_nodes = vkray::auto_backend::no_gpu_here(None, 2).is_some();
+    let no_nodes = vkray::auto_backend::no_gpu_here(None, false, 2).is_some();
     let o = vkray(&args, &[]);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{}", text(&o));

@@ -241,6 +241,7 @@ fn a_lowered_target_limit_renders_in_tiles_the_same_frame() {
             validation: true,
             device: std::env::var("VKRAY_TEST_DEVICE").ok(),
             max_target_bytes: Some(bytes),
+            env: vkray::settings::EnvSettings::from_env(),
             ..Default::default()
         };
         vkray::gpu::Context::new(&opts).unwrap()

@@ -29,6 +29,8 @@ pub struct BenchOptions {
     pub height: u32,
     pub device: Option<String>,
     pub quiet: bool,
+    /// The environment's settings (src/settings.rs), for every device opened.
+    pub env: crate::settings::EnvSettings,
 }
 
 /// A warm-up frame, then `repeats` timed frames, in one renderer; and the last frame.
@@ -166,7 +168,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
     // Three runs at least, so that every time has a range to judge a difference by.
     let repeats = if o.quick { 3 } else { 5 };
     let threads = rayon::current_num_threads();
-    let ctx = Context::new(&ContextOptions { device: o.device.clone(), ..Default::default() }).ok();
+    let ctx = Context::new(&ContextOptions { device: o.device.clone(), env: o.env.clone(), ..Default::default() }).ok();
     let (device, driver) = match &ctx {
         Some(c) => (c.info.name.clone(), c.info.driver.clone()),
         None => ("none (no Vulkan device)".into(), "-".into()),
@@ -175,7 +177,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
     let ray_query = ctx.as_ref().is_some_and(|c| c.info.ray_query.supported());
     drop(ctx);
     // What `vkray render` with no --backend would run on here (the same rule, crate::auto_backend).
-    let auto_without_vulkan = crate::auto_backend::no_gpu_here(o.device.as_deref(), threads);
+    let auto_without_vulkan = crate::auto_backend::no_gpu_here(o.device.as_deref(), o.env.auto_probe_vulkan, threads);
     let auto = match (&o.device, crate::gpu::list_devices()) {
         _ if auto_without_vulkan.is_some() => {
             "the CPU backend (no GPU device node on this machine, so it does not ask Vulkan)".into()
@@ -193,7 +195,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         precision,
         frame: 0,
         threads: None,
-        gpu: ContextOptions { device: o.device.clone(), ..Default::default() },
+        gpu: ContextOptions { device: o.device.clone(), env: o.env.clone(), ..Default::default() },
         // Settings are compared by primary object too.
         outputs: WITH_OBJECT,
     };

@@ -62,7 +62,7 @@ fn install_stop_handler() {
     .ok();
 }
 
-pub fn run(a: AnimateArgs) -> Result<()> {
+pub fn run(a: AnimateArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     let fps_flag = a.fps;
     if let Some(f) = fps_flag {
         anyhow::ensure!(f.is_finite() && f > 0.0 && f <= 1000.0, "--fps must be in (0, 1000], got {f}");
@@ -89,7 +89,7 @@ pub fn run(a: AnimateArgs) -> Result<()> {
             fps,
             shard: a.shard,
             resume: a.resume,
-            render: a.flags.options(0),
+            render: a.flags.options(0, env),
             video,
             quiet: a.flags.quiet,
         };

@@ -32,7 +32,7 @@ pub struct BenchArgs {
     quiet: bool,
 }
 
-pub fn run(a: BenchArgs) -> Result<()> {
+pub fn run(a: BenchArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     let BenchArgs { scenes, out, quick, backends_only, width, height, device, quiet } = a;
     let max = crate::scene::load::MAX_SIDE as u32;
     anyhow::ensure!(
@@ -44,8 +44,17 @@ pub fn run(a: BenchArgs) -> Result<()> {
     } else {
         scenes
     };
-    let opts =
-        crate::bench::BenchOptions { scenes, out: out.clone(), quick, backends_only, width, height, device, quiet };
+    let opts = crate::bench::BenchOptions {
+        scenes,
+        out: out.clone(),
+        quick,
+        backends_only,
+        width,
+        height,
+        device,
+        quiet,
+        env: env.clone(),
+    };
     let b = crate::bench::run(&opts)?;
     println!(
         "{} scenes on {} at {width}x{height} -> {}/bench.md, bench.csv{}",

@@ -32,9 +32,9 @@ pub struct InfoArgs {
     json: bool,
 }
 
-pub fn run(a: InfoArgs) -> Result<()> {
+pub fn run(a: InfoArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     match &a.kernels {
-        Some(scene) => kernels(&a, scene),
+        Some(scene) => kernels(&a, scene, env),
         None => devices(),
     }
 }
@@ -103,7 +103,7 @@ struct Compiled {
     executables: Vec<Executable>,
 }
 
-fn kernels(a: &InfoArgs, path: &std::path::Path) -> Result<()> {
+fn kernels(a: &InfoArgs, path: &std::path::Path, env: &crate::settings::EnvSettings) -> Result<()> {
     let mut scene = load_scene_warning(path)?;
     if let Some((k, pattern)) = a.soft_shadows {
         scene.settings.soft_shadows = (k > 0).then(|| {
@@ -111,7 +111,8 @@ fn kernels(a: &InfoArgs, path: &std::path::Path) -> Result<()> {
             SoftShadows { samples: k, pattern: pattern.unwrap_or(base.pattern), ..base }
         });
     }
-    let options = ContextOptions { device: a.device.clone(), kernel_statistics: true, ..Default::default() };
+    let options =
+        ContextOptions { device: a.device.clone(), kernel_statistics: true, env: env.clone(), ..Default::default() };
     let ctx = Context::new(&options)?;
     let device = ctx.info.clone();
     let mut compiled = vec![];
@@ -184,7 +185,7 @@ fn compile<R: crate::gpu::pack::KernelReal>(
 ) -> Result<Compiled> {
     let data = SceneData::<R>::new(scene, scene.settings.width, scene.settings.height);
     let loop_cap = crate::gpu::loop_budget::loop_cap(&ctx.info);
-    let lanes = crate::gpu::lane_work::pixels_per_lane(&ctx.info, None)?;
+    let lanes = crate::gpu::lane_work::pixels_per_lane(&ctx.info, None, ctx.pixels_per_lane.as_deref())?;
     let traversal = crate::gpu::traversal::Traversal::for_device(&ctx.info);
     let k = RenderKernel::for_scene(&data, loop_cap, lanes, Outputs::IMAGE, traversal);
     let executables = ctx.kernel_statistics(&k.key, k.spv, k.sets, k.push_size)?;

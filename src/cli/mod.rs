@@ -130,8 +130,10 @@ pub fn describe_error(e: &anyhow::Error) -> String {
 }
 
 fn run(cli: Cli) -> Result<()> {
+    // The environment's settings, read once here and passed down (src/settings.rs).
+    let env = crate::settings::EnvSettings::from_env();
     match cli.command {
-        Command::Info(a) => info::run(a),
+        Command::Info(a) => info::run(a, &env),
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut command(), "vkray", &mut std::io::stdout());
             Ok(())
@@ -140,12 +142,12 @@ fn run(cli: Cli) -> Result<()> {
             clap_mangen::Man::new(command()).render(&mut std::io::stdout())?;
             Ok(())
         }
-        Command::Animate(a) => animate::run(a),
-        Command::View(a) => view::run(a),
-        Command::Bench(a) => bench::run(a),
-        Command::Probe(a) => probe::run(a),
+        Command::Animate(a) => animate::run(a, &env),
+        Command::View(a) => view::run(a, &env),
+        Command::Bench(a) => bench::run(a, &env),
+        Command::Probe(a) => probe::run(a, &env),
         Command::Compare(a) => compare::run(a),
-        Command::Render(a) => render::run(a),
+        Command::Render(a) => render::run(a, &env),
     }
 }
 

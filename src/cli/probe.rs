@@ -40,7 +40,7 @@ pub struct ProbeArgs {
     device: Option<String>,
 }
 
-pub fn run(a: ProbeArgs) -> Result<()> {
+pub fn run(a: ProbeArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     let ProbeArgs { scene, rays, backend, precision, triangle, t_min, frame, device } = a;
     let mut s = load_scene_warning(&scene)?;
     if let Some(t) = triangle {
@@ -48,7 +48,9 @@ pub fn run(a: ProbeArgs) -> Result<()> {
     }
     let rays = crate::probe::read_rays(&rays)?;
     let ctx = match backend {
-        ProbeBackend::Gpu => Some(crate::gpu::Context::new(&ContextOptions { device, ..Default::default() })?),
+        ProbeBackend::Gpu => {
+            Some(crate::gpu::Context::new(&ContextOptions { device, env: env.clone(), ..Default::default() })?)
+        }
         ProbeBackend::Cpu => None,
     };
     let precision = precision.unwrap_or(if ctx.is_some() { Precision::F32 } else { Precision::F64 });

@@ -32,7 +32,7 @@ pub struct RenderArgs {
     flags: RenderFlags,
 }
 
-pub fn run(a: RenderArgs) -> Result<()> {
+pub fn run(a: RenderArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     let RenderArgs { scene, output, quality, frame, aov, flags } = a;
     // Refused before the scene is read or anything renders.
     let target = ImageTarget::from_path(&output, quality)?;
@@ -44,7 +44,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let load = load.elapsed();
     flags.apply(&mut s)?;
     let outputs = crate::aov::outputs(&aov).with(target.outputs());
-    let opts = RenderOptions { outputs, ..flags.options(frame) };
+    let opts = RenderOptions { outputs, ..flags.options(frame, env) };
     let start = Instant::now();
     let spinner = crate::progress::spinner(flags.quiet);
     spinner.set_message(format!("rendering {} at {}x{}", scene.display(), s.settings.width, s.settings.height));

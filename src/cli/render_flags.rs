@@ -89,13 +89,13 @@ impl RenderFlags {
         Ok(())
     }
 
-    pub fn options(&self, frame: u32) -> RenderOptions {
+    pub fn options(&self, frame: u32, env: &crate::settings::EnvSettings) -> RenderOptions {
         RenderOptions {
             backend: self.backend,
             precision: self.precision,
             frame,
             threads: self.threads,
-            gpu: ContextOptions { device: self.device.clone(), ..Default::default() },
+            gpu: ContextOptions { device: self.device.clone(), env: env.clone(), ..Default::default() },
             outputs: crate::frame::Outputs::IMAGE,
         }
     }

@@ -24,7 +24,7 @@ pub struct ViewArgs {
     flags: RenderFlags,
 }
 
-pub fn run(a: ViewArgs) -> Result<()> {
+pub fn run(a: ViewArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     if a.flags.backend == BackendChoice::Cpu {
         bail!("vkray view draws with the GPU kernel (lavapipe, a CPU Vulkan driver, counts); --backend cpu is for render and animate");
     }
@@ -44,5 +44,6 @@ pub fn run(a: ViewArgs) -> Result<()> {
         script: a.script,
         save_dir: a.save_dir,
         frame: a.frame,
+        env: env.clone(),
     })
 }

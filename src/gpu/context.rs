@@ -28,13 +28,16 @@ const DEFAULT_TIMEOUT_CPU: std::time::Duration = std::time::Duration::from_secs(
 
 #[derive(Debug, Clone, Default)]
 pub struct ContextOptions {
-    /// Enable VK_LAYER_KHRONOS_validation and count its errors (also on with VKRAY_VALIDATION=1).
+    /// Enable VK_LAYER_KHRONOS_validation and count its errors (also on with `env.validation`).
     pub validation: bool,
+    /// What the environment asks of the device and its renderers (src/settings.rs), read by the
+    /// command line; a library user's default asks nothing.
+    pub env: crate::settings::EnvSettings,
     /// Device index from `vkray info`, or a case-insensitive part of its name.
     pub device: Option<String>,
     /// Take the discrete-GPU path (device buffers filled and read through staging copies) even
     /// where device-local memory is host-visible, so that path is tested on lavapipe too
-    /// (also on with VKRAY_FORCE_STAGING=1).
+    /// (also on with `env.force_staging`).
     pub force_staging: bool,
     /// A window to present to (`vkray view`): the instance then also enables the surface
     /// extensions it needs, the device VK_KHR_swapchain, and the queue family chosen can present to
@@ -109,6 +112,10 @@ pub struct Context {
     /// The longest a submission may take.
     pub timeout: std::time::Duration,
     pub force_staging: bool,
+    /// What a submission aims at, where the environment says (else band::target).
+    pub submission_target: Option<std::time::Duration>,
+    /// The environment's pixels a lane, as given (gpu/lane_work.rs checks it).
+    pub pixels_per_lane: Option<String>,
     /// VKRAY_TEST_SIMULATE_HANG=1: every submission's wait times out at once, as on a hung
     /// device (tests of the timeout's handling that no fast GPU can pass by finishing in time).
     pub(crate) simulate_hang: bool,
@@ -130,10 +137,6 @@ pub(crate) struct Submission<'a> {
     _guard: std::sync::MutexGuard<'a, ()>,
     pub queue: vk::Queue,
     pub command_pool: vk::CommandPool,
-}
-
-fn env_flag(name: &str) -> bool {
-    std::env::var(name).is_ok_and(|v| v == "1")
 }
 
 /// A compute queue family of `pd`; with a surface, one that can also present to it and do
@@ -162,7 +165,7 @@ fn compute_family(instance: &ash::Instance, pd: vk::PhysicalDevice, surface: Opt
 
 impl Context {
     pub fn new(options: &ContextOptions) -> Result<Arc<Context>> {
-        let validation = options.validation || env_flag("VKRAY_VALIDATION");
+        let validation = options.validation || options.env.validation;
         let entry = load_entry()?;
         let surface_extensions = match &options.present {
             Some(t) => ash_window::enumerate_required_extensions(t.display)
@@ -295,16 +298,17 @@ impl Context {
                 return Err(anyhow!(e).context("vkCreateCommandPool"));
             }
         };
-        let pipeline_cache = match PipelineCache::open(&device, &info.pipeline_cache_uuid) {
-            Ok(c) => c,
-            Err(e) => {
-                unsafe {
-                    device.destroy_command_pool(command_pool, None);
-                    device.destroy_device(None);
+        let pipeline_cache =
+            match PipelineCache::open(&device, &info.pipeline_cache_uuid, options.env.cache_dir.as_deref()) {
+                Ok(c) => c,
+                Err(e) => {
+                    unsafe {
+                        device.destroy_command_pool(command_pool, None);
+                        device.destroy_device(None);
+                    }
+                    return Err(e);
                 }
-                return Err(e);
-            }
-        };
+            };
         let memory = unsafe { instance.get_physical_device_memory_properties(physical) };
         let accel = options.ray_query.then(|| ash::khr::acceleration_structure::Device::new(&instance, &device));
         let executable_properties =
@@ -329,11 +333,10 @@ impl Context {
             lost: Default::default(),
             abandoned: Default::default(),
             settled: Default::default(),
-            timeout: std::env::var("VKRAY_GPU_TIMEOUT_MS").ok().and_then(|v| v.parse().ok()).map_or(
-                if cpu_driver { DEFAULT_TIMEOUT_CPU } else { DEFAULT_TIMEOUT },
-                std::time::Duration::from_millis,
-            ),
-            force_staging: options.force_staging || env_flag("VKRAY_FORCE_STAGING"),
+            timeout: options.env.gpu_timeout.unwrap_or(if cpu_driver { DEFAULT_TIMEOUT_CPU } else { DEFAULT_TIMEOUT }),
+            force_staging: options.force_staging || options.env.force_staging,
+            submission_target: options.env.submission_target,
+            pixels_per_lane: options.env.pixels_per_lane.clone(),
             max_target_bytes: options.max_target_bytes,
             simulate_hang: crate::test_hooks::flag("VKRAY_TEST_SIMULATE_HANG"),
             surface,

@@ -22,19 +22,20 @@ use ash::vk;
 /// Pixels a lane on a CPU driver without a loop limit.
 pub const CPU_PIXELS_PER_LANE: u32 = 16;
 
-/// The environment variable that overrides the choice where the kernel allows it (measurement).
+/// The environment variable that overrides the choice where the kernel allows it (measurement;
+/// src/settings.rs reads it).
 pub const OVERRIDE_VAR: &str = "VKRAY_PIXELS_PER_LANE";
 
-/// Pixels each invocation renders on `info`: `asked`, else the override variable, else the rule
-/// above. An override that is not a whole number from 1 up is an error, not ignored.
-pub fn pixels_per_lane(info: &DeviceInfo, asked: Option<u32>) -> Result<u32> {
-    let asked = match (asked, std::env::var(OVERRIDE_VAR)) {
+/// Pixels each invocation renders on `info`: `asked`, else the override (the variable's value),
+/// else the rule above. An override that is not a whole number from 1 up is an error, not ignored.
+pub fn pixels_per_lane(info: &DeviceInfo, asked: Option<u32>, overridden: Option<&str>) -> Result<u32> {
+    let asked = match (asked, overridden) {
         (Some(n), _) => Some(n),
-        (None, Ok(v)) => match v.trim().parse::<u32>() {
+        (None, Some(v)) => match v.trim().parse::<u32>() {
             Ok(n) if n >= 1 => Some(n),
             _ => bail!("{OVERRIDE_VAR}={v:?}: want a whole number of pixels per lane, 1 or more"),
         },
-        (None, Err(_)) => None,
+        (None, None) => None,
     };
     Ok(asked.unwrap_or(if info.kind == vk::PhysicalDeviceType::CPU { CPU_PIXELS_PER_LANE } else { 1 }).max(1))
 }
@@ -49,12 +50,11 @@ mod tests {
 
     #[test]
     fn cpu_drivers_give_lanes_several_pixels_and_gpus_one() {
-        if std::env::var_os(OVERRIDE_VAR).is_some() {
-            return; // the rule is not what is asked then
-        }
         let cpu = device(vk::PhysicalDeviceType::CPU);
-        assert_eq!(pixels_per_lane(&cpu, None).unwrap(), CPU_PIXELS_PER_LANE);
-        assert_eq!(pixels_per_lane(&device(vk::PhysicalDeviceType::DISCRETE_GPU), None).unwrap(), 1);
-        assert_eq!(pixels_per_lane(&cpu, Some(3)).unwrap(), 3);
+        assert_eq!(pixels_per_lane(&cpu, None, None).unwrap(), CPU_PIXELS_PER_LANE);
+        assert_eq!(pixels_per_lane(&device(vk::PhysicalDeviceType::DISCRETE_GPU), None, None).unwrap(), 1);
+        assert_eq!(pixels_per_lane(&cpu, Some(3), Some("5")).unwrap(), 3, "asked wins");
+        assert_eq!(pixels_per_lane(&cpu, None, Some("5")).unwrap(), 5);
+        assert!(pixels_per_lane(&cpu, None, Some("0")).is_err(), "0 is refused, not ignored");
     }
 }

@@ -4,8 +4,9 @@
 //! returns only the 32-byte header (measured on Mesa 22.3.6 and 25.0.7), relying on Mesa's own
 //! disk cache instead, so there it costs a few file operations and saves nothing.
 //!
-//! Where: `$VKRAY_CACHE_DIR`, else `$XDG_CACHE_HOME/vkray`, else `~/.cache/vkray`;
-//! `VKRAY_CACHE_DIR=off` (or no home) keeps it in memory only. The driver validates the data
+//! Where: `EnvSettings::cache_dir` (src/settings.rs: `$VKRAY_CACHE_DIR`, else
+//! `$XDG_CACHE_HOME/vkray`, else `~/.cache/vkray`); none (`VKRAY_CACHE_DIR=off`, no home, or a
+//! library user's default) keeps it in memory only. The driver validates the data
 //! (header, UUID); data it rejects is dropped and the cache starts empty. A failed save is a
 //! warning, never an error: the render is already done.
 
@@ -19,19 +20,6 @@ pub struct PipelineCache {
     file: Option<(PathBuf, Vec<u8>)>,
 }
 
-/// The cache folder (None when switched off or there is no home).
-pub fn cache_dir() -> Option<PathBuf> {
-    match std::env::var_os("VKRAY_CACHE_DIR") {
-        Some(d) if d == "off" => None,
-        Some(d) if !d.is_empty() => Some(PathBuf::from(d)),
-        _ => std::env::var_os("XDG_CACHE_HOME")
-            .filter(|d| !d.is_empty())
-            .map(PathBuf::from)
-            .or_else(|| std::env::var_os("HOME").filter(|d| !d.is_empty()).map(|h| Path::new(&h).join(".cache")))
-            .map(|d| d.join("vkray")),
-    }
-}
-
 /// The file of the device whose pipelineCacheUUID is `uuid`.
 pub fn cache_file(dir: &Path, uuid: &[u8; 16]) -> PathBuf {
     let hex: String = uuid.iter().map(|b| format!("{b:02x}")).collect();
@@ -39,8 +27,8 @@ pub fn cache_file(dir: &Path, uuid: &[u8; 16]) -> PathBuf {
 }
 
 impl PipelineCache {
-    pub fn open(device: &ash::Device, uuid: &[u8; 16]) -> Result<PipelineCache> {
-        let path = cache_dir().map(|d| cache_file(&d, uuid));
+    pub fn open(device: &ash::Device, uuid: &[u8; 16], dir: Option<&Path>) -> Result<PipelineCache> {
+        let path = dir.map(|d| cache_file(d, uuid));
         // Bigger than any real cache: a file this large is not ours.
         const MOST: u64 = 256 << 20;
         let initial = path

@@ -79,15 +79,12 @@ fn accum_words<R: KernelReal>() -> u64 {
     4 * std::mem::size_of::<R>() as u64 / 4
 }
 
-/// `VKRAY_SUBMISSION_MS`: the time a submission aims at, where a display driver's watchdog is
-/// stricter than usual (or a CPU driver's frames should not be cut); else `band::target`.
+/// The time a submission aims at: the environment's (`VKRAY_SUBMISSION_MS`, where a display
+/// driver's watchdog is stricter than usual or a CPU driver's frames should not be cut), else
+/// `band::target`.
 fn submission_target(ctx: &Context) -> std::time::Duration {
     let cpu_driver = ctx.info.kind == vk::PhysicalDeviceType::CPU;
-    std::env::var("VKRAY_SUBMISSION_MS")
-        .ok()
-        .and_then(|v| v.parse::<u64>().ok())
-        // At least 1 ms: 0 would cut every frame into single camera samples.
-        .map_or(super::band::target(cpu_driver), |ms| std::time::Duration::from_millis(ms.max(1)))
+    ctx.submission_target.unwrap_or(super::band::target(cpu_driver))
 }
 
 /// The render kernel a scene runs: its SPIR-V, its specialisation (the pipeline's key), its
@@ -234,7 +231,8 @@ impl<R: KernelReal> Renderer<R> {
             );
         }
         let (w, h) = (data.width, data.height);
-        let pixels_per_lane = super::lane_work::pixels_per_lane(&ctx.info, pixels_per_lane)?;
+        let pixels_per_lane =
+            super::lane_work::pixels_per_lane(&ctx.info, pixels_per_lane, ctx.pixels_per_lane.as_deref())?;
         let traversal = traversal.unwrap_or(Traversal::for_device(&ctx.info));
         let kernel = RenderKernel::for_scene(data, loop_cap, pixels_per_lane, outputs, traversal);
         let ray_query = kernel.ray_query;

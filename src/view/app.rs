@@ -164,6 +164,7 @@ impl Viewer {
             present: Some(target),
             // `--accel hw` (flag or scene block) traces through ray queries, as `vkray render` does.
             ray_query: self.scene.settings.accel.is_hardware(),
+            env: self.opts.env.clone(),
             ..Default::default()
         })?;
         let presenter = Presenter::new(&ctx)?;

@@ -21,4 +21,6 @@ pub struct ViewOptions {
     pub save_dir: PathBuf,
     /// The animation frame shown first.
     pub frame: u32,
+    /// The environment's settings (src/settings.rs), for the device.
+    pub env: crate::settings::EnvSettings,
 }

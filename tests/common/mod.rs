@@ -7,6 +7,7 @@ use vkray::backend::{scene_data, Precision};
 use vkray::frame::Frame;
 use vkray::gpu::{Context, ContextOptions, NoDevice};
 use vkray::scene::Scene;
+use vkray::settings::EnvSettings;
 
 /// The CPU reference's whole frame of `scene` at animation frame `frame`, every output.
 pub fn render_cpu(scene: &Scene, precision: Precision, threads: Option<usize>, frame: u32) -> anyhow::Result<Frame> {
@@ -60,7 +61,12 @@ pub fn skip(reason: &str) {
 /// about lavapipe (the bitwise twin) run there and nowhere else. None (a skip, failing under CI)
 /// where there is none.
 pub fn lavapipe() -> Option<Arc<Context>> {
-    let opts = ContextOptions { validation: true, device: Some("llvmpipe".into()), ..Default::default() };
+    let opts = ContextOptions {
+        validation: true,
+        device: Some("llvmpipe".into()),
+        env: EnvSettings::from_env(),
+        ..Default::default()
+    };
     match Context::new(&opts) {
         Ok(ctx) => Some(ctx),
         Err(e) => {
@@ -82,6 +88,8 @@ pub fn gpu_with(force_staging: bool) -> Option<Arc<Context>> {
         validation: true,
         device: std::env::var("VKRAY_TEST_DEVICE").ok(),
         force_staging,
+        // As the command line does: the disk's pipeline cache, VKRAY_FORCE_STAGING and the rest.
+        env: EnvSettings::from_env(),
         ..Default::default()
     };
     match Context::new(&opts) {
