@@ -109,34 +109,6 @@ pub struct Source {
     scene: Scene,
 }
 
-/// Makes renderers of one scene at any size (`open_gpu`).
-pub type MakeRenderer = Box<dyn Fn(u32, u32) -> Result<Box<dyn FrameRenderer>>>;
-
-/// The one way a scene is opened on the GPU, for `render`, `animate` and `bench` (through
-/// `Source`) and the viewer (`view::kernel`, at its full and preview sizes): the flattened scene
-/// is put on the device once (DeviceScene: its buffers and acceleration structures), and each
-/// renderer made of it holds only its camera and targets at its size.
-pub fn open_gpu<R: gpu::pack::KernelReal>(
-    ctx: &Arc<Context>,
-    data: SceneData<R>,
-    outputs: Outputs,
-) -> Result<MakeRenderer> {
-    let on_device = gpu::DeviceScene::upload(ctx, &data, gpu::Renderer::<R>::traces_ray_queries(&data))?;
-    let ctx = ctx.clone();
-    Ok(Box::new(move |width, height| {
-        // Only the size differs between the renderers (the camera is set at each render).
-        let resized;
-        let at_size = if (width, height) == (data.width, data.height) {
-            &data
-        } else {
-            resized = SceneData { width, height, ..data.clone() };
-            &resized
-        };
-        let renderer = gpu::Renderer::with_scene(&ctx, &on_device, at_size, outputs)?;
-        Ok(Box::new(renderer) as Box<dyn FrameRenderer>)
-    }))
-}
-
 /// A GPU renderer at the scene's size and the BVH's size.
 fn gpu_source<R: gpu::pack::KernelReal>(
     ctx: &Arc<Context>,
@@ -146,7 +118,8 @@ fn gpu_source<R: gpu::pack::KernelReal>(
 ) -> Result<(Box<dyn FrameRenderer>, Option<BvhStats>)> {
     let data = phases.time("flatten+bvh", || scene_data::<R>(scene, 0));
     let (bvh, (w, h)) = (bvh_stats(&data), (data.width, data.height));
-    let renderer = phases.time("upload+pipeline", || open_gpu(ctx, data, outputs).and_then(|make| make(w, h)))?;
+    let renderer =
+        phases.time("upload+pipeline", || gpu::open::open_gpu(ctx, data, outputs).and_then(|make| make(w, h)))?;
     Ok((renderer, bvh))
 }
 

@@ -6,16 +6,15 @@
 //! so they are always released first.
 
 pub use super::error::{DeviceLost, NoDevice};
-use anyhow::{anyhow, bail, Context as _, Result};
+use anyhow::{bail, Context as _, Result};
 use ash::vk;
-use std::ffi::c_void;
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::Arc;
 
-use super::device_info::{describe, rank};
+use super::device_info::describe;
 pub use super::device_info::{device_matches, preferred_device, DeviceInfo, MIN_API, TARGET_CEILING};
 pub use super::instance::list_devices;
-use super::instance::{create_instance, load_entry, on_message};
+use super::instance::{create_instance, load_entry};
 use super::pipeline::{Pipeline, PipelineDesc, PipelineKey};
 use super::pipeline_cache::PipelineCache;
 
@@ -26,52 +25,7 @@ use super::pipeline_cache::PipelineCache;
 const DEFAULT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(300);
 const DEFAULT_TIMEOUT_CPU: std::time::Duration = std::time::Duration::from_secs(3600);
 
-#[derive(Debug, Clone, Default)]
-pub struct ContextOptions {
-    /// Enable VK_LAYER_KHRONOS_validation and count its errors (also on with `env.validation`).
-    pub validation: bool,
-    /// What the environment asks of the device and its renderers (src/settings.rs), read by the
-    /// command line; a library user's default asks nothing.
-    pub env: crate::settings::EnvSettings,
-    /// Device index from `vkray info`, or a case-insensitive part of its name.
-    pub device: Option<String>,
-    /// Take the discrete-GPU path (device buffers filled and read through staging copies) even
-    /// where device-local memory is host-visible, so that path is tested on lavapipe too
-    /// (also on with `env.force_staging`).
-    pub force_staging: bool,
-    /// A window to present to (`vkray view`): the instance then also enables the surface
-    /// extensions it needs, the device VK_KHR_swapchain, and the queue family chosen can present to
-    /// it. None (the default): no surface extensions at all.
-    pub present: Option<PresentTarget>,
-    /// Refuse with `NoDevice::OnlyCpuDriver`, before making a logical device, when the device
-    /// chosen is a CPU driver such as lavapipe (`--backend auto`'s rule, crate::auto_backend).
-    pub decline_cpu_driver: bool,
-    /// Enable what tracing through ray queries needs (gpu/ray_query.rs: the acceleration-structure
-    /// and ray-query extensions, buffer device addresses); an error naming what is missing on a
-    /// device without them.
-    pub ray_query: bool,
-    /// The render will run the f64 kernel: without a named device, prefer one with shaderFloat64.
-    pub float64: bool,
-    /// Enable VK_KHR_pipeline_executable_properties where the device offers it, so
-    /// `Context::kernel_statistics` can read what its compiler made of a kernel.
-    pub kernel_statistics: bool,
-    /// A lower limit for one render target's bytes than the device's (DeviceInfo::target_limit):
-    /// tests render in tiles on lavapipe this way.
-    #[doc(hidden)]
-    pub max_target_bytes: Option<u64>,
-}
-
-/// The native display and window `vkray view` presents to.
-#[derive(Debug, Clone, Copy)]
-pub struct PresentTarget {
-    pub display: raw_window_handle::RawDisplayHandle,
-    pub window: raw_window_handle::RawWindowHandle,
-}
-
-// SAFETY: the handles are identifiers of a display connection and a window, only read to create
-// the surface (in `Context::new`); the viewer keeps the window alive for as long as the context.
-unsafe impl Send for PresentTarget {}
-unsafe impl Sync for PresentTarget {}
+pub use super::context_options::{ContextOptions, PresentTarget};
 
 /// The window's surface, owned by the context (destroyed after the device, before the instance).
 pub struct Surface {
@@ -177,21 +131,7 @@ impl Context {
         let mut partial = Partial { instance: Some(instance.clone()), debug: None, surface: None };
         let errors = Box::new(AtomicU32::new(0));
         if validation {
-            let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
-            let info = vk::DebugUtilsMessengerCreateInfoEXT::default()
-                .message_severity(
-                    vk::DebugUtilsMessageSeverityFlagsEXT::ERROR | vk::DebugUtilsMessageSeverityFlagsEXT::WARNING,
-                )
-                .message_type(
-                    vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
-                        | vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
-                        | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE,
-                )
-                .pfn_user_callback(Some(on_message))
-                .user_data(&*errors as *const AtomicU32 as *mut c_void);
-            let messenger = unsafe { loader.create_debug_utils_messenger(&info, None) }
-                .context("vkCreateDebugUtilsMessengerEXT")?;
-            partial.debug = Some((loader, messenger));
+            partial.debug = Some(super::messenger::create(&entry, &instance, &errors)?);
         }
         if let Some(t) = &options.present {
             // SAFETY: the viewer's window outlives the context (PresentTarget).
@@ -201,7 +141,7 @@ impl Context {
         }
         let pds = unsafe { instance.enumerate_physical_devices() }.context("vkEnumeratePhysicalDevices")?;
         let surface = partial.surface.as_ref();
-        let mut candidates: Vec<(DeviceInfo, vk::PhysicalDevice, u32)> = pds
+        let candidates: Vec<(DeviceInfo, vk::PhysicalDevice, u32)> = pds
             .iter()
             .enumerate()
             .filter_map(|(i, pd)| {
@@ -215,89 +155,11 @@ impl Context {
                 names.join(", ")
             );
         }
-        if let Some(want) = &options.device {
-            let all: Vec<String> = candidates.iter().map(|c| format!("{}: {}", c.0.index, c.0.name)).collect();
-            candidates.retain(|(info, _, _)| device_matches(want, info.index, &info.name));
-            if candidates.is_empty() {
-                bail!("no Vulkan device matches --device {want:?}; devices: [{}]", all.join(", "));
-            }
-        }
-        if let Some((old, _, _)) = candidates.first().filter(|_| candidates.iter().all(|c| !c.0.supported)) {
-            return Err(NoDevice::TooOld(old.name.clone(), old.api.clone()).into());
-        }
-        candidates.retain(|c| c.0.supported);
-        if !options.kernel_statistics {
-            let null = candidates.iter().find(|c| c.0.is_null_device()).map(|c| c.0.name.clone());
-            candidates.retain(|c| !c.0.is_null_device());
-            if let (Some(name), true) = (null, candidates.is_empty()) {
-                return Err(NoDevice::NullDevice(name).into());
-            }
-        }
-        // An f64 render prefers a device with shaderFloat64 (an Intel Arc has none) over a more
-        // preferred kind without it; a named device is taken as named.
-        candidates.sort_by_key(|c| rank(&c.0, options.float64));
-        let (info, physical, queue_family) = candidates.into_iter().next().ok_or(NoDevice::NoDevice)?;
-        if options.decline_cpu_driver && info.kind == vk::PhysicalDeviceType::CPU {
-            return Err(NoDevice::OnlyCpuDriver(info.name).into());
-        }
+        let (info, physical, queue_family) = super::device_choice::choose(candidates, options)?;
 
-        let priorities = [1.0f32];
-        let queues =
-            [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
-        // shaderFloat64 must be enabled to be legal in an f64 kernel; enable it wherever offered.
-        let features = vk::PhysicalDeviceFeatures::default().shader_float64(info.float64);
-        let mut device_extensions = match options.present {
-            Some(_) => vec![ash::khr::swapchain::NAME.as_ptr()],
-            None => vec![],
-        };
-        let offered = unsafe { instance.enumerate_device_extension_properties(physical) }.unwrap_or_default();
-        if super::portability::subset_advertised(&offered) {
-            device_extensions.push(ash::khr::portability_subset::NAME.as_ptr());
-        }
-        if info.float_controls.needs_extension {
-            device_extensions.push(ash::khr::shader_float_controls::NAME.as_ptr());
-        }
-        if options.ray_query {
-            if !info.ray_query.supported() {
-                bail!(
-                    "{} cannot trace through ray queries: it lacks {}; use --accel bvh",
-                    info.name,
-                    info.ray_query.missing.join(", ")
-                );
-            }
-            device_extensions.extend(super::ray_query::EXTENSIONS.map(|e| e.as_ptr()));
-        }
         let statistics = options.kernel_statistics && info.kernel_statistics;
-        if statistics {
-            device_extensions.push(ash::khr::pipeline_executable_properties::NAME.as_ptr());
-        }
-        let mut executable_info =
-            vk::PhysicalDevicePipelineExecutablePropertiesFeaturesKHR::default().pipeline_executable_info(true);
-        let mut v12 = vk::PhysicalDeviceVulkan12Features::default().buffer_device_address(true);
-        let mut accel = vk::PhysicalDeviceAccelerationStructureFeaturesKHR::default().acceleration_structure(true);
-        let mut query = vk::PhysicalDeviceRayQueryFeaturesKHR::default().ray_query(true);
-        let mut device_info = vk::DeviceCreateInfo::default()
-            .queue_create_infos(&queues)
-            .enabled_features(&features)
-            .enabled_extension_names(&device_extensions);
-        if options.ray_query {
-            device_info = device_info.push_next(&mut v12).push_next(&mut accel).push_next(&mut query);
-        }
-        if statistics {
-            device_info = device_info.push_next(&mut executable_info);
-        }
-        let device = unsafe { instance.create_device(physical, &device_info, None) }.context("vkCreateDevice")?;
-        let queue = unsafe { device.get_device_queue(queue_family, 0) };
-        let pool_info = vk::CommandPoolCreateInfo::default()
-            .queue_family_index(queue_family)
-            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
-        let command_pool = match unsafe { device.create_command_pool(&pool_info, None) } {
-            Ok(p) => p,
-            Err(e) => {
-                unsafe { device.destroy_device(None) };
-                return Err(anyhow!(e).context("vkCreateCommandPool"));
-            }
-        };
+        let (device, queue, command_pool) =
+            super::logical_device::create(&instance, physical, &info, queue_family, options, statistics)?;
         let pipeline_cache =
             match PipelineCache::open(&device, &info.pipeline_cache_uuid, options.env.cache_dir.as_deref()) {
                 Ok(c) => c,
@@ -425,32 +287,16 @@ impl Context {
         required: vk::MemoryPropertyFlags,
         preferred: vk::MemoryPropertyFlags,
     ) -> Option<u32> {
-        pick_memory_type(&self.memory.memory_types[..self.memory.memory_type_count as usize], bits, required, preferred)
+        super::memory::pick_memory_type(
+            &self.memory.memory_types[..self.memory.memory_type_count as usize],
+            bits,
+            required,
+            preferred,
+        )
     }
 }
 
-/// The first of `types` allowed by `bits` with `required | preferred`, else with `required`;
-/// never protected memory (a plain queue cannot use it) nor AMD's device-coherent or uncached
-/// types (slow, and only for what asks for them by name).
-fn pick_memory_type(
-    types: &[vk::MemoryType],
-    bits: u32,
-    required: vk::MemoryPropertyFlags,
-    preferred: vk::MemoryPropertyFlags,
-) -> Option<u32> {
-    let shunned = vk::MemoryPropertyFlags::PROTECTED
-        | vk::MemoryPropertyFlags::DEVICE_COHERENT_AMD
-        | vk::MemoryPropertyFlags::DEVICE_UNCACHED_AMD;
-    let ok = |i: usize, f: vk::MemoryPropertyFlags| {
-        bits & (1 << i) != 0 && types[i].property_flags.contains(f) && !types[i].property_flags.intersects(shunned)
-    };
-    (0..types.len())
-        .find(|&i| ok(i, required | preferred))
-        .or_else(|| (0..types.len()).find(|&i| ok(i, required)))
-        .map(|i| i as u32)
-}
-
-type Messenger = (ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT);
+use super::messenger::Messenger;
 
 /// The instance, messenger and surface while `Context::new` is still failing-prone.
 struct Partial {
@@ -510,26 +356,5 @@ impl Drop for Context {
             }
             self.instance.destroy_instance(None);
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn protected_and_device_coherent_types_are_never_picked() {
-        let t = |f: vk::MemoryPropertyFlags| vk::MemoryType { property_flags: f, heap_index: 0 };
-        let local = vk::MemoryPropertyFlags::DEVICE_LOCAL;
-        let types = [
-            t(local | vk::MemoryPropertyFlags::PROTECTED),
-            t(local | vk::MemoryPropertyFlags::DEVICE_COHERENT_AMD),
-            t(vk::MemoryPropertyFlags::HOST_VISIBLE),
-            t(local),
-        ];
-        let none = vk::MemoryPropertyFlags::empty();
-        assert_eq!(pick_memory_type(&types, 0b1111, none, local), Some(3));
-        assert_eq!(pick_memory_type(&types, 0b0111, none, local), Some(2), "the plain host type, not a shunned one");
-        assert_eq!(pick_memory_type(&types, 0b0011, none, local), None);
     }
 }

@@ -1,10 +1,11 @@
 //! The renderers the viewer draws with: `vkray render`'s GPU renderer (the same kernel, the same
 //! scene data), once at the full size and once at the preview size shown while the camera moves.
 
-use crate::backend::{open_gpu, MakeRenderer, Precision};
+use crate::choices::Precision;
 use crate::flat::SceneData;
 use crate::frame::{Frame, Outputs};
 use crate::frame_renderer::FrameRenderer;
+use crate::gpu::open::{open_gpu, MakeRenderer};
 use crate::gpu::Context;
 use crate::scene::{CameraSpec, Scene};
 use anyhow::Result;
@@ -79,7 +80,7 @@ pub struct Kernels {
 impl Kernels {
     /// Flattens `scene` (its settings final: size, soft shadows) and uploads it once for both.
     pub fn new(ctx: &Arc<Context>, scene: &Scene, precision: Precision) -> Result<Kernels> {
-        // As `vkray render` opens it (backend::open_gpu): flattened and on the device once.
+        // As `vkray render` opens it (gpu::open_gpu): flattened and on the device once.
         let (w, h) = (scene.settings.width, scene.settings.height);
         let make = match precision {
             Precision::F32 => open_gpu(ctx, SceneData::<f32>::new(scene, w, h), Outputs::IMAGE)?,

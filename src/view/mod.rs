@@ -14,7 +14,6 @@ pub mod input;
 mod kernel;
 mod options;
 pub mod orbit;
-mod presenter;
 mod reload;
 pub mod script;
 

@@ -12,6 +12,11 @@
 //! One frame in flight: a fence guards the command buffer and staging memory; the acquire
 //! semaphore is waited on by the copy, and a semaphore per swapchain image orders the present
 //! after it. Out-of-date or suboptimal swapchains (a resize) are made again.
+//!
+//! In gpu/ beside the context that makes the window's surface (issue 34). About 500 lines, over
+//! the 400 the project keeps to: the swapchain, the upload image and the present's fence and
+//! semaphores are made, remade on a resize and destroyed together, and split apart each would
+//! need the others' handles.
 
 use crate::frame::Frame;
 use crate::gpu::buffer::Buffer;
