@@ -5,10 +5,10 @@ use criterion::measurement::WallTime;
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkGroup, Criterion};
 use glam::Vec3;
 use std::path::Path;
-use vkray::backend::{BackendChoice, Precision, RenderOptions, Source};
 use vkray::frame::Outputs;
 use vkray::gpu::ContextOptions;
 use vkray::reference::shapes::{self, Ray};
+use vkray::render::backend::{BackendChoice, Precision, RenderOptions, Source};
 use vkray::scene::{load_scene, PipelineChoice};
 
 fn scene(path: &str, w: u32, h: u32) -> vkray::scene::Scene {
@@ -37,7 +37,7 @@ fn bench_frames(group: &mut BenchmarkGroup<WallTime>, name: &str, s: &vkray::sce
 fn bvh_build(c: &mut Criterion) {
     let bunny = scene("scenes/bunny.json", 4, 4);
     let data = vkray::flat::SceneData::<f32>::new(&bunny, 4, 4);
-    c.bench_function("bvh build, 27,864-triangle bunny", |b| b.iter(|| black_box(vkray::bvh::build(&data))));
+    c.bench_function("bvh build, 27,864-triangle bunny", |b| b.iter(|| black_box(vkray::flat::bvh::build(&data))));
 }
 
 fn intersectors(c: &mut Criterion) {
@@ -135,8 +135,8 @@ fn specialisation(c: &mut Criterion) {
 /// generic. Mesa's shader cache is warm after the first iteration, as it is for a user's second
 /// render; what remains is the driver's SPIR-V → NIR front end and its passes.
 fn start_up(c: &mut Criterion) {
-    use vkray::backend::scene_data;
     use vkray::gpu::{Context, Renderer};
+    use vkray::render::backend::scene_data;
     let mut group = c.benchmark_group("GPU start-up");
     group.sample_size(10);
     if let Err(e) = Context::new(&ContextOptions::default()) {

@@ -26,7 +26,7 @@ fn main() -> Result<()> {
     let scene = vkray::scene::load_scene(std::path::Path::new(&path))?;
     let data = SceneData::<f32>::new(&scene, 64, 64);
     let bvh_time = median(|| {
-        vkray::bvh::build(&data);
+        vkray::flat::bvh::build(&data);
         Ok(())
     })?;
     let ctx = Context::new(&ContextOptions { ray_query: true, ..Default::default() })?;

@@ -8,13 +8,13 @@ use glam::DVec3;
 use std::fmt::Write as _;
 use std::sync::Arc;
 use std::time::Instant;
-use vkray::backend::scene_data;
 use vkray::gpu::probe::probe_refraction;
 use vkray::gpu::{Context, ContextOptions};
-use vkray::hardcases::*;
+use vkray::lab::hardcases::*;
 use vkray::probe::spawn_from;
 use vkray::probe::{probe_cpu, probe_gpu, ProbeHit, ProbeRay};
 use vkray::reference::optics::refract_dir;
+use vkray::render::backend::scene_data;
 use vkray::scene::{load_scene, Scene, TriangleTest};
 
 type B = Backend;

@@ -3,6 +3,8 @@
 // here against what naga reflects from the compiled SPIR-V: sizes, member names, member offsets,
 // array strides, binding numbers and specialisation-constant ids. A std430 mismatch is therefore a
 // build error, never a wrong image. Keep it free of crate-internal paths so both sides compile it.
+// Over the 400 lines the project keeps to: build.rs `include!`s this one file, so every record,
+// binding table, code and specialisation id the kernels are checked against lives here.
 //
 // Each record is declared once, below: a scene record (`scene_records!`) by its GLSL field types,
 // from which the f32 and the f64 kernel's std430 layouts (offsets, padding, size), the host's
@@ -501,7 +503,7 @@ macro_rules! named_u32s {
 }
 
 gpu_structs! {
-    /// A BVH node (src/bvh.rs): `count` 0 for an inner node whose children are nodes `first` and
+    /// A BVH node (src/flat/bvh.rs): `count` 0 for an inner node whose children are nodes `first` and
     /// `first + 1`, else a leaf of `count` references from `bvh_refs[first]`. 32 bytes, in both
     /// kernels (the f64 kernel reads the same outward-rounded float boxes).
     struct GpuBvhNode as Struct "BvhNode" {

@@ -8,35 +8,35 @@ mod material_params;
 #[macro_use]
 mod shape_table;
 
-pub mod animate;
-pub mod aov;
-pub mod auto_backend;
-pub mod backend;
-pub mod bench;
-pub mod bvh;
+// The ground floor: plain kinds, records, tables and settings every layer names.
 pub mod choices;
-pub mod cli;
-pub mod compare;
-pub mod cpu_renderer;
-pub mod flat;
 pub mod frame;
-pub mod frame_renderer;
-pub mod fuzzing;
-pub mod gpu;
-pub mod hardcases;
-pub mod host_memory;
-pub mod image_format;
-pub mod image_out;
-pub mod invariants;
 pub mod layout;
-pub mod probe;
 pub mod progress;
 pub mod real;
-pub mod reference;
-pub mod scene;
-pub mod scene_data;
 pub mod settings;
 pub mod shape_kind;
-pub mod shapes;
 pub mod test_hooks;
+
+// The scene: its model and loader, each kind's host code, the flattened scene and its BVH.
+pub mod flat;
+pub mod scene;
+pub mod shapes;
+
+// Rendering: the scalar reference, the GPU backend, and the renderer a command gets.
+pub mod gpu;
+pub mod probe;
+pub mod reference;
+pub mod render;
+
+// Outputs, and the commands.
+pub mod animate;
+pub mod bench;
+pub mod cli;
+pub mod output;
 pub mod view;
+
+/// Lab code (the numerical hard cases, the fuzz targets' helpers): for the tests, examples and
+/// fuzz targets only (the `lab` feature), never in a user's build.
+#[cfg(feature = "lab")]
+pub mod lab;

@@ -6,7 +6,7 @@
 // (scene-format.md §1). The sites that read the table:
 // - src/layout.rs: the uploaded record `GpuMaterial` and, through build.rs, the GLSL struct;
 // - src/scene/material.rs: the scene model's `Material`, its defaults, its keys and its reader;
-// - src/scene_data.rs: the flat `Material<R>` in the working precision, made from the model;
+// - src/flat/scene_data.rs: the flat `Material<R>` in the working precision, made from the model;
 // - src/gpu/pack.rs: the record made from the flat material.
 // A new parameter is a line here, its use in the GLSL and its use in the reference. The order is
 // the record's: a scalar after each vector fills the vector's std430 slot.

@@ -1,13 +1,13 @@
 //! `vkray probe`: closest hits of given rays on any backend, as JSON. The GPU path runs the ray
 //! probe kernel, which calls the renderer's own intersect_scene; the CPU path the reference's.
 
-use crate::backend::{scene_data, Precision};
 use crate::gpu::probe::probe_rays;
 use crate::gpu::Context;
 use crate::layout::GpuProbeRay;
 use crate::real::{Real, Vector};
 use crate::reference::scene_hit::{intersect_scene, NO_OBJECT};
 use crate::reference::shapes::Ray;
+use crate::render::backend::{scene_data, Precision};
 use crate::scene::Scene;
 use anyhow::{bail, Context as _, Result};
 use glam::DVec3;

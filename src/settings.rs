@@ -26,7 +26,7 @@ pub struct EnvSettings {
     /// in memory only.
     pub cache_dir: Option<PathBuf>,
     /// `VKRAY_AUTO_PROBE_VULKAN=1`: `--backend auto` asks Vulkan even where the machine shows no
-    /// GPU (src/auto_backend.rs).
+    /// GPU (src/render/auto_backend.rs).
     pub auto_probe_vulkan: bool,
 }
 

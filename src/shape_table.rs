@@ -11,7 +11,7 @@
 // The sites that read it: src/layout.rs (the kind, its codes, bindings and specialisation ids,
 // the records and the scene set), build.rs (the kernel's buffers, HAS_* constants and dispatch:
 // src/layout.rs `shapes_glsl`), src/scene/model.rs (the model's `Shape`), src/scene/load.rs (the
-// reader), src/scene_data.rs (the lists), src/flat.rs, src/gpu/pack.rs and
+// reader), src/flat/scene_data.rs (the lists), src/flat/mod.rs, src/gpu/pack.rs and
 // src/reference/scene_hit.rs (the dispatches). A new kind is a line here and its three files.
 macro_rules! shape_kinds {
     ($then:ident) => {

@@ -35,7 +35,7 @@ pub trait FlatShape: Sync {
     /// shape (a plane, which the kernel loops over outside the BVH).
     fn bounds(&self) -> Option<(DVec3, DVec3)>;
 
-    /// What breaks the kernel's promises about its numbers (docs: src/invariants.rs), if anything.
+    /// What breaks the kernel's promises about its numbers (docs: src/flat/invariants.rs), if anything.
     fn problem(&self) -> Option<String>;
 }
 

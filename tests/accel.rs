@@ -6,10 +6,10 @@
 mod common;
 
 use std::sync::Arc;
-use vkray::backend::scene_data;
 use vkray::gpu::accel::{build, TriangleMode};
 use vkray::gpu::{Context, ContextOptions, Renderer};
 use vkray::layout::code;
+use vkray::render::backend::scene_data;
 use vkray::shape_kind::ShapeKind;
 
 fn ray_query_context() -> Option<Arc<Context>> {
@@ -142,7 +142,7 @@ fn frames_through_ray_queries_match_the_bvh_and_the_reference() {
         data.accel = vkray::scene::Accel::Hw;
         let hw = Renderer::new(&ctx, &data).unwrap().render(frame).unwrap();
         let cpu = vkray::reference::render(&scene_data::<f64>(&scene, frame));
-        let stats = vkray::compare::compare_frames(&hw, &cpu);
+        let stats = vkray::output::compare::compare_frames(&hw, &cpu);
         assert!(stats.share_over_2() <= 0.005, "{}: device triangle test against CPU f64: {stats}", path.display());
         checked += 1;
     }
@@ -162,8 +162,8 @@ fn closed_meshes_do_not_leak_through_ray_queries() {
         (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     };
     for offset in [glam::DVec3::ZERO, glam::DVec3::new(1e3, -1e3, 1e3), glam::DVec3::new(1e5, 1e5, -1e5)] {
-        let (tris, json) = vkray::hardcases::icosahedron(3.0, offset);
-        let scene = vkray::hardcases::scene_of(&json, r#""triangle": "watertight""#);
+        let (tris, json) = vkray::lab::hardcases::icosahedron(3.0, offset);
+        let scene = vkray::lab::hardcases::scene_of(&json, r#""triangle": "watertight""#);
         let mut data = scene_data::<f32>(&scene, 0);
         data.eps = 0.0;
         let mut rays = vec![];
@@ -239,11 +239,11 @@ fn a_million_triangles_through_ray_queries_stay_within_the_parity_bar() {
     let hw = Renderer::new(&ctx, &data).unwrap().render(0).unwrap();
     drop(data);
     let cpu = vkray::reference::render(&scene_data::<f64>(&scene, 0));
-    let stats = vkray::compare::compare_frames(&hw, &cpu);
+    let stats = vkray::output::compare::compare_frames(&hw, &cpu);
     eprintln!("split bunny, device triangle test against CPU f64: {stats}");
     assert!(stats.share_over_2() <= 0.005, "device triangle test against CPU f64: {stats}");
     // The image has the mesh in it (a camera that missed it would pass the bar trivially).
-    let differs_from_floor = vkray::compare::compare_frames(&hw, &{
+    let differs_from_floor = vkray::output::compare::compare_frames(&hw, &{
         let mut no_mesh = scene.clone();
         no_mesh.objects.retain(|o| !matches!(o.shape, vkray::scene::Shape::Mesh { .. }));
         vkray::reference::render(&scene_data::<f64>(&no_mesh, 0))

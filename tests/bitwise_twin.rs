@@ -19,9 +19,9 @@ mod common;
 
 use common::{render_cpu, render_gpu_precision};
 use std::sync::atomic::Ordering;
-use vkray::backend::Precision;
 use vkray::frame::Frame;
 use vkray::real::{PERTURB_DOWN, PERTURB_TRANSCENDENTALS};
+use vkray::render::backend::Precision;
 use vkray::scene::load_scene;
 
 const W: u32 = 160;

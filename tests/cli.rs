@@ -146,7 +146,7 @@ fn auto_prefers_the_cpu_backend_over_a_cpu_vulkan_driver() {
         assert!(stdout.contains("(gpu f32)") && !stderr.contains("auto: "), "{}", text(&o));
     }
     // Without the probe: no GPU device node means the CPU backend, said on one line, the same image.
-    let no_nodes = vkray::auto_backend::no_gpu_here(None, false, 2).is_some();
+    let no_nodes = vkray::render::auto_backend::no_gpu_here(None, false, 2).is_some();
     let o = vkray(&args, &[]);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{}", text(&o));
@@ -367,7 +367,7 @@ fn a_mesh_over_the_buffer_limit_is_refused_or_rendered_on_the_cpu() {
     let want = format!("the f64 kernel's TRIANGLES buffer needs {} bytes", 2 * side * side * 96);
     assert!(msg.contains(&want) && msg.contains(&format!("maxStorageBufferRange of {limit} bytes")), "{msg}");
     assert!(!out.exists(), "no output on an error");
-    // Auto on a named device takes the GPU path even on a CPU driver (crate::auto_backend), so the
+    // Auto on a named device takes the GPU path even on a CPU driver (crate::render::auto_backend), so the
     // fallback is what is tested.
     let device = ctx.info.index.to_string();
     let o = vkray(&[&args("auto")[..], &["--device", &device]].concat(), &[]);
@@ -467,7 +467,7 @@ fn bench_backends_only_writes_times_alone() {
 #[test]
 fn a_hung_device_is_an_error_or_a_fallback() {
     let Some(ctx) = common::gpu() else { return };
-    // Auto on a named device takes the GPU path even on a CPU driver (crate::auto_backend).
+    // Auto on a named device takes the GPU path even on a CPU driver (crate::render::auto_backend).
     let device = ctx.info.index.to_string();
     drop(ctx);
     let dir = tempfile::tempdir().unwrap();

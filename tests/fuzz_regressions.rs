@@ -10,7 +10,7 @@ fn every_fuzz_finding_stays_fixed() {
     let mut ran = 0;
     for target in ["scene_json", "obj_mesh", "load_path"] {
         let dirs = [
-            vkray::fuzzing::regressions(&common::project(), target),
+            vkray::lab::fuzzing::regressions(&common::project(), target),
             common::project().join("fuzz/seeds").join(target),
         ];
         let mut files: Vec<_> = dirs
@@ -22,7 +22,7 @@ fn every_fuzz_finding_stays_fixed() {
         files.sort();
         for f in files {
             let data = std::fs::read(&f).unwrap();
-            let outcome = std::panic::catch_unwind(|| vkray::fuzzing::run(target, &data));
+            let outcome = std::panic::catch_unwind(|| vkray::lab::fuzzing::run(target, &data));
             assert!(outcome.is_ok(), "{target} still fails on {}", f.display());
             ran += 1;
         }

@@ -5,8 +5,8 @@ mod common;
 
 use common::{render_cpu, render_with_context};
 use std::path::Path;
-use vkray::backend::Precision;
 use vkray::reference::scene_hit::NO_OBJECT;
+use vkray::render::backend::Precision;
 use vkray::scene::parse_scene;
 
 fn small(name: &str) -> vkray::scene::Scene {
@@ -166,8 +166,8 @@ fn a_validation_error_fails_only_its_own_job() {
 #[test]
 fn a_renderer_renders_every_frame_as_a_fresh_render() {
     use common::render_with_context;
-    use vkray::backend::scene_data;
     use vkray::gpu::Renderer;
+    use vkray::render::backend::scene_data;
     let Some(ctx) = common::gpu() else { return };
     let mut scene = vkray::scene::load_scene(&common::project().join("scenes/bounce.json")).unwrap();
     scene.settings.width = 40;
@@ -276,7 +276,7 @@ fn unwritten_pixels_without_a_loop_cap_are_an_error() {
         return;
     }
     let scene = small("primitives.json");
-    let data = vkray::backend::scene_data::<f32>(&scene, 0);
+    let data = vkray::render::backend::scene_data::<f32>(&scene, 0);
     let renderer = vkray::gpu::Renderer::new(&ctx, &data).unwrap();
     let mut frame = renderer.render(0).unwrap();
     renderer.finish(0, &mut frame).expect("a whole frame finishes");

@@ -13,7 +13,7 @@ use glam::DVec3;
 use std::path::Path;
 use std::sync::Arc;
 use vkray::gpu::Context;
-use vkray::hardcases::{
+use vkray::lab::hardcases::{
     capped, icosahedron, json_vec, measure_slender, scene_of, slender_capped, sphere, Backend, Lab, ProbeBackend, Rng,
 };
 use vkray::probe::{probe_cpu, probe_gpu, ProbeHit, ProbeRay};
@@ -628,8 +628,8 @@ fn coplanar_faces_tie_to_the_earlier_object() {
         let n = unit(axis);
         let (u, w) = (unit((axis + 1) % 3), unit((axis + 2) % 3));
         let plane = format!(r#"{{"type": "plane", "normal": {}, "dist": {level:?}}}"#, v(n));
-        let cuboid = vkray::hardcases::aabb(n * (level - 2.0) - (u + w) * 3.0, n * level + (u + w) * 3.0);
-        let tri = vkray::hardcases::triangle([
+        let cuboid = vkray::lab::hardcases::aabb(n * (level - 2.0) - (u + w) * 3.0, n * level + (u + w) * 3.0);
+        let tri = vkray::lab::hardcases::triangle([
             n * level - (u + w) * 3.0,
             n * level + u * 6.0 - w * 3.0,
             n * level + w * 6.0 - u * 3.0,
@@ -685,9 +685,9 @@ fn the_bvh_finds_what_the_linear_loop_finds() {
                 sphere(c, scale * (0.2 + 0.5 * rng.uniform().abs()))
             });
             let (a, b, c2) = (p(&mut rng), rng.vec() * scale, rng.vec() * scale);
-            objects.push(vkray::hardcases::triangle([a, a + b, a + c2]));
+            objects.push(vkray::lab::hardcases::triangle([a, a + b, a + c2]));
             let lo = p(&mut rng);
-            objects.push(vkray::hardcases::aabb(lo, lo + (rng.vec().abs() + DVec3::splat(0.1)) * scale));
+            objects.push(vkray::lab::hardcases::aabb(lo, lo + (rng.vec().abs() + DVec3::splat(0.1)) * scale));
             let b0 = p(&mut rng);
             objects.push(capped("cylinder", b0, b0 + rng.unit() * scale * 2.0, scale * 0.3));
             objects.push(capped(

@@ -111,17 +111,16 @@ fn rust_struct(text: &str, name: &str) -> Option<Vec<String>> {
     )
 }
 
-/// The GLSL files, by their path under glsl/ (a kind's file is `shapes/NAME.glsl`), sorted; the
-/// twin of `X.glsl` is `src/reference/X.rs`.
-fn glsl_files() -> Vec<(String, std::path::PathBuf)> {
+/// The files of `root` and of its `shapes/` folder (each kind's) ending in `.ext`, by their
+/// path under `root` (`shapes/NAME.glsl`), sorted; the twin of glsl/X.glsl is src/reference/X.rs.
+fn files_of(root: &str, ext: &str) -> Vec<(String, std::path::PathBuf)> {
     let mut files = vec![];
     for dir in ["", "shapes"] {
-        for e in std::fs::read_dir(project().join("glsl").join(dir)).unwrap() {
+        for e in std::fs::read_dir(project().join(root).join(dir)).unwrap() {
             let path = e.unwrap().path();
-            if path.extension().is_some_and(|x| x == "glsl") {
+            if path.extension().is_some_and(|x| x == ext) {
                 let name = path.file_name().unwrap().to_string_lossy().to_string();
-                let rel = if dir.is_empty() { name } else { format!("{dir}/{name}") };
-                files.push((rel, path));
+                files.push((if dir.is_empty() { name } else { format!("{dir}/{name}") }, path));
             }
         }
     }
@@ -129,19 +128,12 @@ fn glsl_files() -> Vec<(String, std::path::PathBuf)> {
     files
 }
 
-/// The reference's files, by their path under src/reference/.
+fn glsl_files() -> Vec<(String, std::path::PathBuf)> {
+    files_of("glsl", "glsl")
+}
+
 fn reference_files() -> Vec<(String, std::path::PathBuf)> {
-    let mut files = vec![];
-    for dir in ["", "shapes"] {
-        for e in std::fs::read_dir(project().join("src/reference").join(dir)).unwrap() {
-            let path = e.unwrap().path();
-            if path.extension().is_some_and(|x| x == "rs") {
-                let name = path.file_name().unwrap().to_string_lossy().to_string();
-                files.push((if dir.is_empty() { name } else { format!("{dir}/{name}") }, path));
-            }
-        }
-    }
-    files
+    files_of("src/reference", "rs")
 }
 
 fn read(rel: &str) -> String {

@@ -6,10 +6,10 @@
 mod common;
 
 use std::path::Path;
-use vkray::backend::scene_data;
 use vkray::frame::{Frame, Outputs};
 use vkray::gpu::Renderer;
 use vkray::reference::output::quantize;
+use vkray::render::backend::scene_data;
 
 fn small_scenes() -> Vec<std::path::PathBuf> {
     let mut v = common::scenes_under(&common::project().join("scenes"));

@@ -12,9 +12,9 @@ mod common;
 
 use common::{render_cpu, render_gpu_precision};
 use std::path::Path;
-use vkray::backend::Precision;
-use vkray::compare::{compare_frames, diff_image};
-use vkray::image_out::write_png_atomic;
+use vkray::output::compare::{compare_frames, diff_image};
+use vkray::output::image_out::write_png_atomic;
+use vkray::render::backend::Precision;
 use vkray::scene::load_scene;
 
 const W: u32 = 256;
@@ -34,8 +34,8 @@ fn render_gpu_counted(
     frame: u32,
     precision: Precision,
 ) -> anyhow::Result<(vkray::frame::Frame, usize)> {
-    use vkray::backend::scene_data;
     use vkray::gpu::Renderer;
+    use vkray::render::backend::scene_data;
     Ok(match precision {
         Precision::F32 => {
             let r = Renderer::new(ctx, &scene_data::<f32>(scene, frame))?;
@@ -224,9 +224,9 @@ fn f64_kernel_reads_the_unrounded_scene() {
 /// come out 3.6 % wrong. On a driver that does not truncate nothing is flagged.
 #[test]
 fn loop_limit_is_never_silent() {
-    use vkray::backend::scene_data;
     use vkray::gpu::loop_budget::truncates_loops;
     use vkray::gpu::Renderer;
+    use vkray::render::backend::scene_data;
     use vkray::scene::Accel;
     let Some(ctx) = common::gpu() else { return };
     let truncates = truncates_loops(&ctx.info);
@@ -337,7 +337,8 @@ fn bvh_and_linear_loop_give_the_same_image() {
         }
         if let Some(ctx) = &gpu {
             let render = |s: &vkray::scene::Scene| {
-                let renderer = vkray::gpu::Renderer::new(ctx, &vkray::backend::scene_data::<f32>(s, 0)).unwrap();
+                let renderer =
+                    vkray::gpu::Renderer::new(ctx, &vkray::render::backend::scene_data::<f32>(s, 0)).unwrap();
                 (renderer.render(0).unwrap(), renderer.finished_on_cpu())
             };
             let ((a, cut_a), (b, cut_b)) = (render(&scene), render(&linear));

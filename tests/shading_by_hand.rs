@@ -10,10 +10,10 @@
 
 use glam::DVec3;
 use std::path::Path;
-use vkray::backend::scene_data;
 use vkray::flat::SceneData;
 use vkray::reference::trace::{continue_ray, surface_facing, trace_ray};
 use vkray::reference::types::Ray;
+use vkray::render::backend::scene_data;
 
 fn scene(lights: &str, objects: &str, vkray: &str) -> SceneData<f64> {
     let text = format!(r#"{{"lights": [{lights}], "objects": [{objects}], "vkray": {{{vkray}}}}}"#);

@@ -29,7 +29,7 @@ fn resident_memory_stays_flat_over_many_frames() {
     let _alone = ALONE.lock().unwrap_or_else(|e| e.into_inner());
     let Some(ctx) = common::gpu() else { return };
     let scene = common::scene_at(std::path::Path::new("scenes/bounce.json"), 96, 72);
-    let data = vkray::backend::scene_data::<f32>(&scene, 0);
+    let data = vkray::render::backend::scene_data::<f32>(&scene, 0);
     let n = frames();
     let mut renderer = Renderer::with_outputs(&ctx, &data, Outputs::IMAGE).unwrap();
     let (mut at_10, mut checksum) = (0, 0u64);

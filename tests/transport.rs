@@ -6,13 +6,13 @@ mod common;
 
 use common::{render_cpu, render_with_context};
 use std::path::Path;
-use vkray::backend::{scene_data, Precision};
-use vkray::compare::compare_frames;
 use vkray::frame::Frame;
+use vkray::output::compare::compare_frames;
 use vkray::real::{Real, Vector};
 use vkray::reference::scene_hit::intersect_scene;
 use vkray::reference::shapes::Ray;
 use vkray::reference::trace::{continue_ray, surface_facing};
+use vkray::render::backend::{scene_data, Precision};
 use vkray::scene::{parse_scene, Scene, ShadowPattern, Shape, SoftShadows};
 
 fn scene(text: &str) -> Scene {

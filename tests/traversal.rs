@@ -5,11 +5,11 @@
 
 mod common;
 
-use vkray::backend::scene_data;
 use vkray::frame::Outputs;
 use vkray::gpu::probe::probe_rays_traversal;
 use vkray::gpu::traversal::Traversal;
 use vkray::gpu::Renderer;
+use vkray::render::backend::scene_data;
 
 /// A chain of spheres at 1.4^i along x: the BVH splits one off a level, so the tree is deeper
 /// than the trail's first word (32 levels) and the short stack overflows on every ray along it.

@@ -192,7 +192,7 @@ fn titles(x: &Xvfb) -> String {
 }
 
 fn pixels(path: &Path) -> image::RgbaImage {
-    vkray::image_out::read_rgba8(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()))
+    vkray::output::image_out::read_rgba8(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()))
 }
 
 /// `vkray render SCENE` at the test size on the GPU: its pixels.
@@ -352,7 +352,7 @@ fn a_screenshot_of_the_window_shows_the_scene() {
 
     let flat: Vec<u8> = shot.iter().flat_map(|p| [p[0], p[1], p[2], 255]).collect();
     let crop = image::RgbaImage::from_raw(WIDTH as u32, HEIGHT as u32, flat).unwrap();
-    vkray::image_out::write_png_atomic(&crop, &dir.join("screenshot.png")).unwrap();
+    vkray::output::image_out::write_png_atomic(&crop, &dir.join("screenshot.png")).unwrap();
     let off = off(&shot);
     let distinct: std::collections::HashSet<[u8; 3]> = shot.iter().copied().collect();
     assert!(distinct.len() > 50, "the window looks blank: {} colours", distinct.len());

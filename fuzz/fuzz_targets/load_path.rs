@@ -4,5 +4,5 @@
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    vkray::fuzzing::load_path(data);
+    vkray::lab::fuzzing::load_path(data);
 });

@@ -3,5 +3,5 @@
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    vkray::fuzzing::obj_mesh(data);
+    vkray::lab::fuzzing::obj_mesh(data);
 });

@@ -4,5 +4,5 @@
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    vkray::fuzzing::scene_json(data);
+    vkray::lab::fuzzing::scene_json(data);
 });

@@ -6,7 +6,7 @@ pub mod output;
 pub mod sink;
 pub mod video;
 
-use crate::backend::{RenderOptions, Source};
+use crate::render::backend::{RenderOptions, Source};
 use crate::scene::Scene;
 use anyhow::{bail, Context, Result};
 use output::{output_kind, ranges, FramePattern, OutputKind};
@@ -77,7 +77,7 @@ pub fn parse_shard(text: &str) -> Result<(u32, u32), String> {
 /// Whether `path` is a complete PNG of the given size (frames are written atomically, so a file
 /// that exists is normally complete; this also catches one written by something else).
 fn complete_png(path: &Path, width: u32, height: u32) -> bool {
-    crate::image_out::read_rgba8(path).is_ok_and(|img| img.width() == width && img.height() == height)
+    crate::output::image_out::read_rgba8(path).is_ok_and(|img| img.width() == width && img.height() == height)
 }
 
 fn open_sink(
@@ -255,7 +255,7 @@ pub fn mux(
     }
     let read = |n: u32| -> Result<image::RgbaImage> {
         let p = pattern.path(n);
-        crate::image_out::read_rgba8(&p).with_context(|| format!("{}: cannot read frame {n}", p.display()))
+        crate::output::image_out::read_rgba8(&p).with_context(|| format!("{}: cannot read frame {n}", p.display()))
     };
     let first_img = read(range.start)?;
     let (w, h) = first_img.dimensions();

@@ -104,7 +104,7 @@ pub fn output_kind(out: &Path, frames: u32) -> Result<OutputKind> {
     let ext = out.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
     if ext.is_some() {
         // A file's folder must exist (said before any frame renders); a frame folder is made.
-        crate::image_format::check_folder(out)?;
+        crate::output::image_format::check_folder(out)?;
     }
     Ok(match ext.as_deref() {
         Some("mp4") => OutputKind::Video(out.into(), Container::Mp4),

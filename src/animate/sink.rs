@@ -2,7 +2,7 @@
 //! video.rs). Every output is written atomically; `finish` says whether the run was complete.
 
 use super::output::FramePattern;
-use crate::image_out::{write_png_atomic, AtomicFile};
+use crate::output::image_out::{write_png_atomic, AtomicFile};
 use anyhow::{Context, Result};
 use image::RgbaImage;
 use std::io::{BufWriter, Write};

@@ -3,7 +3,7 @@
 
 use super::output::Container;
 use super::sink::FrameSink;
-use crate::image_out::AtomicFile;
+use crate::output::image_out::AtomicFile;
 use anyhow::{bail, Context, Result};
 use image::RgbaImage;
 use std::io::{Read, Write};

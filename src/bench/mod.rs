@@ -9,10 +9,10 @@ mod results;
 
 pub use results::{BackendTime, Bench, SceneBench, Spread, Trade, CONVERGED_K, CONVERGED_SPP};
 
-use crate::backend::{BackendChoice, Precision, RenderOptions, Source};
-use crate::compare::compare_frames;
 use crate::frame::{Frame, Outputs};
 use crate::gpu::{Context, ContextOptions};
+use crate::output::compare::compare_frames;
+use crate::render::backend::{BackendChoice, Precision, RenderOptions, Source};
 use crate::scene::{load_scene, Accel, Scene, ShadowPattern, SoftShadows, TriangleTest};
 use crate::shape_kind::ShapeKind;
 use anyhow::{Context as _, Result};
@@ -95,7 +95,7 @@ fn variants(scene: &Scene, quick: bool, gpu: bool, ray_query: bool) -> Vec<Varia
         };
         v.push(("exactness", "generic pipeline".into(), Box::new(f), Precision::F32, Reference::Hard));
     }
-    let data = crate::backend::scene_data::<f32>(scene, 0);
+    let data = crate::render::backend::scene_data::<f32>(scene, 0);
     if !data.prims.triangles.is_empty() {
         for (name, t) in [("geometric", TriangleTest::Geometric), ("watertight", TriangleTest::Watertight)] {
             let f = move |s: &mut Scene| {
@@ -176,16 +176,19 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
     let has_gpu = ctx.is_some();
     let ray_query = ctx.as_ref().is_some_and(|c| c.info.ray_query.supported());
     drop(ctx);
-    // What `vkray render` with no --backend would run on here (the same rule, crate::auto_backend).
-    let auto_without_vulkan = crate::auto_backend::no_gpu_here(o.device.as_deref(), o.env.auto_probe_vulkan, threads);
+    // What `vkray render` with no --backend would run on here (the same rule, crate::render::auto_backend).
+    let auto_without_vulkan =
+        crate::render::auto_backend::no_gpu_here(o.device.as_deref(), o.env.auto_probe_vulkan, threads);
     let auto = match (&o.device, crate::gpu::list_devices()) {
         _ if auto_without_vulkan.is_some() => {
             "the CPU backend (no GPU device node on this machine, so it does not ask Vulkan)".into()
         }
-        (None, Ok(devices)) => match crate::auto_backend::pick(&devices, threads) {
-            crate::auto_backend::AutoPick::Cpu(_) => format!("the CPU backend ({device} is a CPU Vulkan driver)"),
-            crate::auto_backend::AutoPick::Gpu if has_gpu => format!("the GPU ({device})"),
-            crate::auto_backend::AutoPick::Gpu => "the CPU backend (no Vulkan device)".into(),
+        (None, Ok(devices)) => match crate::render::auto_backend::pick(&devices, threads) {
+            crate::render::auto_backend::AutoPick::Cpu(_) => {
+                format!("the CPU backend ({device} is a CPU Vulkan driver)")
+            }
+            crate::render::auto_backend::AutoPick::Gpu if has_gpu => format!("the GPU ({device})"),
+            crate::render::auto_backend::AutoPick::Gpu => "the CPU backend (no Vulkan device)".into(),
         },
         _ if has_gpu => format!("the GPU ({device}, named by --device)"),
         _ => "the CPU backend (no Vulkan device)".into(),
@@ -295,7 +298,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
     std::fs::create_dir_all(&o.out).with_context(|| format!("cannot create {}", o.out.display()))?;
     let write = |name: &str, bytes: &[u8]| -> Result<()> {
         let path = o.out.join(name);
-        let mut f = crate::image_out::AtomicFile::new(&path, ".tmp")?;
+        let mut f = crate::output::image_out::AtomicFile::new(&path, ".tmp")?;
         std::io::Write::write_all(f.file(), bytes).with_context(|| format!("cannot write {}", path.display()))?;
         f.commit()
     };
@@ -330,7 +333,7 @@ fn mark_dominated(trades: &mut [Trade]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::compare::Stats;
+    use crate::output::compare::Stats;
 
     fn trade(name: &str, min: f64, max: f64, rmse: f64) -> Trade {
         Trade {

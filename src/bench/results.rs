@@ -1,6 +1,6 @@
 //! What `vkray bench` measured: the records its report and plot read.
 
-use crate::compare::Stats;
+use crate::output::compare::Stats;
 
 /// Repeated timings of one thing: their median and range, in seconds. On a shared host the
 /// range is the noise a comparison has to beat.

@@ -1,6 +1,6 @@
 //! `vkray compare`: how far two images are apart.
 
-use crate::image_out::write_png_atomic;
+use crate::output::image_out::write_png_atomic;
 use anyhow::{Context as _, Result};
 use clap::Args;
 use std::path::PathBuf;
@@ -19,7 +19,7 @@ pub struct CompareArgs {
 pub fn run(a: CompareArgs) -> Result<()> {
     let CompareArgs { a, b, diff } = a;
     let open = |p: &PathBuf| -> Result<image::RgbaImage> {
-        crate::image_out::read_rgba8(p).with_context(|| format!("{}: cannot read image", p.display()))
+        crate::output::image_out::read_rgba8(p).with_context(|| format!("{}: cannot read image", p.display()))
     };
     let (ia, ib) = (open(&a)?, open(&b)?);
     anyhow::ensure!(
@@ -32,7 +32,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         ib.width(),
         ib.height()
     );
-    let s = crate::compare::compare_images(&ia, &ib);
+    let s = crate::output::compare::compare_images(&ia, &ib);
     println!(
         "RMSE {:.4}/255, PSNR {:.2} dB, max abs {}/255, >1/255 {:.4}%, >2/255 {:.4}% of {} px",
         s.rmse,
@@ -43,7 +43,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         s.pixels
     );
     if let Some(d) = diff {
-        write_png_atomic(&crate::compare::diff_images(&ia, &ib), &d)?;
+        write_png_atomic(&crate::output::compare::diff_images(&ia, &ib), &d)?;
     }
     Ok(())
 }

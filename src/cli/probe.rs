@@ -1,7 +1,7 @@
 //! `vkray probe`: closest hits of given rays, as JSON.
 
-use crate::backend::Precision;
 use crate::gpu::ContextOptions;
+use crate::render::backend::Precision;
 use crate::scene::load_scene_warning;
 use anyhow::Result;
 use clap::{Args, ValueEnum};

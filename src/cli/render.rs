@@ -1,9 +1,9 @@
-//! `vkray render`: one frame to an image named by its extension (src/image_format.rs), and AOVs
+//! `vkray render`: one frame to an image named by its extension (src/output/image_format.rs), and AOVs
 //! beside it.
 
 use super::render_flags::RenderFlags;
-use crate::backend::{self, RenderOptions};
-use crate::image_format::{ImageFormat, ImageTarget};
+use crate::output::image_format::{ImageFormat, ImageTarget};
+use crate::render::backend::{self, RenderOptions};
 use crate::scene::load_scene_warning;
 use anyhow::{bail, Context as _, Result};
 use clap::Args;
@@ -27,7 +27,7 @@ pub struct RenderArgs {
     /// Per-pixel debug outputs written beside the image as OpenEXR (OUTPUT.object.exr,
     /// .depth.exr, .normal.exr): what the primary ray met, the same on both backends.
     #[arg(long, value_enum, value_delimiter = ',', value_name = "object,depth,normal")]
-    aov: Vec<crate::aov::Aov>,
+    aov: Vec<crate::output::aov::Aov>,
     #[command(flatten)]
     flags: RenderFlags,
 }
@@ -43,7 +43,7 @@ pub fn run(a: RenderArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     let mut s = load_scene_warning(&scene)?;
     let load = load.elapsed();
     flags.apply(&mut s)?;
-    let outputs = crate::aov::outputs(&aov).with(target.outputs());
+    let outputs = crate::output::aov::outputs(&aov).with(target.outputs());
     let opts = RenderOptions { outputs, ..flags.options(frame, env) };
     let start = Instant::now();
     let spinner = crate::progress::spinner(flags.quiet);
@@ -68,7 +68,7 @@ pub fn run(a: RenderArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     let write = Instant::now();
     match &target {
         ImageTarget::File(path, format) => write_outputs(rendered.frame, *format, &aov, path)?,
-        ImageTarget::Stdout => crate::image_format::write_stdout_png(&rendered.frame)?,
+        ImageTarget::Stdout => crate::output::image_format::write_stdout_png(&rendered.frame)?,
     }
     if flags.timings {
         let bvh = match rendered.bvh {
@@ -105,18 +105,18 @@ pub fn run(a: RenderArgs, env: &crate::settings::EnvSettings) -> Result<()> {
 fn write_outputs(
     frame: crate::frame::Frame,
     format: ImageFormat,
-    aovs: &[crate::aov::Aov],
+    aovs: &[crate::output::aov::Aov],
     output: &std::path::Path,
 ) -> Result<()> {
     let files = std::thread::scope(|scope| {
         let frame = &frame;
         let aov_jobs: Vec<_> =
-            aovs.iter().map(|&a| scope.spawn(move || crate::aov::encode(frame, a, output))).collect();
-        let image = crate::image_format::encode(frame, format, output);
+            aovs.iter().map(|&a| scope.spawn(move || crate::output::aov::encode(frame, a, output))).collect();
+        let image = crate::output::image_format::encode(frame, format, output);
         let mut files = vec![image];
         files.extend(aov_jobs.into_iter().map(|j| j.join().expect("an AOV encoder panicked")));
         files.into_iter().collect::<Result<Vec<_>>>()
     })
     .with_context(|| format!("writing {}", output.display()))?;
-    crate::image_out::commit_all(files)
+    crate::output::image_out::commit_all(files)
 }

@@ -1,8 +1,8 @@
 //! The flags every rendering command shares (`render`, `animate`): they override the scene's
 //! `vkray` block and choose the backend.
 
-use crate::backend::{BackendChoice, Precision, RenderOptions};
 use crate::gpu::ContextOptions;
+use crate::render::backend::{BackendChoice, Precision, RenderOptions};
 use crate::scene::{Accel, PipelineChoice, Scene, ShadowPattern, SoftShadows, TriangleTest};
 use anyhow::Result;
 use clap::Args;

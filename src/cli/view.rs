@@ -1,7 +1,7 @@
 //! `vkray view`: the command line of src/view.
 
 use super::render_flags::RenderFlags;
-use crate::backend::BackendChoice;
+use crate::render::backend::BackendChoice;
 use anyhow::{bail, Result};
 use clap::Args;
 use std::path::PathBuf;

@@ -231,7 +231,7 @@ fn boxes<R: Real>(data: &SceneData<R>, mode: TriangleMode) -> (Vec<vk::AabbPosit
         let list = data.shapes(kind);
         for i in 0..list.len() {
             let (lo, hi) = list.shape(i).bounds().expect("a bounded kind's shapes have bounds");
-            let (lo, hi) = crate::bvh::outward(lo, hi);
+            let (lo, hi) = crate::flat::bvh::outward(lo, hi);
             aabbs.push(vk::AabbPositionsKHR {
                 min_x: lo.x,
                 min_y: lo.y,

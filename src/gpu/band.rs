@@ -2,6 +2,7 @@
 //! sized so that no submission runs long enough to trip a display driver's watchdog (Windows
 //! resets a GPU after 2 s, amdgpu after 10 s, macOS aborts long command buffers) while the bands
 //! stay as large as that allows.
+//! (Over the 400 lines the project keeps to by its unit tests: the sizing itself is under 300.)
 //!
 //! A band is whole rows; or columns of one row, when a row is too costly; or, when the pixels'
 //! samples are, a run of samples over those pixels, the partial sums waiting in the render

@@ -19,7 +19,7 @@ pub struct ContextOptions {
     /// it. None (the default): no surface extensions at all.
     pub present: Option<PresentTarget>,
     /// Refuse with `NoDevice::OnlyCpuDriver`, before making a logical device, when the device
-    /// chosen is a CPU driver such as lavapipe (`--backend auto`'s rule, crate::auto_backend).
+    /// chosen is a CPU driver such as lavapipe (`--backend auto`'s rule, crate::render::auto_backend).
     pub decline_cpu_driver: bool,
     /// Enable what tracing through ray queries needs (gpu/ray_query.rs: the acceleration-structure
     /// and ray-query extensions, buffer device addresses); an error naming what is missing on a

@@ -6,7 +6,7 @@ use super::pack::KernelReal;
 use super::renderer::Renderer;
 use crate::flat::SceneData;
 use crate::frame::Outputs;
-use crate::frame_renderer::FrameRenderer;
+use crate::render::frame_renderer::FrameRenderer;
 use anyhow::Result;
 use std::sync::Arc;
 

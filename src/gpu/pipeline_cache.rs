@@ -55,7 +55,7 @@ impl PipelineCache {
             if let Some(dir) = path.parent() {
                 std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
             }
-            let mut f = crate::image_out::AtomicFile::new(path, ".tmp")?;
+            let mut f = crate::output::image_out::AtomicFile::new(path, ".tmp")?;
             std::io::Write::write_all(f.file(), &data).with_context(|| format!("cannot write {}", path.display()))?;
             f.commit()
         };

@@ -2,6 +2,9 @@
 //! pipeline specialised to it (from the context's cache) and targets for its resolution. Each
 //! frame only the push constant changes, so an animation pays for the upload and the pipeline
 //! once.
+//!
+//! Over the 400 lines the project keeps to (not split yet, issue 34): the renderer's build, its
+//! frames and its bands' submissions share its targets and descriptor sets.
 
 use super::buffer::Buffer;
 use super::context::Context;
@@ -538,7 +541,7 @@ impl<R: KernelReal> Renderer<R> {
     }
 }
 
-impl<R: KernelReal> crate::frame_renderer::FrameRenderer for Renderer<R> {
+impl<R: KernelReal> crate::render::frame_renderer::FrameRenderer for Renderer<R> {
     fn size(&self) -> (u32, u32) {
         (self.width, self.height)
     }

@@ -1,4 +1,6 @@
 //! Closest hit over the whole scene, mirroring glsl/scene_hit.glsl.
+//! Over the 400 lines the project keeps to: the twin of one GLSL file, function for function
+//! (tests/mirror.rs), with its unit tests.
 
 use super::shape_hit::ShapeHit;
 use super::shapes::*;

@@ -5,6 +5,9 @@
 //! turn of the loop (kernel.rs REFINE_STEP), so neither a drag nor a key waits on a full frame:
 //! input cancels the refine after at most one band. (A worker thread would not help: the device's
 //! one queue runs a submission at a time, and one thread keeps the window and swapchain simple.)
+//!
+//! Over the 400 lines the project keeps to: the event loop and its state machine (input,
+//! preview, refine, save, reload) read as one.
 
 use super::input::{Action, ShadowSetting};
 use super::kernel::{Kernels, Quality};
@@ -12,11 +15,11 @@ use super::options::ViewOptions;
 use super::orbit::LookAt;
 use super::reload::Watcher;
 use super::script::Step;
-use crate::backend::Precision;
 use crate::frame::Frame;
 use crate::gpu::context::PresentTarget;
 use crate::gpu::presenter::Presenter;
 use crate::gpu::{Context, ContextOptions};
+use crate::render::backend::Precision;
 use crate::scene::{CameraSpec, Scene};
 use anyhow::{anyhow, Context as _, Result};
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
@@ -337,7 +340,7 @@ impl Viewer {
         let frame = self.full_frame()?;
         let path = (0..).map(|i| dir.join(format!("view-{i:04}.png"))).find(|p| !p.exists()).expect("an unused name");
         // The encoder and atomic write `vkray render` uses: the same file for the same frame.
-        crate::image_out::encode_png(&frame.rgba8, frame.width, frame.height, &path)?.commit()?;
+        crate::output::image_out::encode_png(&frame.rgba8, frame.width, frame.height, &path)?.commit()?;
         eprintln!("vkray view: saved {} ({}x{}, frame {frame_number})", path.display(), frame.width, frame.height);
         Ok(())
     }

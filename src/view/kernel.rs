@@ -4,9 +4,9 @@
 use crate::choices::Precision;
 use crate::flat::SceneData;
 use crate::frame::{Frame, Outputs};
-use crate::frame_renderer::FrameRenderer;
 use crate::gpu::open::{open_gpu, MakeRenderer};
 use crate::gpu::Context;
+use crate::render::frame_renderer::FrameRenderer;
 use crate::scene::{CameraSpec, Scene};
 use anyhow::Result;
 use std::sync::Arc;

@@ -1,6 +1,6 @@
 //! What `vkray view` was asked for: the record the command line fills and the viewer reads.
 
-use crate::backend::Precision;
+use crate::render::backend::Precision;
 use crate::scene::Scene;
 use anyhow::Result;
 use std::path::PathBuf;

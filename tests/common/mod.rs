@@ -3,9 +3,9 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use vkray::backend::{scene_data, Precision};
 use vkray::frame::Frame;
 use vkray::gpu::{Context, ContextOptions, NoDevice};
+use vkray::render::backend::{scene_data, Precision};
 use vkray::scene::Scene;
 use vkray::settings::EnvSettings;
 

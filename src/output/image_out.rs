@@ -129,7 +129,12 @@ pub fn write_png(w: &mut impl Write, rgba: &[u8], width: u32, height: u32) -> Re
 pub fn read_rgba8(path: &Path) -> Result<image::RgbaImage> {
     let mut reader = image::ImageReader::open(path)?.with_guessed_format()?;
     let (w, h) = reader.into_dimensions()?;
-    crate::host_memory::check_host_memory(w, h, crate::frame::Outputs::IMAGE, crate::host_memory::available())?;
+    crate::render::host_memory::check_host_memory(
+        w,
+        h,
+        crate::frame::Outputs::IMAGE,
+        crate::render::host_memory::available(),
+    )?;
     reader = image::ImageReader::open(path)?.with_guessed_format()?;
     reader.no_limits();
     Ok(reader.decode()?.into_rgba8())

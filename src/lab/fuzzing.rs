@@ -1,7 +1,7 @@
 //! The fuzz targets' bodies (fuzz/fuzz_targets/*.rs call these; tests/fuzz_regressions.rs runs
 //! them on every input that once failed). Each either loads its input or gets an error, and
 //! panics only where a promise breaks: a panic inside the loader, or a loaded scene whose
-//! flattened data breaks the kernel's invariants (src/invariants.rs).
+//! flattened data breaks the kernel's invariants (src/flat/invariants.rs).
 
 use crate::flat::SceneData;
 use crate::scene::{parse_scene, Scene};

@@ -1,10 +1,10 @@
 //! Choosing and running a backend: the GPU kernel (f32) or the CPU reference (f32 or f64).
 
-use crate::cpu_renderer::CpuRenderer;
 use crate::flat::SceneData;
 use crate::frame::{Frame, Outputs};
-use crate::frame_renderer::FrameRenderer;
 use crate::gpu::{self, Context, ContextOptions, NoDevice};
+use crate::render::cpu_renderer::CpuRenderer;
+use crate::render::frame_renderer::FrameRenderer;
 use crate::scene::Scene;
 use anyhow::{bail, Result};
 use std::sync::Arc;
@@ -144,7 +144,7 @@ impl Source {
     /// As `new`, timing the device start, flattening (with the BVH) and upload into `phases`.
     pub fn timed(scene: &Scene, opts: &RenderOptions, phases: &mut Phases) -> Result<Source> {
         let (w, h) = (scene.settings.width, scene.settings.height);
-        crate::host_memory::check_host_memory(w, h, opts.outputs, crate::host_memory::available())?;
+        crate::render::host_memory::check_host_memory(w, h, opts.outputs, crate::render::host_memory::available())?;
         let threads = opts.threads.unwrap_or_else(rayon::current_num_threads);
         // The camera path only: the frames' primitives live in the flattened data.
         let camera_scene = Scene {
@@ -178,19 +178,21 @@ impl Source {
             return cpu(None, None, phases);
         }
         if opts.backend == BackendChoice::Auto && !hardware {
-            if let Some(why) =
-                crate::auto_backend::no_gpu_here(opts.gpu.device.as_deref(), opts.gpu.env.auto_probe_vulkan, threads)
-            {
+            if let Some(why) = crate::render::auto_backend::no_gpu_here(
+                opts.gpu.device.as_deref(),
+                opts.gpu.env.auto_probe_vulkan,
+                threads,
+            ) {
                 return cpu(None, Some(why), phases);
             }
         }
         // Auto without a named device declines a CPU driver as the context opens (one instance,
-        // no logical device made): the CPU backend renders instead (crate::auto_backend).
+        // no logical device made): the CPU backend renders instead (crate::render::auto_backend).
         let auto = opts.backend == BackendChoice::Auto;
         let options = ContextOptions {
             decline_cpu_driver: auto
                 && !hardware
-                && crate::auto_backend::declines_cpu_driver(opts.gpu.device.as_deref()),
+                && crate::render::auto_backend::declines_cpu_driver(opts.gpu.device.as_deref()),
             ray_query: hardware,
             float64: opts.precision == Precision::F64,
             ..opts.gpu.clone()
@@ -199,7 +201,7 @@ impl Source {
             Ok(ctx) => ctx,
             Err(e) if auto => match e.downcast_ref::<NoDevice>() {
                 Some(NoDevice::OnlyCpuDriver(name)) => {
-                    let why = crate::auto_backend::why_cpu(name, threads);
+                    let why = crate::render::auto_backend::why_cpu(name, threads);
                     return cpu(None, Some(why), phases);
                 }
                 Some(_) => return cpu(Some(e.to_string()), None, phases),

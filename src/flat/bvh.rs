@@ -4,10 +4,10 @@
 //! LinearBVHNode). Boxes are computed in f64, padded and rounded outward to f32, so that no hit
 //! the linear loop finds is culled: the same image with and without the BVH.
 
+pub use crate::flat::scene_data::Bvh;
+use crate::flat::scene_data::SceneData;
 use crate::layout::{code, GpuBvhNode};
 use crate::real::Real;
-pub use crate::scene_data::Bvh;
-use crate::scene_data::SceneData;
 use crate::shape_kind::ShapeKind;
 use glam::{DVec3, Vec3A};
 use obvhs::aabb::Aabb;

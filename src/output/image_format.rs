@@ -5,7 +5,7 @@
 //! exist. Every file is written atomically (image_out.rs).
 
 use crate::frame::{Frame, Outputs};
-use crate::image_out::AtomicFile;
+use crate::output::image_out::AtomicFile;
 use anyhow::{bail, Context as _, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -91,7 +91,7 @@ pub fn check_folder(out: &Path) -> Result<()> {
 /// Encodes `frame` as `format` into a temporary beside `path`; `commit` puts it in place.
 pub fn encode(frame: &Frame, format: ImageFormat, path: &Path) -> Result<AtomicFile> {
     match format {
-        ImageFormat::Png => crate::image_out::encode_png(&frame.rgba8, frame.width, frame.height, path),
+        ImageFormat::Png => crate::output::image_out::encode_png(&frame.rgba8, frame.width, frame.height, path),
         ImageFormat::Jpeg { quality } => encode_jpeg(frame, quality, path),
         ImageFormat::Exr => encode_exr(frame, path),
     }
@@ -135,7 +135,7 @@ fn encode_exr(frame: &Frame, path: &Path) -> Result<AtomicFile> {
 pub fn write_stdout_png(frame: &Frame) -> Result<()> {
     let stdout = std::io::stdout();
     let mut lock = std::io::BufWriter::new(stdout.lock());
-    crate::image_out::write_png(&mut lock, &frame.rgba8, frame.width, frame.height)
+    crate::output::image_out::write_png(&mut lock, &frame.rgba8, frame.width, frame.height)
         .and_then(|()| lock.flush().map_err(Into::into))
         .context("cannot write the PNG to standard output")
 }

@@ -1,5 +1,6 @@
 //! Generators for the numerical hard cases (numerics.md), shared by the hard-case tests and the
 //! accuracy report: a reproducible random sequence, scene builders, a closed mesh.
+//! Over the 400 lines the project keeps to: lab code, one generator after another.
 
 use crate::gpu::Context;
 use crate::probe::{probe_cpu, probe_gpu, spawn_from, ProbeHit, ProbeRay};

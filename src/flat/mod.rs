@@ -1,9 +1,13 @@
-//! Flattening: a loaded scene becomes the `SceneData` both backends render (src/scene_data.rs),
+//! Flattening: a loaded scene becomes the `SceneData` both backends render (src/flat/scene_data.rs),
 //! in precision R, meshes expanded into triangles, and the BVH built over its bounded primitives.
 
+pub mod bvh;
+pub mod invariants;
+pub mod scene_data;
+
+pub use crate::flat::scene_data::*;
 use crate::real::{Real, Vector};
 use crate::scene::{Accel, PipelineChoice, Scene, ShadowPattern, Shape};
-pub use crate::scene_data::*;
 use rayon::prelude::*;
 
 impl<R: Real> SceneData<R> {
@@ -69,7 +73,7 @@ impl<R: Real> SceneData<R> {
         }
         // The hardware modes keep the BVH too: the f64 kernel and the CPU twin trace it.
         if s.accel != Accel::None {
-            data.bvh = crate::bvh::build(&data);
+            data.bvh = crate::flat::bvh::build(&data);
             data.use_bvh = !data.bvh.refs.is_empty() && data.bvh.fits_the_stack();
         }
         data

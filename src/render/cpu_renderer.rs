@@ -3,9 +3,9 @@
 
 use crate::flat::SceneData;
 use crate::frame::{Frame, Outputs};
-use crate::frame_renderer::FrameRenderer;
 use crate::real::Real;
 use crate::reference;
+use crate::render::frame_renderer::FrameRenderer;
 use crate::scene::CameraBasis;
 use anyhow::Result;
 

@@ -14,7 +14,7 @@
 //! leaves none of them.
 
 use crate::frame::{Frame, Outputs};
-use crate::image_out::AtomicFile;
+use crate::output::image_out::AtomicFile;
 use anyhow::{Context as _, Result};
 use exr::prelude::*;
 use std::path::{Path, PathBuf};

@@ -1,4 +1,4 @@
-//! The scene flattened for rendering, in precision R (records; src/flat.rs makes them from a
+//! The scene flattened for rendering, in precision R (records; src/flat/mod.rs makes them from a
 //! loaded scene): one list per primitive kind (meshes expanded into triangles that remember their
 //! mesh's object index), materials, lights, camera, and the BVH over the bounded primitives.
 //! Both backends read it: the reference renders it, the GPU upload (src/gpu/pack.rs) packs
