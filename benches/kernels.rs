@@ -88,6 +88,26 @@ fn frames(c: &mut Criterion) {
     group.finish();
 }
 
+/// The CPU backend's frame through the binary tree (the kernel's, which the reference render
+/// walks) and through its own four-wide tree (src/flat/wide_bvh.rs); one thread, so the figure
+/// is CPU time. The images are the same (tests/cpu_traversal.rs).
+fn cpu_trees(c: &mut Criterion) {
+    let mut group = c.benchmark_group("one 640x360 CPU frame (1 thread), binary vs wide tree");
+    group.sample_size(10);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("a pool");
+    for path in ["scenes/bunny.json", "scenes/bounce.json"] {
+        let s = scene(path, 640, 360);
+        let binary = vkray::render::backend::scene_data::<f32>(&s, 0);
+        let wide = binary.clone().with_wide_tree();
+        for (label, data) in [("binary", &binary), ("wide", &wide)] {
+            group.bench_function(format!("{path}/{label}"), |b| {
+                b.iter(|| pool.install(|| black_box(vkray::reference::render_outputs(data, Outputs::IMAGE))))
+            });
+        }
+    }
+    group.finish();
+}
+
 /// What the kernel writes and the host reads back (issue 10 item 4): the 8-bit image alone (4 B a
 /// pixel), the path before it (linear f32 colour and the object id, 20 B), and every output (44 B).
 fn outputs(c: &mut Criterion) {
@@ -162,5 +182,5 @@ fn start_up(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bvh_build, intersectors, frames, outputs, specialisation, start_up);
+criterion_group!(benches, bvh_build, intersectors, cpu_trees, frames, outputs, specialisation, start_up);
 criterion_main!(benches);

@@ -60,6 +60,19 @@ pub trait Real:
     const UNIT_ROUNDOFF: Self;
     /// GLSL roundEven.
     fn round_ties_even(self) -> Self;
+    /// One axis of a four-wide slab test (src/flat/wide_bvh.rs): per lane, the t at which a ray
+    /// (origin o, reciprocal direction inv) crosses `lo` and `hi`, folded into `near` (the larger)
+    /// and `far` (the smaller); a NaN (0·∞: a face through the origin along a zero direction)
+    /// leaves them as they are. f32 overrides it with the same operations four at a time.
+    #[inline(always)]
+    fn slab4(lo: &[f32; 4], hi: &[f32; 4], o: Self, inv: Self, near: &mut [Self; 4], far: &mut [Self; 4]) {
+        for c in 0..4 {
+            let t0 = (Self::from_f64(lo[c] as f64) - o) * inv;
+            let t1 = (Self::from_f64(hi[c] as f64) - o) * inv;
+            near[c] = if t0 > near[c] { t0 } else { near[c] };
+            far[c] = if t1 < far[c] { t1 } else { far[c] };
+        }
+    }
     /// GLSL has no double sin/cos, so every kernel evaluates trigonometry in f32; so does this.
     fn sin_f32(self) -> Self {
         Self::from_f64(transcendental((self.to_f64() as f32).sin()) as f64)
@@ -102,8 +115,9 @@ pub trait Vector<R>:
 }
 
 macro_rules! impl_real {
-    ($r:ty, $v:ty, $name:literal) => {
+    ($r:ty, $v:ty, $name:literal $(, $extra:item)*) => {
         impl Real for $r {
+            $($extra)*
             type V = $v;
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
@@ -176,7 +190,26 @@ macro_rules! impl_real {
     };
 }
 
-impl_real!(f32, Vec3, "f32");
+impl_real!(
+    f32,
+    Vec3,
+    "f32",
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn slab4(lo: &[f32; 4], hi: &[f32; 4], o: f32, inv: f32, near: &mut [f32; 4], far: &mut [f32; 4]) {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE is part of x86-64's baseline; every load and store is unaligned and within
+        // its array. maxps(a, b) and minps(a, b) are a > b ? a : b and a < b ? a : b, the
+        // default's selects, so the result is the same to the bit.
+        unsafe {
+            let (o4, inv4) = (_mm_set1_ps(o), _mm_set1_ps(inv));
+            let t0 = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(lo.as_ptr()), o4), inv4);
+            let t1 = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(hi.as_ptr()), o4), inv4);
+            _mm_storeu_ps(near.as_mut_ptr(), _mm_max_ps(t0, _mm_loadu_ps(near.as_ptr())));
+            _mm_storeu_ps(far.as_mut_ptr(), _mm_min_ps(t1, _mm_loadu_ps(far.as_ptr())));
+        }
+    }
+);
 impl_real!(f64, DVec3, "f64");
 
 /// glsl/types.glsl `select_max`: a if a > b, else b (so max(NaN, b) = b, max(a, NaN) = NaN, the

@@ -31,6 +31,11 @@ const ELSEWHERE: &[(&str, &str, &str, &str)] = &[
 /// Functions of a twin file with no GLSL function of that name, by nature: (Rust file, function,
 /// why). Test modules (after `#[cfg(test)]`) are not read.
 const RUST_ONLY: &[(&str, &str, &str)] = &[
+    (
+        "src/reference/scene_hit.rs",
+        "traverse_wide",
+        "the CPU backend's traversal of its four-wide tree; its hit is traverse_bvh's (tests/cpu_traversal.rs)",
+    ),
     ("src/reference/types.rs", "none", "Primary::none, what GLSL writes as Primary(NO_OBJECT, INF, vec3r(0.0))"),
     (
         "src/reference/trace.rs",

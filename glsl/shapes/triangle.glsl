@@ -7,7 +7,6 @@ bool intersect_triangle_algebraic(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_
     hit = SurfaceHit(INF, vec3r(0.0), vec3r(0.0));
     vec3r e1 = v1 - v0;
     vec3r e2 = v2 - v0;
-    hit.normal = safe_normalize(cross(e1, e2), -ray.dir);
     vec3r p = cross(ray.dir, e2);
     precise real det = dot(e1, p);
     if (det == real(0.0)) return false;
@@ -18,6 +17,8 @@ bool intersect_triangle_algebraic(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_
     vec3r q = cross(s, e1);
     real v = dot(ray.dir, q) * inv_det;
     if (v < real(0.0) || u + v > real(1.0)) return false;
+    // The normal only for a ray that meets the triangle: most tests end above.
+    hit.normal = safe_normalize(cross(e1, e2), -ray.dir);
     hit.t = plane_t(hit.normal, v0, ray);
     if (!(hit.t > t_min)) return false;
     hit.point = project_to_plane(ray.origin + hit.t * ray.dir, v0, hit.normal);
@@ -28,9 +29,9 @@ bool intersect_triangle_algebraic(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_
 bool intersect_triangle_geometric(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_min, out SurfaceHit hit) {
     hit = SurfaceHit(INF, vec3r(0.0), vec3r(0.0));
     vec3r n = cross(v1 - v0, v2 - v0);
-    hit.normal = safe_normalize(n, -ray.dir);
     real denom = dot(n, ray.dir);
     if (denom == real(0.0)) return false;
+    hit.normal = safe_normalize(n, -ray.dir);
     hit.t = plane_t(hit.normal, v0, ray);
     if (!(hit.t > t_min)) return false;
     vec3r p = ray.origin + hit.t * ray.dir;
@@ -48,7 +49,6 @@ bool intersect_triangle_geometric(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_
 // zero-inclusive test is already watertight.)
 bool intersect_triangle_watertight(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t_min, out SurfaceHit hit) {
     hit = SurfaceHit(INF, vec3r(0.0), vec3r(0.0));
-    hit.normal = safe_normalize(cross(v1 - v0, v2 - v0), -ray.dir);
     vec3r ad = abs(ray.dir);
     int kz = ad.x > ad.y ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);
     int kx = kz == 2 ? 0 : kz + 1;
@@ -75,6 +75,8 @@ bool intersect_triangle_watertight(Ray ray, vec3r v0, vec3r v1, vec3r v2, real t
         (e0 > real(0.0) || e1 > real(0.0) || e2 > real(0.0))) return false;
     real det = e0 + e1 + e2;
     if (det == real(0.0)) return false;
+    // The normal only for a ray inside the edges: most tests end above.
+    hit.normal = safe_normalize(cross(v1 - v0, v2 - v0), -ray.dir);
     hit.t = plane_t(hit.normal, v0, ray);
     if (!(hit.t > t_min)) return false;
     hit.point = (e0 * v0 + e1 * v1 + e2 * v2) / det;

@@ -4,6 +4,7 @@
 pub mod bvh;
 pub mod invariants;
 pub mod scene_data;
+pub mod wide_bvh;
 
 pub use crate::flat::scene_data::*;
 use crate::real::{Real, Vector};
@@ -50,6 +51,7 @@ impl<R: Real> SceneData<R> {
             prims: Prims::default(),
             bvh: Bvh::default(),
             use_bvh: false,
+            wide: None,
             accel: s.accel,
             specialise: s.pipeline == PipelineChoice::Specialised,
         };

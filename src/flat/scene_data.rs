@@ -201,6 +201,9 @@ pub struct SceneData<R: Real> {
     /// there is nothing to bound or the tree is deeper than the kernel's stack).
     pub bvh: Bvh,
     pub use_bvh: bool,
+    /// The CPU backend's four-wide copy of `bvh` (src/flat/wide_bvh.rs), traversed instead of
+    /// it where present; the kernel and the reference render keep the binary tree.
+    pub wide: Option<crate::flat::wide_bvh::WideBvh>,
     /// What the scene asked for (`vkray.accel`, `--accel`): the GPU f32 kernel traces through ray
     /// queries for the hardware modes.
     pub accel: crate::scene::Accel,
@@ -217,6 +220,14 @@ impl<R: Real> SceneData<R> {
     /// How many primitives of `kind` the scene has.
     pub fn count(&self, kind: ShapeKind) -> usize {
         self.shapes(kind).len()
+    }
+
+    /// With the CPU backend's wide tree, where the binary tree is in use.
+    pub fn with_wide_tree(mut self) -> Self {
+        if self.use_bvh {
+            self.wide = Some(crate::flat::wide_bvh::WideBvh::collapse(&self.bvh.nodes));
+        }
+        self
     }
 
     /// Points the camera at `b` (an animated camera's frame).

@@ -65,24 +65,37 @@ pub fn render_outputs<R: Real>(scene: &SceneData<R>, outputs: Outputs) -> Frame 
 }
 
 /// The next `rows` rows (at most the rest) of `frame`, a frame of the scene's size and `outputs`
-/// being built top to bottom. Rows go into the frame in bands of 64, so a huge frame is
-/// held once, not twice.
+/// being built top to bottom. Rows go into the frame in bands, so a huge frame is held once, not
+/// twice; a band is cut into strips of TILE rows rendered in parallel, each tile by tile (TILE x
+/// TILE pixels), so that neighbouring rays, which meet the same nodes and primitives, run one
+/// after another.
 pub fn render_rows<R: Real>(scene: &SceneData<R>, outputs: Outputs, frame: &mut Frame, rows: u32) {
+    const TILE: u32 = 8;
     let (w, h) = (scene.width, scene.height);
     let end = (frame.height + rows).min(h);
-    for band in (frame.height..end).step_by(64) {
-        let band_rows: Vec<Frame> = (band..(band + 64).min(end))
+    // Enough strips a band to keep every thread busy.
+    let band_rows = TILE * (4 * rayon::current_num_threads() as u32).max(8);
+    for band in (frame.height..end).step_by(band_rows as usize) {
+        let band_end = (band + band_rows).min(end);
+        let strips: Vec<Frame> = (band..band_end)
+            .step_by(TILE as usize)
+            .collect::<Vec<u32>>()
             .into_par_iter()
-            .map(|y| {
-                let mut row = Frame::empty(w, 1, outputs);
-                for x in 0..w {
-                    row.set(x as usize, &render_pixel(scene, x, y));
+            .map(|y0| {
+                let y1 = (y0 + TILE).min(band_end);
+                let mut strip = Frame::empty(w, y1 - y0, outputs);
+                for x0 in (0..w).step_by(TILE as usize) {
+                    for y in y0..y1 {
+                        for x in x0..(x0 + TILE).min(w) {
+                            strip.set(((y - y0) * w + x) as usize, &render_pixel(scene, x, y));
+                        }
+                    }
                 }
-                row
+                strip
             })
             .collect();
-        for row in band_rows {
-            frame.append(row);
+        for strip in strips {
+            frame.append(strip);
         }
     }
 }

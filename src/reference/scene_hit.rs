@@ -259,6 +259,23 @@ pub fn traverse_bvh_trail<R: Real, const SHORT: usize>(
     }
 }
 
+/// traverse_bvh through the CPU backend's wide tree (src/flat/wide_bvh.rs): the same hit.
+pub fn traverse_wide<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, any: bool, best: &mut Hit<R>) {
+    let Some(wide) = &scene.wide else { return traverse_bvh(scene, ray, t_min, any, best) };
+    let refs = &scene.bvh.refs;
+    let _nodes_tested = wide.traverse(ray.origin, ray.dir, t_min, best.t, |leaf| {
+        for &r in &refs[leaf] {
+            let (kind, i) = (r >> code::BVH_KIND_SHIFT, (r & code::BVH_INDEX_MASK) as usize);
+            let kind = ShapeKind::from_code(kind).expect("a BVH reference's kind is a SHAPE_* code");
+            hit_kind(scene, kind, ray, t_min, i, best);
+            if any && best.object != NO_OBJECT {
+                return None;
+            }
+        }
+        Some(best.t)
+    });
+}
+
 /// The hit with t in (t_min, t_max) that consider_hit keeps (`any`: the first one found), without
 /// its spawn error (see glsl/scene_hit.glsl).
 pub fn find_hit<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_max: R, any: bool) -> Hit<R> {
@@ -272,7 +289,10 @@ pub fn find_hit<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_max: R,
         }
     }
     if scene.use_bvh {
-        traverse_bvh(scene, ray, t_min, any, &mut best);
+        match &scene.wide {
+            Some(_) => traverse_wide(scene, ray, t_min, any, &mut best),
+            None => traverse_bvh(scene, ray, t_min, any, &mut best),
+        }
         return best;
     }
     for kind in ShapeKind::BOUNDED {

@@ -18,7 +18,6 @@ pub fn intersect_triangle_algebraic<R: Real>(
 ) -> Option<SurfaceHit<R>> {
     let e1 = v1 - v0;
     let e2 = v2 - v0;
-    let normal = safe_normalize::<R>(e1.cross(e2), -ray.dir);
     let p = ray.dir.cross(e2);
     let det = e1.dot(p);
     if det == R::ZERO {
@@ -35,6 +34,8 @@ pub fn intersect_triangle_algebraic<R: Real>(
     if v < R::ZERO || u + v > R::ONE {
         return None;
     }
+    // The normal only for a ray that meets the triangle: most tests end above.
+    let normal = safe_normalize::<R>(e1.cross(e2), -ray.dir);
     let t = plane_t(normal, v0, ray);
     if !(t > t_min) {
         return None;
@@ -51,11 +52,11 @@ pub fn intersect_triangle_geometric<R: Real>(
     t_min: R,
 ) -> Option<SurfaceHit<R>> {
     let n = (v1 - v0).cross(v2 - v0);
-    let normal = safe_normalize::<R>(n, -ray.dir);
     let denom = n.dot(ray.dir);
     if denom == R::ZERO {
         return None;
     }
+    let normal = safe_normalize::<R>(n, -ray.dir);
     let t = plane_t(normal, v0, ray);
     if !(t > t_min) {
         return None;
@@ -78,7 +79,6 @@ pub fn intersect_triangle_watertight<R: Real>(
     v2: R::V,
     t_min: R,
 ) -> Option<SurfaceHit<R>> {
-    let normal = safe_normalize::<R>((v1 - v0).cross(v2 - v0), -ray.dir);
     let ad = R::V::new(ray.dir.get(0).abs(), ray.dir.get(1).abs(), ray.dir.get(2).abs());
     let kz = if ad.get(0) > ad.get(1) {
         if ad.get(0) > ad.get(2) {
@@ -113,6 +113,8 @@ pub fn intersect_triangle_watertight<R: Real>(
     if det == z {
         return None;
     }
+    // The normal only for a ray inside the edges: most tests end above.
+    let normal = safe_normalize::<R>((v1 - v0).cross(v2 - v0), -ray.dir);
     let t = plane_t(normal, v0, ray);
     if !(t > t_min) {
         return None;

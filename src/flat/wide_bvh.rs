@@ -1,0 +1,238 @@
+//! The CPU backend's tree: the binary BVH (src/flat/bvh.rs) collapsed to four children a node,
+//! the children's boxes side by side per axis, so that one ray tests all four with a few 4-lane
+//! operations (the loops are written for the autovectoriser: SSE2 is x86-64's baseline, NEON
+//! aarch64's). Its leaves are the binary tree's leaves (ranges of its `refs`), so every primitive
+//! is tested by the same function as in the binary traversal. The node test is conservative
+//! against the binary one (`reference::scene_hit::node_reached`): reciprocal directions, widened
+//! as pbrt-v4 widens its own. The closest hit is a total order on (t, object, primitive), so the
+//! same primitives win and the image is the same to the bit (tests/cpu_traversal.rs).
+
+use crate::layout::GpuBvhNode;
+use crate::real::{Real, Vector};
+
+
+/// Children a node holds.
+pub const WIDTH: usize = 4;
+
+/// `count` of a slot that holds no child.
+pub const EMPTY: u32 = u32::MAX;
+
+/// One node: up to four children, each an inner node or a leaf. 128 bytes, two cache lines,
+/// aligned to them.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+pub struct WideNode {
+    /// `bounds[0]` the children's lower corners, `bounds[1]` their upper: `[corner][axis][child]`.
+    pub bounds: [[[f32; WIDTH]; 3]; 2],
+    /// An inner child's node index, or a leaf's first reference.
+    pub first: [u32; WIDTH],
+    /// 0 for an inner child, a leaf's reference count, or EMPTY.
+    pub count: [u32; WIDTH],
+}
+
+impl Default for WideNode {
+    fn default() -> Self {
+        // An empty slot's box is inverted (lower corner +∞, upper −∞): no ray reaches it.
+        WideNode { bounds: [[[f32::INFINITY; WIDTH]; 3], [[f32::NEG_INFINITY; WIDTH]; 3]], first: [0; WIDTH], count: [EMPTY; WIDTH] }
+    }
+}
+
+/// The collapsed tree; node 0 is the root (it holds the binary root's children, or the binary
+/// root itself when that is a leaf).
+#[derive(Clone, Debug, Default)]
+pub struct WideBvh {
+    pub nodes: Vec<WideNode>,
+    /// The deepest path in nodes (for the traversal's stack).
+    pub depth: u32,
+}
+
+fn area(n: &GpuBvhNode) -> f32 {
+    let d = [0, 1, 2].map(|a| n.max_corner[a] - n.min_corner[a]);
+    d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
+}
+
+impl WideBvh {
+    /// The four-wide tree of a binary one (empty for an empty tree): each node takes its binary
+    /// node's two children and opens the inner child of largest surface area until it has four.
+    pub fn collapse(binary: &[GpuBvhNode]) -> Self {
+        let mut wide = WideBvh::default();
+        if binary.is_empty() {
+            return wide;
+        }
+        wide.nodes.push(WideNode::default());
+        let root = if binary[0].count > 0 { vec![0] } else { vec![binary[0].first, binary[0].first + 1] };
+        wide.depth = wide.emit(binary, root, 0);
+        wide
+    }
+
+    /// Writes the node of binary children `children` into slot `at`; returns its subtree's depth.
+    fn emit(&mut self, binary: &[GpuBvhNode], mut children: Vec<u32>, at: usize) -> u32 {
+        while children.len() < WIDTH {
+            let open = children
+                .iter()
+                .enumerate()
+                .filter(|(_, &c)| binary[c as usize].count == 0)
+                .max_by(|(_, &a), (_, &b)| area(&binary[a as usize]).total_cmp(&area(&binary[b as usize])))
+                .map(|(i, _)| i);
+            let Some(i) = open else { break };
+            let first = binary[children[i] as usize].first;
+            children[i] = first;
+            children.push(first + 1);
+        }
+        let mut node = WideNode::default();
+        let mut depth = 1;
+        for (slot, &c) in children.iter().enumerate() {
+            let b = &binary[c as usize];
+            for a in 0..3 {
+                node.bounds[0][a][slot] = b.min_corner[a];
+                node.bounds[1][a][slot] = b.max_corner[a];
+            }
+            if b.count > 0 {
+                node.first[slot] = b.first;
+                node.count[slot] = b.count;
+            } else {
+                let index = self.nodes.len();
+                self.nodes.push(WideNode::default());
+                node.first[slot] = index as u32;
+                node.count[slot] = 0;
+                depth = depth.max(1 + self.emit(binary, vec![b.first, b.first + 1], index));
+            }
+        }
+        self.nodes[at] = node;
+        depth
+    }
+
+    /// Bytes the nodes take.
+    pub fn bytes(&self) -> usize {
+        self.nodes.len() * std::mem::size_of::<WideNode>()
+    }
+
+    /// Visits the leaves a ray (origin, dir) reaches within [t_min, t_max], nearer first, and
+    /// calls `leaf` with each one's reference range; `leaf` returns the t_max to go on with (the
+    /// best hit so far), or None to stop (an any-hit query that found one). A leaf is visited
+    /// whenever the binary traversal would visit it. Returns how many nodes it tested.
+    pub fn traverse<R: Real>(
+        &self,
+        origin: R::V,
+        dir: R::V,
+        t_min: R,
+        mut t_max: R,
+        mut leaf: impl FnMut(std::ops::Range<usize>) -> Option<R>,
+    ) -> u32 {
+        if self.nodes.is_empty() {
+            return 0;
+        }
+        let mut tested = 0;
+        let ray = SlabRay::<R>::new(origin, dir);
+        // (first, count, entry t): an inner node keeps at most WIDTH - 1 children here. Left
+        // uninitialised: zeroing it was a fifth of a frame (a memset a ray).
+        let mut stack = [std::mem::MaybeUninit::<(u32, u32, R)>::uninit(); STACK];
+        let mut top = 0usize;
+        let mut node = 0u32;
+        loop {
+            let n = &self.nodes[node as usize];
+            let (mut reached, near) = ray.reach(n, t_min, t_max);
+            tested += 1;
+            // The reached children, nearest first (an insertion sort of at most four).
+            let mut order = [(0u32, 0u32, R::ZERO); WIDTH];
+            let mut hits = 0;
+            while reached != 0 {
+                let c = reached.trailing_zeros() as usize;
+                reached &= reached - 1;
+                if n.count[c] == EMPTY {
+                    continue;
+                }
+                let t = near[c];
+                let mut j = hits;
+                while j > 0 && order[j - 1].2 > t {
+                    order[j] = order[j - 1];
+                    j -= 1;
+                }
+                order[j] = (n.first[c], n.count[c], t);
+                hits += 1;
+            }
+            assert!(top + hits <= STACK, "the wide BVH is deeper than its traversal's stack");
+            for &entry in order[..hits].iter().rev() {
+                stack[top].write(entry);
+                top += 1;
+            }
+            // The nearest kept child the ray still reaches before the best hit: leaves are
+            // tested as they come, an inner node ends the search.
+            let mut next = None;
+            while top > 0 {
+                top -= 1;
+                // SAFETY: entries below `top` were written above.
+                let (first, count, t) = unsafe { stack[top].assume_init() };
+                if t > ray.widen(t_max) {
+                    continue;
+                }
+                if count == 0 {
+                    next = Some(first);
+                    break;
+                }
+                match leaf(first as usize..(first + count) as usize) {
+                    Some(t) => t_max = t,
+                    None => return tested,
+                }
+            }
+            match next {
+                Some(n) => node = n,
+                None => return tested,
+            }
+        }
+    }
+}
+
+/// Stack entries the traversal holds: WIDTH - 1 a level below the root, for trees as deep as the
+/// binary tree may be (code::BVH_STACK levels) and then some.
+const STACK: usize = (WIDTH - 1) * 64 + WIDTH;
+
+/// A ray as the slab test wants it: per axis its origin, the reciprocal of its direction, and
+/// which corner it meets first.
+struct SlabRay<R: Real> {
+    origin: [R; 3],
+    inv: [R; 3],
+    near_corner: [usize; 3],
+    /// 1 + 2γ₃ (pbrt-v4's widening, Ize 2013): covers the reciprocal's rounding against the binary
+    /// test's true division.
+    widening: R,
+}
+
+impl<R: Real> SlabRay<R> {
+    fn new(origin: R::V, dir: R::V) -> Self {
+        let u = R::UNIT_ROUNDOFF;
+        let three_u = R::from_u32(3) * u;
+        let gamma3 = three_u / (R::ONE - three_u);
+        let inv = [0, 1, 2].map(|a| R::ONE / dir.get(a));
+        SlabRay {
+            origin: [0, 1, 2].map(|a| origin.get(a)),
+            // A zero direction's reciprocal is ±∞ by its sign, which picks the corners so that
+            // the slab is all or nothing (NaN at a face, 0·∞, leaves the interval as it is).
+            near_corner: [0, 1, 2].map(|a| usize::from(inv[a] < R::ZERO)),
+            inv,
+            widening: R::ONE + R::TWO * gamma3,
+        }
+    }
+
+    fn widen(&self, t: R) -> R {
+        t * self.widening
+    }
+
+    /// Which children's boxes the ray reaches within [t_min, t_max] (bit c for child c) and the t
+    /// at which it enters each.
+    #[inline(always)]
+    fn reach(&self, n: &WideNode, t_min: R, t_max: R) -> (u32, [R; WIDTH]) {
+        let mut near = [t_min; WIDTH];
+        let mut far = [t_max; WIDTH];
+        for a in 0..3 {
+            let lo = &n.bounds[self.near_corner[a]][a];
+            let hi = &n.bounds[1 - self.near_corner[a]][a];
+            R::slab4(lo, hi, self.origin[a], self.inv[a], &mut near, &mut far);
+        }
+        let mut reached = 0;
+        for c in 0..WIDTH {
+            reached |= u32::from(near[c] <= self.widen(far[c])) << c;
+        }
+        (reached, near)
+    }
+}

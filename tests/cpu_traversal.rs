@@ -1,0 +1,153 @@
+//! The CPU backend's own traversal (the four-wide tree, src/flat/wide_bvh.rs) against the
+//! reference's binary one (`traverse_bvh`, the kernel's twin): the same hits for random rays and
+//! the same frames, bit for bit, on every shipped and COS 426 scene in f32 and f64, with soft
+//! shadows, several samples a pixel and animation frames.
+
+mod common;
+
+use std::path::PathBuf;
+use vkray::flat::wide_bvh::{WideBvh, EMPTY, WIDTH};
+use vkray::flat::SceneData;
+use vkray::frame::Frame;
+use vkray::real::Real;
+use vkray::reference::scene_hit::{find_hit, NO_OBJECT};
+use vkray::reference::shapes::Ray;
+use vkray::render::backend::scene_data;
+use vkray::scene::{Scene, ShadowPattern, SoftShadows};
+
+fn scenes() -> Vec<PathBuf> {
+    let mut all = common::scenes_under(&common::project().join("scenes"));
+    all.extend(common::cos426_dir().map(|d| common::scenes_under(&d)).unwrap_or_default());
+    all
+}
+
+/// The frame with the binary tree and with the wide one.
+fn both<R: Real>(scene: &Scene, frame: u32) -> (Frame, Frame, bool) {
+    let binary = scene_data::<R>(scene, frame);
+    let wide = binary.clone().with_wide_tree();
+    let used = wide.wide.is_some();
+    (vkray::reference::render(&binary), vkray::reference::render(&wide), used)
+}
+
+fn assert_same(name: &str, a: &Frame, b: &Frame) {
+    let bits = |f: &Frame| {
+        (
+            f.color.iter().flat_map(|c| c.map(f32::to_bits)).collect::<Vec<_>>(),
+            f.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+            f.normal.iter().flat_map(|n| n.map(f32::to_bits)).collect::<Vec<_>>(),
+        )
+    };
+    assert_eq!(a.object, b.object, "{name}: primary objects");
+    let (ca, da, na) = bits(a);
+    let (cb, db, nb) = bits(b);
+    let differ = ca.iter().zip(&cb).filter(|(x, y)| x != y).count();
+    assert_eq!(differ, 0, "{name}: {differ} colour channels differ");
+    assert!(da == db && na == nb, "{name}: depth or normal differ");
+}
+
+/// Every scene, both precisions, as the scene says and with soft shadows and 4 samples a pixel
+/// (a 2 × 2 pattern keeps it cheap); animated scenes also at a later frame.
+#[test]
+fn the_wide_tree_renders_every_scene_as_the_binary_tree_does() {
+    let mut wide_used = 0;
+    for path in scenes() {
+        let name = path.display().to_string();
+        let scene = common::scene_at(&path, 40, 30);
+        let mut soft = scene.clone();
+        soft.settings.soft_shadows = Some(SoftShadows { samples: 2, radius: 0.5, pattern: ShadowPattern::Jittered });
+        soft.settings.spp = 4;
+        let later = scene.settings.animation.as_ref().map(|_| 7);
+        for (variant, s, frame) in [("as given", &scene, 0), ("soft, 4 spp", &soft, later.unwrap_or(0))] {
+            let (a, b, used) = both::<f32>(s, frame);
+            assert_same(&format!("{name} f32 {variant}"), &a, &b);
+            let (a, b, _) = both::<f64>(s, frame);
+            assert_same(&format!("{name} f64 {variant}"), &a, &b);
+            wide_used += usize::from(used);
+        }
+    }
+    assert!(wide_used >= 8, "the wide tree was in use for {wide_used} renders: the comparison must exercise it");
+}
+
+/// Random rays into the bunny, closest and any hit: the same primitive, t and point.
+#[test]
+fn the_wide_tree_finds_the_binary_trees_hit_for_random_rays() {
+    let scene = common::scene_at(&common::project().join("scenes/bunny.json"), 8, 8);
+    let binary = scene_data::<f32>(&scene, 0);
+    let wide = binary.clone().with_wide_tree();
+    assert!(wide.wide.is_some());
+    let mut hits = 0;
+    for r in common::random_rays(&binary, 20_000, 11) {
+        let ray = Ray::<f32> { origin: r.origin.into(), dir: glam::Vec3::from(r.dir).normalize() };
+        for any in [false, true] {
+            let a = find_hit(&binary, &ray, binary.eps, f32::INFINITY, any);
+            let b = find_hit(&wide, &ray, wide.eps, f32::INFINITY, any);
+            if any {
+                assert_eq!(a.object == NO_OBJECT, b.object == NO_OBJECT, "{ray:?}: any hit");
+            } else {
+                assert_eq!(
+                    (a.t.to_bits(), a.object, a.primitive, a.point, a.normal),
+                    (b.t.to_bits(), b.object, b.primitive, b.point, b.normal),
+                    "{ray:?}"
+                );
+                hits += usize::from(a.object != NO_OBJECT);
+            }
+        }
+    }
+    assert!(hits > 2_000, "{hits} of 20,000 rays hit: the rays must meet the mesh");
+}
+
+/// Axis-aligned rays along faces of the boxes (a zero direction component with the origin on a
+/// box's face: the slab test's 0·∞ case) still find what the binary tree finds.
+#[test]
+fn axis_aligned_rays_on_box_faces_find_the_same_hit() {
+    let scene = common::scene_at(&common::project().join("scenes/bunny.json"), 8, 8);
+    let binary = scene_data::<f32>(&scene, 0);
+    let wide = binary.clone().with_wide_tree();
+    let mut hits = 0;
+    for n in binary.bvh.nodes.iter().step_by(37) {
+        for axis in 0..3 {
+            for sign in [1.0f32, -1.0] {
+                // From outside the root along `axis`, through the node's lower corner's other
+                // two coordinates: on two faces of the node's box at once.
+                let mut origin = glam::Vec3::from(n.min_corner);
+                origin[axis] = if sign > 0.0 { -100.0 } else { 100.0 };
+                let mut dir = glam::Vec3::ZERO;
+                dir[axis] = sign;
+                let ray = Ray::<f32> { origin, dir };
+                let a = find_hit(&binary, &ray, binary.eps, f32::INFINITY, false);
+                let b = find_hit(&wide, &ray, wide.eps, f32::INFINITY, false);
+                assert_eq!((a.t.to_bits(), a.object, a.primitive), (b.t.to_bits(), b.object, b.primitive), "{ray:?}");
+                hits += usize::from(a.object != NO_OBJECT);
+            }
+        }
+    }
+    assert!(hits > 0, "some face rays must hit");
+}
+
+/// The collapse keeps every binary leaf once, with its box, and fills nodes: no node but a
+/// leaf-only root holds fewer than two children, and the tree is shallower.
+#[test]
+fn the_collapse_keeps_every_leaf_once() {
+    let scene = common::scene_at(&common::project().join("scenes/bunny.json"), 8, 8);
+    let data: SceneData<f32> = scene_data(&scene, 0);
+    let wide = WideBvh::collapse(&data.bvh.nodes);
+    let mut leaves: Vec<(u32, u32, [f32; 3], [f32; 3])> = vec![];
+    let mut children = 0;
+    for node in &wide.nodes {
+        let used = (0..WIDTH).filter(|&c| node.count[c] != EMPTY).count();
+        assert!(used >= 2, "{node:?}");
+        children += used;
+        for c in (0..WIDTH).filter(|&c| node.count[c] != EMPTY && node.count[c] > 0) {
+            let (lo, hi) = ([0, 1, 2].map(|a| node.bounds[0][a][c]), [0, 1, 2].map(|a| node.bounds[1][a][c]));
+            leaves.push((node.first[c], node.count[c], lo, hi));
+        }
+    }
+    let mut want: Vec<(u32, u32, [f32; 3], [f32; 3])> =
+        data.bvh.nodes.iter().filter(|n| n.count > 0).map(|n| (n.first, n.count, n.min_corner, n.max_corner)).collect();
+    leaves.sort_by_key(|l| l.0);
+    want.sort_by_key(|l| l.0);
+    assert_eq!(leaves, want, "the wide tree's leaves are the binary tree's");
+    assert_eq!(children, wide.nodes.len() - 1 + want.len(), "every node but the root is one node's child");
+    assert!(wide.depth < data.bvh.depth, "depth {} against the binary {}", wide.depth, data.bvh.depth);
+    assert!(children as f64 / wide.nodes.len() as f64 > 3.0, "nodes are mostly full");
+}
