@@ -3,7 +3,7 @@
 
 use criterion::measurement::WallTime;
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkGroup, Criterion};
-use glam::Vec3;
+use glam::Vec3A as Vec3;
 use std::path::Path;
 use vkray::frame::Outputs;
 use vkray::gpu::ContextOptions;

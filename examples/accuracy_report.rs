@@ -184,7 +184,7 @@ fn family_table(lab: &Report, out: &mut String) {
         let dirs: Vec<DVec3> = sins.iter().map(|&s| DVec3::new(s, 0.0, -(1.0 - s * s).sqrt())).collect();
         let truth: Vec<bool> = dirs.iter().map(|&d| refract_dir::<f64>(d, DVec3::Z, eta).is_none()).collect();
         let cpu32: Vec<bool> =
-            dirs.iter().map(|d| refract_dir::<f32>(d.as_vec3(), glam::Vec3::Z, eta as f32).is_none()).collect();
+            dirs.iter().map(|d| refract_dir::<f32>(d.as_vec3a(), glam::Vec3A::Z, eta as f32).is_none()).collect();
         let inputs: Vec<[f32; 4]> = dirs.iter().map(|d| [d.x as f32, d.y as f32, d.z as f32, eta as f32]).collect();
         let gpu: Vec<bool> = probe_refraction(&lab.ctx, &inputs).unwrap().iter().map(|o| o[3] == 1.0).collect();
         let outside =

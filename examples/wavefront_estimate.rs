@@ -21,7 +21,7 @@ use vkray::reference::shadows::{shadow_origin, shadow_query};
 use vkray::reference::spawn::spawn_t_min;
 use vkray::reference::trace::{camera_ray, surface_facing, Camera};
 
-fn ray(origin: glam::Vec3, dir: glam::Vec3) -> GpuProbeRay {
+fn ray(origin: glam::Vec3A, dir: glam::Vec3A) -> GpuProbeRay {
     GpuProbeRay { origin: origin.to_array(), _pad0: 0, dir: dir.to_array(), _pad1: 0 }
 }
 

@@ -2,7 +2,7 @@
 //! glam's `Vec3` and `DVec3` share method names but no trait, so this small trait pair names the
 //! operations the reference uses, each implemented the way the GLSL evaluates it.
 
-use glam::{DVec3, Vec3};
+use glam::{DVec3, Vec3A};
 use std::fmt::Debug;
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -66,12 +66,7 @@ pub trait Real:
     /// leaves them as they are. f32 overrides it with the same operations four at a time.
     #[inline(always)]
     fn slab4(lo: &[f32; 4], hi: &[f32; 4], o: Self, inv: Self, near: &mut [Self; 4], far: &mut [Self; 4]) {
-        for c in 0..4 {
-            let t0 = (Self::from_f64(lo[c] as f64) - o) * inv;
-            let t1 = (Self::from_f64(hi[c] as f64) - o) * inv;
-            near[c] = if t0 > near[c] { t0 } else { near[c] };
-            far[c] = if t1 < far[c] { t1 } else { far[c] };
-        }
+        slab4_plain(lo, hi, o, inv, near, far)
     }
     /// GLSL has no double sin/cos, so every kernel evaluates trigonometry in f32; so does this.
     fn sin_f32(self) -> Self {
@@ -192,7 +187,7 @@ macro_rules! impl_real {
 
 impl_real!(
     f32,
-    Vec3,
+    Vec3A,
     "f32",
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
@@ -211,6 +206,17 @@ impl_real!(
     }
 );
 impl_real!(f64, DVec3, "f64");
+
+/// `Real::slab4` one lane at a time: the default, and what the SIMD override is held to.
+#[inline(always)]
+pub fn slab4_plain<R: Real>(lo: &[f32; 4], hi: &[f32; 4], o: R, inv: R, near: &mut [R; 4], far: &mut [R; 4]) {
+    for c in 0..4 {
+        let t0 = (R::from_f64(lo[c] as f64) - o) * inv;
+        let t1 = (R::from_f64(hi[c] as f64) - o) * inv;
+        near[c] = if t0 > near[c] { t0 } else { near[c] };
+        far[c] = if t1 < far[c] { t1 } else { far[c] };
+    }
+}
 
 /// glsl/types.glsl `select_max`: a if a > b, else b (so max(NaN, b) = b, max(a, NaN) = NaN, the
 /// same in the kernel, where GLSL's max is undefined for NaN).
@@ -245,8 +251,8 @@ pub fn max_abs3<R: Real>(a: R::V, b: R::V, c: R::V) -> R::V {
 
 #[cfg(test)]
 mod tests {
-    use super::{max_abs3, select_max, select_min};
-    use glam::Vec3;
+    use super::{max_abs3, select_max, select_min, slab4_plain, Real};
+    use glam::Vec3A as Vec3;
 
     #[test]
     fn selects_treat_nan_as_the_kernel_does() {
@@ -260,5 +266,31 @@ mod tests {
         let m = max_abs3::<f32>(Vec3::new(-3.0, 2.0, 1.0), Vec3::new(1.0, -4.0, 0.0), Vec3::new(0.0, 0.0, f32::NAN));
         assert_eq!((m.x, m.y), (3.0, 4.0));
         assert!(m.z.is_nan(), "a NaN coordinate must survive into the bound, not vanish");
+    }
+
+    #[test]
+    fn the_simd_slab_test_is_the_plain_one_to_the_bit() {
+        // Every pairing of the values a slab test meets, NaN (0 * inf), infinities, signed zeros
+        // and subnormals included, in every lane position: a lane that differs fails.
+        let values = [
+            0.0f32, -0.0, 1.0, -1.0, 0.5, -3.25, 1e-40, -1e-40, 1e30, -1e30,
+            f32::INFINITY, f32::NEG_INFINITY, f32::NAN, f32::MIN_POSITIVE, 7.0e-3, 123.456,
+        ];
+        let same = |a: f32, b: f32| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+        let n = values.len();
+        for (i, &o) in values.iter().enumerate() {
+            for (j, &inv) in values.iter().enumerate() {
+                let lo = std::array::from_fn(|c| values[(i + j + c) % n]);
+                let hi = std::array::from_fn(|c| values[(i * 3 + j + 5 * c + 1) % n]);
+                let near0: [f32; 4] = std::array::from_fn(|c| values[(j * 7 + c * 3 + 2) % n]);
+                let far0: [f32; 4] = std::array::from_fn(|c| values[(i * 5 + c + 3) % n]);
+                let (mut near_a, mut far_a, mut near_b, mut far_b) = (near0, far0, near0, far0);
+                <f32 as Real>::slab4(&lo, &hi, o, inv, &mut near_a, &mut far_a);
+                slab4_plain::<f32>(&lo, &hi, o, inv, &mut near_b, &mut far_b);
+                for c in 0..4 {
+                    assert!(same(near_a[c], near_b[c]) && same(far_a[c], far_b[c]), "o {o} inv {inv} lane {c}");
+                }
+            }
+        }
     }
 }

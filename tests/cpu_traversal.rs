@@ -77,7 +77,7 @@ fn the_wide_tree_finds_the_binary_trees_hit_for_random_rays() {
     assert!(wide.wide.is_some());
     let mut hits = 0;
     for r in common::random_rays(&binary, 20_000, 11) {
-        let ray = Ray::<f32> { origin: r.origin.into(), dir: glam::Vec3::from(r.dir).normalize() };
+        let ray = Ray::<f32> { origin: r.origin.into(), dir: glam::Vec3A::from(r.dir).normalize() };
         for any in [false, true] {
             let a = find_hit(&binary, &ray, binary.eps, f32::INFINITY, any);
             let b = find_hit(&wide, &ray, wide.eps, f32::INFINITY, any);
@@ -109,9 +109,9 @@ fn axis_aligned_rays_on_box_faces_find_the_same_hit() {
             for sign in [1.0f32, -1.0] {
                 // From outside the root along `axis`, through the node's lower corner's other
                 // two coordinates: on two faces of the node's box at once.
-                let mut origin = glam::Vec3::from(n.min_corner);
+                let mut origin = glam::Vec3A::from(n.min_corner);
                 origin[axis] = if sign > 0.0 { -100.0 } else { 100.0 };
-                let mut dir = glam::Vec3::ZERO;
+                let mut dir = glam::Vec3A::ZERO;
                 dir[axis] = sign;
                 let ray = Ray::<f32> { origin, dir };
                 let a = find_hit(&binary, &ray, binary.eps, f32::INFINITY, false);

@@ -222,12 +222,21 @@ impl<R: Real> SceneData<R> {
         self.shapes(kind).len()
     }
 
-    /// With the CPU backend's wide tree, where the binary tree is in use.
+    /// With a wide tree, where the binary tree is in use.
     pub fn with_wide_tree(mut self) -> Self {
         if self.use_bvh {
             self.wide = Some(crate::flat::wide_bvh::WideBvh::collapse(&self.bvh.nodes));
         }
         self
+    }
+
+    /// The CPU backend's tree: the wide one where the binary root has children; a binary tree
+    /// that is one leaf (a few primitives) is traversed faster as it is (docs/cpu-speed.md).
+    pub fn with_cpu_tree(self) -> Self {
+        match self.bvh.nodes.first() {
+            Some(root) if root.count == 0 => self.with_wide_tree(),
+            _ => self,
+        }
     }
 
     /// Points the camera at `b` (an animated camera's frame).

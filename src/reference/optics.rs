@@ -20,7 +20,7 @@ pub fn refract_dir<R: Real>(d: R::V, n: R::V, eta: R) -> Option<R::V> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::{DVec3, Vec3};
+    use glam::{DVec3, Vec3A as Vec3};
 
     /// Sweep incidence angles across the critical angle for eta = 1.5 (leaving glass): never NaN,
     /// refracted rays are unit length, and f32 and f64 agree on TIR except within a band of
@@ -34,8 +34,8 @@ mod tests {
             let s = critical + i as f64 * 1e-7;
             let d = DVec3::new(s, 0.0, -(1.0 - s * s).sqrt());
             let r64 = refract_dir::<f64>(d, n, eta);
-            let r32 = refract_dir::<f32>(d.as_vec3(), Vec3::Z, eta as f32);
-            for r in [r64.map(|v| v.as_vec3()), r32].into_iter().flatten() {
+            let r32 = refract_dir::<f32>(d.as_vec3a(), Vec3::Z, eta as f32);
+            for r in [r64.map(|v| v.as_vec3a()), r32].into_iter().flatten() {
                 assert!(r.is_finite() && (r.length() - 1.0).abs() < 1e-5, "sin {s}: {r}");
             }
             assert_eq!(r64.is_none(), s > critical, "f64 decides TIR exactly at sin {s}");

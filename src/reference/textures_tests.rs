@@ -3,7 +3,7 @@
 #![allow(clippy::approx_constant)]
 
 use super::*;
-use glam::{DVec3, Vec3};
+use glam::{DVec3, Vec3A as Vec3};
 
 #[test]
 fn perlin_reference_value_f64() {
@@ -38,7 +38,7 @@ fn perlin_f32_keeps_its_fraction_far_from_the_origin() {
     // the wrap makes the lattice fraction exact too: f32 must agree with f64 to f32 rounding.
     let p = DVec3::new(100000.25, -70000.5, 0.375);
     let n64 = perlin_noise::<f64>(p);
-    let n32 = perlin_noise::<f32>(p.as_vec3());
+    let n32 = perlin_noise::<f32>(p.as_vec3a());
     assert!((n64 - n32 as f64).abs() < 1e-6, "{n64} vs {n32}");
 }
 

@@ -131,7 +131,7 @@ fn cpu_source<R: crate::real::Real>(
     pool: rayon::ThreadPool,
     phases: &mut Phases,
 ) -> (Box<dyn FrameRenderer>, Option<BvhStats>) {
-    let data = pool.install(|| phases.time("flatten+bvh", || scene_data::<R>(scene, 0).with_wide_tree()));
+    let data = pool.install(|| phases.time("flatten+bvh", || scene_data::<R>(scene, 0).with_cpu_tree()));
     let bvh = bvh_stats(&data);
     (Box::new(CpuRenderer::new(data, pool, outputs)), bvh)
 }
