@@ -107,19 +107,16 @@ impl WideBvh {
         self.nodes.len() * std::mem::size_of::<WideNode>()
     }
 
-    /// Visits the leaves a ray (origin, dir) reaches within [t_min, t_max], nearer first unless
-    /// `any` (an any-hit query: which blocker is found does not matter, so a node's children go
-    /// in slot order), and calls `leaf` with each one's reference range; `leaf` returns the t_max
-    /// to go on with (the best hit so far), or None to stop (an any-hit query that found one). A
-    /// leaf is visited whenever the binary traversal would visit it. Returns how many nodes it
-    /// tested.
+    /// Visits the leaves a ray (origin, dir) reaches within [t_min, t_max], nearer first, and
+    /// calls `leaf` with each one's reference range; `leaf` returns the t_max to go on with (the
+    /// best hit so far), or None to stop (an any-hit query that found one). A leaf is visited
+    /// whenever the binary traversal would visit it. Returns how many nodes it tested.
     pub fn traverse<R: Real>(
         &self,
         origin: R::V,
         dir: R::V,
         t_min: R,
         mut t_max: R,
-        any: bool,
         mut leaf: impl FnMut(std::ops::Range<usize>) -> Option<R>,
     ) -> u32 {
         if self.nodes.is_empty() {
@@ -147,7 +144,7 @@ impl WideBvh {
                 }
                 let t = near[c];
                 let mut j = hits;
-                while !any && j > 0 && order[j - 1].2 > t {
+                while j > 0 && order[j - 1].2 > t {
                     order[j] = order[j - 1];
                     j -= 1;
                 }

@@ -33,7 +33,7 @@ fn counted(scene: &SceneData<f32>, ray: &Ray<f32>, t_min: f32, t_max: f32, any: 
     let Some(wide) = &scene.wide else { return best };
     let refs = &scene.bvh.refs;
     v.rays += 1;
-    v.nodes += u64::from(wide.traverse(ray.origin, ray.dir, t_min, best.t, any, |leaf| {
+    v.nodes += u64::from(wide.traverse(ray.origin, ray.dir, t_min, best.t, |leaf| {
         v.leaves += 1;
         for &r in &refs[leaf] {
             v.primitives += 1;

@@ -263,7 +263,7 @@ pub fn traverse_bvh_trail<R: Real, const SHORT: usize>(
 pub fn traverse_wide<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, any: bool, best: &mut Hit<R>) {
     let Some(wide) = &scene.wide else { return traverse_bvh(scene, ray, t_min, any, best) };
     let refs = &scene.bvh.refs;
-    let _nodes_tested = wide.traverse(ray.origin, ray.dir, t_min, best.t, any, |leaf| {
+    let _nodes_tested = wide.traverse(ray.origin, ray.dir, t_min, best.t, |leaf| {
         for &r in &refs[leaf] {
             let (kind, i) = (r >> code::BVH_KIND_SHIFT, (r & code::BVH_INDEX_MASK) as usize);
             let kind = ShapeKind::from_code(kind).expect("a BVH reference's kind is a SHAPE_* code");
