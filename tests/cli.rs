@@ -865,3 +865,36 @@ fn every_ci_spelling_counts_and_only_false_ones_do_not() {
         assert!(!common::ci_value(no), "{no:?}");
     }
 }
+
+/// Issue 36 item 2: a `--device` that names no device is an error whatever the backend (the CPU
+/// backend opens none), before any work and without touching the output.
+#[test]
+fn a_device_that_matches_nothing_is_refused_on_every_backend() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    let frames = dir.path().join("frames");
+    let bench = dir.path().join("bench");
+    let rays = dir.path().join("rays.json");
+    std::fs::write(&rays, r#"[{"origin": [0, 1, 5], "direction": [0, 0, -1]}]"#).unwrap();
+    let small = ["--width", "16", "--height", "12"];
+    let want = "no-such-device-x9";
+    let runs: Vec<Vec<&str>> = vec![
+        ["render", "scenes/default.json", "-o", out.to_str().unwrap(), "--backend", "cpu", "--device", want].to_vec(),
+        ["render", "scenes/default.json", "-o", out.to_str().unwrap(), "--backend", "auto", "--device", want].to_vec(),
+        ["animate", "scenes/bounce.json", "-o", frames.to_str().unwrap(), "--frames", "0..1", "--backend", "cpu", "--device", want]
+            .to_vec(),
+        ["probe", "scenes/default.json", "--rays", rays.to_str().unwrap(), "--device", want].to_vec(),
+        ["bench", "--backends-only", "--quick", "--quiet", "--out", bench.to_str().unwrap(), "--device", want, "scenes/default.json"]
+            .to_vec(),
+    ];
+    for mut args in runs {
+        if args[0] != "probe" {
+            args.extend(small);
+        }
+        let o = vkray(&args, &[]);
+        assert!(!o.status.success(), "vkray {args:?} accepted a device that does not exist: {}", text(&o));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(&format!("--device {want:?}")), "vkray {args:?} should name the flag: {err}");
+        assert!(!out.exists() && !frames.exists() && !bench.exists(), "vkray {args:?} wrote output");
+    }
+}

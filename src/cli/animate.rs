@@ -103,24 +103,24 @@ pub fn run(a: AnimateArgs, env: &crate::settings::EnvSettings) -> Result<()> {
         let (w, h) = (scene.settings.width, scene.settings.height);
         let looped = (r.wall - r.setup).as_secs_f64();
         let skipped = if r.skipped > 0 { format!(", {} already complete", r.skipped) } else { String::new() };
-        println!(
-            "{}: {} frames ({w}x{h}) on {} in {:.2} s (start-up {:.2} s, then {:.2} frames/s, rendering {:.0} % of the time){skipped} -> {}",
+        crate::cli::stdout::say(format_args!(
+            "{}: {} ({w}x{h}) on {} in {:.2} s (start-up {:.2} s, then {:.2} frames/s, rendering {:.0} % of the time){skipped} -> {}",
             path.display(),
-            r.rendered,
+            crate::progress::counted(r.rendered, "frame"),
             r.device,
             r.wall.as_secs_f64(),
             r.setup.as_secs_f64(),
             r.rendered as f64 / looped,
             100.0 * r.busy.as_secs_f64() / looped,
             a.output.display()
-        );
+        ))?;
         r
     };
     if report.interrupted {
-        return Err(Interrupted(format!("{} frames done; {}", report.rendered, report.note)).into());
+        return Err(Interrupted(format!("{} done; {}", crate::progress::counted(report.rendered, "frame"), report.note)).into());
     }
     if a.from_frames.is_some() {
-        println!("{} frames -> {} in {:.2} s", report.rendered, a.output.display(), report.wall.as_secs_f64());
+        crate::cli::stdout::say(format_args!("{} -> {} in {:.2} s", crate::progress::counted(report.rendered, "frame"), a.output.display(), report.wall.as_secs_f64()))?;
     }
     Ok(())
 }

@@ -34,6 +34,9 @@ pub struct BenchArgs {
 
 pub fn run(a: BenchArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     let BenchArgs { scenes, out, quick, backends_only, width, height, device, quiet } = a;
+    if let Some(want) = &device {
+        crate::cli::render_flags::check_device(want)?;
+    }
     let max = crate::scene::load::MAX_SIDE as u32;
     anyhow::ensure!(
         (1..=max).contains(&width) && (1..=max).contains(&height),
@@ -56,12 +59,12 @@ pub fn run(a: BenchArgs, env: &crate::settings::EnvSettings) -> Result<()> {
         env: env.clone(),
     };
     let b = crate::bench::run(&opts)?;
-    println!(
+    crate::cli::stdout::say(format_args!(
         "{} scenes on {} at {width}x{height} -> {}/bench.md, bench.csv{}",
         b.scenes.len(),
         b.device,
         out.display(),
         if backends_only { "" } else { ", bench.png" }
-    );
+    ))?;
     Ok(())
 }

@@ -33,7 +33,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         ib.height()
     );
     let s = crate::output::compare::compare_images(&ia, &ib);
-    println!(
+    crate::cli::stdout::say(format_args!(
         "RMSE {:.4}/255, PSNR {:.2} dB, max abs {}/255, >1/255 {:.4}%, >2/255 {:.4}% of {} px",
         s.rmse,
         s.psnr(),
@@ -41,7 +41,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         100.0 * s.share_over_1(),
         100.0 * s.share_over_2(),
         s.pixels
-    );
+    ))?;
     if let Some(d) = diff {
         write_png_atomic(&crate::output::compare::diff_images(&ia, &ib), &d)?;
     }

@@ -118,12 +118,12 @@ fn kernels(a: &InfoArgs, path: &std::path::Path, env: &crate::settings::EnvSetti
     let mut compiled = vec![];
     if !device.kernel_statistics {
         if a.json {
-            println!("{}", serde_json::json!({ "device": device.name, "statistics": false, "kernels": [] }));
+            crate::cli::stdout::say(format_args!("{}", serde_json::json!({ "device": device.name, "statistics": false, "kernels": [] })))?;
         } else {
-            println!(
+            crate::cli::stdout::say(format_args!(
                 "{}: no kernel statistics (the device does not offer VK_KHR_pipeline_executable_properties)",
                 device.name
-            );
+            ))?;
         }
         return Ok(());
     }

@@ -8,9 +8,11 @@ mod info;
 mod probe;
 mod render;
 mod render_flags;
+mod stdout;
 mod view;
 use anyhow::Result;
 use clap::{Parser, Subcommand};
+use std::io::Write;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -135,8 +137,12 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Info(a) => info::run(a, &env),
         Command::Completions { shell } => {
-            clap_complete::generate(shell, &mut command(), "vkray", &mut std::io::stdout());
-            Ok(())
+            // Into memory first: clap_complete panics on a failed write (a closed pipe).
+            let mut script = vec![];
+            clap_complete::generate(shell, &mut command(), "vkray", &mut script);
+            let mut out = std::io::stdout().lock();
+            out.write_all(&script)?;
+            Ok(out.flush()?)
         }
         Command::Man => {
             clap_mangen::Man::new(command()).render(&mut std::io::stdout())?;

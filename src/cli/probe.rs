@@ -42,6 +42,9 @@ pub struct ProbeArgs {
 
 pub fn run(a: ProbeArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     let ProbeArgs { scene, rays, backend, precision, triangle, t_min, frame, device } = a;
+    if let Some(want) = &device {
+        crate::cli::render_flags::check_device(want)?;
+    }
     let mut s = load_scene_warning(&scene)?;
     if let Some(t) = triangle {
         s.settings.triangle = t;
@@ -55,6 +58,6 @@ pub fn run(a: ProbeArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     };
     let precision = precision.unwrap_or(if ctx.is_some() { Precision::F32 } else { Precision::F64 });
     let hits = crate::probe::probe(&s, &rays, ctx.as_ref(), precision, t_min, frame)?;
-    println!("{}", serde_json::to_string_pretty(&hits)?);
+    crate::cli::stdout::say(format_args!("{}", serde_json::to_string_pretty(&hits)?))?;
     Ok(())
 }

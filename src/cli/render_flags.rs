@@ -75,6 +75,9 @@ impl RenderFlags {
         if self.threads == Some(0) {
             anyhow::bail!("--threads must be at least 1");
         }
+        if let Some(want) = &self.device {
+            check_device(want)?;
+        }
         s.settings.width = self.width.unwrap_or(s.settings.width);
         s.settings.height = self.height.unwrap_or(s.settings.height);
         s.settings.triangle = self.triangle.unwrap_or(s.settings.triangle);
@@ -121,4 +124,11 @@ pub fn parse_soft_shadows(arg: &str) -> Result<(u32, Option<ShadowPattern>), Str
         },
     };
     Ok((k, pattern))
+}
+
+/// A `--device` that names no device is refused whatever the backend (the CPU backend opens none,
+/// so it is checked here, against the devices `vkray info` lists).
+pub fn check_device(want: &str) -> Result<()> {
+    let devices = crate::gpu::list_devices().map_err(|e| e.context(format!("--device {want:?}: listing the Vulkan devices")))?;
+    crate::gpu::device_choice::check_named(want, &devices)
 }

@@ -14,11 +14,8 @@ use ash::vk;
 /// device handle, its queue family).
 pub fn choose<P, Q>(mut candidates: Vec<(DeviceInfo, P, Q)>, options: &ContextOptions) -> Result<(DeviceInfo, P, Q)> {
     if let Some(want) = &options.device {
-        let all: Vec<String> = candidates.iter().map(|c| format!("{}: {}", c.0.index, c.0.name)).collect();
+        check_named(want, candidates.iter().map(|c| &c.0))?;
         candidates.retain(|(info, _, _)| device_matches(want, info.index, &info.name));
-        if candidates.is_empty() {
-            bail!("no Vulkan device matches --device {want:?}; devices: [{}]", all.join(", "));
-        }
     }
     if let Some((old, _, _)) = candidates.first().filter(|_| candidates.iter().all(|c| !c.0.supported)) {
         return Err(NoDevice::TooOld(old.name.clone(), old.api.clone()).into());
@@ -39,6 +36,18 @@ pub fn choose<P, Q>(mut candidates: Vec<(DeviceInfo, P, Q)>, options: &ContextOp
         return Err(NoDevice::OnlyCpuDriver(info.name).into());
     }
     Ok((info, physical, queue_family))
+}
+
+/// An error listing `devices` where `--device want` matches none of them: what `choose` says, and
+/// what a backend that opens no device (the CPU) says too, so that a mistyped name is refused
+/// whatever the backend.
+pub fn check_named<'a>(want: &str, devices: impl IntoIterator<Item = &'a DeviceInfo>) -> Result<()> {
+    let devices: Vec<&DeviceInfo> = devices.into_iter().collect();
+    if !devices.iter().any(|d| device_matches(want, d.index, &d.name)) {
+        let all: Vec<String> = devices.iter().map(|d| format!("{}: {}", d.index, d.name)).collect();
+        bail!("no Vulkan device matches --device {want:?}; devices: [{}]", all.join(", "));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

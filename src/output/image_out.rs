@@ -115,12 +115,21 @@ pub fn write_png(w: &mut impl Write, rgba: &[u8], width: u32, height: u32) -> Re
     // What image's PngEncoder chooses by default (fdeflate): zlib's level 6 was several times
     // slower for files about half the size (docs/kernel-speed.md has the figures).
     encoder.set_compression(png::Compression::Fast);
-    let mut writer = encoder.write_header()?;
-    let mut stream = writer.stream_writer()?;
+    let mut writer = encoder.write_header().map_err(png_error)?;
+    let mut stream = writer.stream_writer().map_err(png_error)?;
     stream.write_all(rgba)?;
-    stream.finish()?;
-    writer.finish()?;
+    stream.finish().map_err(png_error)?;
+    writer.finish().map_err(png_error)?;
     Ok(())
+}
+
+/// The png crate's error, with a failed write kept as the io::Error it is (so that a closed pipe
+/// is seen as one: `cli::main` stops quietly on it).
+fn png_error(e: png::EncodingError) -> anyhow::Error {
+    match e {
+        png::EncodingError::IoError(io) => io.into(),
+        other => other.into(),
+    }
 }
 
 /// Reads an image as 8-bit RGBA, however large: the image crate's default decoding limit (512

@@ -1,4 +1,6 @@
-//! "Did you mean" for unknown keys: the known key at the smallest edit distance.
+//! "Did you mean" for unknown keys: the known key at the smallest edit distance, where that is
+//! close enough to be a slip (a third of the longer word, at least one edit): `foo` is no slip
+//! for `spp`.
 
 fn edit_distance(a: &str, b: &str) -> usize {
     let a: Vec<char> = a.to_lowercase().chars().collect();
@@ -17,7 +19,9 @@ fn edit_distance(a: &str, b: &str) -> usize {
 }
 
 pub fn nearest<'a>(word: &str, known: &[&'a str]) -> Option<&'a str> {
-    known.iter().copied().min_by_key(|k| edit_distance(word, k))
+    let (best, d) = known.iter().copied().map(|k| (k, edit_distance(word, k))).min_by_key(|&(_, d)| d)?;
+    let slip = (word.chars().count().max(best.chars().count()) / 3).max(1);
+    (d <= slip).then_some(best)
 }
 
 #[cfg(test)]
@@ -27,5 +31,8 @@ mod tests {
         assert_eq!(super::nearest("radus", &["center", "radius"]), Some("radius"));
         assert_eq!(super::nearest("objfle", &["objFile", "scale"]), Some("objFile"));
         assert_eq!(super::edit_distance("kitten", "sitting"), 3);
+        // Three edits in three letters is another word, not a slip.
+        assert_eq!(super::nearest("foo", &["spp", "width"]), None);
+        assert_eq!(super::nearest("sp", &["spp", "width"]), Some("spp"));
     }
 }
