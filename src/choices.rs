@@ -39,7 +39,7 @@ choice! {
     /// Which renderer draws the frame.
     pub enum BackendChoice {
         /// The GPU kernel on a GPU; the CPU reference where the only Vulkan device is a CPU driver
-        /// (lavapipe) or none exists (src/render/auto_backend.rs).
+        /// (lavapipe) or none exists (docs/auto-backend.md).
         Auto = "auto",
         Gpu = "gpu",
         Cpu = "cpu",

@@ -340,6 +340,9 @@ fn an_interrupted_sequence_resumes_to_the_same_frames() {
     let o = interrupted(&cut_args, 3);
     assert_eq!(o.status.code(), Some(130), "{}", text(&o));
     assert!(text(&o).contains("interrupted: 3 frames done"), "{}", text(&o));
+    // stderr is no terminal here, so no progress bar's line to end (issue 36 item 8).
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("vkray: stopping") && !err.contains("\n\nvkray: stopping") && !err.starts_with('\n'), "{err}");
     let done = files(&cut);
     assert!(done.len() == 3 && done.iter().all(|n| n.starts_with("frame_") && n.ends_with(".png")), "{done:?}");
     for n in &done {

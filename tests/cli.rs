@@ -625,6 +625,9 @@ fn accel_hw_needs_ray_queries_and_says_what_is_missing() {
         text(&o)
     );
     assert!(!std::path::Path::new(&out("cpu.png")).exists());
+    // The message names the mode asked for (issue 36 item 8: hw-exact was told "--accel hw").
+    let o = render(&["--accel", "hw-exact", "--backend", "cpu"], &out("cpu.png"), &[]);
+    assert!(!o.status.success() && text(&o).contains("--accel hw-exact traces"), "{}", text(&o));
     if ctx.info.ray_query.supported() {
         let o = render(&["--accel", "hw"], &out("hw.png"), &[]);
         assert!(o.status.success(), "{}", text(&o));
@@ -896,5 +899,53 @@ fn a_device_that_matches_nothing_is_refused_on_every_backend() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(&format!("--device {want:?}")), "vkray {args:?} should name the flag: {err}");
         assert!(!out.exists() && !frames.exists() && !bench.exists(), "vkray {args:?} wrote output");
+    }
+}
+
+/// Issue 36 item 8: messages that say what holds. A side out of range is told the range vkray
+/// takes (not u32's, not "use -- -5"); an unknown scene key far from every known one gets no
+/// "did you mean"; help texts name no Rust path.
+#[test]
+fn messages_say_what_holds() {
+    for side in ["-5", "0", "99999"] {
+        for flag in ["--width", "--height"] {
+            let o = vkray(&["render", "scenes/default.json", "-o", "/nonexistent/x.png", flag, side], &[]);
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert!(!o.status.success() && err.contains("is not in 1..=16384"), "{flag} {side}: {err}");
+            assert!(!err.contains("-- -5") && !err.contains("4294967295"), "{flag} {side}: {err}");
+        }
+    }
+    let o = vkray(&["bench", "--width", "-5"], &[]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is not in 1..=16384"), "{}", text(&o));
+
+    let dir = tempfile::tempdir().unwrap();
+    for (key, hint) in [("foo", None), ("sp", Some("did you mean `spp`?"))] {
+        let scene = dir.path().join("s.json");
+        let text_of = std::fs::read_to_string(common::project().join("scenes/default.json")).unwrap();
+        let mut json: serde_json::Value = serde_json::from_str(&text_of).unwrap();
+        json["vkray"][key] = serde_json::json!(1);
+        std::fs::write(&scene, json.to_string()).unwrap();
+        let out = dir.path().join("a.png");
+        let o = vkray(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--width", "8", "--height", "6"], &[]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        // An unknown key is a warning that names it (the render goes on).
+        assert!(err.contains(&format!("unknown key `{key}`")), "{key}: {err}");
+        match hint {
+            Some(h) => assert!(err.contains(h), "{key} is a slip for spp: {err}"),
+            None => assert!(!err.contains("did you mean"), "{key} is no slip for any key: {err}"),
+        }
+    }
+
+    let afile = dir.path().join("afile");
+    std::fs::write(&afile, "").unwrap();
+    let o = vkray(&["bench", "--quick", "--backends-only", "--out", afile.to_str().unwrap()], &[]);
+    assert!(!o.status.success() && text(&o).contains("exists and is not a folder"), "{}", text(&o));
+
+    for sub in ["render", "animate", "view", "probe", "bench", "compare", "info"] {
+        let o = vkray(&[sub, "--help"], &[]);
+        let help = String::from_utf8_lossy(&o.stdout);
+        for rust in ["crate::", "src/", ".rs)"] {
+            assert!(!help.contains(rust), "vkray {sub} --help names a Rust path ({rust}): {help}");
+        }
     }
 }

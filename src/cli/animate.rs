@@ -57,7 +57,9 @@ fn install_stop_handler() {
         if STOP.swap(true, Ordering::SeqCst) {
             std::process::exit(130);
         }
-        eprintln!("\nvkray: stopping after the current frame (Ctrl-C again to quit at once)");
+        // The new line ends a progress bar's line, which only a terminal has.
+        let end_bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) { "\n" } else { "" };
+        eprintln!("{end_bar}vkray: stopping after the current frame (Ctrl-C again to quit at once)");
     })
     .ok();
 }

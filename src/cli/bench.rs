@@ -19,10 +19,10 @@ pub struct BenchArgs {
     #[arg(long)]
     backends_only: bool,
     /// Width of every measured frame.
-    #[arg(long, default_value_t = 640)]
+    #[arg(long, default_value_t = 640, allow_negative_numbers = true, value_parser = crate::cli::render_flags::side())]
     width: u32,
     /// Height of every measured frame.
-    #[arg(long, default_value_t = 480)]
+    #[arg(long, default_value_t = 480, allow_negative_numbers = true, value_parser = crate::cli::render_flags::side())]
     height: u32,
     /// Vulkan device: an index from `vkray info` or part of its name.
     #[arg(long)]
@@ -37,6 +37,12 @@ pub fn run(a: BenchArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     if let Some(want) = &device {
         crate::cli::render_flags::check_device(want)?;
     }
+    // Said before any work, in words ("File exists" was the OS's).
+    anyhow::ensure!(
+        !out.exists() || out.is_dir(),
+        "--out {}: exists and is not a folder; --out names the folder bench writes bench.md and bench.csv into",
+        out.display()
+    );
     let max = crate::scene::load::MAX_SIDE as u32;
     anyhow::ensure!(
         (1..=max).contains(&width) && (1..=max).contains(&height),

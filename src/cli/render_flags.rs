@@ -10,10 +10,10 @@ use clap::Args;
 #[derive(Debug, Clone, Args)]
 pub struct RenderFlags {
     /// Image width in pixels (overrides the scene's vkray.width; default 800).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = side())]
     pub width: Option<u32>,
     /// Image height in pixels (overrides the scene's vkray.height; default 600).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = side())]
     pub height: Option<u32>,
     /// auto: the GPU kernel on a GPU; the CPU reference where the only Vulkan device is a CPU
     /// driver (lavapipe) or none exists.
@@ -131,4 +131,10 @@ pub fn parse_soft_shadows(arg: &str) -> Result<(u32, Option<ShadowPattern>), Str
 pub fn check_device(want: &str) -> Result<()> {
     let devices = crate::gpu::list_devices().map_err(|e| e.context(format!("--device {want:?}: listing the Vulkan devices")))?;
     crate::gpu::device_choice::check_named(want, &devices)
+}
+
+/// A frame side as clap reads it: 1..=MAX_SIDE, so `--width -5` and `--width=0` are told the range
+/// that holds, not u32's.
+pub fn side() -> clap::builder::RangedI64ValueParser<u32> {
+    clap::value_parser!(u32).range(1..=crate::scene::load::MAX_SIDE as i64)
 }

@@ -171,8 +171,9 @@ impl Source {
         if opts.backend == BackendChoice::Cpu {
             if hardware {
                 bail!(
-                    "{}: --accel hw traces through the GPU's ray queries, which the CPU backend has not; use --accel bvh or --backend gpu",
-                    scene.path.display()
+                    "{}: --accel {} traces through the GPU's ray queries, which the CPU backend has not; use --accel bvh or --backend gpu",
+                    scene.path.display(),
+                    scene.settings.accel.name()
                 );
             }
             return cpu(None, None, phases);
@@ -218,7 +219,7 @@ impl Source {
                 let device = format!("{} (gpu {})", ctx.info.name, opts.precision.name());
                 // Acceleration structures are f32: the f64 kernel traces its BVH, and says so.
                 let chosen = (hardware && opts.precision == Precision::F64).then(|| {
-                    "--accel hw: the f64 kernel traces its own BVH (acceleration structures are f32)".to_string()
+                    format!("--accel {}: the f64 kernel traces its own BVH (acceleration structures are f32)", scene.settings.accel.name())
                 });
                 Ok(Source { renderer, device, fallback: None, chosen, bvh, scene: camera_scene })
             }
