@@ -949,3 +949,76 @@ fn messages_say_what_holds() {
         }
     }
 }
+
+/// Issue 36 item 5: values that cannot do what they say are refused (`probe --t-min nan`, with
+/// which every ray misses) or said (`--threads` above the cores: the cores are used).
+#[test]
+fn values_out_of_reach_are_refused_or_said() {
+    let dir = tempfile::tempdir().unwrap();
+    let rays = dir.path().join("rays.json");
+    std::fs::write(&rays, r#"[{"origin": [0, 1, 5], "direction": [0, 0, -1]}]"#).unwrap();
+    for t in ["nan", "-1", "inf"] {
+        let o = vkray(&["probe", "scenes/default.json", "--rays", rays.to_str().unwrap(), &format!("--t-min={t}")], &[]);
+        assert!(!o.status.success() && text(&o).contains("--t-min"), "--t-min {t}: {}", text(&o));
+    }
+    let o = vkray(&["probe", "scenes/default.json", "--rays", rays.to_str().unwrap(), "--t-min", "0"], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+
+    let cores = std::thread::available_parallelism().unwrap().get();
+    let many = (cores * 8).to_string();
+    let out = dir.path().join("a.png");
+    let o = vkray(
+        &["render", "scenes/default.json", "-o", out.to_str().unwrap(), "--width", "16", "--height", "12", "--backend", "cpu", "--threads", &many],
+        &[],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    let all = text(&o);
+    assert!(all.contains(&format!("--threads {many}")) && all.contains(&format!("using {cores}")), "{all}");
+    assert!(all.contains(&format!("{cores} threads")), "the summary names the threads used: {all}");
+}
+
+/// Issue 36 item 4: a folder vkray may not write in is refused before the render (the message
+/// names the folder; it was "cannot create a temporary file", after rendering); a symbolic link is
+/// written through (the link stays a link, its target takes the image and keeps its mode).
+#[cfg(unix)]
+#[test]
+fn outputs_are_checked_before_rendering_and_written_through_links() {
+    use std::os::unix::fs::PermissionsExt;
+    use std::os::unix::process::CommandExt;
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::set_permissions(dir.path(), std::fs::Permissions::from_mode(0o755)).unwrap();
+    let ro = dir.path().join("ro");
+    std::fs::create_dir(&ro).unwrap();
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o555)).unwrap();
+    // Root writes in a mode-555 folder; CI runs as root, so the render runs as nobody there.
+    let privileged = std::fs::write(ro.join("probe"), b"").is_ok();
+    let _ = std::fs::remove_file(ro.join("probe"));
+    let out = ro.join("x.png");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_vkray"));
+    cmd.args(["render", "scenes/default.json", "-o", out.to_str().unwrap(), "--spp", "16"])
+        .args(["--width", "64", "--height", "48", "--backend", "cpu"])
+        .current_dir(common::project());
+    if privileged {
+        cmd.uid(65534).gid(65534);
+    }
+    let o = cmd.output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{err}");
+    assert!(err.contains(&format!("cannot write in the folder {}", ro.display())), "{err}");
+    assert!(o.stdout.is_empty() && std::fs::read_dir(&ro).unwrap().next().is_none(), "{err}");
+
+    let target = dir.path().join("real.png");
+    std::fs::write(&target, b"old").unwrap();
+    std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o640)).unwrap();
+    let link = dir.path().join("link.png");
+    std::os::unix::fs::symlink("real.png", &link).unwrap();
+    let o = vkray(
+        &["render", "scenes/default.json", "-o", link.to_str().unwrap(), "--width", "20", "--height", "10", "--backend", "cpu"],
+        &[],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link was replaced by a file");
+    assert_eq!(image::open(&target).unwrap().width(), 20, "the link's target holds the new image");
+    assert_eq!(std::fs::metadata(&target).unwrap().permissions().mode() & 0o777, 0o640);
+    assert!(leftovers(dir.path()).is_empty());
+}

@@ -100,6 +100,38 @@ fn completions_and_the_man_page_come_from_the_definition() {
     assert!(!bad.status.success() && common::text(&bad).contains("tcsh"), "{}", common::text(&bad));
 }
 
+/// Issue 36 item 7: a man page per subcommand that documents its flags (every flag its `--help`
+/// shows), the top page's SEE ALSO names only pages that `vkray man --dir` writes, and an unknown
+/// subcommand is refused with the list.
+#[test]
+fn every_subcommand_has_a_man_page_with_its_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = common::vkray(&["man", "--dir", dir.path().to_str().unwrap()], &[]);
+    assert!(o.status.success(), "{}", common::text(&o));
+    let written: Vec<String> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert!(!written.iter().any(|n| n.contains(".tmp") || n.starts_with('.')), "{written:?}");
+    let top = std::fs::read_to_string(dir.path().join("vkray.1")).unwrap();
+    for sub in COMMANDS {
+        let file = format!("vkray-{sub}.1");
+        assert!(written.contains(&file), "no {file} among {written:?}");
+        let page = std::fs::read_to_string(dir.path().join(&file)).unwrap();
+        let printed = common::vkray(&["man", sub], &[]);
+        assert!(printed.status.success(), "{}", common::text(&printed));
+        assert_eq!(String::from_utf8_lossy(&printed.stdout), page, "`vkray man {sub}` and {file} differ");
+        let help = String::from_utf8_lossy(&common::vkray(&[sub, "--help"], &[]).stdout).into_owned();
+        let options = help.split("Examples:").next().unwrap_or_default();
+        for flag in flags(options) {
+            // roff escapes a hyphen as \-.
+            let roff = flag.replace('-', "\\-");
+            assert!(page.contains(&roff), "{file} does not document {flag}");
+        }
+        assert!(top.contains(&format!("vkray\\-{sub}(1)")), "vkray.1 does not point to vkray-{sub}(1)");
+    }
+    let bad = common::vkray(&["man", "rendr"], &[]);
+    assert!(!bad.status.success() && common::text(&bad).contains("render"), "{}", common::text(&bad));
+}
+
 /// Every relative link in README.md and docs/*.md points at a file that exists (pages moved
 /// out of the README keep their links working).
 #[test]

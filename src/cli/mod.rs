@@ -82,10 +82,62 @@ enum Command {
         #[arg(value_enum)]
         shell: clap_complete::Shell,
     },
-    /// Print vkray's man page (roff, from its command-line definition).
-    #[command(after_help = "Example:
-  vkray man > vkray.1 && man ./vkray.1")]
-    Man,
+    /// Print vkray's man page or a subcommand's (roff, from the command-line definition), or write
+    /// every page into a folder.
+    #[command(after_help = "Examples:
+  vkray man > vkray.1 && man ./vkray.1
+  vkray man render | man -l -
+  vkray man --dir ~/.local/share/man/man1    # vkray.1, vkray-render.1, ...")]
+    Man {
+        /// The subcommand whose page to print (render, animate, ...); vkray's own page without it.
+        #[arg(value_hint = clap::ValueHint::Other)]
+        subcommand: Option<String>,
+        /// Write every page (vkray.1 and one per subcommand) into this folder instead.
+        #[arg(long, value_name = "DIR", conflicts_with = "subcommand", value_hint = clap::ValueHint::DirPath)]
+        dir: Option<std::path::PathBuf>,
+    },
+}
+
+/// The man pages: vkray's own (`vkray`) and one per subcommand (`vkray-render`, ...), each with
+/// the file name it is installed under.
+fn man_pages() -> Vec<(String, clap_mangen::Man)> {
+    let mut cmd = command().disable_help_subcommand(true);
+    // Building names each subcommand for its page (vkray-render) and fills in what it inherits.
+    cmd.build();
+    let mut pages: Vec<(String, clap_mangen::Man)> = vec![];
+    for sub in cmd.get_subcommands().filter(|s| !s.is_hide_set()) {
+        let man = clap_mangen::Man::new(sub.clone());
+        pages.push((sub.get_name().to_string(), man));
+    }
+    pages.insert(0, (String::new(), clap_mangen::Man::new(cmd)));
+    pages
+}
+
+fn man(subcommand: Option<String>, dir: Option<std::path::PathBuf>) -> Result<()> {
+    let pages = man_pages();
+    if let Some(dir) = dir {
+        anyhow::ensure!(dir.is_dir(), "--dir {}: not a folder; create it first", dir.display());
+        let mut files = vec![];
+        for (_, page) in &pages {
+            let path = dir.join(page.get_filename());
+            let mut file = crate::output::image_out::AtomicFile::new(&path, ".1")?;
+            page.render(file.file())?;
+            files.push(file);
+        }
+        let n = files.len();
+        crate::output::image_out::commit_all(files)?;
+        return Ok(stdout::say(format_args!("{n} man pages -> {}", dir.display()))?);
+    }
+    let name = subcommand.unwrap_or_default();
+    let Some((_, page)) = pages.iter().find(|(n, _)| *n == name) else {
+        let names: Vec<&str> = pages.iter().map(|(n, _)| n.as_str()).filter(|n| !n.is_empty()).collect();
+        anyhow::bail!("vkray has no subcommand {name:?} for a man page; subcommands: {}", names.join(", "));
+    };
+    let mut roff = vec![];
+    page.render(&mut roff)?;
+    let mut out = std::io::stdout().lock();
+    out.write_all(&roff)?;
+    Ok(out.flush()?)
 }
 
 /// The command-line definition (completions, the man page and tests read it).
@@ -144,10 +196,7 @@ fn run(cli: Cli) -> Result<()> {
             out.write_all(&script)?;
             Ok(out.flush()?)
         }
-        Command::Man => {
-            clap_mangen::Man::new(command()).render(&mut std::io::stdout())?;
-            Ok(())
-        }
+        Command::Man { subcommand, dir } => man(subcommand, dir),
         Command::Animate(a) => animate::run(a, &env),
         Command::View(a) => view::run(a, &env),
         Command::Bench(a) => bench::run(a, &env),

@@ -42,6 +42,10 @@ pub struct ProbeArgs {
 
 pub fn run(a: ProbeArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     let ProbeArgs { scene, rays, backend, precision, triangle, t_min, frame, device } = a;
+    if let Some(t) = t_min {
+        // NaN fails every comparison, so every ray would miss; a negative t reaches behind the origin.
+        anyhow::ensure!(t.is_finite() && t >= 0.0, "--t-min must be a finite number at least 0, got {t}");
+    }
     if let Some(want) = &device {
         crate::cli::render_flags::check_device(want)?;
     }

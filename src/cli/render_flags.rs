@@ -97,7 +97,7 @@ impl RenderFlags {
             backend: self.backend,
             precision: self.precision,
             frame,
-            threads: self.threads,
+            threads: self.threads.map(threads_on_this_machine),
             gpu: ContextOptions { device: self.device.clone(), env: env.clone(), ..Default::default() },
             outputs: crate::frame::Outputs::IMAGE,
         }
@@ -137,4 +137,15 @@ pub fn check_device(want: &str) -> Result<()> {
 /// that holds, not u32's.
 pub fn side() -> clap::builder::RangedI64ValueParser<u32> {
     clap::value_parser!(u32).range(1..=crate::scene::load::MAX_SIDE as i64)
+}
+
+/// `--threads N` above the machine's cores runs on the cores: more threads only share them (1,000
+/// threads took 1.19 s to start against 0.003 s), so the rest are not started, and stderr says so.
+fn threads_on_this_machine(asked: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if asked > cores {
+        eprintln!("vkray: --threads {asked}: this machine runs {cores} at once; using {cores}");
+        return cores;
+    }
+    asked
 }

@@ -75,15 +75,21 @@ impl ImageTarget {
     }
 }
 
-/// `out`'s folder must exist and be a folder: said before anything renders, not after.
+/// `out`'s folder (its target's, for a symbolic link) must exist, be a folder and take a new file:
+/// said before anything renders, not after. Writability is tried (a hidden file made and removed),
+/// not read from the mode bits, which ACLs, read-only mounts and root do not follow.
 pub fn check_folder(out: &Path) -> Result<()> {
-    let dir = match out.parent() {
+    let target = crate::output::image_out::write_target(out);
+    let dir = match target.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
     if !dir.is_dir() {
         let problem = if dir.exists() { "is not a folder" } else { "does not exist" };
         bail!("{}: the folder {} {problem}; create it or choose another output", out.display(), dir.display());
+    }
+    if let Err(e) = tempfile::Builder::new().prefix(".vkray-").tempfile_in(dir) {
+        bail!("{}: cannot write in the folder {} ({e}); choose another output", out.display(), dir.display());
     }
     Ok(())
 }

@@ -13,8 +13,11 @@ pub struct AtomicFile {
 }
 
 impl AtomicFile {
-    /// `suffix` ends the temporary's name (ffmpeg chooses its muxer by the extension).
+    /// `suffix` ends the temporary's name (ffmpeg chooses its muxer by the extension). A symbolic
+    /// link is written through: the temporary goes beside its target and replaces that, so the
+    /// link stays a link.
     pub fn new(path: &Path, suffix: &str) -> Result<AtomicFile> {
+        let path = &write_target(path);
         let dir = match path.parent() {
             Some(d) if !d.as_os_str().is_empty() => d,
             _ => Path::new("."),
@@ -56,6 +59,13 @@ impl AtomicFile {
                 .set_permissions(std::fs::Permissions::from_mode(mode))
                 .with_context(|| format!("cannot set the permissions of {}", path.display()))?;
         }
+        // The owner of a replaced file stays its owner where vkray may say so (root, or the
+        // owner itself); elsewhere the new file is the writer's, as any editor's would be.
+        #[cfg(unix)]
+        if let Ok(old) = std::fs::metadata(&path) {
+            use std::os::unix::fs::MetadataExt;
+            let _ = std::os::unix::fs::fchown(self.tmp.as_file(), Some(old.uid()), Some(old.gid()));
+        }
         self.tmp.persist(&path).map_err(|e| e.error).with_context(|| format!("cannot write {}", path.display()))?;
         Ok(())
     }
@@ -71,6 +81,20 @@ pub fn umask() -> u32 {
         .and_then(|s| s.lines().find_map(|l| l.strip_prefix("Umask:").map(|v| v.trim().to_string())))
         .and_then(|v| u32::from_str_radix(&v, 8).ok())
         .unwrap_or(0o022)
+}
+
+/// The file a write to `path` replaces: `path` itself, or the file a symbolic link at `path`
+/// points to (followed to the end, also when that file does not exist yet).
+pub fn write_target(path: &Path) -> PathBuf {
+    let mut p = path.to_path_buf();
+    // A bounded walk: a loop of links is left to the write to report.
+    for _ in 0..40 {
+        match std::fs::read_link(&p) {
+            Ok(to) => p = if to.is_absolute() { to } else { p.parent().unwrap_or(Path::new(".")).join(to) },
+            Err(_) => return p,
+        }
+    }
+    p
 }
 
 /// Commits several files together: none is renamed into place unless all can be. A rename within
