@@ -390,6 +390,8 @@ fn an_interrupted_gif_is_finished_and_an_interrupted_apng_not_written() {
         let o = interrupted(&args, frames);
         assert_eq!(o.status.code(), Some(130), "{name}: {}", text(&o));
         assert!(text(&o).contains(&format!("interrupted: {frames} frames done")), "{name}: {}", text(&o));
+        // No summary on stdout: it named an output the APNG run does not write (issue 36 item 6).
+        assert!(o.stdout.is_empty(), "{name}: {}", String::from_utf8_lossy(&o.stdout));
         if name.ends_with(".gif") {
             let file = std::fs::File::open(&out).unwrap();
             let mut decoder = gif::DecodeOptions::new().read_info(file).unwrap();
@@ -470,4 +472,50 @@ fn a_second_ctrl_c_quits_at_once() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{stderr}");
     assert!(!stderr.contains("frames done"), "the second Ctrl-C let the run finish cleanly: {stderr}");
+
+    // A GIF holds its temporary for the whole run: quitting at once removes it (issue 36 item 6)
+    // and leaves no file under the output's name.
+    let gif = dir.path().join("a.gif");
+    let args = ["animate", &bounce(), "-o", s(&gif), "--frames", "0..50", "--width", "16"];
+    let args = [&args[..], &["--height", "12", "--backend", "cpu", "--threads", "1"]].concat();
+    let mut held = Held::start(&args, 2, &[("VKRAY_TEST_HOLD_PAST_STOP", "1")]);
+    held.wait_for("holding after");
+    held.interrupt();
+    held.wait_for("Ctrl-C again to quit at once");
+    held.interrupt();
+    let o = held.finish();
+    assert_eq!(o.status.code(), Some(130), "{}", text(&o));
+    let left: Vec<String> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert!(!left.iter().any(|n| n.contains(".tmp") || n.starts_with(".vkray-")), "temporaries left: {left:?}");
+    assert!(!gif.exists(), "{left:?}");
+}
+
+/// Issue 36 items 3 and 5: what an output cannot honour is refused before any frame, naming the
+/// flag: `-o -` (no folder named `-`), `--crf`/`--codec` on a GIF or frames, a GIF above 50 fps.
+#[test]
+fn options_an_output_cannot_honour_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let gif = dir.path().join("a.gif");
+    let frames = dir.path().join("frames");
+    let base = ["animate", &bounce(), "--frames", "0..2", "--width", "8", "--height", "6", "--backend", "cpu"].map(String::from);
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["-o", "-"], "-o -"),
+        (vec!["-o", s(&gif), "--crf", "20"], "--crf"),
+        (vec!["-o", s(&gif), "--codec", "libx264"], "--codec"),
+        (vec!["-o", s(&frames), "--crf", "20"], "--crf"),
+        (vec!["-o", s(&gif), "--fps", "60"], "--fps 60"),
+    ];
+    for (extra, flag) in cases {
+        let mut args: Vec<&str> = base.iter().map(String::as_str).collect();
+        args.extend(extra);
+        let o = common::vkray(&args, &[]);
+        assert!(!o.status.success() && text(&o).contains(flag), "{args:?}: {}", text(&o));
+        let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert!(left.is_empty() && !common::project().join("-").exists(), "{args:?} wrote {left:?}");
+    }
+    let mut args: Vec<&str> = base.iter().map(String::as_str).collect();
+    args.extend(["-o", s(&gif), "--fps", "50"]);
+    let o = common::vkray(&args, &[]);
+    assert!(o.status.success(), "50 fps is a GIF's fastest: {}", text(&o));
 }

@@ -1022,3 +1022,29 @@ fn outputs_are_checked_before_rendering_and_written_through_links() {
     assert_eq!(std::fs::metadata(&target).unwrap().permissions().mode() & 0o777, 0o640);
     assert!(leftovers(dir.path()).is_empty());
 }
+
+/// Issue 36 item 6: the render summary's time is wall time to the image in place, writing
+/// included: at least the sum of the phases `--timings` prints (each rounded to 1 ms, hence the
+/// 3 ms slack for three terms).
+#[test]
+fn the_summary_time_includes_writing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("a.png");
+    let o = vkray(
+        &["render", "scenes/default.json", "-o", out.to_str().unwrap(), "--width", "1024", "--height", "768", "--backend", "cpu", "--timings"],
+        &[],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    let (stdout, stderr) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    let seconds = |s: &str| -> Vec<f64> {
+        // Each number just before " s" (the text after the last " s" is no time).
+        let parts: Vec<&str> = s.split(" s").collect();
+        parts[..parts.len() - 1].iter().filter_map(|p| p.rsplit(' ').next().and_then(|n| n.parse::<f64>().ok())).collect()
+    };
+    let summary = seconds(stdout.split(" in ").nth(1).expect("a summary with its time"))[0];
+    let timings = stderr.lines().find(|l| l.contains("timings:")).expect("a timings line");
+    let phases: f64 = seconds(timings).iter().sum();
+    let write = seconds(timings.split("write ").nth(1).unwrap())[0];
+    assert!(write > 0.003, "the write must be long enough to tell: {timings}");
+    assert!(summary + 0.003 >= phases, "summary {summary} s is less than the phases' {phases} s: {stdout}{timings}");
+}

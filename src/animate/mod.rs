@@ -151,6 +151,7 @@ pub fn animate(job: &Job, stop: &AtomicBool) -> Result<Report> {
         None => job.frames.clone().collect(),
     };
     let kind = output_kind(&job.out, job.frames.len() as u32)?;
+    check_options(&kind, job.fps, &job.video)?;
     let sequence = matches!(kind, OutputKind::Sequence(_));
     if (job.shard.is_some() || job.resume) && !sequence {
         bail!(
@@ -253,6 +254,7 @@ pub fn mux(
     if matches!(kind, OutputKind::Sequence(_) | OutputKind::Png(_)) {
         bail!("{}: --from-frames makes a video, a .gif or an .apng", out.display());
     }
+    check_options(&kind, fps, video)?;
     let read = |n: u32| -> Result<image::RgbaImage> {
         let p = pattern.path(n);
         crate::output::image_out::read_rgba8(&p).with_context(|| format!("{}: cannot read frame {n}", p.display()))
@@ -306,6 +308,28 @@ pub fn mux(
     })
 }
 
+/// The options an output kind cannot honour, refused before any frame: ffmpeg's `--crf` and
+/// `--codec` on anything but a video, and a GIF faster than 50 fps (its delays are in hundredths
+/// of a second, and players show delays under 2/100 s at 1/10 s: 1,000 fps would play at 10).
+fn check_options(kind: &OutputKind, fps: f64, video: &VideoOptions) -> Result<()> {
+    if !matches!(kind, OutputKind::Video(..)) {
+        for (flag, given) in [("--crf", video.crf.is_some()), ("--codec", video.codec.is_some())] {
+            if given {
+                bail!("{flag} applies to video outputs (.mp4, .mkv, .webm), which ffmpeg encodes");
+            }
+        }
+    }
+    if let OutputKind::Gif(path) = kind {
+        if fps > 50.0 {
+            bail!(
+                "{}: --fps {fps}: a GIF's frame delay is in hundredths of a second and players show delays under 2/100 s at 1/10 s; a GIF plays at most 50 fps (an .apng or a video has no such limit)",
+                path.display()
+            );
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -319,3 +343,4 @@ mod tests {
         assert!(parse_shard("4/4").is_err() && parse_shard("x").is_err());
     }
 }
+

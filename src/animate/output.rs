@@ -95,6 +95,9 @@ impl FramePattern {
 /// The kind of `out` for an animation of `frames` frames.
 pub fn output_kind(out: &Path, frames: u32) -> Result<OutputKind> {
     let text = out.to_string_lossy();
+    if text == "-" {
+        bail!("-o -: an animation is files (a video, .gif, .apng or frames/), not a stream: name a file or a folder");
+    }
     if text.contains('%') {
         return Ok(OutputKind::Sequence(FramePattern::parse(&text)?));
     }

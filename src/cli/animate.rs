@@ -55,6 +55,8 @@ static STOP: AtomicBool = AtomicBool::new(false);
 fn install_stop_handler() {
     ctrlc::set_handler(|| {
         if STOP.swap(true, Ordering::SeqCst) {
+            // Quitting at once skips every destructor: the outputs' temporaries go here.
+            crate::output::image_out::remove_temporaries();
             std::process::exit(130);
         }
         // The new line ends a progress bar's line, which only a terminal has.
@@ -105,6 +107,9 @@ pub fn run(a: AnimateArgs, env: &crate::settings::EnvSettings) -> Result<()> {
         let (w, h) = (scene.settings.width, scene.settings.height);
         let looped = (r.wall - r.setup).as_secs_f64();
         let skipped = if r.skipped > 0 { format!(", {} already complete", r.skipped) } else { String::new() };
+        // An interrupted run says what it left on stderr (below), not a summary of an output
+        // that may not exist (an APNG is not written at all).
+        if !r.interrupted {
         crate::cli::stdout::say(format_args!(
             "{}: {} ({w}x{h}) on {} in {:.2} s (start-up {:.2} s, then {:.2} frames/s, rendering {:.0} % of the time){skipped} -> {}",
             path.display(),
@@ -116,6 +121,7 @@ pub fn run(a: AnimateArgs, env: &crate::settings::EnvSettings) -> Result<()> {
             100.0 * r.busy.as_secs_f64() / looped,
             a.output.display()
         ))?;
+        }
         r
     };
     if report.interrupted {

@@ -51,7 +51,6 @@ pub fn run(a: RenderArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     let rendered = backend::render(&s, &opts);
     spinner.finish_and_clear();
     let rendered = rendered?;
-    let elapsed = start.elapsed();
     if let Some(why) = &rendered.fallback {
         eprintln!("vkray: {why}");
         eprintln!("vkray: falling back to the CPU backend");
@@ -70,6 +69,8 @@ pub fn run(a: RenderArgs, env: &crate::settings::EnvSettings) -> Result<()> {
         ImageTarget::File(path, format) => write_outputs(rendered.frame, *format, &aov, path)?,
         ImageTarget::Stdout => crate::output::image_format::write_stdout_png(&rendered.frame)?,
     }
+    // Wall time to the image in place, as docs/usage.md says: writing included.
+    let elapsed = start.elapsed();
     if flags.timings {
         let bvh = match rendered.bvh {
             Some(b) => {

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 pub struct AtomicFile {
     tmp: tempfile::NamedTempFile,
     path: PathBuf,
+    _registered: Pending,
 }
 
 impl AtomicFile {
@@ -27,7 +28,9 @@ impl AtomicFile {
             .suffix(suffix)
             .tempfile_in(dir)
             .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
-        Ok(AtomicFile { tmp, path: path.to_path_buf() })
+        pending().push(tmp.path().to_path_buf());
+        let registered = Pending(tmp.path().to_path_buf());
+        Ok(AtomicFile { tmp, path: path.to_path_buf(), _registered: registered })
     }
 
     pub fn file(&mut self) -> &mut std::fs::File {
@@ -68,6 +71,30 @@ impl AtomicFile {
         }
         self.tmp.persist(&path).map_err(|e| e.error).with_context(|| format!("cannot write {}", path.display()))?;
         Ok(())
+    }
+}
+
+/// A temporary's place in `pending` for as long as its AtomicFile lives (the file itself goes
+/// with the NamedTempFile, or is renamed into place).
+struct Pending(PathBuf);
+
+impl Drop for Pending {
+    fn drop(&mut self) {
+        pending().retain(|p| *p != self.0);
+    }
+}
+
+/// The temporaries of files not yet committed or dropped, for a process that quits without
+/// running destructors (a second Ctrl-C).
+fn pending() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    static PENDING: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+    PENDING.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// Removes every temporary still pending (their targets stay as they were).
+pub fn remove_temporaries() {
+    for p in pending().drain(..) {
+        let _ = std::fs::remove_file(p);
     }
 }
 
