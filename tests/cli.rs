@@ -1048,3 +1048,46 @@ fn the_summary_time_includes_writing() {
     assert!(write > 0.003, "the write must be long enough to tell: {timings}");
     assert!(summary + 0.003 >= phases, "summary {summary} s is less than the phases' {phases} s: {stdout}{timings}");
 }
+
+/// Issue 36 item 3: one output rule. `compare --diff` follows its name as `render -o` does (PNG,
+/// JPEG, `-` for standard output with the statistics on stderr; anything else refused before
+/// reading), `compare` reads the EXR vkray writes (equal to the PNG of the same render), and
+/// `-o -` on a terminal (a pseudo-terminal from `script`) is refused.
+#[test]
+fn outputs_follow_one_rule_and_compare_reads_what_vkray_writes() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    for name in ["a.png", "a.exr"] {
+        let o = vkray(&["render", "scenes/default.json", "-o", &p(name), "--width", "40", "--height", "30", "--backend", "cpu"], &[]);
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    let o = vkray(&["compare", &p("a.png"), &p("a.exr")], &[]);
+    assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("max abs 0/255"), "{}", text(&o));
+
+    let o = vkray(&["compare", &p("a.png"), &p("a.png"), "--diff", &p("d.jpg")], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(&std::fs::read(p("d.jpg")).unwrap()[..2], &[0xFF, 0xD8], "a .jpg diff is a JPEG");
+    for bad in ["d.txt", "d.exr", "d"] {
+        let o = vkray(&["compare", &p("a.png"), &p("a.png"), "--diff", &p(bad)], &[]);
+        assert!(!o.status.success() && text(&o).contains("--diff"), "{bad}: {}", text(&o));
+        assert!(!Path::new(&p(bad)).exists(), "{bad} was written");
+        assert!(o.stdout.is_empty(), "{bad}: the statistics were printed before the refusal");
+    }
+    let o = vkray(&["compare", &p("a.png"), &p("a.png"), "--diff", "-"], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(o.stdout.starts_with(b"\x89PNG"), "the diff's PNG on stdout");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("RMSE"), "the statistics on stderr");
+    assert!(!common::project().join("-").exists());
+
+    // `script` (util-linux, in every Debian) gives the command a pseudo-terminal for stdout.
+    let bin = env!("CARGO_BIN_EXE_vkray");
+    for args in [
+        format!("{bin} render scenes/default.json -o - --width 8 --height 6 --backend cpu"),
+        format!("{bin} compare {} {} --diff -", p("a.png"), p("a.png")),
+    ] {
+        let o = Command::new("script").args(["-qec", &args, "/dev/null"]).current_dir(common::project()).output().unwrap();
+        let all = text(&o);
+        assert!(!o.status.success() && all.contains("standard output is a terminal"), "{args}: {all}");
+        assert!(!all.contains("PNG\r\n") && !all.contains("IHDR"), "{args}: PNG bytes went to the terminal");
+    }
+}

@@ -36,6 +36,11 @@ impl ImageTarget {
             if quality.is_some() {
                 bail!("--quality applies to .jpg/.jpeg outputs; `-o -` writes a PNG");
             }
+            // PNG bytes on a terminal are noise (and may set it into odd modes): refused as
+            // gzip and others refuse.
+            if std::io::IsTerminal::is_terminal(&std::io::stdout()) {
+                bail!("-: standard output is a terminal; pipe the PNG into a program (| display -) or name a file");
+            }
             return Ok(ImageTarget::Stdout);
         }
         let ext = out.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());

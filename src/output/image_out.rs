@@ -187,6 +187,9 @@ fn png_error(e: png::EncodingError) -> anyhow::Error {
 /// MiB) would refuse a 16384 x 16384 frame vkray itself wrote. What the host cannot hold is
 /// refused before decoding, with the memory it would need.
 pub fn read_rgba8(path: &Path) -> Result<image::RgbaImage> {
+    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("exr")) {
+        return read_exr_rgba8(path);
+    }
     let mut reader = image::ImageReader::open(path)?.with_guessed_format()?;
     let (w, h) = reader.into_dimensions()?;
     crate::render::host_memory::check_host_memory(
@@ -198,4 +201,32 @@ pub fn read_rgba8(path: &Path) -> Result<image::RgbaImage> {
     reader = image::ImageReader::open(path)?.with_guessed_format()?;
     reader.no_limits();
     Ok(reader.decode()?.into_rgba8())
+}
+
+/// An EXR (vkray's linear colour) as the 8-bit image vkray's PNG of it holds: each channel
+/// quantised as the renderer quantises (`reference::output::pack_rgba8`), so `compare` of a PNG
+/// and the EXR of one render finds them equal.
+fn read_exr_rgba8(path: &Path) -> Result<image::RgbaImage> {
+    use exr::prelude::*;
+    let meta = exr::meta::MetaData::read_from_file(path, false)
+        .with_context(|| format!("cannot read {} as EXR", path.display()))?;
+    let size = meta.headers.first().map(|h| h.layer_size).context("an EXR without a layer")?;
+    crate::render::host_memory::check_host_memory(
+        size.width() as u32,
+        size.height() as u32,
+        crate::frame::Outputs { linear: true, ..crate::frame::Outputs::IMAGE },
+        crate::render::host_memory::available(),
+    )?;
+    let read = read_first_rgba_layer_from_file(
+        path,
+        |size: Vec2<usize>, _: &RgbaChannels| (size.width(), vec![0u8; size.width() * size.height() * 4]),
+        |(w, px): &mut (usize, Vec<u8>), at: Vec2<usize>, (r, g, b, _a): (f32, f32, f32, f32)| {
+            let i = (at.y() * *w + at.x()) * 4;
+            px[i..i + 4].copy_from_slice(&crate::reference::output::pack_rgba8([r, g, b], false));
+        },
+    )
+    .with_context(|| format!("cannot read {} as EXR", path.display()))?;
+    let size = read.layer_data.size;
+    let (_, px) = read.layer_data.channel_data.pixels;
+    image::RgbaImage::from_raw(size.width() as u32, size.height() as u32, px).context("an EXR of the size it says")
 }
