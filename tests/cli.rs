@@ -975,6 +975,19 @@ fn values_out_of_reach_are_refused_or_said() {
     let all = text(&o);
     assert!(all.contains(&format!("--threads {many}")) && all.contains(&format!("using {cores}")), "{all}");
     assert!(all.contains(&format!("{cores} threads")), "the summary names the threads used: {all}");
+
+    // A frame past the animation renders and is said; --from-frames refuses render flags.
+    let o = vkray(&["render", "scenes/bounce.json", "-o", out.to_str().unwrap(), "--width", "8", "--height", "6", "--backend", "cpu", "--frame", "99999"], &[]);
+    assert!(o.status.success() && text(&o).contains("--frame 99999 is past the scene's"), "{}", text(&o));
+    let frames = dir.path().join("frames");
+    let o = vkray(&["animate", "scenes/bounce.json", "-o", frames.to_str().unwrap(), "--frames", "0..2", "--width", "8", "--height", "6", "--backend", "cpu"], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let gif = dir.path().join("a.gif");
+    for flag in [["--width", "5"], ["--spp", "4"], ["--backend", "cpu"]] {
+        let o = vkray(&["animate", "--from-frames", frames.to_str().unwrap(), "-o", gif.to_str().unwrap(), flag[0], flag[1]], &[]);
+        assert!(!o.status.success() && text(&o).contains(&format!("{} would change nothing", flag[0])), "{}", text(&o));
+        assert!(!gif.exists());
+    }
 }
 
 /// Issue 36 item 4: a folder vkray may not write in is refused before the render (the message

@@ -91,6 +91,19 @@ fn completions_and_the_man_page_come_from_the_definition() {
         let script = String::from_utf8_lossy(&o.stdout);
         assert!(script.contains("soft-shadows") && script.contains("animate"), "{shell}: {script}");
     }
+    // Values that are not paths complete as nothing, paths as file names (issue 36 item 8: bash
+    // offered file names for --soft-shadows).
+    let bash = String::from_utf8_lossy(&common::vkray(&["completions", "bash"], &[]).stdout).into_owned();
+    let completes = |flag: &str| -> String {
+        let at = bash.find(&format!("{flag})")).unwrap_or_else(|| panic!("no {flag} in the bash script"));
+        bash[at..].lines().nth(1).unwrap_or_default().to_string()
+    };
+    for flag in ["--soft-shadows", "--device", "--width", "--frames", "--spp"] {
+        assert!(!completes(flag).contains("compgen -f"), "bash completes file names for {flag}: {}", completes(flag));
+    }
+    for flag in ["--output", "--rays"] {
+        assert!(completes(flag).contains("compgen -f"), "bash should complete file names for {flag}");
+    }
     let o = common::vkray(&["man"], &[]);
     assert!(o.status.success(), "{}", common::text(&o));
     let page = String::from_utf8_lossy(&o.stdout);

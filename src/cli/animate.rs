@@ -73,6 +73,15 @@ pub fn run(a: AnimateArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     }
     let video = VideoOptions { codec: a.codec.clone(), crf: a.crf };
     install_stop_handler();
+    if a.from_frames.is_some() {
+        let given = a.flags.given();
+        anyhow::ensure!(
+            given.is_empty(),
+            "--from-frames muxes finished frames and renders none: {} would change nothing; leave {} out",
+            given.join(", "),
+            if given.len() == 1 { "it" } else { "them" }
+        );
+    }
     let report = if let Some(from) = &a.from_frames {
         animate::mux(from, &a.output, a.frames.clone(), fps_flag.unwrap_or(30.0), &video, a.flags.quiet, &STOP)?
     } else {

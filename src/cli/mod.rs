@@ -142,7 +142,21 @@ fn man(subcommand: Option<String>, dir: Option<std::path::PathBuf>) -> Result<()
 
 /// The command-line definition (completions, the man page and tests read it).
 pub fn command() -> clap::Command {
-    <Cli as clap::CommandFactory>::command()
+    values_are_not_files(<Cli as clap::CommandFactory>::command())
+}
+
+/// A value that is not a path (`--soft-shadows 4:grid`, `--device 0`) is completed as nothing
+/// rather than as a file name, which is what shells do for a value they know nothing of.
+fn values_are_not_files(cmd: clap::Command) -> clap::Command {
+    cmd.mut_args(|a| {
+        let path = a.get_value_parser().type_id() == std::any::TypeId::of::<std::path::PathBuf>();
+        if !path && a.get_action().takes_values() && a.get_value_hint() == clap::ValueHint::Unknown {
+            a.value_hint(clap::ValueHint::Other)
+        } else {
+            a
+        }
+    })
+    .mut_subcommands(values_are_not_files)
 }
 
 pub fn main() -> ExitCode {

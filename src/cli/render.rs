@@ -43,6 +43,19 @@ pub fn run(a: RenderArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     let mut s = load_scene_warning(&scene)?;
     let load = load.elapsed();
     flags.apply(&mut s)?;
+    // A frame outside the animation renders (the motion is defined for every frame), said so.
+    if !flags.quiet {
+        match s.settings.animation {
+            Some(an) if an.frames > 0 && frame >= an.frames => eprintln!(
+                "vkray: --frame {frame} is past the scene's {} frames (vkray.animation.frames); it renders as the motion goes on",
+                an.frames
+            ),
+            None if frame > 0 && s.camera_motion.is_none() => {
+                eprintln!("vkray: --frame {frame}: the scene has no vkray.animation, so every frame is the same")
+            }
+            _ => {}
+        }
+    }
     let outputs = crate::output::aov::outputs(&aov).with(target.outputs());
     let opts = RenderOptions { outputs, ..flags.options(frame, env) };
     let start = Instant::now();

@@ -15,13 +15,14 @@ pub struct RenderFlags {
     /// Image height in pixels (overrides the scene's vkray.height; default 600).
     #[arg(long, allow_negative_numbers = true, value_parser = side())]
     pub height: Option<u32>,
-    /// auto: the GPU kernel on a GPU; the CPU reference where the only Vulkan device is a CPU
-    /// driver (lavapipe) or none exists.
-    #[arg(long, value_enum, default_value = "auto")]
-    pub backend: BackendChoice,
-    /// Working precision: the CPU reference, or the GPU kernel's double build (shaderFloat64).
-    #[arg(long, value_enum, default_value = "f32")]
-    pub precision: Precision,
+    /// auto (the default): the GPU kernel on a GPU; the CPU reference where the only Vulkan device
+    /// is a CPU driver (lavapipe) or none exists.
+    #[arg(long, value_enum)]
+    pub backend: Option<BackendChoice>,
+    /// Working precision (default f32): the CPU reference, or the GPU kernel's double build
+    /// (shaderFloat64).
+    #[arg(long, value_enum)]
+    pub precision: Option<Precision>,
     /// Threads of the CPU backend (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -92,10 +93,30 @@ impl RenderFlags {
         Ok(())
     }
 
+    /// The flags given that change how frames render (all but `--quiet`): what `animate
+    /// --from-frames`, which renders nothing, refuses.
+    pub fn given(&self) -> Vec<&'static str> {
+        let given = [
+            ("--width", self.width.is_some()),
+            ("--height", self.height.is_some()),
+            ("--backend", self.backend.is_some()),
+            ("--precision", self.precision.is_some()),
+            ("--threads", self.threads.is_some()),
+            ("--device", self.device.is_some()),
+            ("--triangle", self.triangle.is_some()),
+            ("--accel", self.accel.is_some()),
+            ("--pipeline", self.pipeline.is_some()),
+            ("--soft-shadows", self.soft_shadows.is_some()),
+            ("--spp", self.spp.is_some()),
+            ("--timings", self.timings),
+        ];
+        given.into_iter().filter(|&(_, on)| on).map(|(flag, _)| flag).collect()
+    }
+
     pub fn options(&self, frame: u32, env: &crate::settings::EnvSettings) -> RenderOptions {
         RenderOptions {
-            backend: self.backend,
-            precision: self.precision,
+            backend: self.backend.unwrap_or(BackendChoice::Auto),
+            precision: self.precision.unwrap_or(Precision::F32),
             frame,
             threads: self.threads.map(threads_on_this_machine),
             gpu: ContextOptions { device: self.device.clone(), env: env.clone(), ..Default::default() },

@@ -25,7 +25,7 @@ pub struct ViewArgs {
 }
 
 pub fn run(a: ViewArgs, env: &crate::settings::EnvSettings) -> Result<()> {
-    if a.flags.backend == BackendChoice::Cpu {
+    if a.flags.backend == Some(BackendChoice::Cpu) {
         bail!("vkray view draws with the GPU kernel (lavapipe, a CPU Vulkan driver, counts); --backend cpu is for render and animate");
     }
     let flags = a.flags.clone();
@@ -39,7 +39,7 @@ pub fn run(a: ViewArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     crate::view::run(crate::view::ViewOptions {
         scene: a.scene,
         apply: Box::new(apply),
-        precision: a.flags.precision,
+        precision: a.flags.precision.unwrap_or(crate::render::backend::Precision::F32),
         device: a.flags.device.clone(),
         script: a.script,
         save_dir: a.save_dir,
