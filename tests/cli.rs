@@ -449,6 +449,9 @@ fn bench_backends_only_writes_times_alone() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("b");
     let args = ["bench", "scenes/primitives.json", "--quick", "--backends-only", "--width", "24", "--height", "18"];
+    // An earlier full run's plot is not left beside the new table (issue 36 item 2).
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("bench.png"), b"an old plot").unwrap();
     let o = vkray(&[&args[..], &["--out", out.to_str().unwrap()]].concat(), &[]);
     assert!(o.status.success(), "{}", text(&o));
     let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();

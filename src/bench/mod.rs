@@ -306,6 +306,12 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
     write("bench.csv", report::csv(&bench).as_bytes())?;
     if !o.backends_only {
         write("bench.png", &plot::speed_against_error(&bench)?)?;
+    } else {
+        // An earlier full run's plot would sit beside a table it no longer draws.
+        let stale = o.out.join("bench.png");
+        if stale.is_file() {
+            std::fs::remove_file(&stale).with_context(|| format!("cannot remove the old {}", stale.display()))?;
+        }
     }
     Ok(bench)
 }
