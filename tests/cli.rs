@@ -1037,6 +1037,18 @@ fn outputs_are_checked_before_rendering_and_written_through_links() {
     assert_eq!(image::open(&target).unwrap().width(), 20, "the link's target holds the new image");
     assert_eq!(std::fs::metadata(&target).unwrap().permissions().mode() & 0o777, 0o640);
     assert!(leftovers(dir.path()).is_empty());
+    // Root may keep a replaced file's owner, and does.
+    if privileged {
+        use std::os::unix::fs::MetadataExt;
+        std::os::unix::fs::chown(&target, Some(65534), Some(65534)).unwrap();
+        let o = vkray(
+            &["render", "scenes/default.json", "-o", link.to_str().unwrap(), "--width", "21", "--height", "10", "--backend", "cpu"],
+            &[],
+        );
+        assert!(o.status.success(), "{}", text(&o));
+        let m = std::fs::metadata(&target).unwrap();
+        assert_eq!((m.uid(), m.gid(), image::open(&target).unwrap().width()), (65534, 65534, 21));
+    }
 }
 
 /// Issue 36 item 6: the render summary's time is wall time to the image in place, writing
