@@ -160,6 +160,13 @@ fn values_are_not_files(cmd: clap::Command) -> clap::Command {
 }
 
 pub fn main() -> ExitCode {
+    // MoltenVK compiles Metal with fast math (no inf, no NaN) unless told otherwise, and reads its
+    // settings from the environment when it loads: told here, before any thread or loader, unless
+    // the user has set it (docs/real-gpus.md).
+    #[cfg(target_os = "macos")]
+    if std::env::var_os("MVK_CONFIG_FAST_MATH_ENABLED").is_none() {
+        std::env::set_var("MVK_CONFIG_FAST_MATH_ENABLED", "0");
+    }
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if e.downcast_ref::<animate::Interrupted>().is_some() => {

@@ -25,18 +25,20 @@ pub struct FloatControls {
 }
 
 impl FloatControls {
-    /// One line for `vkray info`.
+    /// One line for `vkray info`: per width, whether the kernels of that width ask for the mode
+    /// (`apply` adds it for each width the device promises, independently).
     pub fn describe(&self) -> String {
-        let yes = |b: bool| if b { "yes" } else { "no" };
-        format!(
-            "inf/NaN preserved: f32 {}, f64 {} (SignedZeroInfNanPreserve{})",
-            yes(self.preserve32),
-            yes(self.preserve64),
-            if self.preserve32 {
-                ", requested in every kernel"
+        let width = |on: bool, w: u32| {
+            if on {
+                format!("f{w} requested")
             } else {
-                " cannot be requested: the device may assume no inf or NaN"
+                format!("f{w} cannot be requested (the device may assume no inf or NaN in {w}-bit floats)")
             }
+        };
+        format!(
+            "inf/NaN preservation (SignedZeroInfNanPreserve): {}; {}",
+            width(self.preserve32, 32),
+            width(self.preserve64, 64)
         )
     }
 }
@@ -70,11 +72,12 @@ const CAPABILITY_FLOAT64: u32 = 10;
 const CAPABILITY_SIGNED_ZERO_INF_NAN_PRESERVE: u32 = 4466;
 const EXECUTION_MODE_SIGNED_ZERO_INF_NAN_PRESERVE: u32 = 4461;
 
-/// `spirv` with SignedZeroInfNanPreserve for 32-bit floats (and 64-bit ones where the module
-/// declares Float64) on every entry point, as far as `fc` allows; unchanged where it allows
-/// nothing or the module already has the capability.
+/// `spirv` with SignedZeroInfNanPreserve on every entry point for each width `fc` promises: 32-bit
+/// floats, and 64-bit ones where the module declares Float64 (each on its own: a device may
+/// promise one width and not the other); unchanged where that leaves none or the module already
+/// has the capability.
 pub fn apply(spirv: &[u32], fc: &FloatControls) -> Vec<u32> {
-    if !fc.preserve32 || spirv.len() < 5 {
+    if !(fc.preserve32 || fc.preserve64) || spirv.len() < 5 {
         return spirv.to_vec();
     }
     let mut instructions = vec![];
@@ -93,9 +96,13 @@ pub fn apply(spirv: &[u32], fc: &FloatControls) -> Vec<u32> {
         return spirv.to_vec();
     }
     let float64 = instructions.iter().any(|i| capability(i, CAPABILITY_FLOAT64));
-    let mut widths = vec![32];
-    if float64 && fc.preserve64 {
-        widths.push(64);
+    let widths: Vec<u32> = [(32, fc.preserve32), (64, float64 && fc.preserve64)]
+        .into_iter()
+        .filter(|&(_, on)| on)
+        .map(|(w, _)| w)
+        .collect();
+    if widths.is_empty() {
+        return spirv.to_vec();
     }
     let entry_points: Vec<u32> = instructions.iter().filter(|i| op(i) == OP_ENTRY_POINT).map(|i| i[2]).collect();
     let last = |f: &dyn Fn(&[u32]) -> bool| instructions.iter().rposition(|i| f(i));
@@ -159,12 +166,32 @@ mod tests {
         assert_eq!(apply(&spv, &FloatControls::default()), spv);
         let only32 = apply(&spv, &FloatControls { preserve64: false, ..all });
         assert_eq!(only32.len(), spv.len() + 2 + 7 + 4);
+        // A device that promises doubles only still gets the mode for them (issue 37 item 3:
+        // nothing was added), with width 64.
+        let only64 = apply(&spv, &FloatControls { preserve32: false, ..all });
+        assert_eq!(only64.len(), spv.len() + 2 + 7 + 4);
+        let mode = [4 << 16 | OP_EXECUTION_MODE, EXECUTION_MODE_SIGNED_ZERO_INF_NAN_PRESERVE];
+        let widths = |m: &[u32]| -> Vec<u32> {
+            m.windows(4).filter(|w| w[0] == mode[0] && w[2] == mode[1]).map(|w| w[3]).collect()
+        };
+        assert_eq!((widths(&only32), widths(&only64), widths(&out)), (vec![32], vec![64], vec![32, 64]));
         // Every instruction's word count still walks the module to its end.
         let mut at = 5;
         while at < out.len() {
             at += (out[at] >> 16) as usize;
         }
         assert_eq!(at, out.len());
+    }
+
+    /// `vkray info` says per width what the kernels ask for: a device that promises f32 only
+    /// runs the f64 kernel unprotected, and the line says so (it said "every kernel").
+    #[test]
+    fn the_description_names_each_width() {
+        let d = |preserve32, preserve64| FloatControls { preserve32, preserve64, needs_extension: false }.describe();
+        assert!(d(true, false).contains("f32 requested") && d(true, false).contains("f64 cannot be requested"));
+        assert!(d(false, true).contains("f64 requested") && d(false, true).contains("f32 cannot be requested"));
+        assert!(!d(true, false).contains("every kernel"));
+        assert!(d(true, true).contains("f32 requested; f64 requested"));
     }
 
     #[test]
