@@ -17,7 +17,7 @@ layout(push_constant) uniform ProbePush { RECORD_MEMBERS_ProbePush } probe_push;
 #include "textures.glsl"
 
 void main() {
-    uint i = gl_GlobalInvocationID.x;
+    uint i = probe_push.first + gl_GlobalInvocationID.x;
     if (i >= probe_push.count) return;
     vec4 q = probe_in[i];
     vec3r p = vec3r(q.xyz);

@@ -533,8 +533,10 @@ gpu_structs! {
         normal: [f32; 3], object: u32,
         err: f32, _pad0: u32, _pad1: u32, _pad2: u32,
     }
+    /// `first`: the dispatch's first input (dispatches of at most maxComputeWorkGroupCount
+    /// groups each), `count`: all inputs.
     struct GpuProbePush as PushBlock "ProbePush" {
-        count: u32,
+        count: u32, first: u32,
     }
 }
 

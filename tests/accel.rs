@@ -251,3 +251,30 @@ fn a_million_triangles_through_ray_queries_stay_within_the_parity_bar() {
     assert!(differs_from_floor.share_over_2() > 0.1, "the bunny covers little of the frame: {differs_from_floor}");
     assert_eq!(ctx.validation_errors(), 0);
 }
+
+/// Issue 37 item 2: on a device whose build inputs are not host-visible (forced staging here), the
+/// inputs reach the build through a staging copy whose barrier targets the build stage; the
+/// validation layer (synchronisation validation on) reports nothing, and the structures are the
+/// size of those built from mapped memory. (Debian 12's layer, 1.3.239, did not flag the old
+/// transfer-to-transfer barrier either: it does not follow hazards across submissions.)
+#[test]
+fn staged_build_inputs_are_fenced_for_the_build() {
+    let Some(mapped) = ray_query_context() else { return };
+    let opts = ContextOptions {
+        validation: true,
+        device: std::env::var("VKRAY_TEST_DEVICE").ok(),
+        ray_query: true,
+        force_staging: true,
+        env: vkray::settings::EnvSettings::from_env(),
+        ..Default::default()
+    };
+    let staged = Context::new(&opts).expect("a staging context");
+    let scene = vkray::scene::load_scene(std::path::Path::new("scenes/bunny.json")).unwrap();
+    let data = scene_data::<f32>(&scene, 0);
+    for mode in [TriangleMode::Hardware, TriangleMode::Exact] {
+        let a = build(&staged, &data, mode).unwrap();
+        let b = build(&mapped, &data, mode).unwrap();
+        assert_eq!((a.stats.built_bytes, a.stats.bytes), (b.stats.built_bytes, b.stats.bytes), "{mode:?}");
+    }
+    assert_eq!(staged.validation_errors(), 0, "the staged build broke a synchronisation rule");
+}

@@ -87,7 +87,9 @@ fn build_input(ctx: &Arc<Context>, bytes: &[u8]) -> Result<Buffer> {
         staging.write(bytes);
         submit(ctx, |rec| {
             rec.copy(&staging, &buf, bytes.len() as u64);
-            rec.barrier(super::submit::Stage::Transfer, super::submit::Stage::Transfer);
+            // The build reads its inputs in its own stage, as shader reads: the copy's writes
+            // are made visible there (a transfer-to-transfer barrier reached no build).
+            rec.barrier(super::submit::Stage::Transfer, super::submit::Stage::AccelBuild);
         })?;
     }
     Ok(buf)

@@ -15,6 +15,8 @@ pub trait KernelReal: Real + RecordReal + Put {
     /// The render kernel of this precision, and its name (the pipeline cache's key).
     const RENDER_SPV: &'static [u8];
     const RENDER_KERNEL: &'static str;
+    /// Which precision this is, as the rest of the program names it.
+    const PRECISION: crate::choices::Precision;
     /// The scene's bindings in this precision's layout.
     const SCENE_BINDINGS: &'static [(u32, BindingKind)];
     /// The render kernel's targets, its partial sums in this precision.
@@ -29,6 +31,7 @@ pub trait KernelReal: Real + RecordReal + Put {
 impl KernelReal for f32 {
     const RENDER_SPV: &'static [u8] = include_bytes!(concat!(env!("OUT_DIR"), "/render.spv"));
     const RENDER_KERNEL: &'static str = "render.spv";
+    const PRECISION: crate::choices::Precision = crate::choices::Precision::F32;
     const SCENE_BINDINGS: &'static [(u32, BindingKind)] = SCENE_BINDINGS;
     const TARGET_BINDINGS: &'static [(u32, BindingKind)] = RENDER_TARGET_BINDINGS;
 }
@@ -37,6 +40,7 @@ impl KernelReal for f32 {
 impl KernelReal for f64 {
     const RENDER_SPV: &'static [u8] = include_bytes!(concat!(env!("OUT_DIR"), "/render_f64.spv"));
     const RENDER_KERNEL: &'static str = "render_f64.spv";
+    const PRECISION: crate::choices::Precision = crate::choices::Precision::F64;
     const SCENE_BINDINGS: &'static [(u32, BindingKind)] = SCENE_BINDINGS_F64;
     const TARGET_BINDINGS: &'static [(u32, BindingKind)] = RENDER_TARGET_BINDINGS_F64;
 }

@@ -43,8 +43,10 @@ fn vec4_probe(
     let out_buf = io.buffer(probe_binding::OUTPUT);
     submit(ctx, |rec| {
         rec.bind(&pipeline, &[io.set]);
-        let push = GpuProbePush { count };
-        rec.push_and_dispatch(&pipeline, bytemuck::bytes_of(&push), [count.div_ceil(PROBE_WORKGROUP), 1, 1]);
+        for (first, groups) in dispatches(count, PROBE_WORKGROUP, ctx.info.max_workgroup_count[0]) {
+            let push = GpuProbePush { count, first };
+            rec.push_and_dispatch(&pipeline, bytemuck::bytes_of(&push), [groups, 1, 1]);
+        }
         rec.barrier(Stage::Shader, Stage::Transfer);
         out.record_readback(rec, out_buf, out.size);
         rec.barrier(Stage::Transfer, Stage::Host);

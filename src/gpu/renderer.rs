@@ -215,7 +215,7 @@ impl<R: KernelReal> Renderer<R> {
     /// acceleration structures).
     pub fn traces_ray_queries(data: &SceneData<R>) -> bool {
         // Acceleration structures are f32: the f64 kernel traces its BVH (backend.rs says so).
-        data.accel.is_hardware() && R::NAME == "f32"
+        data.accel.is_hardware() && R::PRECISION == crate::choices::Precision::F32
     }
 
     /// As `with_outputs` with no band under `pixels` pixels, whatever the device's floor
@@ -227,7 +227,7 @@ impl<R: KernelReal> Renderer<R> {
 
     fn build(ctx: &Arc<Context>, data: &SceneData<R>, outputs: Outputs, build: Build) -> Result<Self> {
         let Build { loop_cap, tile_rows, pixels_per_lane, traversal, band_floor: floor, scene } = build;
-        if R::NAME == "f64" && !ctx.info.float64 {
+        if R::PRECISION == crate::choices::Precision::F64 && !ctx.info.float64 {
             bail!(
                 "{} has no shaderFloat64, so the f64 kernel cannot run on it; use --precision f32 or --backend cpu",
                 ctx.info.name
@@ -320,7 +320,7 @@ impl<R: KernelReal> Renderer<R> {
                 data.lights.len(),
                 data.shadow_samples,
                 data.max_depth,
-                R::NAME == "f64",
+                R::PRECISION == crate::choices::Precision::F64,
             ),
             pace: std::cell::Cell::new(super::band::Pace::new(submission_target(ctx))),
             floor,

@@ -22,6 +22,9 @@ pub enum Stage {
     Transfer,
     Shader,
     Host,
+    /// An acceleration-structure build, which reads its geometry and instance inputs as shader
+    /// reads (the Vulkan spec's access for build inputs).
+    AccelBuild,
 }
 
 impl Stage {
@@ -32,6 +35,13 @@ impl Stage {
             (Stage::Shader, true) => (vk::PipelineStageFlags::COMPUTE_SHADER, vk::AccessFlags::SHADER_WRITE),
             (Stage::Shader, false) => (vk::PipelineStageFlags::COMPUTE_SHADER, vk::AccessFlags::SHADER_READ),
             (Stage::Host, _) => (vk::PipelineStageFlags::HOST, vk::AccessFlags::HOST_READ),
+            (Stage::AccelBuild, true) => (
+                vk::PipelineStageFlags::ACCELERATION_STRUCTURE_BUILD_KHR,
+                vk::AccessFlags::ACCELERATION_STRUCTURE_WRITE_KHR,
+            ),
+            (Stage::AccelBuild, false) => {
+                (vk::PipelineStageFlags::ACCELERATION_STRUCTURE_BUILD_KHR, vk::AccessFlags::SHADER_READ)
+            }
         }
     }
 }
