@@ -30,6 +30,13 @@ Hit find_hit_rq(Ray ray, real t_min, real t_max, bool any) {
             if (any && best.object != NO_OBJECT) return best;
         }
     }
+    // rayQueryInitializeEXT's valid usage: a finite origin and direction, 0 <= t_min <= t_max,
+    // no NaN. A ray outside it (a NaN direction from a degenerate normal, a point at infinity)
+    // would be undefined behaviour there; it gets no hit from the tree instead.
+    // (`any` is the parameter here, so the vectors are compared whole.)
+    bvec3 none = bvec3(false);
+    bool finite_ray = isnan(ray.origin) == none && isinf(ray.origin) == none && isnan(ray.dir) == none && isinf(ray.dir) == none;
+    if (!finite_ray || !(t_min >= 0.0) || !(t_min <= best.t)) return best;
     rayQueryEXT q;
     uint flags = any ? gl_RayFlagsTerminateOnFirstHitEXT : gl_RayFlagsNoneEXT;
     rayQueryInitializeEXT(q, scene_tlas, flags, 0xFFu, ray.origin, t_min, ray.dir, best.t);
