@@ -273,8 +273,22 @@ mod tests {
         // Every pairing of the values a slab test meets, NaN (0 * inf), infinities, signed zeros
         // and subnormals included, in every lane position: a lane that differs fails.
         let values = [
-            0.0f32, -0.0, 1.0, -1.0, 0.5, -3.25, 1e-40, -1e-40, 1e30, -1e30,
-            f32::INFINITY, f32::NEG_INFINITY, f32::NAN, f32::MIN_POSITIVE, 7.0e-3, 123.456,
+            0.0f32,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            -3.25,
+            1e-40,
+            -1e-40,
+            1e30,
+            -1e30,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            f32::MIN_POSITIVE,
+            7.0e-3,
+            123.456,
         ];
         let same = |a: f32, b: f32| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
         let n = values.len();

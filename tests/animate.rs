@@ -498,7 +498,8 @@ fn options_an_output_cannot_honour_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let gif = dir.path().join("a.gif");
     let frames = dir.path().join("frames");
-    let base = ["animate", &bounce(), "--frames", "0..2", "--width", "8", "--height", "6", "--backend", "cpu"].map(String::from);
+    let base = ["animate", &bounce(), "--frames", "0..2", "--width", "8", "--height", "6", "--backend", "cpu"]
+        .map(String::from);
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["-o", "-"], "-o -"),
         (vec!["-o", s(&gif), "--crf", "20"], "--crf"),

@@ -887,11 +887,32 @@ fn a_device_that_matches_nothing_is_refused_on_every_backend() {
     let runs: Vec<Vec<&str>> = vec![
         ["render", "scenes/default.json", "-o", out.to_str().unwrap(), "--backend", "cpu", "--device", want].to_vec(),
         ["render", "scenes/default.json", "-o", out.to_str().unwrap(), "--backend", "auto", "--device", want].to_vec(),
-        ["animate", "scenes/bounce.json", "-o", frames.to_str().unwrap(), "--frames", "0..1", "--backend", "cpu", "--device", want]
-            .to_vec(),
+        [
+            "animate",
+            "scenes/bounce.json",
+            "-o",
+            frames.to_str().unwrap(),
+            "--frames",
+            "0..1",
+            "--backend",
+            "cpu",
+            "--device",
+            want,
+        ]
+        .to_vec(),
         ["probe", "scenes/default.json", "--rays", rays.to_str().unwrap(), "--device", want].to_vec(),
-        ["bench", "--backends-only", "--quick", "--quiet", "--out", bench.to_str().unwrap(), "--device", want, "scenes/default.json"]
-            .to_vec(),
+        [
+            "bench",
+            "--backends-only",
+            "--quick",
+            "--quiet",
+            "--out",
+            bench.to_str().unwrap(),
+            "--device",
+            want,
+            "scenes/default.json",
+        ]
+        .to_vec(),
     ];
     for mut args in runs {
         if args[0] != "probe" {
@@ -929,7 +950,10 @@ fn messages_say_what_holds() {
         json["vkray"][key] = serde_json::json!(1);
         std::fs::write(&scene, json.to_string()).unwrap();
         let out = dir.path().join("a.png");
-        let o = vkray(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--width", "8", "--height", "6"], &[]);
+        let o = vkray(
+            &["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--width", "8", "--height", "6"],
+            &[],
+        );
         let err = String::from_utf8_lossy(&o.stderr);
         // An unknown key is a warning that names it (the render goes on).
         assert!(err.contains(&format!("unknown key `{key}`")), "{key}: {err}");
@@ -961,7 +985,8 @@ fn values_out_of_reach_are_refused_or_said() {
     let rays = dir.path().join("rays.json");
     std::fs::write(&rays, r#"[{"origin": [0, 1, 5], "direction": [0, 0, -1]}]"#).unwrap();
     for t in ["nan", "-1", "inf"] {
-        let o = vkray(&["probe", "scenes/default.json", "--rays", rays.to_str().unwrap(), &format!("--t-min={t}")], &[]);
+        let o =
+            vkray(&["probe", "scenes/default.json", "--rays", rays.to_str().unwrap(), &format!("--t-min={t}")], &[]);
         assert!(!o.status.success() && text(&o).contains("--t-min"), "--t-min {t}: {}", text(&o));
     }
     let o = vkray(&["probe", "scenes/default.json", "--rays", rays.to_str().unwrap(), "--t-min", "0"], &[]);
@@ -971,7 +996,20 @@ fn values_out_of_reach_are_refused_or_said() {
     let many = (cores * 8).to_string();
     let out = dir.path().join("a.png");
     let o = vkray(
-        &["render", "scenes/default.json", "-o", out.to_str().unwrap(), "--width", "16", "--height", "12", "--backend", "cpu", "--threads", &many],
+        &[
+            "render",
+            "scenes/default.json",
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "16",
+            "--height",
+            "12",
+            "--backend",
+            "cpu",
+            "--threads",
+            &many,
+        ],
         &[],
     );
     assert!(o.status.success(), "{}", text(&o));
@@ -980,14 +1018,49 @@ fn values_out_of_reach_are_refused_or_said() {
     assert!(all.contains(&format!("{cores} threads")), "the summary names the threads used: {all}");
 
     // A frame past the animation renders and is said; --from-frames refuses render flags.
-    let o = vkray(&["render", "scenes/bounce.json", "-o", out.to_str().unwrap(), "--width", "8", "--height", "6", "--backend", "cpu", "--frame", "99999"], &[]);
+    let o = vkray(
+        &[
+            "render",
+            "scenes/bounce.json",
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "8",
+            "--height",
+            "6",
+            "--backend",
+            "cpu",
+            "--frame",
+            "99999",
+        ],
+        &[],
+    );
     assert!(o.status.success() && text(&o).contains("--frame 99999 is past the scene's"), "{}", text(&o));
     let frames = dir.path().join("frames");
-    let o = vkray(&["animate", "scenes/bounce.json", "-o", frames.to_str().unwrap(), "--frames", "0..2", "--width", "8", "--height", "6", "--backend", "cpu"], &[]);
+    let o = vkray(
+        &[
+            "animate",
+            "scenes/bounce.json",
+            "-o",
+            frames.to_str().unwrap(),
+            "--frames",
+            "0..2",
+            "--width",
+            "8",
+            "--height",
+            "6",
+            "--backend",
+            "cpu",
+        ],
+        &[],
+    );
     assert!(o.status.success(), "{}", text(&o));
     let gif = dir.path().join("a.gif");
     for flag in [["--width", "5"], ["--spp", "4"], ["--backend", "cpu"]] {
-        let o = vkray(&["animate", "--from-frames", frames.to_str().unwrap(), "-o", gif.to_str().unwrap(), flag[0], flag[1]], &[]);
+        let o = vkray(
+            &["animate", "--from-frames", frames.to_str().unwrap(), "-o", gif.to_str().unwrap(), flag[0], flag[1]],
+            &[],
+        );
         assert!(!o.status.success() && text(&o).contains(&format!("{} would change nothing", flag[0])), "{}", text(&o));
         assert!(!gif.exists());
     }
@@ -1029,7 +1102,18 @@ fn outputs_are_checked_before_rendering_and_written_through_links() {
     let link = dir.path().join("link.png");
     std::os::unix::fs::symlink("real.png", &link).unwrap();
     let o = vkray(
-        &["render", "scenes/default.json", "-o", link.to_str().unwrap(), "--width", "20", "--height", "10", "--backend", "cpu"],
+        &[
+            "render",
+            "scenes/default.json",
+            "-o",
+            link.to_str().unwrap(),
+            "--width",
+            "20",
+            "--height",
+            "10",
+            "--backend",
+            "cpu",
+        ],
         &[],
     );
     assert!(o.status.success(), "{}", text(&o));
@@ -1042,7 +1126,18 @@ fn outputs_are_checked_before_rendering_and_written_through_links() {
         use std::os::unix::fs::MetadataExt;
         std::os::unix::fs::chown(&target, Some(65534), Some(65534)).unwrap();
         let o = vkray(
-            &["render", "scenes/default.json", "-o", link.to_str().unwrap(), "--width", "21", "--height", "10", "--backend", "cpu"],
+            &[
+                "render",
+                "scenes/default.json",
+                "-o",
+                link.to_str().unwrap(),
+                "--width",
+                "21",
+                "--height",
+                "10",
+                "--backend",
+                "cpu",
+            ],
             &[],
         );
         assert!(o.status.success(), "{}", text(&o));
@@ -1059,7 +1154,19 @@ fn the_summary_time_includes_writing() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("a.png");
     let o = vkray(
-        &["render", "scenes/default.json", "-o", out.to_str().unwrap(), "--width", "1024", "--height", "768", "--backend", "cpu", "--timings"],
+        &[
+            "render",
+            "scenes/default.json",
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "1024",
+            "--height",
+            "768",
+            "--backend",
+            "cpu",
+            "--timings",
+        ],
         &[],
     );
     assert!(o.status.success(), "{}", text(&o));
@@ -1067,7 +1174,10 @@ fn the_summary_time_includes_writing() {
     let seconds = |s: &str| -> Vec<f64> {
         // Each number just before " s" (the text after the last " s" is no time).
         let parts: Vec<&str> = s.split(" s").collect();
-        parts[..parts.len() - 1].iter().filter_map(|p| p.rsplit(' ').next().and_then(|n| n.parse::<f64>().ok())).collect()
+        parts[..parts.len() - 1]
+            .iter()
+            .filter_map(|p| p.rsplit(' ').next().and_then(|n| n.parse::<f64>().ok()))
+            .collect()
     };
     let summary = seconds(stdout.split(" in ").nth(1).expect("a summary with its time"))[0];
     let timings = stderr.lines().find(|l| l.contains("timings:")).expect("a timings line");
@@ -1086,7 +1196,10 @@ fn outputs_follow_one_rule_and_compare_reads_what_vkray_writes() {
     let dir = tempfile::tempdir().unwrap();
     let p = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
     for name in ["a.png", "a.exr"] {
-        let o = vkray(&["render", "scenes/default.json", "-o", &p(name), "--width", "40", "--height", "30", "--backend", "cpu"], &[]);
+        let o = vkray(
+            &["render", "scenes/default.json", "-o", &p(name), "--width", "40", "--height", "30", "--backend", "cpu"],
+            &[],
+        );
         assert!(o.status.success(), "{}", text(&o));
     }
     let o = vkray(&["compare", &p("a.png"), &p("a.exr")], &[]);
@@ -1113,7 +1226,8 @@ fn outputs_follow_one_rule_and_compare_reads_what_vkray_writes() {
         format!("{bin} render scenes/default.json -o - --width 8 --height 6 --backend cpu"),
         format!("{bin} compare {} {} --diff -", p("a.png"), p("a.png")),
     ] {
-        let o = Command::new("script").args(["-qec", &args, "/dev/null"]).current_dir(common::project()).output().unwrap();
+        let o =
+            Command::new("script").args(["-qec", &args, "/dev/null"]).current_dir(common::project()).output().unwrap();
         let all = text(&o);
         assert!(!o.status.success() && all.contains("standard output is a terminal"), "{args}: {all}");
         assert!(!all.contains("PNG\r\n") && !all.contains("IHDR"), "{args}: PNG bytes went to the terminal");

@@ -343,4 +343,3 @@ mod tests {
         assert!(parse_shard("4/4").is_err() && parse_shard("x").is_err());
     }
 }
-

@@ -91,7 +91,11 @@ impl FrameSink for Gif {
         drop(w);
         let path = out.path().display().to_string();
         out.commit()?;
-        Ok(if complete { String::new() } else { format!("{path} holds the {} done", crate::progress::counted(self.written, "frame")) })
+        Ok(if complete {
+            String::new()
+        } else {
+            format!("{path} holds the {} done", crate::progress::counted(self.written, "frame"))
+        })
     }
 }
 

@@ -114,7 +114,11 @@ impl FrameSink for Video {
             return Ok(format!("{path} was not written (no frames)"));
         }
         out.commit()?;
-        Ok(if complete { String::new() } else { format!("{path} holds the {} done", crate::progress::counted(self.written, "frame")) })
+        Ok(if complete {
+            String::new()
+        } else {
+            format!("{path} holds the {} done", crate::progress::counted(self.written, "frame"))
+        })
     }
 }
 

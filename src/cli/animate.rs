@@ -119,7 +119,7 @@ pub fn run(a: AnimateArgs, env: &crate::settings::EnvSettings) -> Result<()> {
         // An interrupted run says what it left on stderr (below), not a summary of an output
         // that may not exist (an APNG is not written at all).
         if !r.interrupted {
-        crate::cli::stdout::say(format_args!(
+            crate::cli::stdout::say(format_args!(
             "{}: {} ({w}x{h}) on {} in {:.2} s (start-up {:.2} s, then {:.2} frames/s, rendering {:.0} % of the time){skipped} -> {}",
             path.display(),
             crate::progress::counted(r.rendered, "frame"),
@@ -134,10 +134,20 @@ pub fn run(a: AnimateArgs, env: &crate::settings::EnvSettings) -> Result<()> {
         r
     };
     if report.interrupted {
-        return Err(Interrupted(format!("{} done; {}", crate::progress::counted(report.rendered, "frame"), report.note)).into());
+        return Err(Interrupted(format!(
+            "{} done; {}",
+            crate::progress::counted(report.rendered, "frame"),
+            report.note
+        ))
+        .into());
     }
     if a.from_frames.is_some() {
-        crate::cli::stdout::say(format_args!("{} -> {} in {:.2} s", crate::progress::counted(report.rendered, "frame"), a.output.display(), report.wall.as_secs_f64()))?;
+        crate::cli::stdout::say(format_args!(
+            "{} -> {} in {:.2} s",
+            crate::progress::counted(report.rendered, "frame"),
+            a.output.display(),
+            report.wall.as_secs_f64()
+        ))?;
     }
     Ok(())
 }

@@ -24,7 +24,10 @@ pub fn run(a: CompareArgs) -> Result<()> {
     let diff = diff.map(|d| -> Result<ImageTarget> {
         let target = ImageTarget::from_path(&d, None).context("--diff")?;
         if let ImageTarget::File(p, ImageFormat::Exr) = &target {
-            anyhow::bail!("--diff {}: the diff is an 8-bit picture; name a .png or .jpg (or - for a PNG on standard output)", p.display());
+            anyhow::bail!(
+                "--diff {}: the diff is an 8-bit picture; name a .png or .jpg (or - for a PNG on standard output)",
+                p.display()
+            );
         }
         Ok(target)
     });

@@ -118,7 +118,10 @@ fn kernels(a: &InfoArgs, path: &std::path::Path, env: &crate::settings::EnvSetti
     let mut compiled = vec![];
     if !device.kernel_statistics {
         if a.json {
-            crate::cli::stdout::say(format_args!("{}", serde_json::json!({ "device": device.name, "statistics": false, "kernels": [] })))?;
+            crate::cli::stdout::say(format_args!(
+                "{}",
+                serde_json::json!({ "device": device.name, "statistics": false, "kernels": [] })
+            ))?;
         } else {
             crate::cli::stdout::say(format_args!(
                 "{}: no kernel statistics (the device does not offer VK_KHR_pipeline_executable_properties)",

@@ -150,7 +150,8 @@ pub fn parse_soft_shadows(arg: &str) -> Result<(u32, Option<ShadowPattern>), Str
 /// A `--device` that names no device is refused whatever the backend (the CPU backend opens none,
 /// so it is checked here, against the devices `vkray info` lists).
 pub fn check_device(want: &str) -> Result<()> {
-    let devices = crate::gpu::list_devices().map_err(|e| e.context(format!("--device {want:?}: listing the Vulkan devices")))?;
+    let devices =
+        crate::gpu::list_devices().map_err(|e| e.context(format!("--device {want:?}: listing the Vulkan devices")))?;
     crate::gpu::device_choice::check_named(want, &devices)
 }
 

@@ -10,7 +10,6 @@
 use crate::layout::GpuBvhNode;
 use crate::real::{Real, Vector};
 
-
 /// Children a node holds.
 pub const WIDTH: usize = 4;
 
@@ -33,7 +32,11 @@ pub struct WideNode {
 impl Default for WideNode {
     fn default() -> Self {
         // An empty slot's box is inverted (lower corner +∞, upper −∞): no ray reaches it.
-        WideNode { bounds: [[[f32::INFINITY; WIDTH]; 3], [[f32::NEG_INFINITY; WIDTH]; 3]], first: [0; WIDTH], count: [EMPTY; WIDTH] }
+        WideNode {
+            bounds: [[[f32::INFINITY; WIDTH]; 3], [[f32::NEG_INFINITY; WIDTH]; 3]],
+            first: [0; WIDTH],
+            count: [EMPTY; WIDTH],
+        }
     }
 }
 

@@ -219,7 +219,10 @@ impl Source {
                 let device = format!("{} (gpu {})", ctx.info.name, opts.precision.name());
                 // Acceleration structures are f32: the f64 kernel traces its BVH, and says so.
                 let chosen = (hardware && opts.precision == Precision::F64).then(|| {
-                    format!("--accel {}: the f64 kernel traces its own BVH (acceleration structures are f32)", scene.settings.accel.name())
+                    format!(
+                        "--accel {}: the f64 kernel traces its own BVH (acceleration structures are f32)",
+                        scene.settings.accel.name()
+                    )
                 });
                 Ok(Source { renderer, device, fallback: None, chosen, bvh, scene: camera_scene })
             }
