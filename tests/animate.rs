@@ -457,18 +457,23 @@ fn a_moving_camera_renders_what_render_frame_gives() {
 /// A second Ctrl-C quits at once (README: "the first stops after the frame being rendered; a
 /// second one quits at once"): the loop is held busy past the first signal, the second ends the
 /// process with 130 before any clean finish (no "interrupted: … frames done" summary).
-#[test]
-fn a_second_ctrl_c_quits_at_once() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("frames");
-    let args = ["animate", &bounce(), "-o", &format!("{}/", s(&out)), "--frames", "0..50", "--width", "16"];
+/// `animate` of bounce.json into `out`, held busy past a first Ctrl-C and given a second.
+fn interrupted_twice(out: &str) -> Output {
+    let args = ["animate", &bounce(), "-o", out, "--frames", "0..50", "--width", "16"];
     let args = [&args[..], &["--height", "12", "--backend", "cpu", "--threads", "1"]].concat();
     let mut held = Held::start(&args, 2, &[("VKRAY_TEST_HOLD_PAST_STOP", "1")]);
     held.wait_for("holding after");
     held.interrupt();
     held.wait_for("Ctrl-C again to quit at once");
     held.interrupt();
-    let o = held.finish();
+    held.finish()
+}
+
+#[test]
+fn a_second_ctrl_c_quits_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("frames");
+    let o = interrupted_twice(&format!("{}/", s(&out)));
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{stderr}");
     assert!(!stderr.contains("frames done"), "the second Ctrl-C let the run finish cleanly: {stderr}");
@@ -476,14 +481,7 @@ fn a_second_ctrl_c_quits_at_once() {
     // A GIF holds its temporary for the whole run: quitting at once removes it (issue 36 item 6)
     // and leaves no file under the output's name.
     let gif = dir.path().join("a.gif");
-    let args = ["animate", &bounce(), "-o", s(&gif), "--frames", "0..50", "--width", "16"];
-    let args = [&args[..], &["--height", "12", "--backend", "cpu", "--threads", "1"]].concat();
-    let mut held = Held::start(&args, 2, &[("VKRAY_TEST_HOLD_PAST_STOP", "1")]);
-    held.wait_for("holding after");
-    held.interrupt();
-    held.wait_for("Ctrl-C again to quit at once");
-    held.interrupt();
-    let o = held.finish();
+    let o = interrupted_twice(s(&gif));
     assert_eq!(o.status.code(), Some(130), "{}", text(&o));
     let left: Vec<String> =
         std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
