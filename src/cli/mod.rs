@@ -12,7 +12,6 @@ mod stdout;
 mod view;
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use std::io::Write;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -135,9 +134,7 @@ fn man(subcommand: Option<String>, dir: Option<std::path::PathBuf>) -> Result<()
     };
     let mut roff = vec![];
     page.render(&mut roff)?;
-    let mut out = std::io::stdout().lock();
-    out.write_all(&roff)?;
-    Ok(out.flush()?)
+    Ok(stdout::write(&roff)?)
 }
 
 /// The command-line definition (completions, the man page and tests read it).
@@ -213,9 +210,7 @@ fn run(cli: Cli) -> Result<()> {
             // Into memory first: clap_complete panics on a failed write (a closed pipe).
             let mut script = vec![];
             clap_complete::generate(shell, &mut command(), "vkray", &mut script);
-            let mut out = std::io::stdout().lock();
-            out.write_all(&script)?;
-            Ok(out.flush()?)
+            Ok(stdout::write(&script)?)
         }
         Command::Man { subcommand, dir } => man(subcommand, dir),
         Command::Animate(a) => animate::run(a, &env),

@@ -110,7 +110,7 @@ pub fn run(a: RenderArgs, env: &crate::settings::EnvSettings) -> Result<()> {
     // Standard output holds the image itself under `-o -`.
     match target {
         ImageTarget::Stdout => eprintln!("{summary}"),
-        ImageTarget::File(..) => crate::cli::stdout::say(format_args!("{summary}"))?,
+        ImageTarget::File(..) => crate::cli::stdout::say(&summary)?,
     }
     Ok(())
 }

@@ -9,3 +9,10 @@ pub fn say(line: impl std::fmt::Display) -> std::io::Result<()> {
     writeln!(out, "{line}")?;
     out.flush()
 }
+
+/// Bytes on standard output (a completion script, a man page), flushed.
+pub fn write(bytes: &[u8]) -> std::io::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(bytes)?;
+    out.flush()
+}
