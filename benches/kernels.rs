@@ -20,7 +20,15 @@ fn scene(path: &str, w: u32, h: u32) -> vkray::scene::Scene {
 
 /// f32 on `backend` with `threads`, keeping `outputs`.
 fn options(backend: BackendChoice, threads: Option<usize>, outputs: Outputs) -> RenderOptions {
-    RenderOptions { backend, precision: Precision::F32, frame: 0, threads, gpu: ContextOptions::default(), outputs }
+    RenderOptions {
+        backend,
+        precision: Precision::F32,
+        frame: 0,
+        threads,
+        cpu_path: vkray::choices::CpuPath::Simd,
+        gpu: ContextOptions::default(),
+        outputs,
+    }
 }
 
 /// Frame 0 of `s` through a running `Source` as benchmark `name` (skipped, with why, where the
@@ -88,20 +96,21 @@ fn frames(c: &mut Criterion) {
     group.finish();
 }
 
-/// The CPU backend's frame through the binary tree (the kernel's, which the reference render
-/// walks) and through its own four-wide tree (src/flat/wide_bvh.rs); one thread, so the figure
-/// is CPU time. The images are the same (tests/cpu_traversal.rs).
+/// The CPU backend's frame on each of its paths (`CpuPath`): the binary tree (the kernel's, which
+/// the reference render walks), the four-wide tree a lane at a time, and with four-lane node and
+/// triangle tests; one thread, so the figure is CPU time. The images are the same
+/// (tests/cpu_traversal.rs).
 fn cpu_trees(c: &mut Criterion) {
-    let mut group = c.benchmark_group("one 640x360 CPU frame (1 thread), binary vs wide tree");
+    let mut group = c.benchmark_group("one 640x360 CPU frame (1 thread), by CPU path");
     group.sample_size(10);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("a pool");
     for path in ["scenes/bunny.json", "scenes/bounce.json"] {
         let s = scene(path, 640, 360);
-        let binary = vkray::render::backend::scene_data::<f32>(&s, 0);
-        let wide = binary.clone().with_wide_tree();
-        for (label, data) in [("binary", &binary), ("wide", &wide)] {
-            group.bench_function(format!("{path}/{label}"), |b| {
-                b.iter(|| pool.install(|| black_box(vkray::reference::render_outputs(data, Outputs::IMAGE))))
+        let data = vkray::render::backend::scene_data::<f32>(&s, 0);
+        for cpu_path in vkray::choices::CpuPath::ALL {
+            let data = data.clone().with_cpu_tree(*cpu_path);
+            group.bench_function(format!("{path}/{}", cpu_path.name()), |b| {
+                b.iter(|| pool.install(|| black_box(vkray::reference::render_outputs(&data, Outputs::IMAGE))))
             });
         }
     }

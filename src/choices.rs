@@ -102,6 +102,18 @@ choice! {
     }
 }
 
+choice! {
+    /// How the CPU backend finds a ray's hits; the image is the same to the bit on each.
+    pub enum CpuPath {
+        /// The four-wide tree, its node and triangle tests four lanes at once (SSE on x86-64).
+        Simd = "simd",
+        /// The four-wide tree a lane at a time: what a machine without SSE or NEON runs.
+        Plain = "plain",
+        /// The kernel's binary tree, one primitive at a time.
+        Binary = "binary",
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

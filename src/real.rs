@@ -68,6 +68,15 @@ pub trait Real:
     fn slab4(lo: &[f32; 4], hi: &[f32; 4], o: Self, inv: Self, near: &mut [Self; 4], far: &mut [Self; 4]) {
         slab4_plain(lo, hi, o, inv, near, far)
     }
+    /// The lanes (bit l for lane l) of four triangles (`corners[vertex][axis][lane]`,
+    /// src/flat/leaf_block.rs) that the algebraic test (`intersect_triangle_algebraic`) may accept
+    /// for the ray (origin, dir): its reject steps, the same operations in the same order, four
+    /// lanes at once. Every lane by default (each then runs the scalar test, which decides);
+    /// f32 overrides it on x86-64, where the SSE operations are those IEEE operations lane by lane.
+    #[inline(always)]
+    fn algebraic_candidates(_corners: &[[[Self; 4]; 3]; 3], _origin: [Self; 3], _dir: [Self; 3]) -> u32 {
+        0b1111
+    }
     /// GLSL has no double sin/cos, so every kernel evaluates trigonometry in f32; so does this.
     fn sin_f32(self) -> Self {
         Self::from_f64(transcendental((self.to_f64() as f32).sin()) as f64)
@@ -203,6 +212,46 @@ impl_real!(
             _mm_storeu_ps(near.as_mut_ptr(), _mm_max_ps(t0, _mm_loadu_ps(near.as_ptr())));
             _mm_storeu_ps(far.as_mut_ptr(), _mm_min_ps(t1, _mm_loadu_ps(far.as_ptr())));
         }
+    },
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn algebraic_candidates(corners: &[[[f32; 4]; 3]; 3], origin: [f32; 3], dir: [f32; 3]) -> u32 {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE is part of x86-64's baseline; every load is unaligned and within its array.
+        // Each line is the scalar test's (src/reference/shapes/triangle.rs) with glam's order:
+        // a cross product's terms as Vec3A::cross forms them, a dot product ((x + y) + z). A NaN
+        // compares false here as there, so a lane is rejected exactly when the scalar test
+        // rejects it at these steps.
+        unsafe {
+            let lane = |a: &[f32; 4]| _mm_loadu_ps(a.as_ptr());
+            let v0 = [lane(&corners[0][0]), lane(&corners[0][1]), lane(&corners[0][2])];
+            let e1 = [0, 1, 2].map(|a| _mm_sub_ps(lane(&corners[1][a]), v0[a]));
+            let e2 = [0, 1, 2].map(|a| _mm_sub_ps(lane(&corners[2][a]), v0[a]));
+            let d = dir.map(|x| _mm_set1_ps(x));
+            let cross = |a: [__m128; 3], b: [__m128; 3]| {
+                [
+                    _mm_sub_ps(_mm_mul_ps(a[1], b[2]), _mm_mul_ps(a[2], b[1])),
+                    _mm_sub_ps(_mm_mul_ps(a[2], b[0]), _mm_mul_ps(a[0], b[2])),
+                    _mm_sub_ps(_mm_mul_ps(a[0], b[1]), _mm_mul_ps(a[1], b[0])),
+                ]
+            };
+            let dot = |a: [__m128; 3], b: [__m128; 3]| {
+                _mm_add_ps(_mm_add_ps(_mm_mul_ps(a[0], b[0]), _mm_mul_ps(a[1], b[1])), _mm_mul_ps(a[2], b[2]))
+            };
+            let p = cross(d, e2);
+            let det = dot(e1, p);
+            let inv_det = _mm_div_ps(_mm_set1_ps(1.0), det);
+            let s = [0, 1, 2].map(|a| _mm_sub_ps(_mm_set1_ps(origin[a]), v0[a]));
+            let u = _mm_mul_ps(dot(s, p), inv_det);
+            let q = cross(s, e1);
+            let v = _mm_mul_ps(dot(d, q), inv_det);
+            let (zero, one) = (_mm_setzero_ps(), _mm_set1_ps(1.0));
+            let reject = _mm_or_ps(
+                _mm_or_ps(_mm_cmpeq_ps(det, zero), _mm_or_ps(_mm_cmplt_ps(u, zero), _mm_cmpgt_ps(u, one))),
+                _mm_or_ps(_mm_cmplt_ps(v, zero), _mm_cmpgt_ps(_mm_add_ps(u, v), one)),
+            );
+            !(_mm_movemask_ps(reject) as u32) & 0b1111
+        }
     }
 );
 impl_real!(f64, DVec3, "f64");
@@ -306,5 +355,66 @@ mod tests {
                 }
             }
         }
+    }
+    #[test]
+    fn the_four_lane_triangle_rejects_are_the_scalar_tests_steps() {
+        // Random triangles and rays, with lanes of special values mixed in (NaN corners as a
+        // non-triangle lane has, a degenerate triangle, a ray in the triangle's plane, infinite
+        // and huge corners): each lane is a candidate exactly when glam's scalar arithmetic
+        // passes the algebraic test's reject steps, and whenever the full scalar test hits.
+        use crate::reference::shapes::{intersect_triangle_algebraic, Ray};
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+        };
+        let special = [f32::NAN, f32::INFINITY, -0.0, 0.0, 1e30, 1e-40];
+        let (mut candidates, mut hits, mut lanes) = (0, 0, 0);
+        for round in 0..20_000 {
+            let origin = Vec3::new(next() * 2.0, next() * 2.0, next() * 2.0 - 3.0);
+            let dir = Vec3::new(next() * 0.5, next() * 0.5, 1.0).normalize();
+            let mut tri: [[Vec3; 3]; 4] =
+                std::array::from_fn(|_| std::array::from_fn(|_| Vec3::new(next(), next(), next())));
+            match round % 7 {
+                0 => tri[round % 4] = [Vec3::splat(f32::NAN); 3],
+                1 => tri[round % 4][2] = tri[round % 4][0] + (tri[round % 4][1] - tri[round % 4][0]) * 0.5,
+                2 => tri[round % 4] = [origin, origin + dir, origin + dir.cross(Vec3::X)],
+                3 => tri[round % 4][round % 3][round % 3] = special[(round / 7) % special.len()],
+                _ => {}
+            }
+            let mut corners = [[[0.0f32; 4]; 3]; 3];
+            for (lane, t) in tri.iter().enumerate() {
+                for vertex in 0..3 {
+                    for axis in 0..3 {
+                        corners[vertex][axis][lane] = t[vertex][axis];
+                    }
+                }
+            }
+            let got = <f32 as Real>::algebraic_candidates(&corners, origin.to_array(), dir.to_array());
+            for (lane, t) in tri.iter().enumerate() {
+                let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
+                let p = dir.cross(e2);
+                let det = e1.dot(p);
+                let inv_det = 1.0 / det;
+                let s = origin - t[0];
+                let u = s.dot(p) * inv_det;
+                let v = dir.dot(s.cross(e1)) * inv_det;
+                #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                let passes = !(det == 0.0 || u < 0.0 || u > 1.0 || v < 0.0 || u + v > 1.0);
+                let candidate = got >> lane & 1 == 1;
+                assert_eq!(candidate, passes, "lane {lane} of {tri:?}, ray {origin} {dir}");
+                let ray = Ray::<f32> { origin, dir };
+                if intersect_triangle_algebraic(&ray, t[0], t[1], t[2], 0.0).is_some() {
+                    assert!(candidate, "a hit rejected: lane {lane} of {tri:?}");
+                    hits += 1;
+                }
+                candidates += usize::from(candidate);
+                lanes += 1;
+            }
+        }
+        // The rejects must do their work (most random lanes miss) and the hits must be many.
+        assert!(hits > 1_000 && candidates < lanes / 2, "{hits} hits, {candidates} candidates of {lanes} lanes");
     }
 }

@@ -1,12 +1,15 @@
-//! The CPU backend's own traversal (the four-wide tree, src/flat/wide_bvh.rs) against the
-//! reference's binary one (`traverse_bvh`, the kernel's twin): the same hits for random rays and
-//! the same frames, bit for bit, on every shipped and COS 426 scene in f32 and f64, with soft
-//! shadows, several samples a pixel and animation frames.
+//! The CPU backend's own traversal (the four-wide tree, src/flat/wide_bvh.rs, with its leaf
+//! blocks' four-lane triangle tests or without them) against the reference's binary one
+//! (`traverse_bvh`, the kernel's twin): the same hits for random rays and the same frames, bit
+//! for bit, on every shipped and COS 426 scene in f32 and f64, with soft shadows, several samples
+//! a pixel and animation frames. `CpuPath::Plain` is what a machine without SSE gets, so the
+//! comparison covers both machines on this one.
 
 mod common;
 
 use std::path::PathBuf;
-use vkray::flat::wide_bvh::{WideBvh, EMPTY, WIDTH};
+use vkray::choices::CpuPath;
+use vkray::flat::wide_bvh::{EMPTY, WIDTH};
 use vkray::flat::SceneData;
 use vkray::frame::Frame;
 use vkray::real::Real;
@@ -21,12 +24,20 @@ fn scenes() -> Vec<PathBuf> {
     all
 }
 
-/// The frame with the binary tree and with the wide one.
-fn both<R: Real>(scene: &Scene, frame: u32) -> (Frame, Frame, bool) {
+/// The frame with the binary tree (the reference's), then with each CPU path; whether the wide
+/// tree was in use.
+fn every_path<R: Real>(scene: &Scene, frame: u32) -> (Frame, Vec<(CpuPath, Frame)>, bool) {
     let binary = scene_data::<R>(scene, frame);
-    let wide = binary.clone().with_wide_tree();
-    let used = wide.wide.is_some();
-    (vkray::reference::render(&binary), vkray::reference::render(&wide), used)
+    let mut used = false;
+    let paths = [CpuPath::Simd, CpuPath::Plain, CpuPath::Binary]
+        .into_iter()
+        .map(|path| {
+            let data = binary.clone().with_cpu_tree(path);
+            used |= data.wide.is_some();
+            (path, vkray::reference::render(&data))
+        })
+        .collect();
+    (vkray::reference::render(&binary), paths, used)
 }
 
 fn assert_same(name: &str, a: &Frame, b: &Frame) {
@@ -58,27 +69,33 @@ fn the_wide_tree_renders_every_scene_as_the_binary_tree_does() {
         soft.settings.spp = 4;
         let later = scene.settings.animation.as_ref().map(|_| 7);
         for (variant, s, frame) in [("as given", &scene, 0), ("soft, 4 spp", &soft, later.unwrap_or(0))] {
-            let (a, b, used) = both::<f32>(s, frame);
-            assert_same(&format!("{name} f32 {variant}"), &a, &b);
-            let (a, b, _) = both::<f64>(s, frame);
-            assert_same(&format!("{name} f64 {variant}"), &a, &b);
+            let (a, paths, used) = every_path::<f32>(s, frame);
+            for (path, b) in &paths {
+                assert_same(&format!("{name} f32 {variant} {path:?}"), &a, b);
+            }
+            let (a, paths, _) = every_path::<f64>(s, frame);
+            for (path, b) in &paths {
+                assert_same(&format!("{name} f64 {variant} {path:?}"), &a, b);
+            }
             wide_used += usize::from(used);
         }
     }
     assert!(wide_used >= 8, "the wide tree was in use for {wide_used} renders: the comparison must exercise it");
 }
 
-/// Random rays into the bunny, closest and any hit: the same primitive, t and point.
+/// Random rays into the bunny, closest and any hit, on both wide paths: the same primitive, t
+/// and point.
 #[test]
 fn the_wide_tree_finds_the_binary_trees_hit_for_random_rays() {
     let scene = common::scene_at(&common::project().join("scenes/bunny.json"), 8, 8);
     let binary = scene_data::<f32>(&scene, 0);
-    let wide = binary.clone().with_wide_tree();
-    assert!(wide.wide.is_some());
+    let simd = binary.clone().with_cpu_tree(CpuPath::Simd);
+    let plain = binary.clone().with_cpu_tree(CpuPath::Plain);
+    assert!(simd.wide.as_ref().is_some_and(|w| w.simd) && plain.wide.as_ref().is_some_and(|w| !w.simd));
     let mut hits = 0;
     for r in common::random_rays(&binary, 20_000, 11) {
         let ray = Ray::<f32> { origin: r.origin.into(), dir: glam::Vec3A::from(r.dir).normalize() };
-        for any in [false, true] {
+        for (wide, any) in [(&simd, false), (&simd, true), (&plain, false), (&plain, true)] {
             let a = find_hit(&binary, &ray, binary.eps, f32::INFINITY, any);
             let b = find_hit(&wide, &ray, wide.eps, f32::INFINITY, any);
             if any {
@@ -93,7 +110,7 @@ fn the_wide_tree_finds_the_binary_trees_hit_for_random_rays() {
             }
         }
     }
-    assert!(hits > 2_000, "{hits} of 20,000 rays hit: the rays must meet the mesh");
+    assert!(hits > 4_000, "{hits} of 2 × 20,000 rays hit: the rays must meet the mesh");
 }
 
 /// Axis-aligned rays along faces of the boxes (a zero direction component with the origin on a
@@ -102,7 +119,7 @@ fn the_wide_tree_finds_the_binary_trees_hit_for_random_rays() {
 fn axis_aligned_rays_on_box_faces_find_the_same_hit() {
     let scene = common::scene_at(&common::project().join("scenes/bunny.json"), 8, 8);
     let binary = scene_data::<f32>(&scene, 0);
-    let wide = binary.clone().with_wide_tree();
+    let wide = binary.clone().with_cpu_tree(CpuPath::Simd);
     let mut hits = 0;
     for n in binary.bvh.nodes.iter().step_by(37) {
         for axis in 0..3 {
@@ -124,14 +141,15 @@ fn axis_aligned_rays_on_box_faces_find_the_same_hit() {
     assert!(hits > 0, "some face rays must hit");
 }
 
-/// The collapse keeps every binary leaf once, with its box, and fills nodes: no node but a
-/// leaf-only root holds fewer than two children, and the tree is shallower.
+/// The collapse keeps every binary leaf once, with its box and its references in order, and
+/// fills nodes: no node but a leaf-only root holds fewer than two children, and the tree is
+/// shallower. Each leaf block holds its triangles' corners as `Prims::triangles` has them.
 #[test]
 fn the_collapse_keeps_every_leaf_once() {
     let scene = common::scene_at(&common::project().join("scenes/bunny.json"), 8, 8);
     let data: SceneData<f32> = scene_data(&scene, 0);
-    let wide = WideBvh::collapse(&data.bvh.nodes);
-    let mut leaves: Vec<(u32, u32, [f32; 3], [f32; 3])> = vec![];
+    let wide = data.clone().with_wide_tree().wide.expect("the bunny has a tree");
+    let mut leaves: Vec<(Vec<u32>, [f32; 3], [f32; 3])> = vec![];
     let mut children = 0;
     for node in &wide.nodes {
         let used = (0..WIDTH).filter(|&c| node.count[c] != EMPTY).count();
@@ -139,13 +157,27 @@ fn the_collapse_keeps_every_leaf_once() {
         children += used;
         for c in (0..WIDTH).filter(|&c| node.count[c] != EMPTY && node.count[c] > 0) {
             let (lo, hi) = ([0, 1, 2].map(|a| node.bounds[0][a][c]), [0, 1, 2].map(|a| node.bounds[1][a][c]));
-            leaves.push((node.first[c], node.count[c], lo, hi));
+            let block = &wide.blocks[node.first[c] as usize];
+            let refs = &block.refs[..node.count[c] as usize];
+            for (lane, &r) in refs.iter().enumerate() {
+                let t = &data.prims.triangles[(r & vkray::layout::code::BVH_INDEX_MASK) as usize].geom;
+                for (vertex, p) in [t.v0, t.v1, t.v2].iter().enumerate() {
+                    let got = [0, 1, 2].map(|a| block.corners[vertex][a][lane]);
+                    assert_eq!(got.map(f32::to_bits), p.to_array().map(f32::to_bits), "leaf block lane {lane}");
+                }
+            }
+            leaves.push((refs.to_vec(), lo, hi));
         }
     }
-    let mut want: Vec<(u32, u32, [f32; 3], [f32; 3])> =
-        data.bvh.nodes.iter().filter(|n| n.count > 0).map(|n| (n.first, n.count, n.min_corner, n.max_corner)).collect();
-    leaves.sort_by_key(|l| l.0);
-    want.sort_by_key(|l| l.0);
+    let mut want: Vec<(Vec<u32>, [f32; 3], [f32; 3])> = data
+        .bvh
+        .nodes
+        .iter()
+        .filter(|n| n.count > 0)
+        .map(|n| (data.bvh.refs[n.first as usize..(n.first + n.count) as usize].to_vec(), n.min_corner, n.max_corner))
+        .collect();
+    leaves.sort_by(|a, b| a.0.cmp(&b.0));
+    want.sort_by(|a, b| a.0.cmp(&b.0));
     assert_eq!(leaves, want, "the wide tree's leaves are the binary tree's");
     assert_eq!(children, wide.nodes.len() - 1 + want.len(), "every node but the root is one node's child");
     assert!(wide.depth < data.bvh.depth, "depth {} against the binary {}", wide.depth, data.bvh.depth);

@@ -12,7 +12,7 @@ pub use results::{BackendTime, Bench, SceneBench, Spread, Trade, CONVERGED_K, CO
 use crate::frame::{Frame, Outputs};
 use crate::gpu::{Context, ContextOptions};
 use crate::output::compare::compare_frames;
-use crate::render::backend::{BackendChoice, Precision, RenderOptions, Source};
+use crate::render::backend::{BackendChoice, CpuPath, Precision, RenderOptions, Source};
 use crate::scene::{load_scene, Accel, Scene, ShadowPattern, SoftShadows, TriangleTest};
 use crate::shape_kind::ShapeKind;
 use anyhow::{Context as _, Result};
@@ -198,6 +198,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         precision,
         frame: 0,
         threads: None,
+        cpu_path: CpuPath::Simd,
         gpu: ContextOptions { device: o.device.clone(), env: o.env.clone(), ..Default::default() },
         // Settings are compared by primary object too.
         outputs: WITH_OBJECT,
@@ -207,6 +208,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         precision,
         frame: 0,
         threads: n,
+        cpu_path: CpuPath::Simd,
         gpu: ContextOptions::default(),
         outputs: WITH_OBJECT,
     };

@@ -1,7 +1,7 @@
 //! The plain choices (src/choices.rs) as clap values: their names and help from the one table
 //! the scene reader also reads.
 
-use crate::choices::{Accel, BackendChoice, PipelineChoice, Precision, ShadowPattern, TriangleTest};
+use crate::choices::{Accel, BackendChoice, CpuPath, PipelineChoice, Precision, ShadowPattern, TriangleTest};
 use clap::builder::PossibleValue;
 
 macro_rules! value_enum {
@@ -19,4 +19,4 @@ macro_rules! value_enum {
     )*};
 }
 
-value_enum!(Accel, BackendChoice, PipelineChoice, Precision, ShadowPattern, TriangleTest);
+value_enum!(Accel, BackendChoice, CpuPath, PipelineChoice, Precision, ShadowPattern, TriangleTest);

@@ -2,7 +2,7 @@
 //! `vkray` block and choose the backend.
 
 use crate::gpu::ContextOptions;
-use crate::render::backend::{BackendChoice, Precision, RenderOptions};
+use crate::render::backend::{BackendChoice, CpuPath, Precision, RenderOptions};
 use crate::scene::{Accel, PipelineChoice, Scene, ShadowPattern, SoftShadows, TriangleTest};
 use anyhow::Result;
 use clap::Args;
@@ -26,6 +26,11 @@ pub struct RenderFlags {
     /// Threads of the CPU backend (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// How the CPU backend finds hits: simd (the default), its four-wide tree with four-lane node
+    /// and triangle tests; plain, the same tree a lane at a time; binary, the kernel's binary
+    /// tree. The same image on each, for measurement.
+    #[arg(long, value_enum)]
+    pub cpu_path: Option<CpuPath>,
     /// Vulkan device: an index from `vkray info` or part of its name.
     #[arg(long)]
     pub device: Option<String>,
@@ -76,6 +81,9 @@ impl RenderFlags {
         if self.threads == Some(0) {
             anyhow::bail!("--threads must be at least 1");
         }
+        if self.cpu_path.is_some() && self.backend == Some(BackendChoice::Gpu) {
+            anyhow::bail!("--cpu-path chooses how the CPU backend traces; it does nothing with --backend gpu");
+        }
         if let Some(want) = &self.device {
             check_device(want)?;
         }
@@ -102,6 +110,7 @@ impl RenderFlags {
             ("--backend", self.backend.is_some()),
             ("--precision", self.precision.is_some()),
             ("--threads", self.threads.is_some()),
+            ("--cpu-path", self.cpu_path.is_some()),
             ("--device", self.device.is_some()),
             ("--triangle", self.triangle.is_some()),
             ("--accel", self.accel.is_some()),
@@ -119,6 +128,7 @@ impl RenderFlags {
             precision: self.precision.unwrap_or(Precision::F32),
             frame,
             threads: self.threads.map(threads_on_this_machine),
+            cpu_path: self.cpu_path.unwrap_or(CpuPath::Simd),
             gpu: ContextOptions { device: self.device.clone(), env: env.clone(), ..Default::default() },
             outputs: crate::frame::Outputs::IMAGE,
         }

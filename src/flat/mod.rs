@@ -3,6 +3,7 @@
 
 pub mod bvh;
 pub mod invariants;
+pub mod leaf_block;
 pub mod scene_data;
 pub mod wide_bvh;
 

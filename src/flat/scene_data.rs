@@ -203,7 +203,7 @@ pub struct SceneData<R: Real> {
     pub use_bvh: bool,
     /// The CPU backend's four-wide copy of `bvh` (src/flat/wide_bvh.rs), traversed instead of
     /// it where present; the kernel and the reference render keep the binary tree.
-    pub wide: Option<crate::flat::wide_bvh::WideBvh>,
+    pub wide: Option<crate::flat::wide_bvh::WideBvh<R>>,
     /// What the scene asked for (`vkray.accel`, `--accel`): the GPU f32 kernel traces through ray
     /// queries for the hardware modes.
     pub accel: crate::scene::Accel,
@@ -225,16 +225,26 @@ impl<R: Real> SceneData<R> {
     /// With a wide tree, where the binary tree is in use.
     pub fn with_wide_tree(mut self) -> Self {
         if self.use_bvh {
-            self.wide = Some(crate::flat::wide_bvh::WideBvh::collapse(&self.bvh.nodes));
+            let triangles = &self.prims.triangles;
+            let corners = |i: usize| [triangles[i].geom.v0, triangles[i].geom.v1, triangles[i].geom.v2];
+            self.wide = Some(crate::flat::wide_bvh::WideBvh::collapse(&self.bvh.nodes, &self.bvh.refs, corners));
         }
         self
     }
 
-    /// The CPU backend's tree: the wide one where the binary root has children; a binary tree
-    /// that is one leaf (a few primitives) is traversed faster as it is (docs/cpu-speed.md).
-    pub fn with_cpu_tree(self) -> Self {
+    /// The CPU backend's tree for `path`: the wide one where the binary root has children (a
+    /// binary tree that is one leaf, a few primitives, is traversed faster as it is:
+    /// docs/cpu-speed.md), its tests four lanes at once or one at a time; the binary one for
+    /// `CpuPath::Binary`.
+    pub fn with_cpu_tree(self, path: crate::choices::CpuPath) -> Self {
         match self.bvh.nodes.first() {
-            Some(root) if root.count == 0 => self.with_wide_tree(),
+            Some(root) if root.count == 0 && path != crate::choices::CpuPath::Binary => {
+                let mut data = self.with_wide_tree();
+                if let Some(wide) = &mut data.wide {
+                    wide.simd = path == crate::choices::CpuPath::Simd;
+                }
+                data
+            }
             _ => self,
         }
     }

@@ -1,14 +1,15 @@
 //! The CPU backend's tree: the binary BVH (src/flat/bvh.rs) collapsed to four children a node,
 //! the children's boxes side by side per axis, so that one ray tests all four with a few 4-lane
-//! operations (the loops are written for the autovectoriser: SSE2 is x86-64's baseline, NEON
-//! aarch64's). Its leaves are the binary tree's leaves (ranges of its `refs`), so every primitive
-//! is tested by the same function as in the binary traversal. The node test is conservative
+//! operations (`Real::slab4`: SSE on x86-64, the plain loop elsewhere). Its leaves are the binary
+//! tree's leaves, each as one `LeafBlock` (src/flat/leaf_block.rs), so every primitive is tested
+//! by the same function as in the binary traversal. The node test is conservative
 //! against the binary one (`reference::scene_hit::node_reached`): reciprocal directions, widened
 //! as pbrt-v4 widens its own. The closest hit is a total order on (t, object, primitive), so the
 //! same primitives win and the image is the same to the bit (tests/cpu_traversal.rs).
 
+use crate::flat::leaf_block::LeafBlock;
 use crate::layout::GpuBvhNode;
-use crate::real::{Real, Vector};
+use crate::real::{slab4_plain, Real, Vector};
 
 /// Children a node holds.
 pub const WIDTH: usize = 4;
@@ -23,7 +24,7 @@ pub const EMPTY: u32 = u32::MAX;
 pub struct WideNode {
     /// `bounds[0]` the children's lower corners, `bounds[1]` their upper: `[corner][axis][child]`.
     pub bounds: [[[f32; WIDTH]; 3]; 2],
-    /// An inner child's node index, or a leaf's first reference.
+    /// An inner child's node index, or a leaf's block index.
     pub first: [u32; WIDTH],
     /// 0 for an inner child, a leaf's reference count, or EMPTY.
     pub count: [u32; WIDTH],
@@ -42,11 +43,16 @@ impl Default for WideNode {
 
 /// The collapsed tree; node 0 is the root (it holds the binary root's children, or the binary
 /// root itself when that is a leaf).
-#[derive(Clone, Debug, Default)]
-pub struct WideBvh {
+#[derive(Clone, Debug)]
+pub struct WideBvh<R: Real> {
     pub nodes: Vec<WideNode>,
+    /// The leaves, in the order the collapse met them.
+    pub blocks: Vec<LeafBlock<R>>,
     /// The deepest path in nodes (for the traversal's stack).
     pub depth: u32,
+    /// Whether node and triangle tests take four lanes at once (`CpuPath::Simd`) or one at a time
+    /// (`CpuPath::Plain`, what a machine without SSE or NEON would run): the same hits.
+    pub simd: bool,
 }
 
 fn area(n: &GpuBvhNode) -> f32 {
@@ -54,22 +60,32 @@ fn area(n: &GpuBvhNode) -> f32 {
     d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
 }
 
-impl WideBvh {
-    /// The four-wide tree of a binary one (empty for an empty tree): each node takes its binary
-    /// node's two children and opens the inner child of largest surface area until it has four.
-    pub fn collapse(binary: &[GpuBvhNode]) -> Self {
-        let mut wide = WideBvh::default();
-        if binary.is_empty() {
+/// The binary tree a wide one is collapsed from: its nodes, its leaves' references and each
+/// triangle's corners by its index.
+struct Binary<'a, F> {
+    nodes: &'a [GpuBvhNode],
+    refs: &'a [u32],
+    corners: F,
+}
+
+impl<R: Real> WideBvh<R> {
+    /// The four-wide tree of a binary one (nodes and leaf references; empty for an empty tree):
+    /// each node takes its binary node's two children and opens the inner child of largest
+    /// surface area until it has four. `corners(i)` is triangle i's, for the leaves' blocks.
+    pub fn collapse(nodes: &[GpuBvhNode], refs: &[u32], corners: impl Fn(usize) -> [R::V; 3]) -> Self {
+        let mut wide = WideBvh { nodes: vec![], blocks: vec![], depth: 0, simd: true };
+        if nodes.is_empty() {
             return wide;
         }
         wide.nodes.push(WideNode::default());
-        let root = if binary[0].count > 0 { vec![0] } else { vec![binary[0].first, binary[0].first + 1] };
-        wide.depth = wide.emit(binary, root, 0);
+        let root = if nodes[0].count > 0 { vec![0] } else { vec![nodes[0].first, nodes[0].first + 1] };
+        wide.depth = wide.emit(&Binary { nodes, refs, corners }, root, 0);
         wide
     }
 
     /// Writes the node of binary children `children` into slot `at`; returns its subtree's depth.
-    fn emit(&mut self, binary: &[GpuBvhNode], mut children: Vec<u32>, at: usize) -> u32 {
+    fn emit<F: Fn(usize) -> [R::V; 3]>(&mut self, tree: &Binary<F>, mut children: Vec<u32>, at: usize) -> u32 {
+        let binary = tree.nodes;
         while children.len() < WIDTH {
             let open = children
                 .iter()
@@ -91,36 +107,55 @@ impl WideBvh {
                 node.bounds[1][a][slot] = b.max_corner[a];
             }
             if b.count > 0 {
-                node.first[slot] = b.first;
+                let refs = &tree.refs[b.first as usize..(b.first + b.count) as usize];
+                node.first[slot] = self.blocks.len() as u32;
                 node.count[slot] = b.count;
+                self.blocks.push(LeafBlock::new(refs, &tree.corners));
             } else {
                 let index = self.nodes.len();
                 self.nodes.push(WideNode::default());
                 node.first[slot] = index as u32;
                 node.count[slot] = 0;
-                depth = depth.max(1 + self.emit(binary, vec![b.first, b.first + 1], index));
+                depth = depth.max(1 + self.emit(tree, vec![b.first, b.first + 1], index));
             }
         }
         self.nodes[at] = node;
         depth
     }
 
-    /// Bytes the nodes take.
+    /// Bytes the nodes and blocks take.
     pub fn bytes(&self) -> usize {
-        self.nodes.len() * std::mem::size_of::<WideNode>()
+        self.nodes.len() * std::mem::size_of::<WideNode>() + self.blocks.len() * std::mem::size_of::<LeafBlock<R>>()
     }
 
     /// Visits the leaves a ray (origin, dir) reaches within [t_min, t_max], nearer first, and
-    /// calls `leaf` with each one's reference range; `leaf` returns the t_max to go on with (the
-    /// best hit so far), or None to stop (an any-hit query that found one). A leaf is visited
-    /// whenever the binary traversal would visit it. Returns how many nodes it tested.
-    pub fn traverse<R: Real>(
+    /// calls `leaf` with each one's block and its number of references; `leaf` returns the t_max
+    /// to go on with (the best hit so far), or None to stop (an any-hit query that found one). A
+    /// leaf is visited whenever the binary traversal would visit it. Returns how many nodes it
+    /// tested.
+    pub fn traverse(
+        &self,
+        origin: R::V,
+        dir: R::V,
+        t_min: R,
+        t_max: R,
+        leaf: impl FnMut(&LeafBlock<R>, usize) -> Option<R>,
+    ) -> u32 {
+        if self.simd {
+            self.traverse_lanes::<true>(origin, dir, t_min, t_max, leaf)
+        } else {
+            self.traverse_lanes::<false>(origin, dir, t_min, t_max, leaf)
+        }
+    }
+
+    /// `traverse`, the node test four lanes at once (SIMD) or one at a time.
+    fn traverse_lanes<const SIMD: bool>(
         &self,
         origin: R::V,
         dir: R::V,
         t_min: R,
         mut t_max: R,
-        mut leaf: impl FnMut(std::ops::Range<usize>) -> Option<R>,
+        mut leaf: impl FnMut(&LeafBlock<R>, usize) -> Option<R>,
     ) -> u32 {
         if self.nodes.is_empty() {
             return 0;
@@ -134,7 +169,7 @@ impl WideBvh {
         let mut node = 0u32;
         loop {
             let n = &self.nodes[node as usize];
-            let (mut reached, near) = ray.reach(n, t_min, t_max);
+            let (mut reached, near) = ray.reach::<SIMD>(n, t_min, t_max);
             tested += 1;
             // The reached children, nearest first (an insertion sort of at most four).
             let mut order = [(0u32, 0u32, R::ZERO); WIDTH];
@@ -173,7 +208,7 @@ impl WideBvh {
                     next = Some(first);
                     break;
                 }
-                match leaf(first as usize..(first + count) as usize) {
+                match leaf(&self.blocks[first as usize], count as usize) {
                     Some(t) => t_max = t,
                     None => return tested,
                 }
@@ -224,13 +259,17 @@ impl<R: Real> SlabRay<R> {
     /// Which children's boxes the ray reaches within [t_min, t_max] (bit c for child c) and the t
     /// at which it enters each.
     #[inline(always)]
-    fn reach(&self, n: &WideNode, t_min: R, t_max: R) -> (u32, [R; WIDTH]) {
+    fn reach<const SIMD: bool>(&self, n: &WideNode, t_min: R, t_max: R) -> (u32, [R; WIDTH]) {
         let mut near = [t_min; WIDTH];
         let mut far = [t_max; WIDTH];
         for a in 0..3 {
             let lo = &n.bounds[self.near_corner[a]][a];
             let hi = &n.bounds[1 - self.near_corner[a]][a];
-            R::slab4(lo, hi, self.origin[a], self.inv[a], &mut near, &mut far);
+            if SIMD {
+                R::slab4(lo, hi, self.origin[a], self.inv[a], &mut near, &mut far);
+            } else {
+                slab4_plain(lo, hi, self.origin[a], self.inv[a], &mut near, &mut far);
+            }
         }
         let mut reached = 0;
         for c in 0..WIDTH {

@@ -31,11 +31,10 @@ impl Visits {
 fn counted(scene: &SceneData<f32>, ray: &Ray<f32>, t_min: f32, t_max: f32, any: bool, v: &mut Visits) -> Hit<f32> {
     let mut best = no_hit(t_max);
     let Some(wide) = &scene.wide else { return best };
-    let refs = &scene.bvh.refs;
     v.rays += 1;
-    v.nodes += u64::from(wide.traverse(ray.origin, ray.dir, t_min, best.t, |leaf| {
+    v.nodes += u64::from(wide.traverse(ray.origin, ray.dir, t_min, best.t, |block, count| {
         v.leaves += 1;
-        for &r in &refs[leaf] {
+        for &r in &block.refs[..count] {
             v.primitives += 1;
             let kind = ShapeKind::from_code(r >> code::BVH_KIND_SHIFT).expect("a SHAPE_* code");
             hit_kind(scene, kind, ray, t_min, (r & code::BVH_INDEX_MASK) as usize, &mut best);

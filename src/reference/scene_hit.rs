@@ -259,12 +259,23 @@ pub fn traverse_bvh_trail<R: Real, const SHORT: usize>(
     }
 }
 
-/// traverse_bvh through the CPU backend's wide tree (src/flat/wide_bvh.rs): the same hit.
+/// traverse_bvh through the CPU backend's wide tree (src/flat/wide_bvh.rs): the same hit. With
+/// the algebraic test, a leaf's triangles go through its reject steps four lanes at once first
+/// (`Real::algebraic_candidates`: exactly the lanes hit_kind's test gets past those steps), so
+/// hit_kind, which alone decides, sees only the lanes it could accept.
 pub fn traverse_wide<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, any: bool, best: &mut Hit<R>) {
     let Some(wide) = &scene.wide else { return traverse_bvh(scene, ray, t_min, any, best) };
-    let refs = &scene.bvh.refs;
-    let _nodes_tested = wide.traverse(ray.origin, ray.dir, t_min, best.t, |leaf| {
-        for &r in &refs[leaf] {
+    let filter = wide.simd && scene.triangle == crate::scene::TriangleTest::Algebraic;
+    let (origin, dir) = ([0, 1, 2].map(|a| ray.origin.get(a)), [0, 1, 2].map(|a| ray.dir.get(a)));
+    let _nodes_tested = wide.traverse(ray.origin, ray.dir, t_min, best.t, |block, count| {
+        let mut lanes = (1u32 << count) - 1;
+        if filter {
+            lanes &= R::algebraic_candidates(&block.corners, origin, dir);
+        }
+        while lanes != 0 {
+            let lane = lanes.trailing_zeros() as usize;
+            lanes &= lanes - 1;
+            let r = block.refs[lane];
             let (kind, i) = (r >> code::BVH_KIND_SHIFT, (r & code::BVH_INDEX_MASK) as usize);
             let kind = ShapeKind::from_code(kind).expect("a BVH reference's kind is a SHAPE_* code");
             hit_kind(scene, kind, ray, t_min, i, best);

@@ -34,7 +34,7 @@ impl std::fmt::Display for Phases {
     }
 }
 
-pub use crate::choices::{BackendChoice, Precision};
+pub use crate::choices::{BackendChoice, CpuPath, Precision};
 
 #[derive(Debug, Clone)]
 pub struct RenderOptions {
@@ -42,6 +42,8 @@ pub struct RenderOptions {
     pub precision: Precision,
     pub frame: u32,
     pub threads: Option<usize>,
+    /// How the CPU backend finds hits (the same image on each).
+    pub cpu_path: CpuPath,
     pub gpu: ContextOptions,
     /// What each frame keeps beside its 8-bit colour.
     pub outputs: Outputs,
@@ -127,11 +129,12 @@ fn gpu_source<R: gpu::pack::KernelReal>(
 /// threads the user gave).
 fn cpu_source<R: crate::real::Real>(
     scene: &Scene,
-    outputs: Outputs,
+    opts: &RenderOptions,
     pool: rayon::ThreadPool,
     phases: &mut Phases,
 ) -> (Box<dyn FrameRenderer>, Option<BvhStats>) {
-    let data = pool.install(|| phases.time("flatten+bvh", || scene_data::<R>(scene, 0).with_cpu_tree()));
+    let outputs = opts.outputs;
+    let data = pool.install(|| phases.time("flatten+bvh", || scene_data::<R>(scene, 0).with_cpu_tree(opts.cpu_path)));
     let bvh = bvh_stats(&data);
     (Box::new(CpuRenderer::new(data, pool, outputs)), bvh)
 }
@@ -159,8 +162,8 @@ impl Source {
         let cpu = |fallback: Option<String>, chosen: Option<String>, phases: &mut Phases| -> Result<Source> {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
             let (renderer, bvh) = match opts.precision {
-                Precision::F32 => cpu_source::<f32>(scene, opts.outputs, pool, phases),
-                Precision::F64 => cpu_source::<f64>(scene, opts.outputs, pool, phases),
+                Precision::F32 => cpu_source::<f32>(scene, opts, pool, phases),
+                Precision::F64 => cpu_source::<f64>(scene, opts, pool, phases),
             };
             let device = format!("cpu reference ({}, {threads} threads)", opts.precision.name());
             Ok(Source { renderer, device, fallback, chosen, bvh, scene: camera_scene.clone() })
