@@ -10,6 +10,7 @@
 use crate::flat::leaf_block::LeafBlock;
 use crate::layout::GpuBvhNode;
 use crate::real::{slab4_plain, Real, Vector};
+use rayon::prelude::*;
 
 /// Children a node holds.
 pub const WIDTH: usize = 4;
@@ -60,32 +61,31 @@ fn area(n: &GpuBvhNode) -> f32 {
     d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
 }
 
-/// The binary tree a wide one is collapsed from: its nodes, its leaves' references and each
-/// triangle's corners by its index.
-struct Binary<'a, F> {
-    nodes: &'a [GpuBvhNode],
-    refs: &'a [u32],
-    corners: F,
-}
-
 impl<R: Real> WideBvh<R> {
     /// The four-wide tree of a binary one (nodes and leaf references; empty for an empty tree):
     /// each node takes its binary node's two children and opens the inner child of largest
     /// surface area until it has four. `corners(i)` is triangle i's, for the leaves' blocks.
-    pub fn collapse(nodes: &[GpuBvhNode], refs: &[u32], corners: impl Fn(usize) -> [R::V; 3]) -> Self {
+    pub fn collapse(nodes: &[GpuBvhNode], refs: &[u32], corners: impl Fn(usize) -> [R::V; 3] + Sync) -> Self {
         let mut wide = WideBvh { nodes: vec![], blocks: vec![], depth: 0, simd: true };
         if nodes.is_empty() {
             return wide;
         }
         wide.nodes.push(WideNode::default());
         let root = if nodes[0].count > 0 { vec![0] } else { vec![nodes[0].first, nodes[0].first + 1] };
-        wide.depth = wide.emit(&Binary { nodes, refs, corners }, root, 0);
+        let mut leaves = vec![];
+        wide.depth = wide.emit(nodes, root, 0, &mut leaves);
+        // Gathering the corners reads the triangles in leaf order, not their order in memory:
+        // one cache miss each, most of the collapse's time, spread over the threads.
+        wide.blocks = leaves
+            .par_iter()
+            .map(|&(first, count)| LeafBlock::new(&refs[first as usize..(first + count) as usize], &corners))
+            .collect();
         wide
     }
 
     /// Writes the node of binary children `children` into slot `at`; returns its subtree's depth.
-    fn emit<F: Fn(usize) -> [R::V; 3]>(&mut self, tree: &Binary<F>, mut children: Vec<u32>, at: usize) -> u32 {
-        let binary = tree.nodes;
+    /// Each leaf goes into `leaves` as its range of references, its block's index its place there.
+    fn emit(&mut self, binary: &[GpuBvhNode], mut children: Vec<u32>, at: usize, leaves: &mut Vec<(u32, u32)>) -> u32 {
         while children.len() < WIDTH {
             let open = children
                 .iter()
@@ -107,16 +107,15 @@ impl<R: Real> WideBvh<R> {
                 node.bounds[1][a][slot] = b.max_corner[a];
             }
             if b.count > 0 {
-                let refs = &tree.refs[b.first as usize..(b.first + b.count) as usize];
-                node.first[slot] = self.blocks.len() as u32;
+                node.first[slot] = leaves.len() as u32;
                 node.count[slot] = b.count;
-                self.blocks.push(LeafBlock::new(refs, &tree.corners));
+                leaves.push((b.first, b.count));
             } else {
                 let index = self.nodes.len();
                 self.nodes.push(WideNode::default());
                 node.first[slot] = index as u32;
                 node.count[slot] = 0;
-                depth = depth.max(1 + self.emit(tree, vec![b.first, b.first + 1], index));
+                depth = depth.max(1 + self.emit(binary, vec![b.first, b.first + 1], index, leaves));
             }
         }
         self.nodes[at] = node;
