@@ -401,7 +401,8 @@ mod tests {
                 let s = origin - t[0];
                 let u = s.dot(p) * inv_det;
                 let v = dir.dot(s.cross(e1)) * inv_det;
-                #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                // The scalar test's comparisons as it writes them (a NaN fails each alike).
+                #[allow(clippy::neg_cmp_op_on_partial_ord, clippy::manual_range_contains)]
                 let passes = !(det == 0.0 || u < 0.0 || u > 1.0 || v < 0.0 || u + v > 1.0);
                 let candidate = got >> lane & 1 == 1;
                 assert_eq!(candidate, passes, "lane {lane} of {tri:?}, ray {origin} {dir}");

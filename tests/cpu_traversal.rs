@@ -97,7 +97,7 @@ fn the_wide_tree_finds_the_binary_trees_hit_for_random_rays() {
         let ray = Ray::<f32> { origin: r.origin.into(), dir: glam::Vec3A::from(r.dir).normalize() };
         for (wide, any) in [(&simd, false), (&simd, true), (&plain, false), (&plain, true)] {
             let a = find_hit(&binary, &ray, binary.eps, f32::INFINITY, any);
-            let b = find_hit(&wide, &ray, wide.eps, f32::INFINITY, any);
+            let b = find_hit(wide, &ray, wide.eps, f32::INFINITY, any);
             if any {
                 assert_eq!(a.object == NO_OBJECT, b.object == NO_OBJECT, "{ray:?}: any hit");
             } else {

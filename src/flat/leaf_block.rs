@@ -28,7 +28,7 @@ impl<R: Real> LeafBlock<R> {
     /// The leaf of binary references `refs` (at most LANES); `corners(i)` is triangle i's.
     pub fn new(refs: &[u32], corners: impl Fn(usize) -> [R::V; 3]) -> Self {
         assert!(refs.len() <= LANES, "a leaf of {} references: at most {LANES}", refs.len());
-        let nan = R::ZERO / R::ZERO;
+        let nan = R::from_f64(f64::NAN);
         let mut block = LeafBlock { corners: [[[nan; LANES]; 3]; 3], refs: [0; LANES] };
         for (lane, &r) in refs.iter().enumerate() {
             block.refs[lane] = r;
