@@ -92,5 +92,13 @@ mod tests {
         assert_eq!(env(&[("VKRAY_CACHE_DIR", "off"), ("HOME", "/h")]).cache_dir, None);
         assert_eq!(env(&[("VKRAY_CACHE_DIR", "/c")]).cache_dir, Some(PathBuf::from("/c")));
         assert!(env(&[("VKRAY_AUTO_PROBE_VULKAN", "yes")]).auto_probe_vulkan);
+        // VKRAY_SUBMISSION_MS (docs/usage.md): milliseconds as given from 1 up; what is no whole
+        // number of them is not a setting, and the aim stays the device's default.
+        let submission = |v: &str| env(&[("VKRAY_SUBMISSION_MS", v)]).submission_target;
+        assert_eq!(submission("1"), Some(Duration::from_millis(1)));
+        assert_eq!(submission("40"), Some(Duration::from_millis(40)));
+        for no in ["", "abc", "-5", "2.5"] {
+            assert_eq!(submission(no), None, "VKRAY_SUBMISSION_MS={no:?}");
+        }
     }
 }

@@ -409,6 +409,51 @@ fn an_interrupted_gif_is_finished_and_an_interrupted_apng_not_written() {
     }
 }
 
+/// Issue 38 item 4: each writer's commit made to fail at the rename itself (the test hook
+/// VKRAY_TEST_FAIL_RENAME=NAME asks the kernel to rename onto `NAME/`, which it refuses): a PNG
+/// of a sequence, a GIF, an APNG, a video and a muxed video. The run fails naming the file, the
+/// file that was there keeps its bytes, and no temporary is left beside it.
+#[test]
+fn a_refused_rename_keeps_each_writers_old_file_and_leaves_no_temporary() {
+    let dir = tempfile::tempdir().unwrap();
+    let frames = dir.path().join("frames");
+    std::fs::create_dir(&frames).unwrap();
+    let folder = format!("{}/", s(&frames));
+    let video = ffmpeg();
+    let mut runs = vec![(frames.join("frame_0001.png"), folder.clone()), (dir.path().join("a.gif"), String::new())];
+    runs.push((dir.path().join("a.apng"), String::new()));
+    if video {
+        runs.push((dir.path().join("a.mp4"), String::new()));
+    }
+    let small = ["--frames", "0..3", "--width", "16", "--height", "12", "--backend", "cpu", "--quiet"];
+    let check = |target: &Path, o: &Output| {
+        let name = target.file_name().unwrap().to_str().unwrap();
+        assert!(!o.status.success(), "{name}: {}", text(o));
+        assert!(text(o).contains(&format!("cannot write {}", target.display())), "{name}: {}", text(o));
+        assert_eq!(std::fs::read(target).unwrap(), b"old", "{name} was changed by a run that failed");
+        let left: Vec<String> = files(target.parent().unwrap()).into_iter().filter(|n| n.starts_with(".vkray-")).collect();
+        assert!(left.is_empty(), "{name}: temporaries left: {left:?}");
+    };
+    for (target, arg) in &runs {
+        std::fs::write(target, b"old").unwrap();
+        let out = if arg.is_empty() { s(target) } else { arg.as_str() };
+        let name = target.file_name().unwrap().to_str().unwrap();
+        let o = vkray_env(&[&["animate", &bounce(), "-o", out][..], &small].concat(), &[("VKRAY_TEST_FAIL_RENAME", name)]);
+        check(target, &o);
+    }
+    // The sequence stopped at its refused frame; run again without the hook it completes, and its
+    // folder muxes (ffmpeg writing the temporary) into a video whose rename is refused.
+    assert!(frames.join("frame_0000.png").is_file() && !frames.join("frame_0002.png").exists());
+    let o = vkray(&[&["animate", &bounce(), "-o", &folder][..], &small].concat());
+    assert!(o.status.success() && std::fs::read(frames.join("frame_0001.png")).unwrap() != b"old", "{}", text(&o));
+    if video {
+        let muxed = dir.path().join("m.mp4");
+        std::fs::write(&muxed, b"old").unwrap();
+        let o = vkray_env(&["animate", "--from-frames", &folder, "-o", s(&muxed)], &[("VKRAY_TEST_FAIL_RENAME", "m.mp4")]);
+        check(&muxed, &o);
+    }
+}
+
 /// A moving camera (an orbit, and keys with a changing field of view) renders each frame as
 /// `render --frame N` does, on the GPU (its camera comes in a rewritten GLOBALS buffer) and on
 /// the CPU; and the GPU frame is not the previous one (the camera did move).

@@ -830,12 +830,12 @@ fn a_vulkan_1_0_device_is_refused_with_its_version() {
     assert!(o.status.success() && text(&o).contains("cpu reference"), "{}", text(&o));
 }
 
-/// An atomic write that fails after its temporary exists (README: "an error never leaves a
-/// partial file or clobbers an existing one"): the output path is a folder, so the final rename
-/// fails once the image is encoded; the error names the path, the folder and its contents are
+/// An output path that is a folder, found once the image is encoded (README: "an error never
+/// leaves a partial file or clobbers an existing one"): refused before any rename (commit_all
+/// checks every target first); the error names the path, the folder and its contents are
 /// untouched, and no temporary is left beside it.
 #[test]
-fn a_failed_rename_leaves_no_temporary_and_clobbers_nothing() {
+fn an_output_that_is_a_folder_is_refused_after_encoding_and_left_alone() {
     let dir = tempfile::tempdir().unwrap();
     let target = dir.path().join("a.png");
     std::fs::create_dir(&target).unwrap();
@@ -859,6 +859,38 @@ fn a_failed_rename_leaves_no_temporary_and_clobbers_nothing() {
     assert!(String::from_utf8_lossy(&o.stderr).contains(target.to_str().unwrap()), "{}", text(&o));
     assert!(target.is_dir() && std::fs::read_to_string(target.join("keep.txt")).unwrap() == "mine");
     assert_eq!(leftovers(dir.path()), Vec::<String>::new());
+}
+
+/// Issue 38 item 4: the rename itself refused (the test hook VKRAY_TEST_FAIL_RENAME=NAME asks
+/// the kernel to rename onto `NAME/`, which it refuses: ENOTDIR), for each kind of output `render`
+/// writes: the run fails naming the file, the file that was there keeps its bytes, and no
+/// temporary is left beside it. With AOVs, the image's rename is the first: none of the AOVs is
+/// written either.
+#[test]
+fn a_refused_rename_keeps_the_old_file_and_leaves_no_temporary() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n);
+    for (name, aov) in [("a.png", None), ("a.jpg", None), ("a.exr", Some("depth"))] {
+        std::fs::write(p(name), b"old").unwrap();
+        let out = p(name);
+        let mut args = vec!["render", "scenes/primitives.json", "-o", out.to_str().unwrap(), "--width", "16"];
+        args.extend(["--height", "12", "--backend", "cpu"]);
+        if let Some(aov) = aov {
+            args.extend(["--aov", aov]);
+        }
+        let o = vkray(&args, &[("VKRAY_TEST_FAIL_RENAME", name)]);
+        assert!(!o.status.success(), "{name}: {}", text(&o));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(&format!("cannot write {}", out.display())), "{name}: {err}");
+        assert_eq!(std::fs::read(p(name)).unwrap(), b"old", "{name} was changed by a render that failed");
+        assert!(!p("a.depth.exr").exists(), "{name}: an AOV was written though the image was not");
+        assert_eq!(leftovers(dir.path()), Vec::<String>::new(), "{name}");
+        // Without the hook the same render replaces the file: the hook alone refused it.
+        if aov.is_none() {
+            let o = vkray(&args, &[]);
+            assert!(o.status.success() && std::fs::read(p(name)).unwrap() != b"old", "{name}: {}", text(&o));
+        }
+    }
 }
 
 /// tests/common's rule for "in CI" (issue 25): any value but "", "false" or "0".
@@ -1185,6 +1217,61 @@ fn the_summary_time_includes_writing() {
     let write = seconds(timings.split("write ").nth(1).unwrap())[0];
     assert!(write > 0.003, "the write must be long enough to tell: {timings}");
     assert!(summary + 0.003 >= phases, "summary {summary} s is less than the phases' {phases} s: {stdout}{timings}");
+}
+
+/// Issue 38 item 5: `--timings` prints, on one stderr line, each phase docs/usage.md names in the
+/// order they run (load, device, flatten and BVH build, upload and pipeline, render, write; the
+/// CPU backend opens no device and uploads nothing), each a time in seconds, and the BVH's nodes,
+/// size and depth: those of the scene's BVH as the library builds it, its nodes counted and its
+/// depth walked here, 32 bytes a node and 4 a reference. `--accel none` says there is none.
+#[test]
+fn timings_name_every_phase_and_the_bvh() {
+    let path = common::project().join("scenes/bunny.json");
+    let bvh = vkray::render::backend::scene_data::<f32>(&common::scene_at(&path, 16, 12), 0).bvh;
+    fn depth(nodes: &[vkray::layout::GpuBvhNode], i: usize) -> u32 {
+        let n = &nodes[i];
+        if n.count > 0 {
+            1
+        } else {
+            1 + depth(nodes, n.first as usize).max(depth(nodes, n.first as usize + 1))
+        }
+    }
+    let mib = (bvh.nodes.len() * 32 + bvh.refs.len() * 4) as f64 / (1 << 20) as f64;
+    let want_bvh = format!("BVH {} nodes, {mib:.1} MiB, depth {}", bvh.nodes.len(), depth(&bvh.nodes, 0));
+    assert!(mib >= 0.1, "a BVH large enough that its size shows: {want_bvh}");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("a.png");
+    let run = |backend: &str, more: &[&str]| {
+        let args = ["render", "scenes/bunny.json", "-o", out.to_str().unwrap(), "--width", "16", "--height", "12"];
+        vkray(&[&args[..], &["--backend", backend, "--timings"], more].concat(), &[])
+    };
+    let cpu = ["load", "flatten+bvh", "render", "write"];
+    let gpu = ["load", "device", "flatten+bvh", "upload+pipeline", "render", "write"];
+    for (backend, phases, more, bvh) in
+        [("cpu", &cpu[..], &[][..], want_bvh.as_str()), ("cpu", &cpu, &["--accel", "none"], "no BVH"), ("gpu", &gpu, &[], &want_bvh)]
+    {
+        let o = run(backend, more);
+        if backend == "gpu" && !o.status.success() && text(&o).contains("no Vulkan") && !common::in_ci() {
+            common::skip("no Vulkan device for the GPU's phases");
+            continue;
+        }
+        assert!(o.status.success(), "{}", text(&o));
+        let err = String::from_utf8_lossy(&o.stderr);
+        let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("vkray: timings: ")).collect();
+        let [line] = lines[..] else { panic!("{backend}: one timings line, not {}: {err}", lines.len()) };
+        let (times, size) = line["vkray: timings: ".len()..].split_once("; ").expect("phases; BVH");
+        let named: Vec<&str> = times
+            .split(", ")
+            .map(|t| {
+                let (name, secs) = t.split_once(' ').unwrap_or_else(|| panic!("{backend}: a phase is NAME SECONDS s: {t}"));
+                let secs = secs.strip_suffix(" s").and_then(|x| x.parse::<f64>().ok());
+                assert!(secs.is_some_and(|x| x >= 0.0), "{backend}: phase {name}'s time: {t}");
+                name
+            })
+            .collect();
+        assert_eq!(named, phases, "{backend} {more:?}: {line}");
+        assert_eq!(size, bvh, "{backend} {more:?}: {line}");
+    }
 }
 
 /// Issue 36 item 3: one output rule. `compare --diff` follows its name as `render -o` does (PNG,

@@ -1,6 +1,10 @@
-//! Docs and command line in step (issue 26): every flag README.md and docs/usage.md name exists
-//! in some `vkray <command> --help`, and every flag a `--help` shows is documented in
-//! docs/usage.md. A renamed, added or removed flag fails here until the docs follow.
+//! Docs and command line in step (issues 26 and 38), per subcommand. Every page (README.md and
+//! every docs/ page) is read for flags: a flag after `vkray SUB` (in a command of a code block,
+//! which its indented lines continue, or in a code span; `cargo run ... -- SUB` counts) must be a
+//! flag of SUB; a flag in prose must be one of some subcommand's, and on a page about one
+//! subcommand (`PAGE_SUBJECT`) one of that subcommand's. Every flag a subcommand has is in
+//! docs/usage.md under that subcommand, and no help text a user reads names a Rust path. A
+//! renamed, added, removed or misplaced flag fails here until the docs follow.
 
 mod common;
 
@@ -8,9 +12,27 @@ use std::collections::{BTreeMap, BTreeSet};
 
 const COMMANDS: [&str; 9] = ["render", "animate", "view", "probe", "compare", "bench", "info", "completions", "man"];
 
-/// Flags of other programs the docs mention (cargo's, a test harness's): not vkray's.
-const NOT_VKRAY: [&str; 9] =
-    ["--release", "--test", "--nocapture", "--example", "--path", "--lib", "--no-run", "--skip", "--no-fail-fast"];
+/// Flags of other programs the docs name in prose (cargo's, a test harness's, GNU parallel's,
+/// Slurm's): not vkray's. Code-block lines that run no vkray command are not read at all.
+const NOT_VKRAY: [&str; 13] = [
+    "--release",
+    "--test",
+    "--nocapture",
+    "--example",
+    "--path",
+    "--lib",
+    "--no-run",
+    "--skip",
+    "--no-fail-fast",
+    "--bench",
+    "--features",
+    "--sshlogin",
+    "--return",
+];
+
+/// Pages about one subcommand: their prose flags are that subcommand's.
+const PAGE_SUBJECT: [(&str, &str); 3] =
+    [("docs/export.md", "animate"), ("docs/viewer.md", "view"), ("docs/render-farm.md", "animate")];
 
 /// Every `--flag` in `text`.
 fn flags(text: &str) -> BTreeSet<String> {
@@ -37,39 +59,278 @@ fn flags(text: &str) -> BTreeSet<String> {
     out
 }
 
-fn help_flags() -> BTreeMap<String, Vec<&'static str>> {
-    let mut all: BTreeMap<String, Vec<&str>> = BTreeMap::new();
-    for cmd in COMMANDS {
-        let o = common::vkray(&[cmd, "--help"], &[]);
-        assert!(o.status.success(), "vkray {cmd} --help: {}", common::text(&o));
-        let help = String::from_utf8_lossy(&o.stdout).into_owned();
-        // Only the options list: the examples after it are documented usage, not definitions.
-        let options = help.split("Example").next().unwrap();
-        for f in flags(options) {
-            all.entry(f).or_default().push(cmd);
-        }
-    }
-    all
+/// Each subcommand's long flags (but --help), from the definition `--help` and the man pages are
+/// rendered from.
+fn definition() -> BTreeMap<String, BTreeSet<String>> {
+    let mut cmd = vkray::cli::command();
+    cmd.build();
+    let subs: BTreeMap<String, BTreeSet<String>> = cmd
+        .get_subcommands()
+        .filter(|s| !s.is_hide_set())
+        .map(|s| {
+            let longs = s.get_arguments().filter(|a| !a.is_hide_set()).filter_map(|a| a.get_long());
+            (s.get_name().to_string(), longs.filter(|l| *l != "help").map(|l| format!("--{l}")).collect())
+        })
+        .collect();
+    assert_eq!(subs.keys().map(String::as_str).collect::<Vec<_>>(), {
+        let mut c = COMMANDS.to_vec();
+        c.sort();
+        c
+    });
+    subs
 }
 
-#[test]
-fn every_documented_flag_exists_and_every_flag_is_documented() {
-    let help = help_flags();
-    assert!(help.contains_key("--soft-shadows") && help.contains_key("--quality"), "{help:?}");
-    let read = |p: &str| std::fs::read_to_string(common::project().join(p)).unwrap();
-    let usage = read("docs/usage.md");
-    let mut problems = vec![];
-    for (doc, text) in [("README.md", read("README.md")), ("docs/usage.md", usage.clone())] {
-        for f in flags(&text) {
-            if !help.contains_key(&f) && !NOT_VKRAY.contains(&f.as_str()) {
-                problems.push(format!("{doc} names {f}, which no `vkray <command> --help` has"));
+/// A flag a page names: at which line, and under which subcommand (None: in prose).
+#[derive(Debug)]
+struct Mention {
+    line: usize,
+    sub: Option<String>,
+    flag: String,
+}
+
+/// The subcommand a command in `segment` runs (`vkray SUB`, or `cargo run ... -- SUB`) and its
+/// arguments (to the closing quote where the command is quoted: `--wrap 'vkray ...'`).
+fn command_in(segment: &str) -> Option<(String, &str)> {
+    let word_at = |at: usize| -> Option<(String, &str)> {
+        let rest = &segment[at..];
+        let word = rest.split(|c: char| !c.is_ascii_alphanumeric()).next().unwrap_or_default();
+        let args = &rest[word.len()..];
+        let args = match segment[..at].trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == ' ').chars().next_back() {
+            Some(q @ ('\'' | '"')) => args.split(q).next().unwrap_or_default(),
+            _ => args,
+        };
+        COMMANDS.contains(&word).then(|| (word.to_string(), args))
+    };
+    let mut from = 0;
+    while let Some(i) = segment[from..].find("vkray ") {
+        let at = from + i;
+        let starts_word = segment[..at].chars().next_back().is_none_or(|c| !(c.is_ascii_alphanumeric() || c == '-'));
+        if let Some(found) = word_at(at + "vkray ".len()).filter(|_| starts_word) {
+            return Some(found);
+        }
+        from = at + 1;
+    }
+    let cargo = segment.find("cargo run")?;
+    let at = cargo + segment[cargo..].find(" -- ")? + " -- ".len();
+    word_at(at)
+}
+
+/// What a page names, and the subcommands whose synopsis says `[every render flag]`.
+fn mentions(text: &str) -> (Vec<Mention>, BTreeSet<String>) {
+    let mut out = vec![];
+    let mut inherit = BTreeSet::new();
+    let mut fenced = false;
+    // The command a fenced line's indented continuation belongs to.
+    let mut carried: Option<String> = None;
+    let add = |line: usize, sub: Option<&String>, text: &str, out: &mut Vec<Mention>| {
+        for flag in flags(text) {
+            out.push(Mention { line, sub: sub.cloned(), flag });
+        }
+    };
+    for (n, line) in text.lines().enumerate() {
+        let n = n + 1;
+        if line.trim_start().starts_with("```") {
+            fenced = !fenced;
+            carried = None;
+            continue;
+        }
+        if fenced {
+            let continues = line.starts_with(char::is_whitespace) && carried.is_some();
+            let mut now = if continues { carried.clone() } else { None };
+            for (i, segment) in segments(line).into_iter().enumerate() {
+                match command_in(segment) {
+                    Some((sub, args)) => {
+                        add(n, Some(&sub), args, &mut out);
+                        if segment.contains("every render flag") {
+                            inherit.insert(sub.clone());
+                        }
+                        now = Some(sub);
+                    }
+                    // Another program's arguments (after a pipe, or a line of its own).
+                    None if i > 0 || !continues => {}
+                    None => {
+                        let sub = carried.clone().unwrap();
+                        if segment.contains("every render flag") {
+                            inherit.insert(sub.clone());
+                        }
+                        add(n, Some(&sub), segment, &mut out);
+                    }
+                }
+            }
+            carried = now;
+            continue;
+        }
+        // Prose: code spans are the odd parts between backticks.
+        for (i, part) in line.split('`').enumerate() {
+            if i % 2 == 0 {
+                add(n, None, part, &mut out);
+                continue;
+            }
+            let first = part.split_whitespace().next().unwrap_or_default();
+            match command_in(part) {
+                Some((sub, args)) => add(n, Some(&sub), args, &mut out),
+                // `render --frame N`: a subcommand and its flags.
+                None if COMMANDS.contains(&first) && part.contains(" --") => {
+                    add(n, Some(&first.to_string()), &part[first.len()..], &mut out)
+                }
+                None => add(n, None, part, &mut out),
             }
         }
     }
-    let documented = flags(&usage);
-    for (f, cmds) in &help {
-        if f != "--help" && f != "--version" && !documented.contains(f) {
-            problems.push(format!("{f} ({}) is not in docs/usage.md", cmds.join(", ")));
+    (out, inherit)
+}
+
+/// A shell line's commands: split at pipes, `&&`, `||` and `;` (spaced: `auto|gpu|cpu` lists
+/// values).
+fn segments(line: &str) -> Vec<&str> {
+    let mut parts = vec![line];
+    for sep in [" | ", " && ", " || ", "; "] {
+        parts = parts.into_iter().flat_map(|p| p.split(sep)).collect();
+    }
+    parts
+}
+
+/// README.md and every page under docs/, as (path from the project, text).
+fn pages() -> Vec<(String, String)> {
+    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|e| e == "md") {
+                out.push(p);
+            }
+        }
+    }
+    let root = common::project();
+    let mut paths = vec![root.join("README.md")];
+    walk(&root.join("docs"), &mut paths);
+    paths.sort();
+    paths
+        .into_iter()
+        .map(|p| {
+            let text = std::fs::read_to_string(&p).unwrap();
+            (p.strip_prefix(&root).unwrap().to_string_lossy().into_owned(), text)
+        })
+        .collect()
+}
+
+/// What is wrong with the flags `page` names, given the definition.
+fn misplaced(page: &str, text: &str, def: &BTreeMap<String, BTreeSet<String>>) -> Vec<String> {
+    let subject = PAGE_SUBJECT.iter().find(|(p, _)| *p == page).map(|(_, s)| *s);
+    let mut problems = vec![];
+    for Mention { line, sub, flag } in mentions(text).0 {
+        // Another program's flag, in prose; under a vkray command every flag is vkray's.
+        let other = sub.is_none() && NOT_VKRAY.contains(&flag.as_str());
+        match sub.as_deref().or(subject) {
+            Some(sub) if !other && !def[sub].contains(&flag) => {
+                problems.push(format!("{page}:{line}: {flag} is given to `vkray {sub}`, which has no {flag}"))
+            }
+            None if !other && !def.values().any(|f| f.contains(&flag)) => {
+                problems.push(format!("{page}:{line}: {flag} is no flag of any `vkray <command>`"))
+            }
+            _ => {}
+        }
+    }
+    problems
+}
+
+#[test]
+fn every_flag_a_page_names_is_a_flag_of_the_subcommand_it_is_named_under() {
+    let def = definition();
+    assert!(def["render"].contains("--soft-shadows") && def["animate"].contains("--fps"), "{def:?}");
+    let mut problems = vec![];
+    let mut read = 0;
+    for (page, text) in pages() {
+        read += !mentions(&text).0.is_empty() as usize;
+        problems.extend(misplaced(&page, &text, &def));
+    }
+    assert!(read >= 10, "only {read} pages name flags: the pages were not found or not read");
+    // The examples each --help ends with are documentation too.
+    let mut cmd = vkray::cli::command();
+    cmd.build();
+    for sub in cmd.get_subcommands() {
+        let examples = sub.get_after_help().map(|h| format!("```\n{h}\n```")).unwrap_or_default();
+        problems.extend(misplaced(&format!("vkray {} --help", sub.get_name()), &examples, &def));
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+#[test]
+fn every_flag_of_a_subcommand_is_in_docs_usage_under_it() {
+    let def = definition();
+    let usage = std::fs::read_to_string(common::project().join("docs/usage.md")).unwrap();
+    let (said, inherit) = mentions(&usage);
+    let under = |sub: &str| -> BTreeSet<&str> {
+        said.iter().filter(|m| m.sub.as_deref() == Some(sub)).map(|m| m.flag.as_str()).collect()
+    };
+    assert!(inherit.contains("animate") && inherit.contains("view"), "the synopsis's [every render flag]: {inherit:?}");
+    let mut problems = vec![];
+    for (sub, flags) in &def {
+        let mut documented = under(sub);
+        if inherit.contains(sub) {
+            documented.extend(under("render"));
+        }
+        for f in flags {
+            if f != "--version" && !documented.contains(f.as_str()) {
+                problems.push(format!("`vkray {sub}` has {f}, which docs/usage.md does not show under `vkray {sub}`"));
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+/// Mentions are read per subcommand: a flag under the wrong subcommand, in a code block's
+/// continued command, a code span or a subject page's prose, is caught; another program's flags
+/// are not read as vkray's.
+#[test]
+fn mentions_are_read_under_their_subcommand() {
+    let def = definition();
+    let text = "```sh\nvkray probe s.json --rays r.json\n            [--fps F]\ncargo run --release -- compare a b --diff d\n\
+                sbatch --wrap 'vkray info --kernels s' --parsable\nvkray render s -o - | display --resume\n```\n\
+                Use `vkray compare --spp 4` or `bench --aov depth`; `--shard` and `--sshlogin` in prose.\n";
+    let got: Vec<String> = mentions(text).0.iter().map(|m| format!("{}:{:?}:{}", m.line, m.sub, m.flag)).collect();
+    assert_eq!(
+        got,
+        [
+            "2:Some(\"probe\"):--rays",
+            "3:Some(\"probe\"):--fps",
+            "4:Some(\"compare\"):--diff",
+            "5:Some(\"info\"):--kernels",
+            "8:Some(\"compare\"):--spp",
+            "8:Some(\"bench\"):--aov",
+            "8:None:--shard",
+            "8:None:--sshlogin",
+        ]
+    );
+    let problems = misplaced("docs/x.md", text, &def);
+    assert_eq!(problems.len(), 3, "{problems:#?}");
+    for (flag, sub) in [("--fps", "probe"), ("--spp", "compare"), ("--aov", "bench")] {
+        assert!(problems.iter().any(|p| p.contains(&format!("{flag} is given to `vkray {sub}`"))), "{problems:#?}");
+    }
+    assert!(misplaced("docs/viewer.md", "Prose names `--resume`.", &def)[0].contains("`vkray view`"));
+}
+
+/// No help text names a Rust path (issue 36 item 8): every subcommand's short and long help,
+/// with its flags' help and examples, and vkray's own.
+#[test]
+fn no_help_text_names_a_rust_path() {
+    let mut cmd = vkray::cli::command();
+    cmd.build();
+    let mut texts = vec![("vkray".to_string(), cmd.render_long_help().to_string()), ("vkray -h".into(), cmd.render_help().to_string())];
+    for sub in cmd.get_subcommands_mut() {
+        let name = sub.get_name().to_string();
+        texts.push((format!("vkray {name} --help"), sub.render_long_help().to_string()));
+        texts.push((format!("vkray {name} -h"), sub.render_help().to_string()));
+    }
+    assert!(texts.len() > 2 * COMMANDS.len(), "{} help texts", texts.len());
+    let mut problems = vec![];
+    for (what, text) in &texts {
+        for rust in ["crate::", "::", "src/", ".rs)", ".rs "] {
+            if let Some(at) = text.find(rust) {
+                let line = text[..at].rsplit('\n').next().unwrap_or_default().to_string() + &text[at..].lines().next().unwrap_or_default();
+                problems.push(format!("{what} names a Rust path ({rust}): {line}"));
+            }
         }
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));

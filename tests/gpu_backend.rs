@@ -311,3 +311,35 @@ fn renderers_sharing_one_scene_render_as_their_own_uploads() {
     assert!(b.render(0).unwrap() == own_b, "moving one renderer's camera moved the other's");
     assert_eq!(ctx.validation_errors(), 0);
 }
+
+/// Issue 38 item 5: VKRAY_SUBMISSION_MS is the time a renderer's submissions aim at, read from
+/// the environment the context is opened with, and at least 1 ms (0 would cut a frame into
+/// single camera samples); without it, docs/real-gpus.md's aims: 250 ms on a CPU driver, 75 ms
+/// on a GPU.
+#[test]
+fn the_submission_aim_is_vkray_submission_ms_and_at_least_1_ms() {
+    use std::time::Duration;
+    let Some(plain) = common::gpu() else { return };
+    // One sphere: the least kernel to compile, three times.
+    let text = r#"{"lights": [], "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {}}],
+        "vkray": {"width": 8, "height": 6}}"#;
+    let scene = parse_scene(text, Path::new("sphere.json")).unwrap();
+    let data = vkray::render::backend::scene_data::<f32>(&scene, 0);
+    let cpu_driver = plain.info.kind == ash::vk::PhysicalDeviceType::CPU;
+    let default = Duration::from_millis(if cpu_driver { 250 } else { 75 });
+    let aim = |ctx: &std::sync::Arc<vkray::gpu::Context>| vkray::gpu::Renderer::new(ctx, &data).unwrap().submission_target();
+    if std::env::var_os("VKRAY_SUBMISSION_MS").is_none() {
+        assert_eq!(aim(&plain), default, "the default aim on {}", plain.info.name);
+    }
+    for (value, want) in [("0", 1), ("40", 40)] {
+        let opts = vkray::gpu::ContextOptions {
+            validation: true,
+            device: Some(plain.info.name.clone()),
+            env: vkray::settings::EnvSettings::from_lookup(|k| (k == "VKRAY_SUBMISSION_MS").then(|| value.to_string())),
+            ..Default::default()
+        };
+        let ctx = vkray::gpu::Context::new(&opts).unwrap();
+        assert_eq!(aim(&ctx), Duration::from_millis(want), "VKRAY_SUBMISSION_MS={value}");
+        assert_eq!(ctx.validation_errors(), 0);
+    }
+}

@@ -138,6 +138,43 @@ fn exr_channel(path: &Path, name: &str) -> Vec<f64> {
     }
 }
 
+/// Issue 38 item 4: `-o a.exr` is the linear colour unclamped (docs/usage.md), read as the f32
+/// channels it holds, not through the quantising reader. A BASIC plane filling the view of the
+/// fixed camera (z = 5, every camera ray meets it) with colour (2.5, 1.5, 0.5) and one light it
+/// can see: every pixel is that colour once (BASIC is its colour once per visible light), above
+/// 1 in two channels. The three numbers are exact in f32, and the colour passes through nothing
+/// but the visibility factor 1: held exactly. The PNG of the same render is clamped: 255, 255,
+/// 128 (0.5 · 255 = 127.5, rounded half up).
+#[test]
+fn an_exr_keeps_colours_above_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("bright.json");
+    std::fs::write(
+        &scene,
+        r#"{"lights": [{"pos": [0, 0, -10], "color": [1, 1, 1], "intensity": 1, "attenuate": 1}],
+            "objects": [{"type": "plane", "normal": [0, 0, 1], "dist": 5, "material": {"type": "BASIC_MATERIAL", "color": [2.5, 1.5, 0.5]}}],
+            "vkray": {"width": 4, "height": 3}}"#,
+    )
+    .unwrap();
+    for (backend, run) in [("cpu", true), ("gpu", common::gpu().is_some())] {
+        if !run {
+            continue;
+        }
+        let exr = dir.path().join(format!("{backend}.exr"));
+        let png = dir.path().join(format!("{backend}.png"));
+        for out in [&exr, &png] {
+            let o = common::vkray(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--backend", backend], &[]);
+            assert!(o.status.success(), "{}", common::text(&o));
+        }
+        for (channel, want) in [("R", 2.5), ("G", 1.5), ("B", 0.5)] {
+            let got = exr_channel(&exr, channel);
+            assert_eq!(got, vec![want; 12], "{backend}: channel {channel} of the EXR");
+        }
+        let bytes = image::open(&png).unwrap().to_rgba8().into_raw();
+        assert!(bytes.chunks(4).all(|p| p == [255, 255, 128, 255]), "{backend}: the PNG: {:?}", &bytes[..4]);
+    }
+}
+
 #[test]
 fn render_aov_writes_the_same_files_on_both_backends() {
     let dir = common::out_dir("aov");

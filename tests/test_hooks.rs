@@ -36,18 +36,37 @@ fn only_test_hooks_rs_reads_a_test_hook() {
     assert!(readers.is_empty(), "test hooks read outside src/test_hooks.rs:\n{}", readers.join("\n"));
 }
 
-/// `cargo test` builds the binary the tests spawn with its hooks (the dev-dependency on itself):
-/// a device described as Vulkan 1.0 through VKRAY_TEST_DEVICE_API is listed as unsupported.
+/// `cargo test` builds the binary the tests spawn with its hooks (the dev-dependency on itself),
+/// and `vkray info` marks a device below Vulkan 1.1 unsupported (docs/usage.md; issue 38 item 5):
+/// every device line when each is described as 1.0 (VKRAY_TEST_DEVICE_API), the version the
+/// line shows; none described as 1.1, the least vkray takes.
 #[test]
-fn the_binary_the_tests_spawn_has_its_hooks() {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_vkray"))
-        .arg("info")
-        .env("VKRAY_TEST_DEVICE_API", "1.0")
-        .output()
-        .expect("run vkray info");
-    let text = String::from_utf8_lossy(&out.stdout);
-    if text.contains("no Vulkan devices") || !out.status.success() {
-        return common::skip(&format!("no Vulkan device to describe:\n{text}"));
+fn the_binary_the_tests_spawn_has_its_hooks_and_info_marks_a_pre_1_1_device() {
+    let info = |api: &str| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_vkray"))
+            .arg("info")
+            .env("VKRAY_TEST_DEVICE_API", api)
+            .output()
+            .expect("run vkray info");
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let old = info("1.0");
+    if old.contains("no Vulkan devices") {
+        return common::skip(&format!("no Vulkan device to describe:\n{old}"));
     }
-    assert!(text.contains("unsupported: vkray needs Vulkan 1.1"), "the hook was not read:\n{text}");
+    // A device's first line: "0: NAME (KIND), Vulkan 1.0.0, driver ...".
+    let devices = |text: &str| -> Vec<String> {
+        text.lines().filter(|l| l.split(':').next().is_some_and(|i| i.parse::<u32>().is_ok())).map(String::from).collect()
+    };
+    let marked = " - unsupported: vkray needs Vulkan 1.1";
+    let lines = devices(&old);
+    assert!(!lines.is_empty(), "no device lines:\n{old}");
+    for l in &lines {
+        assert!(l.contains(", Vulkan 1.0.0,") && l.ends_with(marked), "the hook was not read, or 1.0 not marked:\n{l}");
+    }
+    let least = info("1.1");
+    for l in devices(&least) {
+        assert!(l.contains(", Vulkan 1.1.0,") && !l.contains("unsupported"), "Vulkan 1.1 is enough:\n{l}");
+    }
 }

@@ -62,6 +62,12 @@ pub struct Renderer<R: KernelReal> {
     floor: u64,
     /// A fixed band size in camera samples instead of the pace (tests: many bands, one image).
     fixed_band: Option<u64>,
+    /// The time each submission aims at (tests: VKRAY_SUBMISSION_MS reaches the renderer).
+    #[doc(hidden)]
+    pub fn submission_target(&self) -> std::time::Duration {
+        self.pace.get().target
+    }
+
     /// Submissions made since the renderer was built.
     submissions: std::cell::Cell<u64>,
 }
@@ -516,6 +522,12 @@ impl<R: KernelReal> Renderer<R> {
     /// Rows a tile holds (the frame's height where its targets fit the device's target limit).
     pub fn tile_rows(&self) -> u32 {
         self.tile
+    }
+
+    /// The time each submission aims at (tests: VKRAY_SUBMISSION_MS reaches the renderer).
+    #[doc(hidden)]
+    pub fn submission_target(&self) -> std::time::Duration {
+        self.pace.get().target
     }
 
     /// Submissions made since the renderer was built.

@@ -69,8 +69,27 @@ impl AtomicFile {
             use std::os::unix::fs::MetadataExt;
             let _ = std::os::unix::fs::fchown(self.tmp.as_file(), Some(old.uid()), Some(old.gid()));
         }
-        self.tmp.persist(&path).map_err(|e| e.error).with_context(|| format!("cannot write {}", path.display()))?;
+        // A failed rename hands the temporary back inside the error, which drops it here: removed.
+        self.tmp
+            .persist(rename_target(&path))
+            .map_err(|e| e.error)
+            .with_context(|| format!("cannot write {}", path.display()))?;
         Ok(())
+    }
+}
+
+/// Where the rename of a commit to `path` goes: `path` itself, except under the test hook
+/// `VKRAY_TEST_FAIL_RENAME=NAME`, where a target whose file name is NAME is asked for as `NAME/`,
+/// which the kernel refuses (ENOTDIR: a file is no folder). The tests of a failed rename thus
+/// reach the real rename and what follows it, with the old file in place.
+fn rename_target(path: &Path) -> PathBuf {
+    match crate::test_hooks::var("VKRAY_TEST_FAIL_RENAME") {
+        Some(name) if path.file_name().is_some_and(|n| n == name.as_str()) => {
+            let mut refused = path.as_os_str().to_os_string();
+            refused.push("/");
+            PathBuf::from(refused)
+        }
+        _ => path.to_path_buf(),
     }
 }
 
