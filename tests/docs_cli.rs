@@ -59,17 +59,40 @@ fn flags(text: &str) -> BTreeSet<String> {
     out
 }
 
-/// Each subcommand's long flags (but --help), from the definition `--help` and the man pages are
+/// A subcommand's flags: `--long` names, and `-s` names as the long ones they stand for.
+#[derive(Debug)]
+struct Flags {
+    longs: BTreeSet<String>,
+    shorts: BTreeMap<String, String>,
+}
+
+impl Flags {
+    fn has(&self, flag: &str) -> bool {
+        self.longs.contains(flag) || self.shorts.contains_key(flag)
+    }
+
+    /// The long name of `flag` (itself if it is one).
+    fn long<'a>(&'a self, flag: &'a str) -> &'a str {
+        self.shorts.get(flag).map(String::as_str).unwrap_or(flag)
+    }
+}
+
+/// Each subcommand's flags (but --help), from the definition `--help` and the man pages are
 /// rendered from.
-fn definition() -> BTreeMap<String, BTreeSet<String>> {
+fn definition() -> BTreeMap<String, Flags> {
     let mut cmd = vkray::cli::command();
     cmd.build();
-    let subs: BTreeMap<String, BTreeSet<String>> = cmd
+    let subs: BTreeMap<String, Flags> = cmd
         .get_subcommands()
         .filter(|s| !s.is_hide_set())
         .map(|s| {
-            let longs = s.get_arguments().filter(|a| !a.is_hide_set()).filter_map(|a| a.get_long());
-            (s.get_name().to_string(), longs.filter(|l| *l != "help").map(|l| format!("--{l}")).collect())
+            let args: Vec<&clap::Arg> = s.get_arguments().filter(|a| !a.is_hide_set() && a.get_id() != "help").collect();
+            let longs = args.iter().filter_map(|a| a.get_long()).map(|l| format!("--{l}")).collect();
+            let shorts = args
+                .iter()
+                .filter_map(|a| Some((format!("-{}", a.get_short()?), format!("--{}", a.get_long()?))))
+                .collect();
+            (s.get_name().to_string(), Flags { longs, shorts })
         })
         .collect();
     assert_eq!(subs.keys().map(String::as_str).collect::<Vec<_>>(), {
@@ -78,6 +101,14 @@ fn definition() -> BTreeMap<String, BTreeSet<String>> {
         c
     });
     subs
+}
+
+/// Every `-x` (one letter) word in `text`: a short flag, in a command's arguments.
+fn shorts(text: &str) -> BTreeSet<String> {
+    text.split(|c: char| c.is_whitespace() || "[]()`,|".contains(c))
+        .filter(|w| w.len() == 2 && w.starts_with('-') && w.as_bytes()[1].is_ascii_alphabetic())
+        .map(String::from)
+        .collect()
 }
 
 /// A flag a page names: at which line, and under which subcommand (None: in prose).
@@ -123,7 +154,8 @@ fn mentions(text: &str) -> (Vec<Mention>, BTreeSet<String>) {
     // The command a fenced line's indented continuation belongs to.
     let mut carried: Option<String> = None;
     let add = |line: usize, sub: Option<&String>, text: &str, out: &mut Vec<Mention>| {
-        for flag in flags(text) {
+        let short = if sub.is_some() { shorts(text) } else { BTreeSet::new() };
+        for flag in flags(text).into_iter().chain(short) {
             out.push(Mention { line, sub: sub.cloned(), flag });
         }
     };
@@ -216,17 +248,17 @@ fn pages() -> Vec<(String, String)> {
 }
 
 /// What is wrong with the flags `page` names, given the definition.
-fn misplaced(page: &str, text: &str, def: &BTreeMap<String, BTreeSet<String>>) -> Vec<String> {
+fn misplaced(page: &str, text: &str, def: &BTreeMap<String, Flags>) -> Vec<String> {
     let subject = PAGE_SUBJECT.iter().find(|(p, _)| *p == page).map(|(_, s)| *s);
     let mut problems = vec![];
     for Mention { line, sub, flag } in mentions(text).0 {
         // Another program's flag, in prose; under a vkray command every flag is vkray's.
         let other = sub.is_none() && NOT_VKRAY.contains(&flag.as_str());
         match sub.as_deref().or(subject) {
-            Some(sub) if !other && !def[sub].contains(&flag) => {
+            Some(sub) if !other && !def[sub].has(&flag) => {
                 problems.push(format!("{page}:{line}: {flag} is given to `vkray {sub}`, which has no {flag}"))
             }
-            None if !other && !def.values().any(|f| f.contains(&flag)) => {
+            None if !other && !def.values().any(|f| f.has(&flag)) => {
                 problems.push(format!("{page}:{line}: {flag} is no flag of any `vkray <command>`"))
             }
             _ => {}
@@ -238,7 +270,7 @@ fn misplaced(page: &str, text: &str, def: &BTreeMap<String, BTreeSet<String>>) -
 #[test]
 fn every_flag_a_page_names_is_a_flag_of_the_subcommand_it_is_named_under() {
     let def = definition();
-    assert!(def["render"].contains("--soft-shadows") && def["animate"].contains("--fps"), "{def:?}");
+    assert!(def["render"].has("--soft-shadows") && def["animate"].has("--fps") && def["render"].has("-o"), "{def:?}");
     let mut problems = vec![];
     let mut read = 0;
     for (page, text) in pages() {
@@ -262,7 +294,7 @@ fn every_flag_of_a_subcommand_is_in_docs_usage_under_it() {
     let usage = std::fs::read_to_string(common::project().join("docs/usage.md")).unwrap();
     let (said, inherit) = mentions(&usage);
     let under = |sub: &str| -> BTreeSet<&str> {
-        said.iter().filter(|m| m.sub.as_deref() == Some(sub)).map(|m| m.flag.as_str()).collect()
+        said.iter().filter(|m| m.sub.as_deref() == Some(sub)).map(|m| def[sub].long(&m.flag)).collect()
     };
     assert!(inherit.contains("animate") && inherit.contains("view"), "the synopsis's [every render flag]: {inherit:?}");
     let mut problems = vec![];
@@ -271,7 +303,7 @@ fn every_flag_of_a_subcommand_is_in_docs_usage_under_it() {
         if inherit.contains(sub) {
             documented.extend(under("render"));
         }
-        for f in flags {
+        for f in &flags.longs {
             if f != "--version" && !documented.contains(f.as_str()) {
                 problems.push(format!("`vkray {sub}` has {f}, which docs/usage.md does not show under `vkray {sub}`"));
             }
@@ -297,6 +329,7 @@ fn mentions_are_read_under_their_subcommand() {
             "3:Some(\"probe\"):--fps",
             "4:Some(\"compare\"):--diff",
             "5:Some(\"info\"):--kernels",
+            "6:Some(\"render\"):-o",
             "8:Some(\"compare\"):--spp",
             "8:Some(\"bench\"):--aov",
             "8:None:--shard",
