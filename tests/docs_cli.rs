@@ -77,16 +77,17 @@ impl Flags {
     }
 }
 
-/// Each subcommand's flags (but --help), from the definition `--help` and the man pages are
+/// Each subcommand's flags, from the definition `--help` and the man pages are
 /// rendered from.
 fn definition() -> BTreeMap<String, Flags> {
     let mut cmd = vkray::cli::command();
     cmd.build();
     let subs: BTreeMap<String, Flags> = cmd
         .get_subcommands()
-        .filter(|s| !s.is_hide_set())
+        // clap's own `help` subcommand is no vkray command.
+        .filter(|s| !s.is_hide_set() && s.get_name() != "help")
         .map(|s| {
-            let args: Vec<&clap::Arg> = s.get_arguments().filter(|a| !a.is_hide_set() && a.get_id() != "help").collect();
+            let args: Vec<&clap::Arg> = s.get_arguments().filter(|a| !a.is_hide_set()).collect();
             let longs = args.iter().filter_map(|a| a.get_long()).map(|l| format!("--{l}")).collect();
             let shorts = args
                 .iter()
@@ -119,31 +120,44 @@ struct Mention {
     flag: String,
 }
 
-/// The subcommand a command in `segment` runs (`vkray SUB`, or `cargo run ... -- SUB`) and its
-/// arguments (to the closing quote where the command is quoted: `--wrap 'vkray ...'`).
-fn command_in(segment: &str) -> Option<(String, &str)> {
-    let word_at = |at: usize| -> Option<(String, &str)> {
-        let rest = &segment[at..];
-        let word = rest.split(|c: char| !c.is_ascii_alphanumeric()).next().unwrap_or_default();
-        let args = &rest[word.len()..];
-        let args = match segment[..at].trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == ' ').chars().next_back() {
-            Some(q @ ('\'' | '"')) => args.split(q).next().unwrap_or_default(),
-            _ => args,
-        };
-        COMMANDS.contains(&word).then(|| (word.to_string(), args))
-    };
+/// The commands in `segment` (`vkray SUB`, or `cargo run ... -- SUB`): each subcommand and its
+/// arguments, up to the next command or, where the command is quoted (`--wrap 'vkray ...'`), to
+/// the closing quote.
+fn commands_in(segment: &str) -> Vec<(String, &str)> {
+    // Where each subcommand's name starts.
+    let mut starts = vec![];
     let mut from = 0;
     while let Some(i) = segment[from..].find("vkray ") {
         let at = from + i;
         let starts_word = segment[..at].chars().next_back().is_none_or(|c| !(c.is_ascii_alphanumeric() || c == '-'));
-        if let Some(found) = word_at(at + "vkray ".len()).filter(|_| starts_word) {
-            return Some(found);
+        if starts_word {
+            starts.push(at + "vkray ".len());
         }
         from = at + 1;
     }
-    let cargo = segment.find("cargo run")?;
-    let at = cargo + segment[cargo..].find(" -- ")? + " -- ".len();
-    word_at(at)
+    if let Some(cargo) = segment.find("cargo run") {
+        if let Some(i) = segment[cargo..].find(" -- ") {
+            starts.push(cargo + i + " -- ".len());
+        }
+    }
+    starts.sort();
+    let mut out = vec![];
+    for (k, &at) in starts.iter().enumerate() {
+        let rest = &segment[at..];
+        let word = rest.split(|c: char| !c.is_ascii_alphanumeric()).next().unwrap_or_default();
+        if !COMMANDS.contains(&word) {
+            continue;
+        }
+        let end = starts.get(k + 1).map_or(segment.len(), |&next| next.saturating_sub("vkray ".len()));
+        let args = &segment[at + word.len()..end.max(at + word.len())];
+        let quote = segment[..at].trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == ' ').chars().next_back();
+        let args = match quote {
+            Some(q @ ('\'' | '"')) => args.split(q).next().unwrap_or_default(),
+            _ => args,
+        };
+        out.push((word.to_string(), args));
+    }
+    out
 }
 
 /// What a page names, and the subcommands whose synopsis says `[every render flag]`.
@@ -170,23 +184,22 @@ fn mentions(text: &str) -> (Vec<Mention>, BTreeSet<String>) {
             let continues = line.starts_with(char::is_whitespace) && carried.is_some();
             let mut now = if continues { carried.clone() } else { None };
             for (i, segment) in segments(line).into_iter().enumerate() {
-                match command_in(segment) {
-                    Some((sub, args)) => {
-                        add(n, Some(&sub), args, &mut out);
-                        if segment.contains("every render flag") {
-                            inherit.insert(sub.clone());
-                        }
-                        now = Some(sub);
+                let commands = commands_in(segment);
+                for (sub, args) in &commands {
+                    add(n, Some(sub), args, &mut out);
+                    if args.contains("every render flag") {
+                        inherit.insert(sub.clone());
                     }
-                    // Another program's arguments (after a pipe, or a line of its own).
-                    None if i > 0 || !continues => {}
-                    None => {
-                        let sub = carried.clone().unwrap();
-                        if segment.contains("every render flag") {
-                            inherit.insert(sub.clone());
-                        }
-                        add(n, Some(&sub), segment, &mut out);
+                    now = Some(sub.clone());
+                }
+                // A line that goes on with the command above; else another program's arguments
+                // (after a pipe, or a line of its own), not read.
+                if commands.is_empty() && i == 0 && continues {
+                    let sub = carried.clone().unwrap();
+                    if segment.contains("every render flag") {
+                        inherit.insert(sub.clone());
                     }
+                    add(n, Some(&sub), segment, &mut out);
                 }
             }
             carried = now;
@@ -199,13 +212,16 @@ fn mentions(text: &str) -> (Vec<Mention>, BTreeSet<String>) {
                 continue;
             }
             let first = part.split_whitespace().next().unwrap_or_default();
-            match command_in(part) {
-                Some((sub, args)) => add(n, Some(&sub), args, &mut out),
-                // `render --frame N`: a subcommand and its flags.
-                None if COMMANDS.contains(&first) && part.contains(" --") => {
-                    add(n, Some(&first.to_string()), &part[first.len()..], &mut out)
+            let commands = commands_in(part);
+            if !commands.is_empty() {
+                for (sub, args) in &commands {
+                    add(n, Some(sub), args, &mut out);
                 }
-                None => add(n, None, part, &mut out),
+            } else if COMMANDS.contains(&first) && part.contains(" --") {
+                // `render --frame N`: a subcommand and its flags.
+                add(n, Some(&first.to_string()), &part[first.len()..], &mut out)
+            } else {
+                add(n, None, part, &mut out)
             }
         }
     }
@@ -304,7 +320,7 @@ fn every_flag_of_a_subcommand_is_in_docs_usage_under_it() {
             documented.extend(under("render"));
         }
         for f in &flags.longs {
-            if f != "--version" && !documented.contains(f.as_str()) {
+            if f != "--help" && f != "--version" && !documented.contains(f.as_str()) {
                 problems.push(format!("`vkray {sub}` has {f}, which docs/usage.md does not show under `vkray {sub}`"));
             }
         }

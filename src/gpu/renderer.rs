@@ -62,12 +62,6 @@ pub struct Renderer<R: KernelReal> {
     floor: u64,
     /// A fixed band size in camera samples instead of the pace (tests: many bands, one image).
     fixed_band: Option<u64>,
-    /// The time each submission aims at (tests: VKRAY_SUBMISSION_MS reaches the renderer).
-    #[doc(hidden)]
-    pub fn submission_target(&self) -> std::time::Duration {
-        self.pace.get().target
-    }
-
     /// Submissions made since the renderer was built.
     submissions: std::cell::Cell<u64>,
 }

@@ -36,18 +36,19 @@ fn corridor(floor: f64, ceiling: f64, wall: f64, extra: &str) -> String {
     )
 }
 
-/// The pixel on every backend against weight · WALL_COLOUR. Tolerances: f64 1e-12 relative
-/// (the weights are exact binary fractions, the colour is BASIC's own); f32 1e-6 relative: the
-/// colour's f32 rounding (2⁻²⁴) and one product per bounce. A bounce's reflectivity applied
-/// twice or not at all changes the weight by a factor 2 or more.
+/// The pixel on every backend against weight · WALL_COLOUR. Tolerances: f64, the output's
+/// rounding to f32 (the weights are products of powers of two, exact, or of 0.001 and 1; the
+/// colour is BASIC's own). f32: the colour and a reflectivity rounded to f32 (2⁻²⁴ relative
+/// each) and one product per bounce, exact for powers of two: at most three roundings here
+/// (0.001's, its product and the colour's), 1.8e-7; 2e-7. A bounce's reflectivity applied twice
+/// or not at all changes the weight by a factor 2 or more.
 fn assert_weight(text: &str, weight: f64, what: &str) {
     for r in every_backend(&scene(text)) {
-        let tol = if r.f32 { 1e-6 } else { OUTPUT_ROUNDING };
+        let tol = if r.f32 { 2e-7 } else { OUTPUT_ROUNDING };
         let c = r.frame.color[0];
         for ch in 0..3 {
             let want = weight * WALL_COLOUR[ch];
             let got = c[ch] as f64;
-            eprintln!("MEASURE bounce {what} {} {ch}: {:e}", r.backend, (got - want).abs() / want.max(1e-300));
             assert!(
                 (got - want).abs() <= tol * want.max(f64::MIN_POSITIVE) || (want == 0.0 && got == 0.0),
                 "{what} on {}: channel {ch} is {got}, want {want} (weight {weight}; got {} of the wall's colour)",

@@ -114,15 +114,17 @@ fn centre(i: u32, j: u32) -> (f64, f64) {
     ((i as f64 + 0.5) / W as f64 * 2.0 - 1.0, 1.0 - (j as f64 + 0.5) / HEIGHT as f64 * 2.0)
 }
 
-/// Tolerances. CPU f64: the direction is normalised once, the sphere solved and the normal
-/// (p − c)/r formed from p = eye + t·d with |p| ≤ 1026, each in f64: a few ulps of 1026/1000,
-/// far below 1e-12. f32 (the reference's f32 twin and the kernel): the same steps in f32, each
-/// rounding by 2⁻²⁴ ≈ 6e-8 of its magnitude (1026/1000 for p − c): 4e-7 is about seven of them,
-/// and 2e-6 relative on the depth the quadratic's root. A half-pixel shift moves a direction by
-/// more than 0.1 here, a 0.8 made 0.81 by more than 0.005.
+/// Tolerances. CPU f64: the direction normalised, the sphere solved and the normal (p − c)/r
+/// formed in f64 (a few ulps of 1026/1000, about 1e-15), then rounded to the f32 output:
+/// OUTPUT_ROUNDING. f32 (the reference's f32 twin and the kernel): the same steps in f32, each
+/// rounding by 2⁻²⁴ ≈ 6e-8 of its magnitude (1026/1000 for p − c), a square root and a division
+/// up to 3 ulps on a Vulkan device: 4e-7 is about seven roundings, for the normal and for the
+/// depth (the quadratic's root). A half-pixel shift moves a direction by more than 0.1 here, a
+/// 0.8 made 0.81 by more than 0.005, a swapped rotation order moves the eye by 25√2 or turns
+/// every direction.
 fn tolerances(f32: bool) -> (f64, f64) {
     if f32 {
-        (4e-7, 2e-6)
+        (4e-7, 4e-7)
     } else {
         (OUTPUT_ROUNDING, OUTPUT_ROUNDING)
     }
@@ -145,7 +147,6 @@ fn every_camera_ray_is_m_times_the_pixel_centres_direction() {
                     let k = (j * W + i) as usize;
                     let got = DVec3::from(r.frame.normal[k].map(f64::from));
                     let err = (got - want).abs().max_element();
-                    eprintln!("MEASURE camera {} {}: normal {:e} depth {:e}", c.what, r.backend, err, (r.frame.depth[k] as f64 - RADIUS).abs() / RADIUS);
                     assert!(
                         err <= normal_tol,
                         "{} on {}: pixel ({i}, {j}) looks along {}, not {} (off by {err:e})",

@@ -40,7 +40,6 @@ fn assert_outputs(text: &str, object: u32, normal: [f32; 3], what: &str) {
         assert_eq!(f.normal[0], normal, "{what} on {}: the primary hit's normal, turned towards the ray", r.backend);
         let tol = if r.f32 { 3e-7 } else { OUTPUT_ROUNDING };
         let got = f.depth[0] as f64;
-        eprintln!("MEASURE depth {what} {}: {:e}", r.backend, (got - depth).abs() / depth);
         assert!(
             (got - depth).abs() <= tol * depth,
             "{what} on {}: depth {got}, want 5√2 = {depth} (a leak from the reflection: 15√2 = {}, 10√2 = {})",

@@ -30,9 +30,13 @@ fn color(data: &SceneData<f64>, from: DVec3, to: DVec3) -> DVec3 {
 
 /// `got` within `rel` of `want`'s largest component, componentwise.
 fn close(got: DVec3, want: DVec3, rel: f64, what: &str) {
+    within(got, want, rel * want.abs().max_element(), what);
+}
+
+/// `got` within `abs` of `want`, componentwise.
+fn within(got: DVec3, want: DVec3, abs: f64, what: &str) {
     let err = (got - want).abs().max_element();
-    eprintln!("MEASURE {what}: rel {:e}", err / want.abs().max_element().max(1e-300));
-    assert!(err <= rel * want.abs().max_element().max(1e-300), "{what}: got {got}, want {want} (off by {err:e})");
+    assert!(err <= abs, "{what}: got {got}, want {want} (off by {err:e}, more than {abs:e})");
 }
 
 /// f64 arithmetic on an exact derivation.
@@ -43,8 +47,8 @@ const EXACT: f64 = 1e-14;
 /// colour (0.042 of 0.092 off the peak; at the peak R·V rounds to 1 and pow is exact).
 const PHONG: f64 = 2.4e-7;
 
-/// A unit direction whose hand values are rounded to seven decimals: each within half a unit of
-/// the seventh, 5e-8 (an ulp's worth of f64 arithmetic on top is 1e-16).
+/// A unit direction whose hand values are rounded to seven decimals: each component within half a
+/// unit of the seventh, 5e-8 absolute (an ulp's worth of f64 arithmetic on top is 1e-16).
 const DECIMALS: f64 = 5e-8;
 
 const FLOOR_LAMBERT: &str = r#"{"type": "plane", "normal": [0, 1, 0], "dist": 0, "material": {"type": "LAMBERT_MATERIAL", "color": [0.5, 0.5, 0.5]}}"#;
@@ -166,11 +170,11 @@ fn glass_refracts_by_eta_entering_and_its_inverse_leaving_and_tir_both_ways() {
     // From above the plane the normal (0, 1, 0) needs no turning: entering.
     let (inside, r) = through(&black, ray_at(20.0, true));
     assert!(!inside);
-    close(r.unwrap().dir, DVec3::new(0.1710101, -0.9852693, 0.0), DECIMALS, "entering at 20°");
+    within(r.unwrap().dir, DVec3::new(0.1710101, -0.9852693, 0.0), DECIMALS, "entering at 20°");
     // From below, the normal is turned: leaving. Mirror the expected direction for a ray going up.
     let (inside, r) = through(&black, ray_at(20.0, false));
     assert!(inside);
-    close(r.unwrap().dir, DVec3::new(0.6840403, 0.7294442, 0.0), DECIMALS, "leaving at 20°");
+    within(r.unwrap().dir, DVec3::new(0.6840403, 0.7294442, 0.0), DECIMALS, "leaving at 20°");
     let (_, r) = through(&black, ray_at(45.0, false));
     assert!(r.is_none(), "past the critical angle, `black` ends the path");
     let (_, r) = through(&glass("reflect"), ray_at(45.0, false));

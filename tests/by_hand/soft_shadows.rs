@@ -32,7 +32,6 @@ fn assert_grey(text: &str, want: f64, what: &str) {
     for r in every_backend(&scene(text)) {
         let tol = if r.f32 { 1e-6 } else { OUTPUT_ROUNDING };
         let c = r.frame.color[0];
-        eprintln!("MEASURE shadow {what} {}: {:e}", r.backend, (c[0] as f64 - want).abs() / want);
         for (ch, &got) in c[..3].iter().enumerate() {
             assert!(
                 (got as f64 - want).abs() <= tol * want,
