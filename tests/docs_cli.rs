@@ -317,7 +317,8 @@ fn every_flag_of_a_subcommand_is_in_docs_usage_under_it() {
     for (sub, flags) in &def {
         let mut documented = under(sub);
         if inherit.contains(sub) {
-            documented.extend(under("render"));
+            // `[every render flag]`: what the synopsis shows under render that render has.
+            documented.extend(under("render").into_iter().filter(|f| def["render"].has(f)));
         }
         for f in &flags.longs {
             if f != "--help" && f != "--version" && !documented.contains(f.as_str()) {
