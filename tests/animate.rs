@@ -430,7 +430,7 @@ fn a_refused_rename_keeps_each_writers_old_file_and_leaves_no_temporary() {
         let name = target.file_name().unwrap().to_str().unwrap();
         assert!(!o.status.success(), "{name}: {}", text(o));
         assert!(text(o).contains(&format!("cannot write {}", target.display())), "{name}: {}", text(o));
-        assert_eq!(std::fs::read(target).unwrap(), b"old", "{name} was changed by a run that failed");
+        assert!(std::fs::read(target).unwrap() == b"old", "{name} was changed by a run that failed");
         let left: Vec<String> = files(target.parent().unwrap()).into_iter().filter(|n| n.starts_with(".vkray-")).collect();
         assert!(left.is_empty(), "{name}: temporaries left: {left:?}");
     };

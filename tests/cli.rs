@@ -865,11 +865,16 @@ fn an_output_that_is_a_folder_is_refused_after_encoding_and_left_alone() {
 /// the kernel to rename onto `NAME/`, which it refuses: ENOTDIR), for each kind of output `render`
 /// writes: the run fails naming the file, the file that was there keeps its bytes, and no
 /// temporary is left beside it. With AOVs, the image's rename is the first: none of the AOVs is
-/// written either.
+/// written either; and an AOV's rename refused after the image's succeeded puts the old image
+/// back (docs/usage.md: "a failure leaves none of them"), leaving no hidden copy behind.
 #[test]
 fn a_refused_rename_keeps_the_old_file_and_leaves_no_temporary() {
     let dir = tempfile::tempdir().unwrap();
     let p = |n: &str| dir.path().join(n);
+    let hidden = |dir: &Path| -> Vec<String> {
+        let names = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned());
+        names.filter(|n| n.starts_with('.')).collect()
+    };
     for (name, aov) in [("a.png", None), ("a.jpg", None), ("a.exr", Some("depth"))] {
         std::fs::write(p(name), b"old").unwrap();
         let out = p(name);
@@ -882,7 +887,7 @@ fn a_refused_rename_keeps_the_old_file_and_leaves_no_temporary() {
         assert!(!o.status.success(), "{name}: {}", text(&o));
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(&format!("cannot write {}", out.display())), "{name}: {err}");
-        assert_eq!(std::fs::read(p(name)).unwrap(), b"old", "{name} was changed by a render that failed");
+        assert!(std::fs::read(p(name)).unwrap() == b"old", "{name} was changed by a render that failed");
         assert!(!p("a.depth.exr").exists(), "{name}: an AOV was written though the image was not");
         assert_eq!(leftovers(dir.path()), Vec::<String>::new(), "{name}");
         // Without the hook the same render replaces the file: the hook alone refused it.
@@ -891,6 +896,18 @@ fn a_refused_rename_keeps_the_old_file_and_leaves_no_temporary() {
             assert!(o.status.success() && std::fs::read(p(name)).unwrap() != b"old", "{name}: {}", text(&o));
         }
     }
+    // The last rename of three refused (the image's, then depth's, then normal's): the image is
+    // put back, the depth AOV, new, removed again, the normal AOV never replaced.
+    let out = p("a.exr");
+    std::fs::write(p("a.normal.exr"), b"old normal").unwrap();
+    let args = ["render", "scenes/primitives.json", "-o", out.to_str().unwrap(), "--width", "16", "--height", "12"];
+    let args = [&args[..], &["--backend", "cpu", "--aov", "depth,normal"]].concat();
+    let o = vkray(&args, &[("VKRAY_TEST_FAIL_RENAME", "a.normal.exr")]);
+    assert!(!o.status.success() && text(&o).contains("a.normal.exr"), "{}", text(&o));
+    assert!(std::fs::read(&out).unwrap() == b"old", "the image was replaced though an AOV failed");
+    assert!(!p("a.depth.exr").exists(), "a new AOV was left though another failed");
+    assert!(std::fs::read(p("a.normal.exr")).unwrap() == b"old normal", "the normal AOV was replaced");
+    assert_eq!(hidden(dir.path()), Vec::<String>::new(), "temporaries or kept copies left");
 }
 
 /// tests/common's rule for "in CI" (issue 25): any value but "", "false" or "0".

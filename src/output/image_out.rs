@@ -143,19 +143,76 @@ pub fn write_target(path: &Path) -> PathBuf {
     p
 }
 
-/// Commits several files together: none is renamed into place unless all can be. A rename within
-/// one directory fails only where the target is a directory (the temporaries already prove the
-/// directory writable), so that is checked for all before the first rename.
+/// Commits several files together: all of them or none. A rename within one directory fails
+/// mostly where the target is a directory (the temporaries already prove the directory
+/// writable), so that is checked for all before the first rename; for any other failure the
+/// files already renamed are put back: each file that was there is kept under a hard link
+/// beside it until all are in place, and renamed back if a later one fails (a new file is
+/// removed). Where a link cannot be made (a filesystem without them) that file is not restored.
 pub fn commit_all(files: Vec<AtomicFile>) -> Result<()> {
     for f in &files {
         if f.path().is_dir() {
             anyhow::bail!("cannot write {}: it is a directory", f.path().display());
         }
     }
-    for f in files {
-        f.commit()?;
+    let before: Vec<Before> = files.iter().map(|f| Before::keep(f.path())).collect();
+    let mut done: Vec<(PathBuf, Before)> = vec![];
+    for (f, before) in files.into_iter().zip(before) {
+        let path = f.path().to_path_buf();
+        if let Err(e) = f.commit() {
+            for (path, before) in done.into_iter().rev() {
+                before.restore(&path);
+            }
+            return Err(e);
+        }
+        done.push((path, before));
     }
     Ok(())
+}
+
+/// What was at a target before a commit_all: nothing, or the old file under a hidden hard link
+/// (removed when dropped), or an old file no link could keep.
+enum Before {
+    Absent,
+    Kept(tempfile::NamedTempFile<()>, Pending),
+    Unkept,
+}
+
+impl Before {
+    fn keep(path: &Path) -> Before {
+        if std::fs::symlink_metadata(path).is_err() {
+            return Before::Absent;
+        }
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        match tempfile::Builder::new().prefix(".vkray-").suffix(".kept").make_in(dir, |p| std::fs::hard_link(path, p)) {
+            Ok(link) => {
+                pending().push(link.path().to_path_buf());
+                let registered = Pending(link.path().to_path_buf());
+                Before::Kept(link, registered)
+            }
+            Err(_) => Before::Unkept,
+        }
+    }
+
+    /// Puts the old state of `path` back after its new file was renamed into place.
+    fn restore(self, path: &Path) {
+        match self {
+            Before::Absent => {
+                let _ = std::fs::remove_file(path);
+            }
+            // Should the rename back fail too, the old file stays under its hidden name rather
+            // than go with the link.
+            Before::Kept(link, _registered) => {
+                if let Err(e) = link.persist(path) {
+                    let _ = e.file.keep();
+                }
+            }
+            Before::Unkept => {}
+        }
+    }
 }
 
 /// Encodes `img` as PNG into `path` atomically.
