@@ -431,14 +431,16 @@ fn a_refused_rename_keeps_each_writers_old_file_and_leaves_no_temporary() {
         assert!(!o.status.success(), "{name}: {}", text(o));
         assert!(text(o).contains(&format!("cannot write {}", target.display())), "{name}: {}", text(o));
         assert!(std::fs::read(target).unwrap() == b"old", "{name} was changed by a run that failed");
-        let left: Vec<String> = files(target.parent().unwrap()).into_iter().filter(|n| n.starts_with(".vkray-")).collect();
+        let left: Vec<String> =
+            files(target.parent().unwrap()).into_iter().filter(|n| n.starts_with(".vkray-")).collect();
         assert!(left.is_empty(), "{name}: temporaries left: {left:?}");
     };
     for (target, arg) in &runs {
         std::fs::write(target, b"old").unwrap();
         let out = if arg.is_empty() { s(target) } else { arg.as_str() };
         let name = target.file_name().unwrap().to_str().unwrap();
-        let o = vkray_env(&[&["animate", &bounce(), "-o", out][..], &small].concat(), &[("VKRAY_TEST_FAIL_RENAME", name)]);
+        let o =
+            vkray_env(&[&["animate", &bounce(), "-o", out][..], &small].concat(), &[("VKRAY_TEST_FAIL_RENAME", name)]);
         check(target, &o);
     }
     // The sequence stopped at its refused frame; run again without the hook it completes, and its
@@ -449,7 +451,8 @@ fn a_refused_rename_keeps_each_writers_old_file_and_leaves_no_temporary() {
     if video {
         let muxed = dir.path().join("m.mp4");
         std::fs::write(&muxed, b"old").unwrap();
-        let o = vkray_env(&["animate", "--from-frames", &folder, "-o", s(&muxed)], &[("VKRAY_TEST_FAIL_RENAME", "m.mp4")]);
+        let o =
+            vkray_env(&["animate", "--from-frames", &folder, "-o", s(&muxed)], &[("VKRAY_TEST_FAIL_RENAME", "m.mp4")]);
         check(&muxed, &o);
     }
 }

@@ -977,7 +977,8 @@ fn a_device_that_matches_nothing_is_refused_on_every_backend() {
 
 /// Issue 36 item 8: messages that say what holds. A side out of range is told the range vkray
 /// takes (not u32's, not "use -- -5"); an unknown scene key far from every known one gets no
-/// "did you mean"; help texts name no Rust path.
+/// "did you mean". (That no help text names a Rust path is tests/docs_cli.rs's, over every
+/// help text.)
 #[test]
 fn messages_say_what_holds() {
     for side in ["-5", "0", "99999"] {
@@ -1016,14 +1017,6 @@ fn messages_say_what_holds() {
     std::fs::write(&afile, "").unwrap();
     let o = vkray(&["bench", "--quick", "--backends-only", "--out", afile.to_str().unwrap()], &[]);
     assert!(!o.status.success() && text(&o).contains("exists and is not a folder"), "{}", text(&o));
-
-    for sub in ["render", "animate", "view", "probe", "bench", "compare", "info"] {
-        let o = vkray(&[sub, "--help"], &[]);
-        let help = String::from_utf8_lossy(&o.stdout);
-        for rust in ["crate::", "src/", ".rs)"] {
-            assert!(!help.contains(rust), "vkray {sub} --help names a Rust path ({rust}): {help}");
-        }
-    }
 }
 
 /// Issue 36 item 5: values that cannot do what they say are refused (`probe --t-min nan`, with
@@ -1264,9 +1257,11 @@ fn timings_name_every_phase_and_the_bvh() {
     };
     let cpu = ["load", "flatten+bvh", "render", "write"];
     let gpu = ["load", "device", "flatten+bvh", "upload+pipeline", "render", "write"];
-    for (backend, phases, more, bvh) in
-        [("cpu", &cpu[..], &[][..], want_bvh.as_str()), ("cpu", &cpu, &["--accel", "none"], "no BVH"), ("gpu", &gpu, &[], &want_bvh)]
-    {
+    for (backend, phases, more, bvh) in [
+        ("cpu", &cpu[..], &[][..], want_bvh.as_str()),
+        ("cpu", &cpu, &["--accel", "none"], "no BVH"),
+        ("gpu", &gpu, &[], &want_bvh),
+    ] {
         let o = run(backend, more);
         if backend == "gpu" && !o.status.success() && text(&o).contains("no Vulkan") && !common::in_ci() {
             common::skip("no Vulkan device for the GPU's phases");
@@ -1280,7 +1275,8 @@ fn timings_name_every_phase_and_the_bvh() {
         let named: Vec<&str> = times
             .split(", ")
             .map(|t| {
-                let (name, secs) = t.split_once(' ').unwrap_or_else(|| panic!("{backend}: a phase is NAME SECONDS s: {t}"));
+                let (name, secs) =
+                    t.split_once(' ').unwrap_or_else(|| panic!("{backend}: a phase is NAME SECONDS s: {t}"));
                 let secs = secs.strip_suffix(" s").and_then(|x| x.parse::<f64>().ok());
                 assert!(secs.is_some_and(|x| x >= 0.0), "{backend}: phase {name}'s time: {t}");
                 name

@@ -335,7 +335,8 @@ fn every_flag_of_a_subcommand_is_in_docs_usage_under_it() {
 #[test]
 fn mentions_are_read_under_their_subcommand() {
     let def = definition();
-    let text = "```sh\nvkray probe s.json --rays r.json\n            [--fps F]\ncargo run --release -- compare a b --diff d\n\
+    let text =
+        "```sh\nvkray probe s.json --rays r.json\n            [--fps F]\ncargo run --release -- compare a b --diff d\n\
                 sbatch --wrap 'vkray info --kernels s' --parsable\nvkray render s -o - | display --resume\n```\n\
                 Use `vkray compare --spp 4` or `bench --aov depth`; `--shard` and `--sshlogin` in prose.\n";
     let got: Vec<String> = mentions(text).0.iter().map(|m| format!("{}:{:?}:{}", m.line, m.sub, m.flag)).collect();
@@ -367,7 +368,10 @@ fn mentions_are_read_under_their_subcommand() {
 fn no_help_text_names_a_rust_path() {
     let mut cmd = vkray::cli::command();
     cmd.build();
-    let mut texts = vec![("vkray".to_string(), cmd.render_long_help().to_string()), ("vkray -h".into(), cmd.render_help().to_string())];
+    let mut texts = vec![
+        ("vkray".to_string(), cmd.render_long_help().to_string()),
+        ("vkray -h".into(), cmd.render_help().to_string()),
+    ];
     for sub in cmd.get_subcommands_mut() {
         let name = sub.get_name().to_string();
         texts.push((format!("vkray {name} --help"), sub.render_long_help().to_string()));
@@ -378,7 +382,8 @@ fn no_help_text_names_a_rust_path() {
     for (what, text) in &texts {
         for rust in ["crate::", "::", "src/", ".rs)", ".rs "] {
             if let Some(at) = text.find(rust) {
-                let line = text[..at].rsplit('\n').next().unwrap_or_default().to_string() + &text[at..].lines().next().unwrap_or_default();
+                let before = text[..at].rsplit('\n').next().unwrap_or_default();
+                let line = format!("{before}{}", text[at..].lines().next().unwrap_or_default());
                 problems.push(format!("{what} names a Rust path ({rust}): {line}"));
             }
         }

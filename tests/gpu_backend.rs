@@ -327,7 +327,8 @@ fn the_submission_aim_is_vkray_submission_ms_and_at_least_1_ms() {
     let data = vkray::render::backend::scene_data::<f32>(&scene, 0);
     let cpu_driver = plain.info.kind == ash::vk::PhysicalDeviceType::CPU;
     let default = Duration::from_millis(if cpu_driver { 250 } else { 75 });
-    let aim = |ctx: &std::sync::Arc<vkray::gpu::Context>| vkray::gpu::Renderer::new(ctx, &data).unwrap().submission_target();
+    let aim =
+        |ctx: &std::sync::Arc<vkray::gpu::Context>| vkray::gpu::Renderer::new(ctx, &data).unwrap().submission_target();
     if std::env::var_os("VKRAY_SUBMISSION_MS").is_none() {
         assert_eq!(aim(&plain), default, "the default aim on {}", plain.info.name);
     }

@@ -163,7 +163,10 @@ fn an_exr_keeps_colours_above_one() {
         let exr = dir.path().join(format!("{backend}.exr"));
         let png = dir.path().join(format!("{backend}.png"));
         for out in [&exr, &png] {
-            let o = common::vkray(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--backend", backend], &[]);
+            let o = common::vkray(
+                &["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--backend", backend],
+                &[],
+            );
             assert!(o.status.success(), "{}", common::text(&o));
         }
         for (channel, want) in [("R", 2.5), ("G", 1.5), ("B", 0.5)] {

@@ -57,7 +57,10 @@ fn the_binary_the_tests_spawn_has_its_hooks_and_info_marks_a_pre_1_1_device() {
     }
     // A device's first line: "0: NAME (KIND), Vulkan 1.0.0, driver ...".
     let devices = |text: &str| -> Vec<String> {
-        text.lines().filter(|l| l.split(':').next().is_some_and(|i| i.parse::<u32>().is_ok())).map(String::from).collect()
+        text.lines()
+            .filter(|l| l.split(':').next().is_some_and(|i| i.parse::<u32>().is_ok()))
+            .map(String::from)
+            .collect()
     };
     let marked = " - unsupported: vkray needs Vulkan 1.1";
     let lines = devices(&old);

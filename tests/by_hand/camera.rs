@@ -100,7 +100,8 @@ fn cases() -> Vec<Case> {
 
 fn scene_of(c: &Case) -> vkray::scene::Scene {
     let e = c.eye;
-    let angle = c.camera_angle.map(|a| format!(r#""cameraAngle": [{}, {}, {}], "#, a[0], a[1], a[2])).unwrap_or_default();
+    let angle =
+        c.camera_angle.map(|a| format!(r#""cameraAngle": [{}, {}, {}], "#, a[0], a[1], a[2])).unwrap_or_default();
     let camera = c.look_at.map(|l| format!(r#", "camera": {{{l}}}"#)).unwrap_or_default();
     scene(&format!(
         r#"{{{angle}"lights": [], "objects": [{{"type": "sphere", "center": [{}, {}, {}], "radius": {RADIUS},

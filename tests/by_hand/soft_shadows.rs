@@ -180,7 +180,10 @@ fn jittered_samples_each_fill_their_own_cell() {
             assert!(d.dot(n).abs() < tol, "sample {s} is off the plane facing the point: {d}");
             for (along, axis, (lo, hi)) in [("i", ax, cell(s % k)), ("j", ay, cell(s / k))] {
                 let x = d.dot(axis);
-                assert!(x >= lo - tol && x <= hi + tol, "key {pixel} sample {s}: {x} along {along} is outside [{lo}, {hi}]");
+                assert!(
+                    x >= lo - tol && x <= hi + tol,
+                    "key {pixel} sample {s}: {x} along {along} is outside [{lo}, {hi}]"
+                );
             }
         }
     }
@@ -197,7 +200,8 @@ fn sphere_samples_lie_on_the_sphere_in_their_own_cells() {
     let (k, r) = (4u32, 2.0);
     let c = DVec3::new(3.0, -2.0, 1.0);
     let tol = 1e-6;
-    for (name, pattern) in [("sphereAngles", ShadowPattern::SphereAngles), ("sphereSolidAngle", ShadowPattern::SphereSolidAngle)]
+    for (name, pattern) in
+        [("sphereAngles", ShadowPattern::SphereAngles), ("sphereSolidAngle", ShadowPattern::SphereSolidAngle)]
     {
         let soft = sampling(pattern, k, r);
         for pixel in 0..64 {
@@ -205,7 +209,11 @@ fn sphere_samples_lie_on_the_sphere_in_their_own_cells() {
                 // The axis does not matter to the sphere patterns: any.
                 let d = light_sample_point::<f64>(c, DVec3::Y, &soft, s, key(pixel)) - c;
                 let (i, j) = ((s % k) as f64, (s / k) as f64);
-                assert!((d.length() - r).abs() < tol * r, "{name}: sample {s} is {} from the centre, not {r}", d.length());
+                assert!(
+                    (d.length() - r).abs() < tol * r,
+                    "{name}: sample {s} is {} from the centre, not {r}",
+                    d.length()
+                );
                 let theta = d.y.atan2(d.x).rem_euclid(2.0 * PI);
                 // A θ just under 2π may read as just over 0 after rounding: compare on the circle.
                 let lo = 2.0 * PI * i / k as f64;
@@ -217,11 +225,17 @@ fn sphere_samples_lie_on_the_sphere_in_their_own_cells() {
                 if pattern == ShadowPattern::SphereAngles {
                     let phi = d.truncate().length().atan2(d.z);
                     let (lo, hi) = (PI * j / k as f64, PI * (j + 1.0) / k as f64);
-                    assert!(phi >= lo - tol && phi <= hi + tol, "{name}: key {pixel} sample {s}: φ = {phi} outside [{lo}, {hi}]");
+                    assert!(
+                        phi >= lo - tol && phi <= hi + tol,
+                        "{name}: key {pixel} sample {s}: φ = {phi} outside [{lo}, {hi}]"
+                    );
                 } else {
                     let u = d.z / r;
                     let (lo, hi) = (j / k as f64 * 2.0 - 1.0, (j + 1.0) / k as f64 * 2.0 - 1.0);
-                    assert!(u >= lo - tol && u <= hi + tol, "{name}: key {pixel} sample {s}: u = {u} outside [{lo}, {hi}]");
+                    assert!(
+                        u >= lo - tol && u <= hi + tol,
+                        "{name}: key {pixel} sample {s}: u = {u} outside [{lo}, {hi}]"
+                    );
                 }
             }
         }
@@ -255,7 +269,10 @@ fn sphere_solid_angle_samples_are_uniform_and_sphere_angles_denser_at_the_poles(
     let oblique = DVec3::new(1.0, 2.0, -2.0) / 3.0;
     for towards in [DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z, -DVec3::Z, oblique] {
         let got = share(ShadowPattern::SphereSolidAngle, towards);
-        assert!((got - 0.1).abs() < 0.007, "sphereSolidAngle: {got} of the samples within cos 0.8 of {towards}, not 0.1");
+        assert!(
+            (got - 0.1).abs() < 0.007,
+            "sphereSolidAngle: {got} of the samples within cos 0.8 of {towards}, not 0.1"
+        );
     }
     let polar = share(ShadowPattern::SphereAngles, DVec3::Z);
     let want = 0.8f64.acos() / PI;
