@@ -518,6 +518,12 @@ impl<R: KernelReal> Renderer<R> {
         self.tile
     }
 
+    /// The time each submission aims at (tests: VKRAY_SUBMISSION_MS reaches the renderer).
+    #[doc(hidden)]
+    pub fn submission_target(&self) -> std::time::Duration {
+        self.pace.get().target
+    }
+
     /// Submissions made since the renderer was built.
     pub fn submissions(&self) -> u64 {
         self.submissions.get()
