@@ -1,88 +1,118 @@
 #!/usr/bin/env bash
-# Issue 23 item 6: what a first machine with a real GPU should report, in one file to send back.
+# The GPU check on a machine with a real GPU, this repository and cargo (docs/real-gpus.md, "The
+# GPU check"); where there is no Rust toolchain, make the bundle elsewhere (scripts/gpu-bundle.sh)
+# and run its run.sh there instead: this script is that run plus what needs the repository.
 #
-#   scripts/gpu-check.sh [DEVICE] [REPORT.md]
+#   scripts/gpu-check.sh [--allow-cpu] [--no-tests] [--out DIR] [DEVICE]
 #
-# DEVICE: an index from `vkray info` or part of a device's name (default: the device vkray would
-# pick). Prints `vkray info`; runs the whole test suite against that device (VKRAY_TEST_DEVICE;
-# not under CI=true, so a test that needs what the machine lacks, such as Mesa 22.3 or Xvfb, says
-# SKIPPED instead of failing); renders every COS 426 scene (../shared/cos426, else scenes/) on the
-# GPU and with the CPU f64 reference and compares them (the parity bar: <= 0.5 % of pixels off by
-# more than 2/255); prints the device compiler's statistics for the kernels (`vkray info
-# --kernels`, and on RADV a wave32 bench); runs `vkray bench --quick`. Everything goes to REPORT.md (default
-# gpu-check-<host>-<date>.md) as well as the terminal. Needs cargo and the Vulkan loader; the
-# validation layers (vulkan-validationlayers, or the Vulkan SDK) for the tests.
-set -uo pipefail
-cd "$(dirname "$0")/.."
-device=${1:-}
-report=${2:-gpu-check-$(hostname -s 2>/dev/null || echo host)-$(date +%Y%m%d-%H%M%S).md}
-vkray=target/release/vkray
-dev_args=()
-[ -n "$device" ] && dev_args=(--device "$device")
+# DEVICE: an index from `vkray info` or part of a device's name (default: a GPU before a CPU
+# driver). Builds the release binary; stops at once, with one line that says why, where there is
+# no loader, no driver or only a CPU driver (unless --allow-cpu: a check on lavapipe is not a GPU
+# check); makes a bundle in target/gpu-check-bundle (the COS 426 scenes where ../shared/cos426 or
+# VKRAY_COS426_DIR has them, else it says they are skipped) and runs its run.sh on the device
+# into DIR (default gpu-check-HOST-DATE): DIR/report.md. Then it adds to the report the whole
+# test suite run against that device (VKRAY_TEST_DEVICE, without CI=true, so a test that needs
+# what the machine lacks, such as Mesa 22.3 or Xvfb, says SKIPPED; --no-tests leaves it out) and,
+# on RADV, the quick bench with compute in wave32. Exit 0: every step passed; 1: a step failed
+# (the report says which); 2: the check could not run.
+set -euo pipefail
+export LC_ALL=C
+vk_prog=gpu-check.sh
+root=$(cd "$(dirname "$0")/.." && pwd)
+# shellcheck source=scripts/gpu-bundle/devices.sh
+. "$root/scripts/gpu-bundle/devices.sh"
+allow_cpu=0 tests=1 out="" want=""
+while (($#)); do
+    case $1 in
+        --allow-cpu) allow_cpu=1 ;;
+        --no-tests) tests=0 ;;
+        --out) out=${2:?--out needs a folder}; shift ;;
+        -h | --help) sed -n '2,/^set /{/^set /d;s/^# \{0,1\}//;p}' "$0"; exit 0 ;;
+        -*) vk_die "unknown option $1 (gpu-check.sh --help)" ;;
+        *) [[ -z $want ]] || vk_die "one DEVICE only (got \"$want\" and \"$1\")"; want=$1 ;;
+    esac
+    shift
+done
+command -v cargo >/dev/null ||
+    vk_die "no cargo on PATH: on a machine without Rust, run a bundle's run.sh (scripts/gpu-bundle.sh makes it)"
+cd "$root"
+out=${out:-gpu-check-$(uname -n)-$(date +%Y%m%d-%H%M%S)}
+[[ ! -e $out ]] || vk_die "$out exists: give the check a new folder for its report"
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 
-section() { printf '\n## %s\n\n' "$1"; }
-fence() { echo '```'; cat; echo '```'; }
+echo "gpu-check.sh: cargo build --release (fat LTO: minutes)"
+cargo build --release --quiet || vk_die "cargo build --release failed"
+vkray=$root/target/release/vkray
+# The device first, so that a machine without one stops before the bundle's references are
+# rendered. An NVIDIA manifest written here serves run.sh too (VK_DRIVER_FILES, exported).
+vk_find_devices "$vkray" "" "$scratch"
+vk_choose_device "$want" "$allow_cpu"
+dev=$vk_picked
+echo "gpu-check.sh: device $(vk_describe "$dev"); loader: $vk_loader_note; driver: $vk_driver_note"
 
+bundle_flags=(--binary "$vkray" --no-loader --no-validation-layer --no-tarball)
+cos426=${VKRAY_COS426_DIR:-$root/../shared/cos426}
+skipped=()
+if [[ -d $cos426 ]]; then
+    bundle_flags+=(--cos426 "$cos426")
+else
+    bundle_flags+=(--without-cos426)
+    skipped+=("the COS 426 scenes (none at $cos426; set VKRAY_COS426_DIR)")
+    echo "gpu-check.sh: skip the COS 426 scenes (none at $cos426; set VKRAY_COS426_DIR)"
+fi
+bundle=$root/target/gpu-check-bundle
+bash scripts/gpu-bundle.sh "${bundle_flags[@]}" "$bundle"
+
+run_flags=(--out "$out")
+if ((allow_cpu)); then run_flags+=(--allow-cpu); fi
+rc=0
+bash "$bundle/run.sh" "${run_flags[@]}" "${vk_index[dev]}" || rc=$?
+((rc != 2)) || exit 2
+report=$out/report.md
+[[ -f $report ]] || vk_die "run.sh wrote no $report"
+
+section() { printf '\n## %s\n\n' "$1" >>"$report"; }
 {
-    echo "# vkray GPU check"
     echo
-    echo "- date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
-    echo "- commit: $(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(git diff --quiet 2>/dev/null || echo ' (dirty)')"
-    echo "- host: $(uname -srm), $(nproc 2>/dev/null || sysctl -n hw.ncpu) CPU threads"
-    echo "- device asked for: ${device:-(the device vkray picks)}"
+    echo "## What gpu-check.sh adds (the repository's)"
+    echo
+    echo "- commit: $(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(git diff --quiet 2>/dev/null || echo ' (uncommitted changes)')"
+    for s in "${skipped[@]}"; do echo "- skipped: $s"; done
+} >>"$report"
 
-    section "Build"
-    cargo build --release 2>&1 | tail -n 3 | fence
-
-    section "vkray info"
-    "$vkray" info 2>&1 | fence
-
-    section "The device compiler's statistics for the kernels (vkray info --kernels)"
-    # Registers, spills, scratch and occupancy as the driver reports them (docs/real-gpus.md).
-    for scene in scenes/default.json scenes/bunny.json; do
-        "$vkray" info --kernels "$scene" "${dev_args[@]}" 2>&1
-    done | fence
-    if "$vkray" info "${dev_args[@]}" 2>/dev/null | grep -q RADV; then
-        # RADV compiles compute for wave64; wave32 left the f32 kernel's registers and waves
-        # unchanged on navi21/31 (docs/real-gpus.md). Only hardware can say which runs faster.
-        section "RADV: the quick bench with compute in wave32 (RADV_PERFTEST=cswave32)"
-        if RADV_PERFTEST=cswave32 "$vkray" bench --quick --quiet --out "$scratch/bench32" "${dev_args[@]}" \
-            >"$scratch/bench32.log" 2>&1; then
-            cat "$scratch/bench32/bench.md"
-        else
-            fence <"$scratch/bench32.log"
-        fi
-    fi
-
+if ((tests)); then
+    section "Test suite against the device (VKRAY_TEST_DEVICE=${vk_index[dev]})"
+    test_rc=0
+    echo "gpu-check.sh: cargo test against device ${vk_index[dev]} (minutes)"
+    env -u CI VKRAY_TEST_DEVICE="${vk_index[dev]}" cargo test >"$scratch/tests.log" 2>&1 || test_rc=$?
+    {
+        echo '```'
+        # A per-test list and the summary lines; failures keep their panic message.
+        grep -E '^test |^test result|SKIPPED|panicked at|^  left|^ right|differ|^error' "$scratch/tests.log" || true
+        echo '```'
+        if ((test_rc != 0)); then echo "cargo test: FAIL (exit $test_rc)"; else echo "cargo test: PASS"; fi
+    } >>"$report"
+    if ((test_rc != 0)); then rc=1; fi
+else
     section "Test suite against the device"
-    # A per-test list and the summary lines; failures keep their panic message.
-    if [ -n "$device" ]; then export VKRAY_TEST_DEVICE="$device"; fi
-    env -u CI cargo test 2>&1 | grep -E '^test |^test result|SKIPPED|panicked at|^  left|^ right|differ|^error' | fence
+    echo "- skipped: --no-tests" >>"$report"
+fi
 
-    section "COS 426 scenes: GPU f32 against CPU f64 (the parity bar: <= 0.5 % of pixels off by > 2/255)"
-    dir=../shared/cos426
-    [ -d "$dir" ] || dir=scenes
-    find "$dir" -name '*.json' | sort | while read -r scene; do
-        gpu="$scratch/gpu.png" cpu="$scratch/cpu.png"
-        if ! g=$("$vkray" render "$scene" -o "$gpu" --backend gpu "${dev_args[@]}" 2>&1); then
-            echo "$scene: GPU render failed: $g"
-            continue
-        fi
-        if ! "$vkray" render "$scene" -o "$cpu" --backend cpu --precision f64 --quiet >/dev/null 2>&1; then
-            echo "$scene: CPU f64 render failed"
-            continue
-        fi
-        echo "$g" | tail -n 1
-        echo "    against CPU f64: $("$vkray" compare "$gpu" "$cpu" 2>&1 | tr '\n' ' ')"
-    done | fence
-
-    section "vkray bench --quick"
-    if "$vkray" bench --quick --quiet --out "$scratch/bench" "${dev_args[@]}" >"$scratch/bench.log" 2>&1; then
-        cat "$scratch/bench/bench.md"
+if [[ ${vk_driver[dev]} == *RADV* || ${vk_name[dev]} == *RADV* ]]; then
+    # RADV compiles compute for wave64; wave32 left the f32 kernel's registers and waves
+    # unchanged on navi21/31 (docs/real-gpus.md). Only hardware can say which runs faster.
+    section "RADV: the quick bench with compute in wave32 (RADV_PERFTEST=cswave32)"
+    if RADV_PERFTEST=cswave32 "$vkray" bench --quick --quiet --device "${vk_index[dev]}" --out "$scratch/bench32" \
+        >"$scratch/bench32.log" 2>&1; then
+        cat "$scratch/bench32/bench.md" >>"$report"
     else
-        fence <"$scratch/bench.log"
+        { echo '```'; cat "$scratch/bench32.log"; echo '```'; } >>"$report"
+        rc=1
     fi
-} 2>&1 | tee "$report"
-echo "report: $report" >&2
+else
+    section "RADV wave32"
+    echo "- skipped: not a RADV device" >>"$report"
+fi
+echo "gpu-check.sh: report $report"
+exit "$rc"

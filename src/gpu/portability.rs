@@ -38,7 +38,13 @@ pub fn loader_candidates(macos: bool, env: impl Fn(&str) -> Option<String>) -> V
 /// The first loader that loads, or what each attempt said.
 pub fn load_entry() -> Result<ash::Entry, String> {
     let mut tried = vec![];
-    for path in loader_candidates(cfg!(target_os = "macos"), |k| std::env::var(k).ok()) {
+    let mut candidates = loader_candidates(cfg!(target_os = "macos"), |k| std::env::var(k).ok());
+    // VKRAY_TEST_NO_SYSTEM_LOADER=1: only VKRAY_VULKAN_LIBRARY's loader, as on a machine without
+    // one (the GPU bundle's fallback to its own, tests/gpu_bundle.rs).
+    if crate::test_hooks::flag("VKRAY_TEST_NO_SYSTEM_LOADER") {
+        candidates.truncate(std::env::var("VKRAY_VULKAN_LIBRARY").is_ok_and(|p| !p.is_empty()) as usize);
+    }
+    for path in candidates {
         // SAFETY: loading a Vulkan loader runs its initialisers, as ash::Entry::load does.
         match unsafe { ash::Entry::load_from(&path) } {
             Ok(e) => return Ok(e),
