@@ -87,7 +87,14 @@ mkdir -p "$(dirname "$out")"
 stage=$(mktemp -d "$out.partial.XXXXXX")
 trap 'rm -rf "$stage"' EXIT
 mkdir -p "$stage/bin" "$stage/references"
-cp "$binary" "$stage/bin/vkray"
+# Without its debug information (a test build's line tables are most of its 75 MB; the symbols
+# stay, so a backtrace still names functions), where binutils' strip is here.
+stripped=""
+if command -v strip >/dev/null && strip --strip-debug -o "$stage/bin/vkray" "$binary"; then
+    stripped=" (debug information stripped)"
+else
+    cp "$binary" "$stage/bin/vkray"
+fi
 if ((with_loader)); then
     mkdir -p "$stage/lib"
     cp "$loader" "$stage/lib/libvulkan.so.1"
@@ -125,7 +132,7 @@ glibc=$(objdump -T "$binary" 2>/dev/null | grep -o 'GLIBC_[0-9.]*' | sort -uV | 
     echo "size=${width}x${height}"
     echo "commit=$commit"
     echo "made=$(date -u +%Y-%m-%dT%H:%M:%SZ) on $(uname -srm)"
-    echo "vkray=$("$binary" --version)${glibc:+, needs $glibc or later}"
+    echo "vkray=$("$binary" --version)$stripped${glibc:+, needs $glibc or later}"
     if ((with_loader)); then
         echo "loader=$(dpkg-query -W -f '${Package} ${Version}' libvulkan1 2>/dev/null || echo "$loader")"
     fi

@@ -37,8 +37,9 @@ fn bare_path(dir: &Path) -> PathBuf {
     let bin = dir.join("path");
     std::fs::create_dir_all(&bin).unwrap();
     for name in std::iter::once("bash").chain(COREUTILS.iter().copied()) {
-        if let Some(p) = on_path(name) {
-            std::os::unix::fs::symlink(p, bin.join(name)).unwrap();
+        let link = bin.join(name);
+        if let (Some(p), false) = (on_path(name), link.exists()) {
+            std::os::unix::fs::symlink(p, link).unwrap();
         }
     }
     for absent in ["cargo", "rustc", "git", "grep", "sed", "awk", "dpkg"] {
@@ -91,13 +92,17 @@ fn run_sh(dir: &Path, bundle: &Path, args: &[&str], envs: &[(&str, &Path)]) -> O
     cmd.output().expect("run run.sh")
 }
 
-/// A check that cannot run: status 2, one line on stderr that says `why`, and no report.
+/// A check that cannot run: status 2, one line on stderr that says `why`, and no report folder
+/// (but for the NVIDIA manifest the line names, where one was written).
 fn assert_refused(out: &Output, report_dir: &Path, why: &str) {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{}", common::text(out));
     assert_eq!(stderr.lines().count(), 1, "one line on stderr:\n{stderr}");
     assert!(stderr.starts_with("run.sh: ") && stderr.contains(why), "expected \"{why}\":\n{stderr}");
-    assert!(!report_dir.join("report.md").exists(), "a report from a check that did not run");
+    let left: Vec<_> = std::fs::read_dir(report_dir)
+        .map(|d| d.map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect())
+        .unwrap_or_default();
+    assert!(left.iter().all(|f| f == "nvidia_icd.json"), "a check that did not run left {left:?}");
 }
 
 #[test]
@@ -219,7 +224,7 @@ fn run_sh_refuses_a_cpu_driver_no_loader_and_no_driver_in_one_line() {
 
     // The NVIDIA driver's library without its manifest: run.sh writes one that points at it and
     // says what came of it (here an empty file, which no loader loads).
-    let nvidia = tmp.path().join("nvidia");
+    let nvidia = tmp.path().join("nvidia-driver");
     std::fs::create_dir_all(&nvidia).unwrap();
     std::fs::write(nvidia.join("libGLX_nvidia.so.0"), b"").unwrap();
     let out = run_sh(tmp.path(), &bundle, &["--out", "nvidia"], &[("LD_LIBRARY_PATH", &nvidia)]);

@@ -51,7 +51,7 @@ if [[ -n $bench_size ]]; then
     bench_flags+=(--width "${BASH_REMATCH[1]}" --height "${BASH_REMATCH[2]}")
 fi
 if ((bench_backends_only)); then bench_flags+=(--backends-only); fi
-for tool in timeout date uname nproc mkdir mv rm; do
+for tool in timeout date uname nproc mkdir mv rm rmdir; do
     command -v "$tool" >/dev/null || vk_die "needs coreutils' $tool, which is not on PATH"
 done
 
@@ -76,6 +76,9 @@ out=$(cd "$out" && pwd)
 for f in "$out"/* "$out"/.report.md.partial; do
     [[ -e $f ]] && vk_die "$out is not empty ($f): give run.sh a new folder for its report"
 done
+# A check that could not run leaves no folder behind, unless it holds what the message names
+# (an NVIDIA manifest written there).
+trap 'if (($? == 2)); then rmdir "$out" 2>/dev/null || true; fi' EXIT
 
 vk_find_devices "$vkray" "$here/lib/libvulkan.so.1" "$out"
 vk_choose_device "$want" "$allow_cpu"
