@@ -3,10 +3,10 @@
 # GPU check"); where there is no Rust toolchain, make the bundle elsewhere (scripts/gpu-bundle.sh)
 # and run its run.sh there instead: this script is that run plus what needs the repository.
 #
-#   scripts/gpu-check.sh [--allow-cpu] [--no-tests] [--out DIR] [DEVICE]
+#   scripts/gpu-check.sh [--allow-cpu] [--no-tests] [--binary PATH] [--out DIR] [DEVICE]
 #
 # DEVICE: an index from `vkray info` or part of a device's name (default: a GPU before a CPU
-# driver). Builds the release binary; stops at once, with one line that says why, where there is
+# driver). Builds the release binary (unless --binary names one); stops at once, with one line that says why, where there is
 # no loader, no driver or only a CPU driver (unless --allow-cpu: a check on lavapipe is not a GPU
 # check); makes a bundle in target/gpu-check-bundle (the COS 426 scenes where ../shared/cos426 or
 # VKRAY_COS426_DIR has them, else it says they are skipped) and runs its run.sh on the device
@@ -21,11 +21,12 @@ vk_prog=gpu-check.sh
 root=$(cd "$(dirname "$0")/.." && pwd)
 # shellcheck source=scripts/gpu-bundle/devices.sh
 . "$root/scripts/gpu-bundle/devices.sh"
-allow_cpu=0 tests=1 out="" want=""
+allow_cpu=0 tests=1 out="" want="" vkray=""
 while (($#)); do
     case $1 in
         --allow-cpu) allow_cpu=1 ;;
         --no-tests) tests=0 ;;
+        --binary) vkray=${2:?--binary needs a path}; shift ;;
         --out) out=${2:?--out needs a folder}; shift ;;
         -h | --help) sed -n '2,/^set /{/^set /d;s/^# \{0,1\}//;p}' "$0"; exit 0 ;;
         -*) vk_die "unknown option $1 (gpu-check.sh --help)" ;;
@@ -41,9 +42,13 @@ out=${out:-gpu-check-$(uname -n)-$(date +%Y%m%d-%H%M%S)}
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 
-echo "gpu-check.sh: cargo build --release (fat LTO: minutes)"
-cargo build --release --quiet || vk_die "cargo build --release failed"
-vkray=$root/target/release/vkray
+if [[ -z $vkray ]]; then
+    echo "gpu-check.sh: cargo build --release (fat LTO: minutes)"
+    cargo build --release --quiet || vk_die "cargo build --release failed"
+    vkray=$root/target/release/vkray
+fi
+[[ -x $vkray ]] || vk_die "--binary $vkray: not an executable file"
+vkray=$(cd "$(dirname "$vkray")" && pwd)/${vkray##*/}
 # The device first, so that a machine without one stops before the bundle's references are
 # rendered. An NVIDIA manifest written here serves run.sh too (VK_DRIVER_FILES, exported).
 vk_find_devices "$vkray" "" "$scratch"

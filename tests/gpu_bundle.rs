@@ -99,10 +99,10 @@ fn assert_refused(out: &Output, report_dir: &Path, why: &str) {
     assert_eq!(out.status.code(), Some(2), "{}", common::text(out));
     assert_eq!(stderr.lines().count(), 1, "one line on stderr:\n{stderr}");
     assert!(stderr.starts_with("run.sh: ") && stderr.contains(why), "expected \"{why}\":\n{stderr}");
-    let left: Vec<_> = std::fs::read_dir(report_dir)
-        .map(|d| d.map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect())
-        .unwrap_or_default();
-    assert!(left.iter().all(|f| f == "nvidia_icd.json"), "a check that did not run left {left:?}");
+    if let Ok(d) = std::fs::read_dir(report_dir) {
+        let left: Vec<_> = d.map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        assert_eq!(left, ["nvidia_icd.json"], "a check that did not run left {}", report_dir.display());
+    }
 }
 
 #[test]
