@@ -41,7 +41,7 @@ modes=(bvh)
 if vk_has_ray_queries "$dev"; then
     modes+=(hw hw-exact)
 else
-    echo "skip --accel hw and hw-exact: the device has ${vk_rq[dev]}"
+    echo "skip --accel hw and hw-exact: ${vk_rq[dev]}"
 fi
 render=(--backend gpu --device "${vk_index[dev]}" --width 1280 --height 720)
 phases='upload\+pipeline [0-9.]+ s, render [0-9.]+ s'

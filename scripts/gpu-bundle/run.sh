@@ -211,6 +211,11 @@ for s in "${scenes[@]}"; do
         if [[ $run_out =~ \ in\ ([0-9.]+)\ s\ -\> ]]; then own=${BASH_REMATCH[1]}; fi
         row="| $s | $precision $accel |"
         note=""
+        # The pixels a driver's loop limit stopped, which the CPU finished: said, since a GPU's
+        # image then is partly the CPU's.
+        if [[ $run_out =~ ([0-9]+)\ pixels\ passed\ this\ driver.s\ loop\ limit ]]; then
+            note="${BASH_REMATCH[1]} px finished on the CPU (the driver's loop limit); "
+        fi
         if ((run_rc != 0)); then
             echo "$row FAIL: render | | | | | $own / $wall | $(last_line "$run_out") |" >>"$report"
             failed+=("$s $mode")
@@ -229,7 +234,7 @@ for s in "${scenes[@]}"; do
         over=$(((share * pixels + 500000) / 1000000))
         if [[ $accel == hw-exact && -n $bvh_image ]]; then
             timed "$timeout_s" bin/vkray compare "$bvh_image" "$image"
-            if [[ $run_out == *"max abs 0/255"* ]]; then note="the bvh image"; else note="differs from bvh: $(last_line "$run_out")"; fi
+            if [[ $run_out == *"max abs 0/255"* ]]; then note+="the bvh image"; else note+="differs from bvh: $(last_line "$run_out")"; fi
         fi
         if ((over * 200 <= pixels)); then
             result=pass
@@ -239,6 +244,7 @@ for s in "${scenes[@]}"; do
             failed+=("$s $mode")
             bin/vkray compare "$image" "references/$name.png" --diff "${image%.png}.diff.png" >/dev/null 2>&1 || true
         fi
+        note=${note%; }
         echo "$row $result | $over of $pixels | $rmse | $max | $psnr | $own / $wall | $note |" >>"$report"
         if [[ $accel == bvh && $precision == f32 ]]; then bvh_image=$image; fi
     done
