@@ -22,9 +22,9 @@ const MODES: [&str; 4] = ["f32 bvh", "f64 bvh", "f32 hw", "f32 hw-exact"];
 
 /// coreutils' programs, all that run.sh may find on PATH beside bash.
 const COREUTILS: &[&str] = &[
-    "basename", "cat", "chmod", "cp", "cut", "date", "dirname", "du", "echo", "env", "head", "id", "ln", "ls",
-    "mkdir", "mktemp", "mv", "nproc", "printf", "pwd", "readlink", "realpath", "rm", "rmdir", "sleep", "sort",
-    "stat", "tail", "tee", "timeout", "touch", "tr", "true", "false", "uname", "wc",
+    "basename", "cat", "chmod", "cp", "cut", "date", "dirname", "du", "echo", "env", "head", "id", "ln", "ls", "mkdir",
+    "mktemp", "mv", "nproc", "printf", "pwd", "readlink", "realpath", "rm", "rmdir", "sleep", "sort", "stat", "tail",
+    "tee", "timeout", "touch", "tr", "true", "false", "uname", "wc",
 ];
 
 /// `name` on this process's PATH.
@@ -177,7 +177,10 @@ fn run_sh_checks_lavapipe_from_a_bare_folder_into_one_complete_report() {
     assert!(bench.contains("llvmpipe"), "bench names no device:\n{bench}");
     let summary = section("Summary");
     assert!(summary.contains("Summary: PASS on 0: llvmpipe"), "{summary}");
-    assert!(summary.contains(&format!("{} of {} renders within the bar", 2 * MODES.len(), 2 * MODES.len())), "{summary}");
+    assert!(
+        summary.contains(&format!("{} of {} renders within the bar", 2 * MODES.len(), 2 * MODES.len())),
+        "{summary}"
+    );
 
     // Passing rows leave no image; the scratch and the partial report are gone.
     let mut left = vec![];
@@ -220,7 +223,9 @@ fn run_sh_refuses_a_cpu_driver_no_loader_and_no_driver_in_one_line() {
         &[("VK_DRIVER_FILES", &missing), ("VK_ICD_FILENAMES", &missing)],
     );
     assert_refused(&out, &out_dir("no-icd"), "no Vulkan driver (ICD): the loader lists no device");
-    assert!(String::from_utf8_lossy(&out.stderr).contains(&format!("name files that do not exist: {}", missing.display())));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains(&format!("name files that do not exist: {}", missing.display()))
+    );
 
     // The NVIDIA driver's library without its manifest: run.sh writes one that points at it and
     // says what came of it (here an empty file, which no loader loads).
@@ -244,7 +249,15 @@ fn run_sh_refuses_a_cpu_driver_no_loader_and_no_driver_in_one_line() {
 
     // No loader: the system's hidden (the hook) and the bundle's removed.
     std::fs::remove_file(bundle.join("lib/libvulkan.so.1")).unwrap();
-    let out =
-        run_sh(tmp.path(), &bundle, &["--allow-cpu", "--out", "no-loader"], &[("VKRAY_TEST_NO_SYSTEM_LOADER", Path::new("1"))]);
-    assert_refused(&out, &out_dir("no-loader"), "no Vulkan loader: the system has no libvulkan.so.1 (install libvulkan1)");
+    let out = run_sh(
+        tmp.path(),
+        &bundle,
+        &["--allow-cpu", "--out", "no-loader"],
+        &[("VKRAY_TEST_NO_SYSTEM_LOADER", Path::new("1"))],
+    );
+    assert_refused(
+        &out,
+        &out_dir("no-loader"),
+        "no Vulkan loader: the system has no libvulkan.so.1 (install libvulkan1)",
+    );
 }

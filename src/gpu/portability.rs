@@ -42,7 +42,8 @@ pub fn load_entry() -> Result<ash::Entry, String> {
     // VKRAY_TEST_NO_SYSTEM_LOADER=1: only VKRAY_VULKAN_LIBRARY's loader, as on a machine without
     // one (the GPU bundle's fallback to its own, tests/gpu_bundle.rs).
     if crate::test_hooks::flag("VKRAY_TEST_NO_SYSTEM_LOADER") {
-        candidates.truncate(std::env::var("VKRAY_VULKAN_LIBRARY").is_ok_and(|p| !p.is_empty()) as usize);
+        let named = std::env::var("VKRAY_VULKAN_LIBRARY").is_ok_and(|p| !p.is_empty());
+        candidates.truncate(usize::from(named));
     }
     for path in candidates {
         // SAFETY: loading a Vulkan loader runs its initialisers, as ash::Entry::load does.
