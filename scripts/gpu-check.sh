@@ -71,9 +71,10 @@ bash scripts/gpu-bundle.sh "${bundle_flags[@]}" "$bundle"
 
 run_flags=(--out "$out")
 if ((allow_cpu)); then run_flags+=(--allow-cpu); fi
-rc=0
-bash "$bundle/run.sh" "${run_flags[@]}" "${vk_index[dev]}" || rc=$?
-((rc != 2)) || exit 2
+run_rc=0
+bash "$bundle/run.sh" "${run_flags[@]}" "${vk_index[dev]}" || run_rc=$?
+((run_rc != 2)) || exit 2
+rc=$run_rc
 report=$out/report.md
 [[ -f $report ]] || vk_die "run.sh wrote no $report"
 
@@ -119,5 +120,9 @@ else
     section "RADV wave32"
     echo "- skipped: not a RADV device" >>"$report"
 fi
-echo "gpu-check.sh: report $report"
+verdict=PASS
+if ((rc != 0)); then verdict=FAIL; fi
+printf '\ngpu-check.sh: %s (run.sh exited %s; the test suite and RADV sections above are this script'"'"'s)\n' \
+    "$verdict" "$run_rc" >>"$report"
+echo "gpu-check.sh: $verdict, report $report"
 exit "$rc"
