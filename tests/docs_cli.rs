@@ -263,13 +263,40 @@ fn pages() -> Vec<(String, String)> {
         .collect()
 }
 
+/// Every `--flag` the project's scripts (scripts/, the GPU bundle's run.sh included) spell out:
+/// a page that documents a script names its flags, and those must at least exist there.
+fn script_flags() -> BTreeSet<String> {
+    fn walk(dir: &std::path::Path, out: &mut BTreeSet<String>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|e| e == "sh") {
+                let text = std::fs::read_to_string(&p).unwrap();
+                for (i, _) in text.match_indices("--") {
+                    let flag: String =
+                        text[i + 2..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '-').collect();
+                    if flag.starts_with(|c: char| c.is_ascii_lowercase()) {
+                        out.insert(format!("--{flag}"));
+                    }
+                }
+            }
+        }
+    }
+    let mut flags = BTreeSet::new();
+    walk(&common::project().join("scripts"), &mut flags);
+    flags
+}
+
 /// What is wrong with the flags `page` names, given the definition.
 fn misplaced(page: &str, text: &str, def: &BTreeMap<String, Flags>) -> Vec<String> {
     let subject = PAGE_SUBJECT.iter().find(|(p, _)| *p == page).map(|(_, s)| *s);
+    let scripts = script_flags();
     let mut problems = vec![];
     for Mention { line, sub, flag } in mentions(text).0 {
-        // Another program's flag, in prose; under a vkray command every flag is vkray's.
-        let other = sub.is_none() && NOT_VKRAY.contains(&flag.as_str());
+        // Another program's flag, in prose, or one of our scripts'; under a vkray command every
+        // flag is vkray's.
+        let other = sub.is_none() && (NOT_VKRAY.contains(&flag.as_str()) || scripts.contains(&flag));
         match sub.as_deref().or(subject) {
             Some(sub) if !other && !def[sub].has(&flag) => {
                 problems.push(format!("{page}:{line}: {flag} is given to `vkray {sub}`, which has no {flag}"))
