@@ -462,22 +462,30 @@ fn bench_backends_only_writes_times_alone() {
     assert!(!out.join("bench.png").exists());
 }
 
-/// A device that does not finish a submission in time counts as lost (forced here with a 1 ms
-/// timeout on a frame that takes seconds): `--backend gpu` fails with a message saying so and
-/// writes nothing; `auto` says so and renders on the CPU, the same image as `--backend cpu`;
-/// `animate` falls back from the frame where it happened. No crash from resources destroyed
-/// under a pending submission, and no validation error.
+/// A device that does not finish a submission in time counts as lost (forced here with a
+/// submission that never finishes and a 1 ms timeout): `--backend gpu` fails with a message
+/// saying so and writes nothing; `auto` says so and renders on the CPU, the same image as
+/// `--backend cpu`; `animate` falls back from the frame where it happened; through ray queries
+/// (`--accel hw`) the build fails the same way. Each says once that the
+/// device's objects are leaked: nothing waits for the submission still pending, which would hang
+/// (issue 37: every drop waited for the device to go idle), nothing is destroyed under it, and
+/// there is no validation error.
 #[test]
 fn a_hung_device_is_an_error_or_a_fallback() {
     let Some(ctx) = common::gpu() else { return };
     // Auto on a named device takes the GPU path even on a CPU driver (crate::render::auto_backend).
     let device = ctx.info.index.to_string();
+    let ctx_has_ray_queries = ctx.info.ray_query.supported();
     drop(ctx);
     let dir = tempfile::tempdir().unwrap();
     let out = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
-    // The wait times out at once (a test hook: a fast GPU could finish within any real timeout),
-    // and every path after the timeout is the real one.
+    // Every submission waits on a semaphore nothing signals (a test hook: a device that never
+    // finishes, as a hung GPU without a watchdog), so the fence wait times out for real and every
+    // path after the timeout is the real one.
     let hung = [("VKRAY_GPU_TIMEOUT_MS", "1"), ("VKRAY_TEST_SIMULATE_HANG", "1"), ("VKRAY_VALIDATION", "1")];
+    // Each run takes seconds (the CPU render, on a debug build); a wait for the device never ends.
+    let limit = std::time::Duration::from_secs(120);
+    let leaked = "its work may still be running, so its Vulkan objects are leaked, not destroyed";
     let args = |backend: &str, o: &str| {
         [
             "render",
@@ -497,11 +505,26 @@ fn a_hung_device_is_an_error_or_a_fallback() {
         .chain([o.to_string()])
         .collect::<Vec<_>>()
     };
-    let run = |a: Vec<String>, env: &[(&str, &str)]| vkray(&a.iter().map(|s| s.as_str()).collect::<Vec<_>>(), env);
-    let o = run(args("gpu", &out("gpu.png")), &hung);
-    assert!(!o.status.success(), "{}", text(&o));
-    assert!(text(&o).contains("did not finish a submission within 0.001 s"), "{}", text(&o));
+    let within = |a: &[&str], env: &[(&str, &str)]| {
+        common::vkray_within(a, env, limit)
+            .unwrap_or_else(|| panic!("`vkray {}` hung: killed after {} s", a.join(" "), limit.as_secs()))
+    };
+    let run = |a: Vec<String>, env: &[(&str, &str)]| within(&a.iter().map(|s| s.as_str()).collect::<Vec<_>>(), env);
+    let failed_once = |o: &std::process::Output| {
+        assert!(!o.status.success(), "{}", text(o));
+        assert!(text(o).contains("did not finish a submission within 0.001 s"), "{}", text(o));
+        assert_eq!(text(o).matches(leaked).count(), 1, "{}", text(o));
+        assert!(!text(o).contains("validation error"), "{}", text(o));
+    };
+    failed_once(&run(args("gpu", &out("gpu.png")), &hung));
     assert!(!dir.path().join("gpu.png").exists());
+    // Through ray queries the hang comes in an acceleration-structure build, whose structures,
+    // scratch and query pool are then abandoned too.
+    if ctx_has_ray_queries {
+        let bunny = ["render", "scenes/bunny.json", "--width", "64", "--height", "48", "--backend", "gpu"];
+        failed_once(&within(&[&bunny[..], &["--accel", "hw", "-o", &out("hw.png")]].concat(), &hung));
+        assert!(!dir.path().join("hw.png").exists());
+    }
     let o = run([args("auto", &out("auto.png")), vec!["--device".into(), device.clone()]].concat(), &hung);
     assert!(o.status.success(), "{}", text(&o));
     assert!(
@@ -509,11 +532,12 @@ fn a_hung_device_is_an_error_or_a_fallback() {
         "{}",
         text(&o)
     );
+    assert_eq!(text(&o).matches(leaked).count(), 1, "{}", text(&o));
     let o = run(args("cpu", &out("cpu.png")), &[]);
     assert!(o.status.success(), "{}", text(&o));
     let (a, b) = (std::fs::read(out("auto.png")).unwrap(), std::fs::read(out("cpu.png")).unwrap());
     assert!(a == b, "the fallback's image differs from the CPU backend's");
-    let o = vkray(
+    let o = within(
         &[
             "animate",
             "scenes/soft_grid.json",
@@ -534,6 +558,8 @@ fn a_hung_device_is_an_error_or_a_fallback() {
     );
     assert!(o.status.success(), "{}", text(&o));
     assert!(text(&o).contains("falling back to the CPU backend from frame 0"), "{}", text(&o));
+    assert!(!text(&o).contains("validation error"), "{}", text(&o));
+    assert_eq!(text(&o).matches(leaked).count(), 1, "{}", text(&o));
     assert_eq!(std::fs::read_dir(dir.path().join("frames")).unwrap().count(), 3);
 }
 

@@ -41,7 +41,9 @@ pub struct AccelStructure {
 
 impl Drop for AccelStructure {
     fn drop(&mut self) {
-        self.ctx.settle();
+        if !self.ctx.may_destroy() {
+            return;
+        }
         if let Some(loader) = &self.ctx.accel {
             unsafe { loader.destroy_acceleration_structure(self.handle, None) };
         }
@@ -171,6 +173,8 @@ fn build_one(
                 0,
             );
         })?;
+        // The build's submission finished (`submit` waited for its fence), so WAIT waits for
+        // nothing.
         let mut compacted = [0u64];
         unsafe {
             ctx.device.get_query_pool_results(
@@ -200,7 +204,10 @@ fn build_one(
         })?;
         Ok((small, sizes.acceleration_structure_size))
     })();
-    unsafe { ctx.device.destroy_query_pool(pool, None) };
+    // A build that timed out may still be writing the query.
+    if ctx.may_destroy() {
+        unsafe { ctx.device.destroy_query_pool(pool, None) };
+    }
     result
 }
 

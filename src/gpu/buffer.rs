@@ -129,7 +129,9 @@ impl Buffer {
 
 impl Drop for Buffer {
     fn drop(&mut self) {
-        self.ctx.settle();
+        if !self.ctx.may_destroy() {
+            return;
+        }
         unsafe {
             if self.mapped.is_some() {
                 self.ctx.device.unmap_memory(self.memory);

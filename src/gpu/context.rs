@@ -4,11 +4,17 @@
 //! state and, for `vkray view`, the window's surface (its queue can also present to it). It owns
 //! its handles and destroys them in `Drop`; buffers, pipelines and swapchains hold an `Arc` to it
 //! so they are always released first.
+//!
+//! A device that hung or was lost is abandoned (`mark_lost`): work it was given may still be
+//! running and may run forever (a GPU without a watchdog), so from then on nothing waits for it
+//! and nothing made on it is destroyed (destroying what pending work uses is undefined
+//! behaviour): every handle is leaked, said once on stderr (`may_destroy`), and the caller goes
+//! on without the device.
 
 pub use super::error::{DeviceLost, NoDevice};
 use anyhow::{bail, Context as _, Result};
 use ash::vk;
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::Arc;
 
 use super::device_info::describe;
@@ -34,7 +40,8 @@ pub struct Surface {
 }
 
 pub struct Context {
-    _entry: ash::Entry,
+    /// The loader, unloaded last, and never under an abandoned device's threads.
+    entry: std::mem::ManuallyDrop<ash::Entry>,
     pub instance: ash::Instance,
     debug: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
     /// Validation errors reported so far (boxed: the callback holds its address).
@@ -58,11 +65,10 @@ pub struct Context {
     pipeline_cache: PipelineCache,
     /// Set once the device is lost or hung: every later submission fails with it.
     lost: std::sync::Mutex<Option<DeviceLost>>,
-    /// Fences of submissions abandoned on a timeout, still pending: destroyed after the device
-    /// is idle (their command buffers go with the pool).
-    pub(crate) abandoned: std::sync::Mutex<Vec<vk::Fence>>,
-    /// Whether `settle` has waited for them.
-    settled: std::sync::atomic::AtomicBool,
+    /// Set with `lost`: the device is abandoned, its handles leaked (the module's notes).
+    abandoned: AtomicBool,
+    /// Whether the leak has been said on stderr.
+    leak_said: AtomicBool,
     /// The longest a submission may take.
     pub timeout: std::time::Duration,
     pub force_staging: bool,
@@ -70,9 +76,11 @@ pub struct Context {
     pub submission_target: Option<std::time::Duration>,
     /// The environment's pixels a lane, as given (gpu/lane_work.rs checks it).
     pub pixels_per_lane: Option<String>,
-    /// VKRAY_TEST_SIMULATE_HANG=1: every submission's wait times out at once, as on a hung
-    /// device (tests of the timeout's handling that no fast GPU can pass by finishing in time).
-    pub(crate) simulate_hang: bool,
+    /// VKRAY_TEST_SIMULATE_HANG=1: a timeline semaphore nothing signals, which every submission
+    /// waits on before it starts, so it stays pending for good, as on a hung device without a
+    /// watchdog: its fence wait times out for real and so would any unbounded wait after it
+    /// (tests of the timeout's handling that no device can pass by finishing in time).
+    pub(crate) simulated_hang: Option<vk::Semaphore>,
     /// ContextOptions::max_target_bytes, if given.
     max_target_bytes: Option<u64>,
     /// The window's surface, when made with `ContextOptions::present`.
@@ -83,7 +91,7 @@ pub struct Context {
     /// it and the device offers it.
     pub(crate) executable_properties: Option<ash::khr::pipeline_executable_properties::Device>,
     /// Whether anything was ever submitted (`submission`).
-    queue_used: std::sync::atomic::AtomicBool,
+    queue_used: AtomicBool,
 }
 
 /// The queue and command pool, lent to one job at a time.
@@ -158,8 +166,15 @@ impl Context {
         let (info, physical, queue_family) = super::device_choice::choose(candidates, options)?;
 
         let statistics = options.kernel_statistics && info.kernel_statistics;
+        let hang = crate::test_hooks::flag("VKRAY_TEST_SIMULATE_HANG");
         let (device, queue, command_pool) =
-            super::logical_device::create(&instance, physical, &info, queue_family, options, statistics)?;
+            super::logical_device::create(&instance, physical, &info, queue_family, options, statistics, hang)?;
+        let simulated_hang = hang.then(|| {
+            let mut timeline =
+                vk::SemaphoreTypeCreateInfo::default().semaphore_type(vk::SemaphoreType::TIMELINE).initial_value(0);
+            let info = vk::SemaphoreCreateInfo::default().push_next(&mut timeline);
+            unsafe { device.create_semaphore(&info, None) }.expect("VKRAY_TEST_SIMULATE_HANG: a timeline semaphore")
+        });
         let pipeline_cache =
             match PipelineCache::open(&device, &info.pipeline_cache_uuid, options.env.cache_dir.as_deref()) {
                 Ok(c) => c,
@@ -178,7 +193,7 @@ impl Context {
         let cpu_driver = info.kind == vk::PhysicalDeviceType::CPU;
         let (instance, debug, surface) = partial.release();
         Ok(Arc::new(Context {
-            _entry: entry,
+            entry: std::mem::ManuallyDrop::new(entry),
             instance,
             debug,
             errors,
@@ -194,13 +209,13 @@ impl Context {
             pipeline_cache,
             lost: Default::default(),
             abandoned: Default::default(),
-            settled: Default::default(),
+            leak_said: Default::default(),
             timeout: options.env.gpu_timeout.unwrap_or(if cpu_driver { DEFAULT_TIMEOUT_CPU } else { DEFAULT_TIMEOUT }),
             force_staging: options.force_staging || options.env.force_staging,
             submission_target: options.env.submission_target,
             pixels_per_lane: options.env.pixels_per_lane.clone(),
             max_target_bytes: options.max_target_bytes,
-            simulate_hang: crate::test_hooks::flag("VKRAY_TEST_SIMULATE_HANG"),
+            simulated_hang,
             surface,
             accel,
             executable_properties,
@@ -255,20 +270,34 @@ impl Context {
         self.lost.lock().unwrap_or_else(|e| e.into_inner()).clone()
     }
 
-    /// Records that the device can no longer be used (the first reason stays) and returns it.
+    /// Records that the device can no longer be used (the first reason stays) and returns it;
+    /// the device is abandoned from here on (the module's notes).
     pub(crate) fn mark_lost(&self, why: String) -> DeviceLost {
         let mut lost = self.lost.lock().unwrap_or_else(|e| e.into_inner());
+        self.abandoned.store(true, Ordering::SeqCst);
         lost.get_or_insert(DeviceLost { device: self.info.name.clone(), why }).clone()
     }
 
-    /// Before a resource is destroyed: where a submission was abandoned still pending (a
-    /// timeout), waits once for the device to finish it, since nothing it uses may be destroyed
-    /// while it runs (on a truly hung device the driver ends the wait with VK_ERROR_DEVICE_LOST).
-    pub(crate) fn settle(&self) {
-        let abandoned = !self.abandoned.lock().unwrap_or_else(|e| e.into_inner()).is_empty();
-        if abandoned && !self.settled.swap(true, Ordering::SeqCst) {
-            let _ = unsafe { self.device.device_wait_idle() };
+    /// Whether the device is abandoned: nothing may wait for it any more.
+    pub(crate) fn abandoned(&self) -> bool {
+        self.abandoned.load(Ordering::SeqCst)
+    }
+
+    /// Whether a handle made on this device may be destroyed now: not once the device is
+    /// abandoned, where pending work may still use it and waiting for that work could last
+    /// forever; the handle is then leaked, and the first leak says so on stderr.
+    pub(crate) fn may_destroy(&self) -> bool {
+        if !self.abandoned() {
+            return true;
         }
+        if !self.leak_said.swap(true, Ordering::SeqCst) {
+            let why = self.lost().map_or_else(|| "was abandoned".into(), |l| l.why);
+            eprintln!(
+                "vkray: {} {why}: its work may still be running, so its Vulkan objects are leaked, not destroyed, and nothing more waits for it or runs on it",
+                self.info.name
+            );
+        }
+        false
     }
 
     /// Validation errors reported since the context was created (0 without validation).
@@ -329,22 +358,26 @@ impl Drop for Partial {
 
 impl Drop for Context {
     fn drop(&mut self) {
+        if !self.may_destroy() {
+            // The messenger's callback may still be called with the error counter's address.
+            Box::leak(std::mem::replace(&mut self.errors, Box::new(AtomicU32::new(0))));
+            return;
+        }
         unsafe {
             // A context that never used its queue has nothing to wait for (and RADV's null
             // devices, which only compile, crash in the wait: docs/real-gpus.md).
             if *self.queue_used.get_mut() {
                 let _ = self.device.device_wait_idle();
             }
-            for f in self.abandoned.get_mut().unwrap_or_else(|e| e.into_inner()).drain(..) {
-                self.device.destroy_fence(f, None);
-            }
-            let lost = self.lost.get_mut().unwrap_or_else(|e| e.into_inner()).is_some();
-            if !lost && !self.pipelines.get_mut().unwrap_or_else(|e| e.into_inner()).is_empty() {
+            if !self.pipelines.get_mut().unwrap_or_else(|e| e.into_inner()).is_empty() {
                 self.pipeline_cache.save(&self.device);
             }
             self.pipeline_cache.destroy(&self.device);
             for p in self.pipelines.get_mut().unwrap_or_else(|e| e.into_inner()).values() {
                 p.destroy(&self.device);
+            }
+            if let Some(s) = self.simulated_hang {
+                self.device.destroy_semaphore(s, None);
             }
             self.device.destroy_command_pool(self.command_pool, None);
             self.device.destroy_device(None);
@@ -355,6 +388,7 @@ impl Drop for Context {
                 loader.destroy_debug_utils_messenger(m, None);
             }
             self.instance.destroy_instance(None);
+            std::mem::ManuallyDrop::drop(&mut self.entry);
         }
     }
 }

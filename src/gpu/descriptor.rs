@@ -121,9 +121,13 @@ impl DescriptorSet {
     }
 
     /// Overwrites the whole buffer at binding `n` (no submission may be using it: every
-    /// submission here has finished when `submit` returns).
+    /// submission here has finished when `submit` returns, but one abandoned on a lost or hung
+    /// device may still read it, so that is refused).
     pub fn rewrite(&mut self, n: u32, bytes: &[u8]) -> Result<()> {
         let ctx = self.ctx.clone();
+        if let Some(lost) = ctx.lost() {
+            return Err(lost.into());
+        }
         let shared = &mut self.buffers.iter_mut().find(|(b, _)| *b == n).expect("a binding of this set").1;
         let Some(buf) = Rc::get_mut(shared) else { bail!("binding {n} is shared with another set: not rewritten") };
         if bytes.len() as u64 > buf.size() {
@@ -155,7 +159,9 @@ impl DescriptorSet {
 
 impl Drop for DescriptorSet {
     fn drop(&mut self) {
-        self.ctx.settle();
+        if !self.ctx.may_destroy() {
+            return;
+        }
         unsafe { self.ctx.device.destroy_descriptor_pool(self.pool, None) };
     }
 }

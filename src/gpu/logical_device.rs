@@ -1,7 +1,8 @@
 //! The logical device a context opens on the chosen physical device: its extensions and
 //! features (the swapchain for a window, the portability subset where advertised, float controls,
 //! ray queries with buffer device addresses, executable properties for kernel statistics,
-//! shaderFloat64 wherever offered), its one queue and a command pool for it.
+//! shaderFloat64 wherever offered, timeline semaphores for the hung-device test hook), its one
+//! queue and a command pool for it.
 
 use super::context_options::ContextOptions;
 use super::device_info::DeviceInfo;
@@ -16,6 +17,7 @@ pub fn create(
     queue_family: u32,
     options: &ContextOptions,
     statistics: bool,
+    simulated_hang: bool,
 ) -> Result<(ash::Device, vk::Queue, vk::CommandPool)> {
     let priorities = [1.0f32];
     let queues = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
@@ -47,15 +49,20 @@ pub fn create(
     }
     let mut executable_info =
         vk::PhysicalDevicePipelineExecutablePropertiesFeaturesKHR::default().pipeline_executable_info(true);
-    let mut v12 = vk::PhysicalDeviceVulkan12Features::default().buffer_device_address(true);
+    let mut v12 = vk::PhysicalDeviceVulkan12Features::default()
+        .buffer_device_address(options.ray_query)
+        .timeline_semaphore(simulated_hang);
     let mut accel = vk::PhysicalDeviceAccelerationStructureFeaturesKHR::default().acceleration_structure(true);
     let mut query = vk::PhysicalDeviceRayQueryFeaturesKHR::default().ray_query(true);
     let mut device_info = vk::DeviceCreateInfo::default()
         .queue_create_infos(&queues)
         .enabled_features(&features)
         .enabled_extension_names(&device_extensions);
+    if options.ray_query || simulated_hang {
+        device_info = device_info.push_next(&mut v12);
+    }
     if options.ray_query {
-        device_info = device_info.push_next(&mut v12).push_next(&mut accel).push_next(&mut query);
+        device_info = device_info.push_next(&mut accel).push_next(&mut query);
     }
     if statistics {
         device_info = device_info.push_next(&mut executable_info);

@@ -165,14 +165,37 @@ impl Presenter {
         self.stale = true;
     }
 
-    /// vkDeviceWaitIdle, holding the queue (which it needs to own, as the renderer may use it).
-    fn device_wait_idle(&self) -> ash::prelude::VkResult<()> {
+    /// vkDeviceWaitIdle, holding the queue (which it needs to own, as the renderer may use it);
+    /// only on a device not abandoned, where every submission was waited for within the timeout
+    /// and only presents can be left.
+    fn device_wait_idle(&self) -> Result<()> {
         let _queue = self.ctx.submission();
-        unsafe { self.ctx.device.device_wait_idle() }
+        if let Some(lost) = self.ctx.lost() {
+            return Err(lost.into());
+        }
+        unsafe { self.ctx.device.device_wait_idle() }.context("vkDeviceWaitIdle")
     }
 
+    /// Waits for the last present copy, as long as a submission may take (gpu/context.rs).
     fn wait_idle(&self) -> Result<()> {
-        unsafe { self.ctx.device.wait_for_fences(&[self.idle], true, u64::MAX) }.context("vkWaitForFences")
+        if let Some(lost) = self.ctx.lost() {
+            return Err(lost.into());
+        }
+        let timeout = self.ctx.timeout.as_nanos().min(u64::MAX as u128) as u64;
+        match unsafe { self.ctx.device.wait_for_fences(&[self.idle], true, timeout) } {
+            Ok(()) => Ok(()),
+            Err(vk::Result::TIMEOUT) => {
+                let why = format!(
+                    "did not finish presenting a frame within {:.3} s (VKRAY_GPU_TIMEOUT_MS)",
+                    self.ctx.timeout.as_secs_f64()
+                );
+                Err(self.ctx.mark_lost(why).into())
+            }
+            Err(vk::Result::ERROR_DEVICE_LOST) => {
+                Err(self.ctx.mark_lost("was lost (VK_ERROR_DEVICE_LOST)".into()).into())
+            }
+            Err(e) => Err(self.ctx.mark_lost(format!("could not be waited for (vkWaitForFences: {e})")).into()),
+        }
     }
 
     /// (Re)makes the swapchain for a window of `window` pixels; false when the window has no area
@@ -214,7 +237,7 @@ impl Presenter {
         .unwrap_or(vk::CompositeAlphaFlagsKHR::OPAQUE);
         // The old swapchain's images may still be in use by the last submission and present.
         self.wait_idle()?;
-        self.device_wait_idle().context("vkDeviceWaitIdle")?;
+        self.device_wait_idle()?;
         let old = self.chain.take();
         let info = vk::SwapchainCreateInfoKHR::default()
             .surface(surface.handle)
@@ -346,6 +369,8 @@ impl Presenter {
         self.wait_idle()?;
         self.ensure_upload(frame.width, frame.height)?;
         let chain = self.chain.as_ref().expect("ensured");
+        // Unbounded: the previous frame's copy finished (wait_idle), so only the presentation
+        // engine holds images back, as a hidden window's may for as long as it is hidden.
         let acquired =
             unsafe { self.loader.acquire_next_image(chain.handle, u64::MAX, self.acquired, vk::Fence::null()) };
         let index = match acquired {
@@ -478,6 +503,9 @@ impl Presenter {
         unsafe {
             device.reset_fences(&[self.idle]).context("vkResetFences")?;
             if let Err(e) = device.queue_submit(queue.queue, &[submit], self.idle) {
+                if e == vk::Result::ERROR_DEVICE_LOST {
+                    return Err(self.ctx.mark_lost("was lost (VK_ERROR_DEVICE_LOST at a present)".into()).into());
+                }
                 // Nothing will signal the fence now; leave it signalled for the next wait.
                 let _ = device.queue_submit(queue.queue, &[], self.idle);
                 return Err(anyhow!(e).context("vkQueueSubmit (present copy)"));
@@ -485,6 +513,9 @@ impl Presenter {
             match self.loader.queue_present(queue.queue, &present) {
                 Ok(suboptimal) => self.stale |= suboptimal,
                 Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => self.stale = true,
+                Err(vk::Result::ERROR_DEVICE_LOST) => {
+                    return Err(self.ctx.mark_lost("was lost (VK_ERROR_DEVICE_LOST at a present)".into()).into())
+                }
                 Err(e) => return Err(anyhow!(e).context("vkQueuePresentKHR")),
             }
         }
@@ -494,6 +525,9 @@ impl Presenter {
 
 impl Drop for Presenter {
     fn drop(&mut self) {
+        if !self.ctx.may_destroy() {
+            return;
+        }
         let _ = self.device_wait_idle();
         if let Some(c) = self.chain.take() {
             self.destroy_chain(c);

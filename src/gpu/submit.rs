@@ -186,7 +186,13 @@ impl<'a> Stream<'a> {
                 record(&Recorder { device, cmd });
                 device.end_command_buffer(cmd).context("vkEndCommandBuffer")?;
                 let cmds = [cmd];
-                let info = vk::SubmitInfo::default().command_buffers(&cmds);
+                let mut info = vk::SubmitInfo::default().command_buffers(&cmds);
+                let (never, stage, one) =
+                    (self.ctx.simulated_hang.map(|s| [s]), [vk::PipelineStageFlags::ALL_COMMANDS], [1u64]);
+                let mut timeline = vk::TimelineSemaphoreSubmitInfo::default().wait_semaphore_values(&one);
+                if let Some(never) = &never {
+                    info = info.wait_semaphores(never).wait_dst_stage_mask(&stage).push_next(&mut timeline);
+                }
                 match device.queue_submit(self.submission.queue, &[info], fence) {
                     Err(vk::Result::ERROR_DEVICE_LOST) => {
                         Err(self.ctx.mark_lost("was lost (VK_ERROR_DEVICE_LOST at submission)".into()).into())
@@ -215,11 +221,7 @@ impl<'a> Stream<'a> {
         let Some(&(cmd, fence)) = self.pending.front() else { return Ok(()) };
         let device = &self.ctx.device;
         let timeout = self.ctx.timeout.as_nanos().min(u64::MAX as u128) as u64;
-        let waited = if self.ctx.simulate_hang {
-            Err(vk::Result::TIMEOUT)
-        } else {
-            unsafe { device.wait_for_fences(&[fence], true, timeout) }
-        };
+        let waited = unsafe { device.wait_for_fences(&[fence], true, timeout) };
         match waited {
             Ok(()) => {
                 self.pending.pop_front();
@@ -242,8 +244,9 @@ impl<'a> Stream<'a> {
                 Err(self.ctx.mark_lost("was lost (VK_ERROR_DEVICE_LOST)".into()).into())
             }
             Err(e) => {
+                // Whether the work finished is unknown: as after a timeout, it may still run.
                 self.abandon();
-                Err(anyhow!(e).context("vkWaitForFences"))
+                Err(self.ctx.mark_lost(format!("could not be waited for (vkWaitForFences: {e})")).into())
             }
         }
     }
@@ -262,18 +265,17 @@ impl<'a> Stream<'a> {
     }
 
     /// Gives up on the submissions in flight: a pending command buffer may not be freed, nor its
-    /// fence destroyed; the context destroys the fences once the device is idle, the pool frees
-    /// the buffers.
+    /// fence destroyed, and the device may never finish them, so they are leaked with the rest of
+    /// the abandoned device (gpu/context.rs).
     fn abandon(&mut self) {
-        let mut abandoned = self.ctx.abandoned.lock().unwrap_or_else(|e| e.into_inner());
-        abandoned.extend(self.pending.drain(..).map(|(_, f)| f));
+        self.pending.clear();
     }
 }
 
 impl Drop for Stream<'_> {
     fn drop(&mut self) {
         // An error between submissions (or a panic) leaves work in flight that uses the caller's
-        // buffers: wait for it before they can go.
+        // buffers: wait for it (each wait bounded by the timeout) before they can go.
         while !self.pending.is_empty() {
             if self.wait_oldest().is_err() {
                 break;

@@ -198,6 +198,42 @@ pub fn vkray(args: &[&str], envs: &[(&str, &str)]) -> std::process::Output {
         .expect("run vkray")
 }
 
+/// As `vkray`, but killed once it has run for `limit`: None then (it hung).
+pub fn vkray_within(args: &[&str], envs: &[(&str, &str)], limit: std::time::Duration) -> Option<std::process::Output> {
+    use std::process::Stdio;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_vkray"))
+        .args(args)
+        .current_dir(project())
+        .envs(envs.iter().copied())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run vkray");
+    // Read as it comes, so that a full pipe cannot stop it and pass for a hang.
+    let drain = |mut r: Box<dyn std::io::Read + Send>| {
+        std::thread::spawn(move || {
+            let mut bytes = vec![];
+            let _ = r.read_to_end(&mut bytes);
+            bytes
+        })
+    };
+    let stdout = drain(Box::new(child.stdout.take().expect("piped")));
+    let stderr = drain(Box::new(child.stderr.take().expect("piped")));
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait for vkray") {
+            break status;
+        }
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            return None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    Some(std::process::Output { status, stdout: stdout.join().unwrap(), stderr: stderr.join().unwrap() })
+}
+
 /// Its stdout and stderr, for messages.
 pub fn text(o: &std::process::Output) -> String {
     format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
