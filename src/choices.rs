@@ -57,8 +57,9 @@ choice! {
 choice! {
     /// How rays find the primitives they hit: through the BVH (the default), by testing every
     /// primitive (kept for tests and the bench; the images are the same), or through the device's
-    /// acceleration structures and ray queries (the GPU f32 kernel; `HwExact` resolves every
-    /// primitive, triangles included, with vkray's own tests: the BVH's image bit for bit).
+    /// acceleration structures and ray queries (the GPU f32 kernel; `Hw` leaves opaque triangles
+    /// to the device's test, `HwExact` resolves every primitive, triangles included, with
+    /// vkray's own tests: the BVH's image bit for bit).
     pub enum Accel {
         Bvh = "bvh",
         None = "none",

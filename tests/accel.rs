@@ -150,6 +150,40 @@ fn frames_through_ray_queries_match_the_bvh_and_the_reference() {
     assert_eq!(ctx.validation_errors(), 0);
 }
 
+/// Issue 37 item 2: `hw`'s triangles are opaque, so the device keeps the nearest itself (RT cores'
+/// fast path) and the kernel meets it with the boxes' best after traversal. Its image stays
+/// within the parity bar of `hw-exact`'s (≤ 0.5 % of pixels off by more than 2/255, the share
+/// tests/parity.rs allows a different arithmetic: the device's triangle test rounds otherwise
+/// than vkray's, so a ray grazing an edge or a silhouette may go the other way, and between two
+/// triangles at exactly the same t the device keeps one; docs/ray-queries.md has the measured
+/// share, far below the bar), while `hw-exact` stays the BVH's image bit for bit. The meshes
+/// cover a good part of each image, so triangles lost by the traversal could not pass.
+#[test]
+fn opaque_triangles_match_the_exact_mode() {
+    let Some(ctx) = ray_query_context() else { return };
+    for (path, frame) in [("scenes/bunny.json", 0), ("scenes/turntable.json", 15), ("scenes/meshes.json", 0)] {
+        let mut scene = vkray::scene::load_scene(std::path::Path::new(path)).unwrap();
+        (scene.settings.width, scene.settings.height) = (160, 120);
+        let mut data = scene_data::<f32>(&scene, frame);
+        data.accel = vkray::scene::Accel::Bvh;
+        let bvh = Renderer::new(&ctx, &data).unwrap().render(frame).unwrap();
+        data.accel = vkray::scene::Accel::HwExact;
+        let exact = Renderer::new(&ctx, &data).unwrap().render(frame).unwrap();
+        assert!(exact == bvh, "{path}: the exact mode differs from the BVH");
+        data.accel = vkray::scene::Accel::Hw;
+        let hw = Renderer::new(&ctx, &data).unwrap().render(frame).unwrap();
+        let stats = vkray::output::compare::compare_frames(&hw, &exact);
+        eprintln!("{path}: opaque triangles against the exact mode: {stats}");
+        assert!(stats.share_over_2() <= 0.005, "{path}: opaque triangles against the exact mode: {stats}");
+        let mut no_mesh = scene.clone();
+        no_mesh.objects.retain(|o| !matches!(o.shape, vkray::scene::Shape::Mesh { .. }));
+        let floor = Renderer::new(&ctx, &scene_data::<f32>(&no_mesh, frame)).unwrap().render(frame).unwrap();
+        let covered = vkray::output::compare::compare_frames(&exact, &floor).share_over_2();
+        assert!(covered > 0.05, "{path}: the meshes change only {:.1} % of the image", covered * 100.0);
+    }
+    assert_eq!(ctx.validation_errors(), 0);
+}
+
 /// No ray from inside a closed mesh escapes through ray queries, in either triangle mode, with
 /// rays aimed exactly at vertices, edge midpoints and centroids, near and far from the origin
 /// (tests/hard_cases.rs family 7, through the device's traversal).

@@ -1,10 +1,11 @@
 //! A scene's acceleration structures for tracing through Vulkan ray queries (issue 22): one
-//! bottom-level structure of every triangle, one of the boxes of the other bounded primitives
-//! (spheres with their animation's whole swept box, cuboids, cylinders, cones: `FlatShape::bounds`
-//! rounded outward as the BVH rounds them), and a top-level structure of the two. Planes stay in
-//! their own loop. In the exact mode triangles are boxes too, so every primitive is resolved by
-//! vkray's own intersectors. Built on the device (bottom levels, then the top level, each build
-//! behind a barrier), compacted, and kept for every frame like the rest of the scene data.
+//! bottom-level structure of every triangle (opaque), one of the boxes of the other bounded
+//! primitives (spheres with their animation's whole swept box, cuboids, cylinders, cones:
+//! `FlatShape::bounds` rounded outward as the BVH rounds them), and a top-level structure of the
+//! two. Planes stay in their own loop. In the exact mode triangles are boxes too, so every
+//! primitive is resolved by vkray's own intersectors. Built on the device (bottom levels, then the
+//! top level, each build behind a barrier), compacted, and kept for every frame like the rest of
+//! the scene data.
 
 use super::buffer::Buffer;
 use super::context::Context;
@@ -22,7 +23,8 @@ use std::sync::Arc;
 /// How triangle candidates are resolved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TriangleMode {
-    /// By the device's triangle test (a triangle bottom-level structure).
+    /// By the device's triangle test on opaque triangles (a triangle bottom-level structure):
+    /// the device keeps the nearest itself, as RT cores do without returning to the kernel.
     Hardware,
     /// By vkray's own triangle test on box candidates (triangles among the boxes).
     Exact,
@@ -271,7 +273,8 @@ pub fn build<R: Real>(ctx: &Arc<Context>, data: &SceneData<R>, mode: TriangleMod
     let mut keep = |s: &AccelStructure, built: u64, custom: u32, opaque: bool, stats: &mut AccelStats| {
         stats.built_bytes += built;
         stats.bytes += s.bytes;
-        // Non-opaque triangles: every candidate reaches the kernel, which keeps vkray's tie rule.
+        // Opaque triangles stay in the device's traversal (the kernel meets the nearest after it:
+        // glsl/ray_query.glsl); boxes are non-opaque, their candidates resolved by the kernel.
         let flags = vk::GeometryInstanceFlagsKHR::TRIANGLE_FACING_CULL_DISABLE
             | if opaque {
                 vk::GeometryInstanceFlagsKHR::FORCE_OPAQUE
@@ -310,9 +313,10 @@ pub fn build<R: Real>(ctx: &Arc<Context>, data: &SceneData<R>, mode: TriangleMod
             .index_type(vk::IndexType::NONE_KHR);
         let geometry = vk::AccelerationStructureGeometryKHR::default()
             .geometry_type(vk::GeometryTypeKHR::TRIANGLES)
+            .flags(vk::GeometryFlagsKHR::OPAQUE)
             .geometry(vk::AccelerationStructureGeometryDataKHR { triangles: tri });
         let (s, built) = build_one(ctx, bottom, geometry, tri_count as u32)?;
-        keep(&s, built, TRIANGLE_INSTANCE, false, &mut stats);
+        keep(&s, built, TRIANGLE_INSTANCE, true, &mut stats);
         triangles = Some(s);
     }
     let (aabbs, box_refs) = boxes(data, mode);
