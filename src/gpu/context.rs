@@ -173,7 +173,7 @@ impl Context {
             let mut timeline =
                 vk::SemaphoreTypeCreateInfo::default().semaphore_type(vk::SemaphoreType::TIMELINE).initial_value(0);
             let info = vk::SemaphoreCreateInfo::default().push_next(&mut timeline);
-            unsafe { device.create_semaphore(&info, None) }.expect("VKRAY_TEST_SIMULATE_HANG: a timeline semaphore")
+            unsafe { device.create_semaphore(&info, None) }.expect("a timeline semaphore for the simulated hang")
         });
         let pipeline_cache =
             match PipelineCache::open(&device, &info.pipeline_cache_uuid, options.env.cache_dir.as_deref()) {
