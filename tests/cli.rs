@@ -404,7 +404,11 @@ fn bench_writes_table_csv_and_plot() {
     assert!(o.status.success(), "{}", text(&o));
     let md = std::fs::read_to_string(out.join("bench.md")).unwrap();
     assert!(md.contains("24×18") && md.contains("commit ") && md.contains("CPU backend threads"), "{md}");
-    let backends = if gpu.is_some() { 3 } else { 2 };
+    // GPU where there is one; CPU on one thread and on all, and on all with each other CPU path.
+    let backends = if gpu.is_some() { 5 } else { 4 };
+    for way in ["--cpu-path plain", "--cpu-path binary"] {
+        assert_eq!(md.lines().filter(|l| l.contains(way)).count(), 1, "a row for {way}: {md}");
+    }
     let time_rows = md.lines().filter(|l| l.starts_with("| scenes/primitives.json | ")).count();
     let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
     let (times, trades) = (csv.matches(",time,").count(), csv.matches(",trade,").count());
@@ -455,7 +459,7 @@ fn bench_backends_only_writes_times_alone() {
     let o = vkray(&[&args[..], &["--out", out.to_str().unwrap()]].concat(), &[]);
     assert!(o.status.success(), "{}", text(&o));
     let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
-    assert_eq!(csv.matches(",time,").count(), if gpu.is_some() { 3 } else { 2 }, "{csv}");
+    assert_eq!(csv.matches(",time,").count(), if gpu.is_some() { 5 } else { 4 }, "{csv}");
     assert_eq!(csv.matches(",trade,").count(), 0, "{csv}");
     let md = std::fs::read_to_string(out.join("bench.md")).unwrap();
     assert!(!md.contains("Speed against error") && !md.contains("bench.png"), "{md}");

@@ -47,7 +47,15 @@ fn steady(scene: &Scene, opts: &RenderOptions, repeats: usize) -> Result<(Spread
 }
 
 /// `vkray render` of the scene as a child process, start to PNG, `repeats` times.
-fn whole_process(path: &Path, w: u32, h: u32, backend: &str, threads: Option<usize>, repeats: usize) -> Result<Spread> {
+fn whole_process(
+    path: &Path,
+    w: u32,
+    h: u32,
+    backend: &str,
+    threads: Option<usize>,
+    cpu_path: Option<CpuPath>,
+    repeats: usize,
+) -> Result<Spread> {
     let exe = std::env::current_exe()?;
     let dir = tempfile::tempdir()?;
     let out = dir.path().join("bench.png");
@@ -57,6 +65,9 @@ fn whole_process(path: &Path, w: u32, h: u32, backend: &str, threads: Option<usi
         cmd.args(["render", "--quiet", "--backend", backend, "--width", &w.to_string(), "--height", &h.to_string()]);
         if let Some(n) = threads {
             cmd.args(["--threads", &n.to_string()]);
+        }
+        if let Some(p) = cpu_path {
+            cmd.args(["--cpu-path", p.name()]);
         }
         cmd.arg(path).arg("-o").arg(&out).stdout(std::process::Stdio::null());
         let t = Instant::now();
@@ -203,12 +214,12 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         // Settings are compared by primary object too.
         outputs: WITH_OBJECT,
     };
-    let cpu = |n: Option<usize>, precision| RenderOptions {
+    let cpu = |n: Option<usize>, precision, cpu_path| RenderOptions {
         backend: BackendChoice::Cpu,
         precision,
         frame: 0,
         threads: n,
-        cpu_path: CpuPath::Simd,
+        cpu_path,
         gpu: ContextOptions::default(),
         outputs: WITH_OBJECT,
     };
@@ -224,11 +235,17 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         if has_gpu {
             backends.push(("GPU".into(), "gpu", None, gpu(Precision::F32)));
         }
-        backends.push(("CPU, 1 thread".into(), "cpu", Some(1), cpu(Some(1), Precision::F32)));
-        backends.push((format!("CPU, {threads} threads"), "cpu", None, cpu(None, Precision::F32)));
+        backends.push(("CPU, 1 thread".into(), "cpu", Some(1), cpu(Some(1), Precision::F32, CpuPath::Simd)));
+        backends.push((format!("CPU, {threads} threads"), "cpu", None, cpu(None, Precision::F32, CpuPath::Simd)));
+        // The CPU backend's other ways to find hits, the same image each (docs/cpu-speed.md).
+        for (way, what) in [(CpuPath::Plain, "the wide tree a lane at a time"), (CpuPath::Binary, "the binary tree")] {
+            let label = format!("CPU, {threads} threads, --cpu-path {} ({what})", way.name());
+            backends.push((label, "cpu", None, cpu(None, Precision::F32, way)));
+        }
         let mut times = vec![];
         for (label, flag, n, opts) in &backends {
-            let process = whole_process(path, o.width, o.height, flag, *n, repeats.min(3))
+            let cpu_path = (*flag == "cpu").then_some(opts.cpu_path);
+            let process = whole_process(path, o.width, o.height, flag, *n, cpu_path, repeats.min(3))
                 .with_context(|| format!("timing {name} on {label}"))?;
             // Timed with what `vkray render` reads back: the 8-bit image only.
             let opts = RenderOptions { outputs: Outputs::IMAGE, ..opts.clone() };
@@ -243,7 +260,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         // Every setting starts from the scene with one camera sample per pixel.
         scene.settings.spp = 1;
         // Trades run on the GPU where there is one, else on the CPU with all threads.
-        let primary = |p| if has_gpu { gpu(p) } else { cpu(None, p) };
+        let primary = |p| if has_gpu { gpu(p) } else { cpu(None, p, CpuPath::Simd) };
         let mut references: Vec<(Reference, Frame)> = vec![];
         let mut trades = vec![];
         for (group, setting, change, precision, key) in variants(&scene, o.quick, has_gpu, ray_query) {
@@ -260,7 +277,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
                     _ => None,
                 };
                 r.settings.spp = if key == Reference::Antialiased { CONVERGED_SPP } else { 1 };
-                let reference = Source::new(&r, &cpu(None, Precision::F64))?.render(0)?.0;
+                let reference = Source::new(&r, &cpu(None, Precision::F64, CpuPath::Simd))?.render(0)?.0;
                 references.push((key, reference));
             }
             let reference = &references.iter().find(|(k, _)| *k == key).expect("made above").1;
