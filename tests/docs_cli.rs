@@ -238,21 +238,23 @@ fn segments(line: &str) -> Vec<&str> {
     parts
 }
 
-/// README.md and every page under docs/, as (path from the project, text).
-fn pages() -> Vec<(String, String)> {
-    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
-        for e in std::fs::read_dir(dir).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                walk(&p, out);
-            } else if p.extension().is_some_and(|e| e == "md") {
-                out.push(p);
-            }
+/// The files under `dir`, subfolders included, whose extension is `ext`.
+fn files_under(dir: &std::path::Path, ext: &str, out: &mut Vec<std::path::PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            files_under(&p, ext, out);
+        } else if p.extension().is_some_and(|e| e == ext) {
+            out.push(p);
         }
     }
+}
+
+/// README.md and every page under docs/, as (path from the project, text).
+fn pages() -> Vec<(String, String)> {
     let root = common::project();
     let mut paths = vec![root.join("README.md")];
-    walk(&root.join("docs"), &mut paths);
+    files_under(&root.join("docs"), "md", &mut paths);
     paths.sort();
     paths
         .into_iter()
@@ -265,27 +267,14 @@ fn pages() -> Vec<(String, String)> {
 
 /// Every `--flag` the project's scripts (scripts/, the GPU bundle's run.sh included) spell out:
 /// a page that documents a script names its flags, and those must at least exist there.
-fn script_flags() -> BTreeSet<String> {
-    fn walk(dir: &std::path::Path, out: &mut BTreeSet<String>) {
-        for e in std::fs::read_dir(dir).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                walk(&p, out);
-            } else if p.extension().is_some_and(|e| e == "sh") {
-                let text = std::fs::read_to_string(&p).unwrap();
-                for (i, _) in text.match_indices("--") {
-                    let flag: String =
-                        text[i + 2..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '-').collect();
-                    if flag.starts_with(|c: char| c.is_ascii_lowercase()) {
-                        out.insert(format!("--{flag}"));
-                    }
-                }
-            }
-        }
-    }
-    let mut flags = BTreeSet::new();
-    walk(&common::project().join("scripts"), &mut flags);
-    flags
+/// Read once: every page's check asks.
+fn script_flags() -> &'static BTreeSet<String> {
+    static FLAGS: std::sync::OnceLock<BTreeSet<String>> = std::sync::OnceLock::new();
+    FLAGS.get_or_init(|| {
+        let mut scripts = vec![];
+        files_under(&common::project().join("scripts"), "sh", &mut scripts);
+        scripts.iter().flat_map(|p| flags(&std::fs::read_to_string(p).unwrap())).collect()
+    })
 }
 
 /// What is wrong with the flags `page` names, given the definition.
