@@ -25,7 +25,7 @@ fn options(backend: BackendChoice, threads: Option<usize>, outputs: Outputs) -> 
         precision: Precision::F32,
         frame: 0,
         threads,
-        cpu_path: vkray::choices::CpuPath::Simd,
+        cpu_path: vkray::choices::CpuPath::Packet,
         gpu: ContextOptions::default(),
         outputs,
     }

@@ -106,7 +106,10 @@ choice! {
 choice! {
     /// How the CPU backend finds a ray's hits; the image is the same to the bit on each.
     pub enum CpuPath {
-        /// The four-wide tree, its node and triangle tests four lanes at once (SSE on x86-64).
+        /// The four-wide tree with the SIMD tests, eight paths of a tile at once (packets).
+        Packet = "packet",
+        /// The four-wide tree, its node and triangle tests four lanes at once (SSE on x86-64),
+        /// one ray at a time.
         Simd = "simd",
         /// The four-wide tree a lane at a time: what a machine without SSE or NEON runs.
         Plain = "plain",

@@ -10,10 +10,12 @@ mod common;
 use std::path::PathBuf;
 use vkray::choices::CpuPath;
 use vkray::flat::wide_bvh::{EMPTY, WIDTH};
+use vkray::flat::wide_packet::PACKET;
 use vkray::flat::SceneData;
 use vkray::frame::Frame;
 use vkray::real::Real;
-use vkray::reference::scene_hit::{find_hit, NO_OBJECT};
+use vkray::reference::packet::find_hits;
+use vkray::reference::scene_hit::{find_hit, no_hit, Query, NO_OBJECT};
 use vkray::reference::shapes::Ray;
 use vkray::render::backend::scene_data;
 use vkray::scene::{Scene, ShadowPattern, SoftShadows};
@@ -29,7 +31,9 @@ fn scenes() -> Vec<PathBuf> {
 fn every_path<R: Real>(scene: &Scene, frame: u32) -> (Frame, Vec<(CpuPath, Frame)>, bool) {
     let binary = scene_data::<R>(scene, frame);
     let mut used = false;
-    let paths = [CpuPath::Simd, CpuPath::Plain, CpuPath::Binary]
+    let paths = CpuPath::ALL
+        .iter()
+        .copied()
         .into_iter()
         .map(|path| {
             let data = binary.clone().with_cpu_tree(path);
@@ -113,6 +117,55 @@ fn the_wide_tree_finds_the_binary_trees_hit_for_random_rays() {
     assert!(hits > 4_000, "{hits} of 2 × 20,000 rays hit: the rays must meet the mesh");
 }
 
+/// Random rays into the bunny in packets (`reference::packet::find_hits`, every lane count from
+/// 1 to 8, closest and any hit mixed within a packet, some lanes' t_max cut short): each lane gets
+/// the binary tree's closest hit to the bit, and for an any-hit query a hit exactly when the
+/// binary tree finds one.
+#[test]
+fn packets_find_each_rays_hit() {
+    let scene = common::scene_at(&common::project().join("scenes/bunny.json"), 8, 8);
+    let binary = scene_data::<f32>(&scene, 0);
+    let packets = binary.clone().with_cpu_tree(CpuPath::Packet);
+    assert!(packets.wide.as_ref().is_some_and(|w| w.packets && w.simd));
+    let rays: Vec<Ray<f32>> = common::random_rays(&binary, 16_000, 5)
+        .into_iter()
+        .map(|r| Ray { origin: r.origin.into(), dir: glam::Vec3A::from(r.dir).normalize() })
+        .collect();
+    let (mut hits, mut any_hits, mut checked) = (0, 0, 0);
+    for (k, chunk) in rays.chunks(PACKET).enumerate() {
+        let lanes =
+            if k % 3 == 0 { (1u32 << chunk.len()) - 1 } else { ((k as u32).wrapping_mul(0x9e37_79b9) >> 7) & 0xff };
+        let queries: [Query<f32>; PACKET] = std::array::from_fn(|l| {
+            let ray = chunk.get(l).copied().unwrap_or(chunk[0]);
+            // Every third lane any-hit; every fifth a t_max short of the mesh's far side.
+            let t_max = if (k + l) % 5 == 0 { 3.0 } else { f32::INFINITY };
+            Query { ray, t_min: binary.eps, t_max, any: (k + l) % 3 == 0 }
+        });
+        let lanes = lanes & ((1u32 << chunk.len()) - 1);
+        let mut got = [no_hit(0.0f32); PACKET];
+        find_hits(&packets, &queries, lanes, &mut got);
+        for l in (0..PACKET).filter(|l| lanes >> l & 1 != 0) {
+            let q = &queries[l];
+            let want = find_hit(&binary, &q.ray, q.t_min, q.t_max, q.any);
+            let g = &got[l];
+            if q.any {
+                assert_eq!(g.object == NO_OBJECT, want.object == NO_OBJECT, "lane {l} of {lanes:#b}: any hit {q:?}");
+                any_hits += usize::from(want.object != NO_OBJECT);
+            } else {
+                assert_eq!(
+                    (g.t.to_bits(), g.object, g.primitive, g.point, g.normal),
+                    (want.t.to_bits(), want.object, want.primitive, want.point, want.normal),
+                    "lane {l} of {lanes:#b}: {q:?}"
+                );
+                hits += usize::from(want.object != NO_OBJECT);
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 10_000, "{checked} lanes checked");
+    assert!(hits > 1_500 && any_hits > 700, "{hits} closest and {any_hits} any hits: the rays must meet the mesh");
+}
+
 /// Axis-aligned rays along faces of the boxes (a zero direction component with the origin on a
 /// box's face: the slab test's 0·∞ case) still find what the binary tree finds.
 #[test]
@@ -121,6 +174,7 @@ fn axis_aligned_rays_on_box_faces_find_the_same_hit() {
     let binary = scene_data::<f32>(&scene, 0);
     let wide = binary.clone().with_cpu_tree(CpuPath::Simd);
     let mut hits = 0;
+    let mut rays = vec![];
     for n in binary.bvh.nodes.iter().step_by(37) {
         for axis in 0..3 {
             for sign in [1.0f32, -1.0] {
@@ -135,10 +189,28 @@ fn axis_aligned_rays_on_box_faces_find_the_same_hit() {
                 let b = find_hit(&wide, &ray, wide.eps, f32::INFINITY, false);
                 assert_eq!((a.t.to_bits(), a.object, a.primitive), (b.t.to_bits(), b.object, b.primitive), "{ray:?}");
                 hits += usize::from(a.object != NO_OBJECT);
+                rays.push((ray, a));
             }
         }
     }
     assert!(hits > 0, "some face rays must hit");
+    // The same rays eight a packet.
+    let packets = binary.clone().with_cpu_tree(CpuPath::Packet);
+    for chunk in rays.chunks(PACKET) {
+        let queries: [Query<f32>; PACKET] = std::array::from_fn(|l| {
+            let ray = chunk.get(l).map_or(chunk[0].0, |c| c.0);
+            Query { ray, t_min: binary.eps, t_max: f32::INFINITY, any: false }
+        });
+        let mut got = [no_hit(0.0f32); PACKET];
+        find_hits(&packets, &queries, (1u32 << chunk.len()) - 1, &mut got);
+        for (g, (ray, a)) in got.iter().zip(chunk) {
+            assert_eq!(
+                (a.t.to_bits(), a.object, a.primitive),
+                (g.t.to_bits(), g.object, g.primitive),
+                "packet: {ray:?}"
+            );
+        }
+    }
 }
 
 /// The collapse keeps every binary leaf once, with its box and its references in order, and

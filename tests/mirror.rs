@@ -36,7 +36,22 @@ const RUST_ONLY: &[(&str, &str, &str)] = &[
         "traverse_wide",
         "the CPU backend's traversal of its four-wide tree; its hit is traverse_bvh's (tests/cpu_traversal.rs)",
     ),
+    (
+        "src/reference/scene_hit.rs",
+        "hit_block",
+        "a leaf block of the CPU backend's wide tree, for traverse_wide and the packets (src/reference/packet.rs)",
+    ),
+    (
+        "src/reference/scene_hit.rs",
+        "hit_unbounded",
+        "find_hit's loop over the planes, which the GLSL writes inline; the packets run it lane by lane",
+    ),
     ("src/reference/types.rs", "none", "Primary::none, what GLSL writes as Primary(NO_OBJECT, INF, vec3r(0.0))"),
+    (
+        "src/reference/trace.rs",
+        "path_takes_hit",
+        "path_step after its find_hit, for the CPU backend's packets, which find eight paths' hits at once; path_step calls it",
+    ),
     (
         "src/reference/trace.rs",
         "trace_ray",

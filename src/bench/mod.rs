@@ -235,10 +235,14 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         if has_gpu {
             backends.push(("GPU".into(), "gpu", None, gpu(Precision::F32)));
         }
-        backends.push(("CPU, 1 thread".into(), "cpu", Some(1), cpu(Some(1), Precision::F32, CpuPath::Simd)));
-        backends.push((format!("CPU, {threads} threads"), "cpu", None, cpu(None, Precision::F32, CpuPath::Simd)));
+        backends.push(("CPU, 1 thread".into(), "cpu", Some(1), cpu(Some(1), Precision::F32, CpuPath::Packet)));
+        backends.push((format!("CPU, {threads} threads"), "cpu", None, cpu(None, Precision::F32, CpuPath::Packet)));
         // The CPU backend's other ways to find hits, the same image each (docs/cpu-speed.md).
-        for (way, what) in [(CpuPath::Plain, "the wide tree a lane at a time"), (CpuPath::Binary, "the binary tree")] {
+        for (way, what) in [
+            (CpuPath::Simd, "one ray at a time"),
+            (CpuPath::Plain, "the wide tree a lane at a time"),
+            (CpuPath::Binary, "the binary tree"),
+        ] {
             let label = format!("CPU, {threads} threads, --cpu-path {} ({what})", way.name());
             backends.push((label, "cpu", None, cpu(None, Precision::F32, way)));
         }
@@ -260,7 +264,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         // Every setting starts from the scene with one camera sample per pixel.
         scene.settings.spp = 1;
         // Trades run on the GPU where there is one, else on the CPU with all threads.
-        let primary = |p| if has_gpu { gpu(p) } else { cpu(None, p, CpuPath::Simd) };
+        let primary = |p| if has_gpu { gpu(p) } else { cpu(None, p, CpuPath::Packet) };
         let mut references: Vec<(Reference, Frame)> = vec![];
         let mut trades = vec![];
         for (group, setting, change, precision, key) in variants(&scene, o.quick, has_gpu, ray_query) {
@@ -277,7 +281,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
                     _ => None,
                 };
                 r.settings.spp = if key == Reference::Antialiased { CONVERGED_SPP } else { 1 };
-                let reference = Source::new(&r, &cpu(None, Precision::F64, CpuPath::Simd))?.render(0)?.0;
+                let reference = Source::new(&r, &cpu(None, Precision::F64, CpuPath::Packet))?.render(0)?.0;
                 references.push((key, reference));
             }
             let reference = &references.iter().find(|(k, _)| *k == key).expect("made above").1;

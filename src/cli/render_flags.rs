@@ -26,9 +26,10 @@ pub struct RenderFlags {
     /// Threads of the CPU backend (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// How the CPU backend finds hits: simd (the default), its four-wide tree with four-lane node
-    /// and triangle tests; plain, the same tree a lane at a time; binary, the kernel's binary
-    /// tree. The same image on each, for measurement.
+    /// How the CPU backend finds hits: packet (the default), eight paths of a tile at once
+    /// through its four-wide tree with four-lane node and triangle tests; simd, the same tests one
+    /// ray at a time; plain, the same tree a lane at a time; binary, the kernel's binary tree. The
+    /// same image on each, for measurement.
     #[arg(long, value_enum)]
     pub cpu_path: Option<CpuPath>,
     /// Vulkan device: an index from `vkray info` or part of its name.
@@ -128,7 +129,7 @@ impl RenderFlags {
             precision: self.precision.unwrap_or(Precision::F32),
             frame,
             threads: self.threads.map(threads_on_this_machine),
-            cpu_path: self.cpu_path.unwrap_or(CpuPath::Simd),
+            cpu_path: self.cpu_path.unwrap_or(CpuPath::Packet),
             gpu: ContextOptions { device: self.device.clone(), env: env.clone(), ..Default::default() },
             outputs: crate::frame::Outputs::IMAGE,
         }

@@ -6,6 +6,7 @@ pub mod invariants;
 pub mod leaf_block;
 pub mod scene_data;
 pub mod wide_bvh;
+pub mod wide_packet;
 
 pub use crate::flat::scene_data::*;
 use crate::real::{Real, Vector};

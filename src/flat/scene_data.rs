@@ -241,7 +241,9 @@ impl<R: Real> SceneData<R> {
             Some(root) if root.count == 0 && path != crate::choices::CpuPath::Binary => {
                 let mut data = self.with_wide_tree();
                 if let Some(wide) = &mut data.wide {
-                    wide.simd = path == crate::choices::CpuPath::Simd;
+                    use crate::choices::CpuPath;
+                    wide.simd = matches!(path, CpuPath::Simd | CpuPath::Packet);
+                    wide.packets = path == CpuPath::Packet;
                 }
                 data
             }

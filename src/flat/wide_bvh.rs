@@ -54,6 +54,9 @@ pub struct WideBvh<R: Real> {
     /// Whether node and triangle tests take four lanes at once (`CpuPath::Simd`) or one at a time
     /// (`CpuPath::Plain`, what a machine without SSE or NEON would run): the same hits.
     pub simd: bool,
+    /// Whether the CPU backend traces eight paths at once through it (`CpuPath::Packet`,
+    /// src/flat/wide_packet.rs) rather than one at a time: the same hits.
+    pub packets: bool,
 }
 
 fn area(n: &GpuBvhNode) -> f32 {
@@ -66,7 +69,7 @@ impl<R: Real> WideBvh<R> {
     /// each node takes its binary node's two children and opens the inner child of largest
     /// surface area until it has four. `corners(i)` is triangle i's, for the leaves' blocks.
     pub fn collapse(nodes: &[GpuBvhNode], refs: &[u32], corners: impl Fn(usize) -> [R::V; 3] + Sync) -> Self {
-        let mut wide = WideBvh { nodes: vec![], blocks: vec![], depth: 0, simd: true };
+        let mut wide = WideBvh { nodes: vec![], blocks: vec![], depth: 0, simd: true, packets: false };
         if nodes.is_empty() {
             return wide;
         }
@@ -222,11 +225,11 @@ impl<R: Real> WideBvh<R> {
 
 /// Stack entries the traversal holds: WIDTH - 1 a level below the root, for trees as deep as the
 /// binary tree may be (code::BVH_STACK levels) and then some.
-const STACK: usize = (WIDTH - 1) * 64 + WIDTH;
+pub(crate) const STACK: usize = (WIDTH - 1) * 64 + WIDTH;
 
 /// A ray as the slab test wants it: per axis its origin, the reciprocal of its direction, and
 /// which corner it meets first.
-struct SlabRay<R: Real> {
+pub(crate) struct SlabRay<R: Real> {
     origin: [R; 3],
     inv: [R; 3],
     near_corner: [usize; 3],
@@ -236,7 +239,7 @@ struct SlabRay<R: Real> {
 }
 
 impl<R: Real> SlabRay<R> {
-    fn new(origin: R::V, dir: R::V) -> Self {
+    pub(crate) fn new(origin: R::V, dir: R::V) -> Self {
         let u = R::UNIT_ROUNDOFF;
         let three_u = R::from_u32(3) * u;
         let gamma3 = three_u / (R::ONE - three_u);
@@ -251,14 +254,14 @@ impl<R: Real> SlabRay<R> {
         }
     }
 
-    fn widen(&self, t: R) -> R {
+    pub(crate) fn widen(&self, t: R) -> R {
         t * self.widening
     }
 
     /// Which children's boxes the ray reaches within [t_min, t_max] (bit c for child c) and the t
     /// at which it enters each.
     #[inline(always)]
-    fn reach<const SIMD: bool>(&self, n: &WideNode, t_min: R, t_max: R) -> (u32, [R; WIDTH]) {
+    pub(crate) fn reach<const SIMD: bool>(&self, n: &WideNode, t_min: R, t_max: R) -> (u32, [R; WIDTH]) {
         let mut near = [t_min; WIDTH];
         let mut far = [t_max; WIDTH];
         for a in 0..3 {

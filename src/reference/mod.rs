@@ -5,6 +5,7 @@
 pub mod animation;
 pub mod optics;
 pub mod output;
+pub mod packet;
 pub mod random;
 pub mod scene_hit;
 pub mod shading;
@@ -40,6 +41,12 @@ pub fn render_pixel<R: Real>(scene: &SceneData<R>, x: u32, y: u32) -> Pixel {
             first = primary;
         }
     }
+    finish_pixel(color, spp, &first)
+}
+
+/// The pixel of `spp` samples whose colours sum to `color`, sample 0's primary ray having met
+/// `first` (glsl/render.comp's store_pixel).
+pub fn finish_pixel<R: Real>(color: R::V, spp: u32, first: &trace::Primary<R>) -> Pixel {
     let c = (color / R::from_u32(spp)).to_dvec3();
     let n = first.normal.to_dvec3();
     let color = [c.x as f32, c.y as f32, c.z as f32];
@@ -73,6 +80,7 @@ pub fn render_rows<R: Real>(scene: &SceneData<R>, outputs: Outputs, frame: &mut 
     const TILE: u32 = 8;
     let (w, h) = (scene.width, scene.height);
     let end = (frame.height + rows).min(h);
+    let packets = packet::uses_packets(scene);
     // Enough strips a band to keep every thread busy.
     let band_rows = TILE * (4 * rayon::current_num_threads() as u32).max(8);
     for band in (frame.height..end).step_by(band_rows as usize) {
@@ -85,8 +93,14 @@ pub fn render_rows<R: Real>(scene: &SceneData<R>, outputs: Outputs, frame: &mut 
                 let y1 = (y0 + TILE).min(band_end);
                 let mut strip = Frame::empty(w, y1 - y0, outputs);
                 for x0 in (0..w).step_by(TILE as usize) {
+                    let x1 = (x0 + TILE).min(w);
+                    if packets {
+                        let tile = (y0..y1).flat_map(|y| (x0..x1).map(move |x| (x, y)));
+                        packet::render_tile(scene, tile, |x, y, p| strip.set(((y - y0) * w + x) as usize, p));
+                        continue;
+                    }
                     for y in y0..y1 {
-                        for x in x0..(x0 + TILE).min(w) {
+                        for x in x0..x1 {
                             strip.set(((y - y0) * w + x) as usize, &render_pixel(scene, x, y));
                         }
                     }

@@ -5,6 +5,7 @@
 use super::shape_hit::ShapeHit;
 use super::shapes::*;
 use super::spawn::spawn_error;
+use crate::flat::leaf_block::LeafBlock;
 use crate::flat::SceneData;
 use crate::layout::{code, GpuBvhNode};
 use crate::real::{abs3, Real, Vector};
@@ -266,38 +267,64 @@ pub fn traverse_bvh_trail<R: Real, const SHORT: usize>(
 pub fn traverse_wide<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, any: bool, best: &mut Hit<R>) {
     let Some(wide) = &scene.wide else { return traverse_bvh(scene, ray, t_min, any, best) };
     let filter = wide.simd && scene.triangle == crate::scene::TriangleTest::Algebraic;
-    let (origin, dir) = ([0, 1, 2].map(|a| ray.origin.get(a)), [0, 1, 2].map(|a| ray.dir.get(a)));
     let _nodes_tested = wide.traverse(ray.origin, ray.dir, t_min, best.t, |block, count| {
-        let mut lanes = (1u32 << count) - 1;
-        if filter {
-            lanes &= R::algebraic_candidates(&block.corners, origin, dir);
+        hit_block(scene, block, count, filter, ray, t_min, any, best)
+    });
+}
+
+/// A leaf block's `count` references considered for `best` (traverse_wide's leaves, and the
+/// packets' of src/reference/packet.rs); with `filter`, through the algebraic test's reject steps
+/// four lanes at once first. The t to go on with, or None once an any-hit query has its hit.
+#[allow(clippy::too_many_arguments)]
+pub fn hit_block<R: Real>(
+    scene: &SceneData<R>,
+    block: &LeafBlock<R>,
+    count: usize,
+    filter: bool,
+    ray: &Ray<R>,
+    t_min: R,
+    any: bool,
+    best: &mut Hit<R>,
+) -> Option<R> {
+    let mut lanes = (1u32 << count) - 1;
+    if filter {
+        let (origin, dir) = ([0, 1, 2].map(|a| ray.origin.get(a)), [0, 1, 2].map(|a| ray.dir.get(a)));
+        lanes &= R::algebraic_candidates(&block.corners, origin, dir);
+    }
+    while lanes != 0 {
+        let lane = lanes.trailing_zeros() as usize;
+        lanes &= lanes - 1;
+        let r = block.refs[lane];
+        let (kind, i) = (r >> code::BVH_KIND_SHIFT, (r & code::BVH_INDEX_MASK) as usize);
+        let kind = ShapeKind::from_code(kind).expect("a BVH reference's kind is a SHAPE_* code");
+        hit_kind(scene, kind, ray, t_min, i, best);
+        if any && best.object != NO_OBJECT {
+            return None;
         }
-        while lanes != 0 {
-            let lane = lanes.trailing_zeros() as usize;
-            lanes &= lanes - 1;
-            let r = block.refs[lane];
-            let (kind, i) = (r >> code::BVH_KIND_SHIFT, (r & code::BVH_INDEX_MASK) as usize);
-            let kind = ShapeKind::from_code(kind).expect("a BVH reference's kind is a SHAPE_* code");
+    }
+    Some(best.t)
+}
+
+/// find_hit's first loop: the unbounded primitives (planes), which no tree holds, considered for
+/// `best`; whether an any-hit query has its hit.
+pub fn hit_unbounded<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, any: bool, best: &mut Hit<R>) -> bool {
+    for kind in ShapeKind::ALL.into_iter().filter(|k| !k.bounded()) {
+        for i in 0..scene.count(kind) {
             hit_kind(scene, kind, ray, t_min, i, best);
             if any && best.object != NO_OBJECT {
-                return None;
+                return true;
             }
         }
-        Some(best.t)
-    });
+    }
+    false
 }
 
 /// The hit with t in (t_min, t_max) that consider_hit keeps (`any`: the first one found), without
 /// its spawn error (see glsl/scene_hit.glsl).
 pub fn find_hit<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, t_max: R, any: bool) -> Hit<R> {
     let mut best = no_hit(t_max);
-    for kind in ShapeKind::ALL.into_iter().filter(|k| !k.bounded()) {
-        for i in 0..scene.count(kind) {
-            hit_kind(scene, kind, ray, t_min, i, &mut best);
-            if any && best.object != NO_OBJECT {
-                return best;
-            }
-        }
+    if hit_unbounded(scene, ray, t_min, any, &mut best) {
+        return best;
     }
     if scene.use_bvh {
         match &scene.wide {

@@ -185,6 +185,20 @@ pub fn path_step<R: Real>(
     primary: &mut Primary<R>,
 ) -> Option<Query<R>> {
     let hit = find_hit(scene, &q.ray, q.t_min, q.t_max, q.any);
+    path_takes_hit(scene, p, q, &hit, pixel, primary)
+}
+
+/// What path_step makes of its query's hit, and its next query: the half of path_step after
+/// find_hit, so that the CPU backend's packets (src/reference/packet.rs) find the hits of eight
+/// paths at once and each path goes on exactly as path_step goes on.
+pub fn path_takes_hit<R: Real>(
+    scene: &SceneData<R>,
+    p: &mut PathState<R>,
+    q: &Query<R>,
+    hit: &Hit<R>,
+    pixel: u32,
+    primary: &mut Primary<R>,
+) -> Option<Query<R>> {
     if q.any {
         if hit.object == NO_OBJECT {
             p.unblocked += 1;
@@ -193,7 +207,7 @@ pub fn path_step<R: Real>(
         if hit.object == NO_OBJECT {
             return None;
         }
-        path_meets(scene, p, &hit);
+        path_meets(scene, p, hit);
         if p.depth == 0 {
             *primary = Primary { object: hit.object, t: hit.t, normal: p.s.normal };
         }

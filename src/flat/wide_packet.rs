@@ -1,0 +1,149 @@
+//! The wide tree (src/flat/wide_bvh.rs) traversed by a packet of up to eight rays at once, as
+//! Embree traverses coherent rays: a node is opened once for every lane that reaches it, and its
+//! children go on the stack once, with the lanes that reach each and where each lane enters it.
+//! Each lane's node test is the single ray's (`SlabRay::reach`, conservative against the binary
+//! tree's), so a lane visits every leaf its single ray would need; the closest hit is a total
+//! order on (t, object, primitive), so every lane finds the hit its single ray finds
+//! (tests/cpu_traversal.rs holds the frames to the binary tree's bit for bit).
+
+use crate::flat::leaf_block::LeafBlock;
+use crate::flat::wide_bvh::{SlabRay, WideBvh, EMPTY, STACK, WIDTH};
+use crate::real::Real;
+
+/// Rays a packet holds at most.
+pub const PACKET: usize = 8;
+
+/// A child on the packet's stack: its node or block, its reference count (0 for a node), the
+/// lanes that reach it and the t at which each enters it.
+#[derive(Clone, Copy)]
+struct Entry<R: Real> {
+    first: u32,
+    count: u32,
+    lanes: u32,
+    near: [R; PACKET],
+}
+
+/// The lanes set in `mask`, lowest first.
+pub fn lanes_of(mut mask: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let l = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            l
+        })
+    })
+}
+
+impl<R: Real> WideBvh<R> {
+    /// Visits, for each lane l of `lanes`, the leaves ray l (`rays[l]`: origin, direction) reaches
+    /// within [t_min[l], t_max[l]], and calls `leaf` with the block, its number of references
+    /// and l; `leaf` returns the lane's t_max to go on with, or None when the lane is done (an
+    /// any-hit query that found one). A lane is offered every leaf its single ray's `traverse`
+    /// would be; the lanes' leaves interleave, each lane's nearer first where the packet agrees.
+    pub fn traverse_packet(
+        &self,
+        rays: &[(R::V, R::V); PACKET],
+        lanes: u32,
+        t_min: &[R; PACKET],
+        t_max: &mut [R; PACKET],
+        leaf: impl FnMut(&LeafBlock<R>, usize, usize) -> Option<R>,
+    ) {
+        if self.simd {
+            self.packet_lanes::<true>(rays, lanes, t_min, t_max, leaf)
+        } else {
+            self.packet_lanes::<false>(rays, lanes, t_min, t_max, leaf)
+        }
+    }
+
+    fn packet_lanes<const SIMD: bool>(
+        &self,
+        rays: &[(R::V, R::V); PACKET],
+        lanes: u32,
+        t_min: &[R; PACKET],
+        t_max: &mut [R; PACKET],
+        mut leaf: impl FnMut(&LeafBlock<R>, usize, usize) -> Option<R>,
+    ) {
+        if self.nodes.is_empty() || lanes == 0 {
+            return;
+        }
+        let slab: [SlabRay<R>; PACKET] = std::array::from_fn(|l| SlabRay::new(rays[l].0, rays[l].1));
+        // Left uninitialised, as the single ray's stack is (zeroing it costs a memset a packet).
+        let mut stack = [std::mem::MaybeUninit::<Entry<R>>::uninit(); STACK];
+        let mut top = 0usize;
+        let (mut node, mut live) = (0u32, lanes);
+        // Lanes whose query is answered (an any hit found).
+        let mut done = 0u32;
+        loop {
+            let n = &self.nodes[node as usize];
+            let mut reaching = [0u32; WIDTH];
+            let mut near = [[R::INF; PACKET]; WIDTH];
+            let mut nearest = [R::INF; WIDTH];
+            for l in lanes_of(live) {
+                let (reached, entry) = slab[l].reach::<SIMD>(n, t_min[l], t_max[l]);
+                for c in 0..WIDTH {
+                    near[c][l] = entry[c];
+                    if reached >> c & 1 != 0 {
+                        reaching[c] |= 1 << l;
+                        // Sorting only orders the visits: any value serves, NaN included.
+                        if entry[c] < nearest[c] {
+                            nearest[c] = entry[c];
+                        }
+                    }
+                }
+            }
+            // The reached children, the one some lane enters first on top.
+            let mut order = [0usize; WIDTH];
+            let mut hits = 0;
+            for c in 0..WIDTH {
+                if reaching[c] == 0 || n.count[c] == EMPTY {
+                    continue;
+                }
+                let mut j = hits;
+                while j > 0 && nearest[order[j - 1]] > nearest[c] {
+                    order[j] = order[j - 1];
+                    j -= 1;
+                }
+                order[j] = c;
+                hits += 1;
+            }
+            assert!(top + hits <= STACK, "the wide BVH is deeper than its traversal's stack");
+            for &c in order[..hits].iter().rev() {
+                stack[top].write(Entry { first: n.first[c], count: n.count[c], lanes: reaching[c], near: near[c] });
+                top += 1;
+            }
+            // The next node some lane still reaches before its best hit; leaves as they come.
+            let mut next = None;
+            while top > 0 {
+                top -= 1;
+                // SAFETY: entries below `top` were written above.
+                let e = unsafe { stack[top].assume_init_ref() };
+                let mut keep = 0;
+                for l in lanes_of(e.lanes & !done) {
+                    // As the single ray's pop: a NaN entry is kept.
+                    keep |= u32::from(!(e.near[l] > slab[l].widen(t_max[l]))) << l;
+                }
+                if keep == 0 {
+                    continue;
+                }
+                if e.count == 0 {
+                    next = Some((e.first, keep));
+                    break;
+                }
+                let block = &self.blocks[e.first as usize];
+                for l in lanes_of(keep) {
+                    match leaf(block, e.count as usize, l) {
+                        Some(t) => t_max[l] = t,
+                        None => done |= 1 << l,
+                    }
+                }
+                if done == lanes {
+                    return;
+                }
+            }
+            match next {
+                Some((first, keep)) => (node, live) = (first, keep),
+                None => return,
+            }
+        }
+    }
+}
