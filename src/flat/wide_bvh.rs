@@ -143,32 +143,33 @@ impl<R: Real> WideBvh<R> {
         t_max: R,
         leaf: impl FnMut(&LeafBlock<R>, usize) -> Option<R>,
     ) -> u32 {
+        if self.nodes.is_empty() {
+            return 0;
+        }
+        let ray = SlabRay::<R>::new(origin, dir);
         if self.simd {
-            self.traverse_lanes::<true>(origin, dir, t_min, t_max, leaf)
+            self.traverse_lanes::<true>(&ray, 0, t_min, t_max, leaf)
         } else {
-            self.traverse_lanes::<false>(origin, dir, t_min, t_max, leaf)
+            self.traverse_lanes::<false>(&ray, 0, t_min, t_max, leaf)
         }
     }
 
-    /// `traverse`, the node test four lanes at once (SIMD) or one at a time.
-    fn traverse_lanes<const SIMD: bool>(
+    /// `traverse`, the node test four lanes at once (SIMD) or one at a time, from node `start`
+    /// (the root, or a subtree a packet's last ray goes on in alone: src/flat/wide_packet.rs).
+    pub(crate) fn traverse_lanes<const SIMD: bool>(
         &self,
-        origin: R::V,
-        dir: R::V,
+        ray: &SlabRay<R>,
+        start: u32,
         t_min: R,
         mut t_max: R,
         mut leaf: impl FnMut(&LeafBlock<R>, usize) -> Option<R>,
     ) -> u32 {
-        if self.nodes.is_empty() {
-            return 0;
-        }
         let mut tested = 0;
-        let ray = SlabRay::<R>::new(origin, dir);
         // (first, count, entry t): an inner node keeps at most WIDTH - 1 children here. Left
         // uninitialised: zeroing it was a fifth of a frame (a memset a ray).
         let mut stack = [std::mem::MaybeUninit::<(u32, u32, R)>::uninit(); STACK];
         let mut top = 0usize;
-        let mut node = 0u32;
+        let mut node = start;
         loop {
             let n = &self.nodes[node as usize];
             let (mut reached, near) = ray.reach::<SIMD>(n, t_min, t_max);

@@ -77,20 +77,17 @@ impl<R: Real> WideBvh<R> {
             let n = &self.nodes[node as usize];
             let mut reaching = [0u32; WIDTH];
             let mut near = [[R::INF; PACKET]; WIDTH];
-            let mut nearest = [R::INF; WIDTH];
             for l in lanes_of(live) {
                 let (reached, entry) = slab[l].reach::<SIMD>(n, t_min[l], t_max[l]);
                 for c in 0..WIDTH {
                     near[c][l] = entry[c];
-                    if reached >> c & 1 != 0 {
-                        reaching[c] |= 1 << l;
-                        // Sorting only orders the visits: any value serves, NaN included.
-                        if entry[c] < nearest[c] {
-                            nearest[c] = entry[c];
-                        }
-                    }
+                    reaching[c] |= (reached >> c & 1) << l;
                 }
             }
+            // Sorting only orders the visits: any value serves, NaN included.
+            let nearest: [R; WIDTH] = std::array::from_fn(|c| {
+                lanes_of(reaching[c]).fold(R::INF, |m, l| if near[c][l] < m { near[c][l] } else { m })
+            });
             // The reached children, the one some lane enters first on top.
             let mut order = [0usize; WIDTH];
             let mut hits = 0;
@@ -123,6 +120,26 @@ impl<R: Real> WideBvh<R> {
                     keep |= u32::from(!(e.near[l] > slab[l].widen(t_max[l]))) << l;
                 }
                 if keep == 0 {
+                    continue;
+                }
+                if e.count == 0 && keep.count_ones() == 1 {
+                    // One ray left in this subtree: it goes on alone, without the packet's
+                    // bookkeeping (Embree's habit); the same leaves as in the packet.
+                    let l = keep.trailing_zeros() as usize;
+                    let (mut t, mut answered) = (t_max[l], false);
+                    self.traverse_lanes::<SIMD>(&slab[l], e.first, t_min[l], t_max[l], |block, count| {
+                        let r = leaf(block, count, l);
+                        match r {
+                            Some(to) => t = to,
+                            None => answered = true,
+                        }
+                        r
+                    });
+                    t_max[l] = t;
+                    done |= u32::from(answered) << l;
+                    if done == lanes {
+                        return;
+                    }
                     continue;
                 }
                 if e.count == 0 {
