@@ -11,6 +11,7 @@ mod shape_table;
 // The ground floor: plain kinds, records, tables and settings every layer names.
 pub mod choices;
 pub mod frame;
+pub mod huge_pages;
 pub mod layout;
 pub mod progress;
 pub mod real;
