@@ -109,10 +109,30 @@ impl<'a> Flatten<'a> {
             nodes: Vec::with_capacity(tree.nodes.len()),
             refs: Vec::with_capacity(prims.len()),
         };
-        f.count(0);
+        f.count_all();
         f.nodes.push(GpuBvhNode::default());
         f.emit(0, 0);
         f
+    }
+
+    /// `under` for every node: one pass from the last node to the first where every inner node's
+    /// children come after it (as obvhs lays the tree out: memory read in order, not a walk of
+    /// cache misses), else the walk from the root.
+    fn count_all(&mut self) {
+        let nodes = &self.tree.nodes;
+        let children_after = nodes.iter().enumerate().all(|(i, n)| n.prim_count > 0 || n.first_index as usize > i);
+        if !children_after {
+            self.count(0);
+            return;
+        }
+        for i in (0..nodes.len()).rev() {
+            let n = &nodes[i];
+            self.under[i] = if n.prim_count > 0 {
+                n.prim_count
+            } else {
+                self.under[n.first_index as usize] + self.under[n.first_index as usize + 1]
+            };
+        }
     }
 
     fn count(&mut self, i: usize) -> u32 {

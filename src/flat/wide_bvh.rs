@@ -73,10 +73,14 @@ impl<R: Real> WideBvh<R> {
         if nodes.is_empty() {
             return wide;
         }
+        // At most one wide node per binary inner node ((n - 1) / 2 of them; about n / 4 come):
+        // reserved once, so the nodes are not grown and copied as they come (a third of the
+        // collapse's time), and the pages never touched cost no memory.
+        wide.nodes.reserve(nodes.len() / 2 + 1);
         wide.nodes.push(WideNode::default());
         let root = if nodes[0].count > 0 { vec![0] } else { vec![nodes[0].first, nodes[0].first + 1] };
-        let mut leaves = vec![];
-        wide.depth = wide.emit(nodes, root, 0, &mut leaves);
+        let mut leaves = Vec::with_capacity(nodes.len().div_ceil(2));
+        wide.depth = wide.emit(nodes, &root, 0, &mut leaves);
         // Gathering the corners reads the triangles in leaf order, not their order in memory:
         // one cache miss each, most of the collapse's time, spread over the threads.
         wide.blocks = leaves
@@ -88,9 +92,13 @@ impl<R: Real> WideBvh<R> {
 
     /// Writes the node of binary children `children` into slot `at`; returns its subtree's depth.
     /// Each leaf goes into `leaves` as its range of references, its block's index its place there.
-    fn emit(&mut self, binary: &[GpuBvhNode], mut children: Vec<u32>, at: usize, leaves: &mut Vec<(u32, u32)>) -> u32 {
-        while children.len() < WIDTH {
-            let open = children
+    fn emit(&mut self, binary: &[GpuBvhNode], start: &[u32], at: usize, leaves: &mut Vec<(u32, u32)>) -> u32 {
+        // A fixed array: no allocation a node.
+        let mut children = [0u32; WIDTH];
+        children[..start.len()].copy_from_slice(start);
+        let mut len = start.len();
+        while len < WIDTH {
+            let open = children[..len]
                 .iter()
                 .enumerate()
                 .filter(|(_, &c)| binary[c as usize].count == 0)
@@ -99,11 +107,12 @@ impl<R: Real> WideBvh<R> {
             let Some(i) = open else { break };
             let first = binary[children[i] as usize].first;
             children[i] = first;
-            children.push(first + 1);
+            children[len] = first + 1;
+            len += 1;
         }
         let mut node = WideNode::default();
         let mut depth = 1;
-        for (slot, &c) in children.iter().enumerate() {
+        for (slot, &c) in children[..len].iter().enumerate() {
             let b = &binary[c as usize];
             for a in 0..3 {
                 node.bounds[0][a][slot] = b.min_corner[a];
@@ -118,7 +127,7 @@ impl<R: Real> WideBvh<R> {
                 self.nodes.push(WideNode::default());
                 node.first[slot] = index as u32;
                 node.count[slot] = 0;
-                depth = depth.max(1 + self.emit(binary, vec![b.first, b.first + 1], index, leaves));
+                depth = depth.max(1 + self.emit(binary, &[b.first, b.first + 1], index, leaves));
             }
         }
         self.nodes[at] = node;

@@ -75,7 +75,7 @@ pub fn render_outputs<R: Real>(scene: &SceneData<R>, outputs: Outputs) -> Frame 
 /// being built top to bottom. Rows go into the frame in bands, so a huge frame is held once, not
 /// twice; a band is cut into strips of TILE rows rendered in parallel, each tile by tile (TILE x
 /// TILE pixels), so that neighbouring rays, which meet the same nodes and primitives, run one
-/// after another.
+/// after another, or with `CpuPath::Packet` eight at a time (src/reference/packet.rs).
 pub fn render_rows<R: Real>(scene: &SceneData<R>, outputs: Outputs, frame: &mut Frame, rows: u32) {
     const TILE: u32 = 8;
     let (w, h) = (scene.width, scene.height);

@@ -92,7 +92,6 @@ pub fn render_tile<R: Real>(
     };
     let start_pixel = |(x, y): (u32, u32), q: &mut Query<R>| {
         let zero = R::V::splat(R::ZERO);
-        let dummy = trace::path_start(q.ray);
         let mut lane = Lane {
             x,
             y,
@@ -101,7 +100,8 @@ pub fn render_tile<R: Real>(
             color: zero,
             first: Primary::none(),
             primary: Primary::none(),
-            path: dummy,
+            // start_sample starts the path.
+            path: trace::path_start(q.ray),
             more: false,
         };
         start_sample(&mut lane, q);
