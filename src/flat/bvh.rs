@@ -74,10 +74,112 @@ pub fn build<R: Real>(s: &SceneData<R>) -> Bvh {
     let params = BvhBuildParams::fastest_build();
     let tree = obvhs::bvh2::builder::build_bvh2(&boxes, params, &mut Duration::default());
 
-    let flat = Flatten::run(&tree, &prims, LEAF_SIZE);
-    let (nodes, refs) = (flat.nodes, flat.refs);
-    let depth = depth_of(&nodes, 0);
-    Bvh { nodes, refs, depth }
+    let prim_refs: Vec<u32> = prims.iter().map(|p| p.0).collect();
+    if let Some(layout) = Layout::new(&tree, &prim_refs, LEAF_SIZE) {
+        return layout.run();
+    }
+    let flat = Flatten::run(&tree, prim_refs, LEAF_SIZE);
+    let depth = depth_of(&flat.nodes, 0);
+    Bvh { nodes: flat.nodes, refs: flat.refs, depth }
+}
+
+/// Flatten's layout, the same to the bit, written in parallel: where every inner node's children
+/// come after it in obvhs's array (as its builder lays them out), one backward pass gives each
+/// subtree's primitives, output nodes and depth, so every subtree knows where its nodes and
+/// references go and the two halves of a large one are written at once, each its own slices.
+struct Layout<'a> {
+    tree: &'a obvhs::bvh2::Bvh2,
+    prim_refs: &'a [u32],
+    leaf_size: u32,
+    /// Primitives under each of obvhs's nodes.
+    under: Vec<u32>,
+    /// Output nodes below each node (0 for one that becomes a leaf).
+    below: Vec<u32>,
+    depth: Vec<u32>,
+}
+
+/// Subtrees of more primitives than this have their halves written on two threads.
+const PARALLEL_FROM: u32 = 1 << 14;
+
+impl<'a> Layout<'a> {
+    fn new(tree: &'a obvhs::bvh2::Bvh2, prim_refs: &'a [u32], leaf_size: u32) -> Option<Self> {
+        let nodes = &tree.nodes;
+        if nodes.is_empty() || !nodes.iter().enumerate().all(|(i, n)| n.prim_count > 0 || n.first_index as usize > i) {
+            return None;
+        }
+        let (mut under, mut below, mut depth) = (vec![0; nodes.len()], vec![0; nodes.len()], vec![0; nodes.len()]);
+        for i in (0..nodes.len()).rev() {
+            let n = &nodes[i];
+            let (l, r) = (n.first_index as usize, n.first_index as usize + 1);
+            under[i] = if n.prim_count > 0 { n.prim_count } else { under[l] + under[r] };
+            (below[i], depth[i]) = if n.prim_count > 0 || under[i] <= leaf_size {
+                (0, 1)
+            } else {
+                (2 + below[l] + below[r], 1 + depth[l].max(depth[r]))
+            };
+        }
+        Some(Layout { tree, prim_refs, leaf_size, under, below, depth })
+    }
+
+    fn run(&self) -> Bvh {
+        let mut nodes = vec![GpuBvhNode::default(); 1 + self.below[0] as usize];
+        let mut refs = vec![0; self.under[0] as usize];
+        let (root, rest) = nodes.split_at_mut(1);
+        self.write(0, &mut root[0], rest, 1, &mut refs, 0);
+        Bvh { nodes, refs, depth: self.depth[0] }
+    }
+
+    /// Node i into `slot`, its output descendants (its children's pair first) into `nodes`, the
+    /// first of which is node `node_base`, and its references into `refs` from `ref_base`.
+    fn write(
+        &self,
+        i: usize,
+        slot: &mut GpuBvhNode,
+        nodes: &mut [GpuBvhNode],
+        node_base: u32,
+        refs: &mut [u32],
+        ref_base: u32,
+    ) {
+        let n = &self.tree.nodes[i];
+        let (min_corner, max_corner) =
+            ([n.aabb.min.x, n.aabb.min.y, n.aabb.min.z], [n.aabb.max.x, n.aabb.max.y, n.aabb.max.z]);
+        if n.prim_count > 0 || self.under[i] <= self.leaf_size {
+            let mut k = 0;
+            self.gather(i, refs, &mut k);
+            *slot = GpuBvhNode { min_corner, first: ref_base, max_corner, count: self.under[i] };
+            return;
+        }
+        *slot = GpuBvhNode { min_corner, first: node_base, max_corner, count: 0 };
+        let (l, r) = (n.first_index as usize, n.first_index as usize + 1);
+        let (pair, rest) = nodes.split_at_mut(2);
+        let (left_slot, right_slot) = pair.split_at_mut(1);
+        let (left_nodes, right_nodes) = rest.split_at_mut(self.below[l] as usize);
+        let (left_refs, right_refs) = refs.split_at_mut(self.under[l] as usize);
+        let right_base = node_base + 2 + self.below[l];
+        let mut left = || self.write(l, &mut left_slot[0], left_nodes, node_base + 2, left_refs, ref_base);
+        let mut right =
+            || self.write(r, &mut right_slot[0], right_nodes, right_base, right_refs, ref_base + self.under[l]);
+        if self.under[i] > PARALLEL_FROM {
+            rayon::join(left, right);
+        } else {
+            left();
+            right();
+        }
+    }
+
+    fn gather(&self, i: usize, refs: &mut [u32], k: &mut usize) {
+        let n = &self.tree.nodes[i];
+        if n.prim_count > 0 {
+            let (first, end) = (n.first_index as usize, (n.first_index + n.prim_count) as usize);
+            for &p in &self.tree.primitive_indices[first..end] {
+                refs[*k] = self.prim_refs[p as usize];
+                *k += 1;
+            }
+        } else {
+            self.gather(n.first_index as usize, refs, k);
+            self.gather(n.first_index as usize + 1, refs, k);
+        }
+    }
 }
 
 /// A subtree of at most this many primitives is one leaf. 2, 4 and 8 rendered within noise of
@@ -87,7 +189,7 @@ const LEAF_SIZE: u32 = 4;
 
 /// obvhs's tree laid out for the kernel: depth first, a node's two children side by side, and
 /// every subtree of at most `leaf_size` primitives made one leaf (whose references are then
-/// contiguous).
+/// contiguous). A walk from the root, for any tree; `Layout` writes the same in parallel.
 struct Flatten<'a> {
     tree: &'a obvhs::bvh2::Bvh2,
     /// Each input primitive's reference.
@@ -100,39 +202,19 @@ struct Flatten<'a> {
 }
 
 impl<'a> Flatten<'a> {
-    fn run(tree: &'a obvhs::bvh2::Bvh2, prims: &'a [(u32, (DVec3, DVec3))], leaf_size: u32) -> Self {
+    fn run(tree: &'a obvhs::bvh2::Bvh2, prim_refs: Vec<u32>, leaf_size: u32) -> Self {
         let mut f = Flatten {
             tree,
-            prim_refs: prims.iter().map(|p| p.0).collect(),
+            refs: Vec::with_capacity(prim_refs.len()),
+            prim_refs,
             leaf_size,
             under: vec![0; tree.nodes.len()],
             nodes: Vec::with_capacity(tree.nodes.len()),
-            refs: Vec::with_capacity(prims.len()),
         };
-        f.count_all();
+        f.count(0);
         f.nodes.push(GpuBvhNode::default());
         f.emit(0, 0);
         f
-    }
-
-    /// `under` for every node: one pass from the last node to the first where every inner node's
-    /// children come after it (as obvhs lays the tree out: memory read in order, not a walk of
-    /// cache misses), else the walk from the root.
-    fn count_all(&mut self) {
-        let nodes = &self.tree.nodes;
-        let children_after = nodes.iter().enumerate().all(|(i, n)| n.prim_count > 0 || n.first_index as usize > i);
-        if !children_after {
-            self.count(0);
-            return;
-        }
-        for i in (0..nodes.len()).rev() {
-            let n = &nodes[i];
-            self.under[i] = if n.prim_count > 0 {
-                n.prim_count
-            } else {
-                self.under[n.first_index as usize] + self.under[n.first_index as usize + 1]
-            };
-        }
     }
 
     fn count(&mut self, i: usize) -> u32 {
@@ -208,6 +290,30 @@ mod tests {
     use super::*;
     use crate::scene::parse_scene;
     use std::path::Path;
+
+    /// The parallel layout is the walk's, node for node and reference for reference, on a mesh
+    /// large enough to be written on two threads.
+    #[test]
+    fn the_parallel_layout_is_the_walks() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let scene = crate::scene::load_scene(&root.join("scenes/bunny.json")).unwrap();
+        let data = SceneData::<f32>::new(&scene, 4, 4);
+        let prims = primitives(&data);
+        let boxes: Vec<Aabb> =
+            prims.iter().map(|(_, (lo, hi))| Aabb::new(outward(*lo, *hi).0, outward(*lo, *hi).1)).collect();
+        let tree = obvhs::bvh2::builder::build_bvh2(&boxes, BvhBuildParams::fastest_build(), &mut Duration::default());
+        let prim_refs: Vec<u32> = prims.iter().map(|p| p.0).collect();
+        let layout = Layout::new(&tree, &prim_refs, LEAF_SIZE).expect("obvhs puts children after their parent");
+        assert!(layout.under[0] > PARALLEL_FROM, "the mesh must be split across threads");
+        let fast = layout.run();
+        let walk = Flatten::run(&tree, prim_refs.clone(), LEAF_SIZE);
+        assert_eq!(fast.nodes.len(), walk.nodes.len());
+        for (k, (a, b)) in fast.nodes.iter().zip(&walk.nodes).enumerate() {
+            assert_eq!(bytemuck::bytes_of(a), bytemuck::bytes_of(b), "node {k}: {a:?} against {b:?}");
+        }
+        assert_eq!(fast.refs, walk.refs);
+        assert_eq!(fast.depth, depth_of(&walk.nodes, 0));
+    }
 
     #[test]
     fn every_primitive_is_in_one_leaf_inside_its_box() {
