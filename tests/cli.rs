@@ -459,7 +459,8 @@ fn bench_backends_only_writes_times_alone() {
     let o = vkray(&[&args[..], &["--out", out.to_str().unwrap()]].concat(), &[]);
     assert!(o.status.success(), "{}", text(&o));
     let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
-    assert_eq!(csv.matches(",time,").count(), if gpu.is_some() { 5 } else { 4 }, "{csv}");
+    // GPU where there is one; CPU on one thread and on all, and on all with each other CPU path.
+    assert_eq!(csv.matches(",time,").count(), if gpu.is_some() { 6 } else { 5 }, "{csv}");
     assert_eq!(csv.matches(",trade,").count(), 0, "{csv}");
     let md = std::fs::read_to_string(out.join("bench.md")).unwrap();
     assert!(!md.contains("Speed against error") && !md.contains("bench.png"), "{md}");

@@ -34,7 +34,6 @@ fn every_path<R: Real>(scene: &Scene, frame: u32) -> (Frame, Vec<(CpuPath, Frame
     let paths = CpuPath::ALL
         .iter()
         .copied()
-        .into_iter()
         .map(|path| {
             let data = binary.clone().with_cpu_tree(path);
             used |= data.wide.is_some();

@@ -116,8 +116,9 @@ impl<R: Real> WideBvh<R> {
                 let e = unsafe { stack[top].assume_init_ref() };
                 let mut keep = 0;
                 for l in lanes_of(e.lanes & !done) {
-                    // As the single ray's pop: a NaN entry is kept.
-                    keep |= u32::from(!(e.near[l] > slab[l].widen(t_max[l]))) << l;
+                    // As the single ray's pop (`t > widen(t_max)` skips): a NaN entry is kept.
+                    let beyond = e.near[l] > slab[l].widen(t_max[l]);
+                    keep |= u32::from(!beyond) << l;
                 }
                 if keep == 0 {
                     continue;

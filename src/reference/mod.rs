@@ -6,6 +6,7 @@ pub mod animation;
 pub mod optics;
 pub mod output;
 pub mod packet;
+pub mod pixel;
 pub mod random;
 pub mod scene_hit;
 pub mod shading;
@@ -41,22 +42,7 @@ pub fn render_pixel<R: Real>(scene: &SceneData<R>, x: u32, y: u32) -> Pixel {
             first = primary;
         }
     }
-    finish_pixel(color, spp, &first)
-}
-
-/// The pixel of `spp` samples whose colours sum to `color`, sample 0's primary ray having met
-/// `first` (glsl/render.comp's store_pixel).
-pub fn finish_pixel<R: Real>(color: R::V, spp: u32, first: &trace::Primary<R>) -> Pixel {
-    let c = (color / R::from_u32(spp)).to_dvec3();
-    let n = first.normal.to_dvec3();
-    let color = [c.x as f32, c.y as f32, c.z as f32];
-    Pixel {
-        color,
-        rgba8: output::pack_rgba8(color, false),
-        object: first.object,
-        depth: first.t.to_f64() as f32,
-        normal: [n.x as f32, n.y as f32, n.z as f32],
-    }
+    pixel::finish_pixel(color, spp, &first)
 }
 
 /// Renders every pixel with every output (rows in parallel on the current rayon pool).

@@ -5,6 +5,7 @@
 //! the tile's next pixel, in the same turn, so the lanes stay busy until the tile's last pixels.
 //! No twin in glsl/: the kernel's lanes are the device's (docs/cpu-speed.md).
 
+use super::pixel::finish_pixel;
 use super::scene_hit::{find_hit, hit_block, hit_unbounded, no_hit, traverse_wide, Hit, Query};
 use super::trace::{self, Camera, PathState, Primary};
 use crate::flat::wide_packet::{lanes_of, PACKET};
@@ -137,7 +138,7 @@ pub fn render_tile<R: Real>(
                     start_sample(lane, &mut queries[l]);
                     continue;
                 }
-                put(lane.x, lane.y, &super::finish_pixel(lane.color, spp, &lane.first));
+                put(lane.x, lane.y, &finish_pixel(lane.color, spp, &lane.first));
                 *slot = pixels.next().map(|p| start_pixel(p, &mut queries[l]));
             }
         }
