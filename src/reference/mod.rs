@@ -67,8 +67,10 @@ pub fn render_rows<R: Real>(scene: &SceneData<R>, outputs: Outputs, frame: &mut 
     let (w, h) = (scene.width, scene.height);
     let end = (frame.height + rows).min(h);
     let packets = packet::uses_packets(scene);
-    // Enough strips a band to keep every thread busy.
-    let band_rows = TILE * (4 * rayon::current_num_threads() as u32).max(8);
+    // Enough strips a band to keep every thread busy, and bands of at least 2^21 pixels: each
+    // band waits for its slowest strip.
+    let busy = TILE * (4 * rayon::current_num_threads() as u32).max(8);
+    let band_rows = busy.max(((1u32 << 21) / w.max(1)).next_multiple_of(TILE));
     for band in (frame.height..end).step_by(band_rows as usize) {
         let band_end = (band + band_rows).min(end);
         let strips: Vec<Frame> = (band..band_end)
