@@ -231,11 +231,14 @@ fn the_collapse_keeps_every_leaf_once() {
             let block = &wide.blocks[node.first[c] as usize];
             let refs = &block.refs[..node.count[c] as usize];
             for (lane, &r) in refs.iter().enumerate() {
-                let t = &data.prims.triangles[(r & vkray::layout::code::BVH_INDEX_MASK) as usize].geom;
+                let prim = &data.prims.triangles[(r & vkray::layout::code::BVH_INDEX_MASK) as usize];
+                let t = &prim.geom;
                 for (vertex, p) in [t.v0, t.v1, t.v2].iter().enumerate() {
                     let got = [0, 1, 2].map(|a| block.corners[vertex][a][lane]);
                     assert_eq!(got.map(f32::to_bits), p.to_array().map(f32::to_bits), "leaf block lane {lane}");
                 }
+                // The triangle's test reads its object and material from the block too.
+                assert_eq!((block.objects[lane], block.materials[lane]), (prim.object, prim.material), "lane {lane}");
             }
             leaves.push((refs.to_vec(), lo, hi));
         }

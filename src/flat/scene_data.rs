@@ -226,7 +226,10 @@ impl<R: Real> SceneData<R> {
     pub fn with_wide_tree(mut self) -> Self {
         if self.use_bvh {
             let triangles = &self.prims.triangles;
-            let corners = |i: usize| [triangles[i].geom.v0, triangles[i].geom.v1, triangles[i].geom.v2];
+            let corners = |i: usize| {
+                let t = &triangles[i];
+                ([t.geom.v0, t.geom.v1, t.geom.v2], t.object, t.material)
+            };
             self.wide = Some(crate::flat::wide_bvh::WideBvh::collapse(&self.bvh.nodes, &self.bvh.refs, corners));
         }
         self

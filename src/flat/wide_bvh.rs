@@ -68,7 +68,11 @@ impl<R: Real> WideBvh<R> {
     /// The four-wide tree of a binary one (nodes and leaf references; empty for an empty tree):
     /// each node takes its binary node's two children and opens the inner child of largest
     /// surface area until it has four. `corners(i)` is triangle i's, for the leaves' blocks.
-    pub fn collapse(nodes: &[GpuBvhNode], refs: &[u32], corners: impl Fn(usize) -> [R::V; 3] + Sync) -> Self {
+    pub fn collapse(
+        nodes: &[GpuBvhNode],
+        refs: &[u32],
+        corners: impl Fn(usize) -> ([R::V; 3], u32, u32) + Sync,
+    ) -> Self {
         let mut wide = WideBvh { nodes: vec![], blocks: vec![], depth: 0, simd: true, packets: false };
         if nodes.is_empty() {
             return wide;

@@ -297,7 +297,18 @@ pub fn hit_block<R: Real>(
         let r = block.refs[lane];
         let (kind, i) = (r >> code::BVH_KIND_SHIFT, (r & code::BVH_INDEX_MASK) as usize);
         let kind = ShapeKind::from_code(kind).expect("a BVH reference's kind is a SHAPE_* code");
-        hit_kind(scene, kind, ray, t_min, i, best);
+        if kind == ShapeKind::Triangle {
+            // hit_kind's triangle arm on the block's copy of the triangle (the same numbers), so
+            // the test reads no other memory.
+            let c = &block.corners;
+            let v = |k: usize| R::V::new(c[k][0][lane], c[k][1][lane], c[k][2][lane]);
+            let geom = crate::shapes::triangle::Triangle::<R> { v0: v(0), v1: v(1), v2: v(2) };
+            if let Some(h) = geom.hit(scene, ray, t_min) {
+                consider_hit(best, h, block.objects[lane], i as u32, block.materials[lane], kind);
+            }
+        } else {
+            hit_kind(scene, kind, ray, t_min, i, best);
+        }
         if any && best.object != NO_OBJECT {
             return None;
         }
