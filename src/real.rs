@@ -152,7 +152,18 @@ macro_rules! impl_real {
                 <$r>::abs(self)
             }
             fn floor(self) -> Self {
-                <$r>::floor(self)
+                // `floor` is a libm call on x86-64's baseline (roundps is SSE4.1). Below 2^(mantissa
+                // bits) a float truncates to an integer exactly, and one step down where that
+                // rounded up is floor's own value, its sign of zero kept (floor(-0.0) = -0.0);
+                // from there up, and for ±∞ and NaN, a float is its own floor. A unit test holds
+                // it to `floor` (floor_is_libms_to_the_bit).
+                const INTEGRAL: $r = (1u64 << (<$r>::MANTISSA_DIGITS - 1)) as $r;
+                if <$r>::abs(self) < INTEGRAL {
+                    let t = self as i64 as $r;
+                    (if t > self { t - 1.0 } else { t }).copysign(self)
+                } else {
+                    self
+                }
             }
             fn round_ties_even(self) -> Self {
                 <$r>::round_ties_even(self)
@@ -315,6 +326,55 @@ mod tests {
         let m = max_abs3::<f32>(Vec3::new(-3.0, 2.0, 1.0), Vec3::new(1.0, -4.0, 0.0), Vec3::new(0.0, 0.0, f32::NAN));
         assert_eq!((m.x, m.y), (3.0, 4.0));
         assert!(m.z.is_nan(), "a NaN coordinate must survive into the bound, not vanish");
+    }
+
+    /// Real::floor (no libm call) against f32::floor and f64::floor: special values, every
+    /// integer's neighbours from 2^-30 to past 2^(mantissa bits), and random bit patterns.
+    #[test]
+    fn floor_is_libms_to_the_bit() {
+        fn check<R: Real + Copy + std::fmt::Debug>(x: R, libm: impl Fn(R) -> R, bits: impl Fn(R) -> u64) {
+            let (ours, theirs) = (Real::floor(x), libm(x));
+            assert!(
+                bits(ours) == bits(theirs) || (ours != ours && theirs != theirs),
+                "floor({x:?}): {ours:?} against {theirs:?}"
+            );
+        }
+        let f32s = |x: f32| check(x, f32::floor, |v| v.to_bits() as u64);
+        let f64s = |x: f64| check(x, f64::floor, f64::to_bits);
+        for x in [
+            0.0,
+            -0.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+        ] {
+            f32s(x as f32);
+            f64s(x);
+        }
+        for e in -30..60 {
+            let m = 2f64.powi(e);
+            for k in [-3.0, -2.0, -1.0, 1.0, 2.0, 3.0] {
+                let (a, b) = ((k * m) as f32, k * m);
+                for (x, y) in [(a, b), (a.next_up(), b.next_up()), (a.next_down(), b.next_down())] {
+                    f32s(x);
+                    f32s(x + 0.5);
+                    f64s(y);
+                    f64s(y - 0.5);
+                }
+            }
+        }
+        let mut state = 0x9e3779b97f4a7c15u64;
+        for _ in 0..200_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            f32s(f32::from_bits(state as u32));
+            f64s(f64::from_bits(state));
+        }
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! The wide tree (src/flat/wide_bvh.rs) traversed by a packet of up to eight rays at once, as
 //! Embree traverses coherent rays: a node is opened once for every lane that reaches it, and its
-//! children go on the stack once, with the lanes that reach each and where each lane enters it.
+//! children go on the stack once, with the lanes that reach each and where the first enters it.
 //! Each lane's node test is the single ray's (`SlabRay::reach`, conservative against the binary
 //! tree's), so a lane visits every leaf its single ray would need; the closest hit is a total
 //! order on (t, object, primitive), so every lane finds the hit its single ray finds
@@ -14,13 +14,15 @@ use crate::real::Real;
 pub const PACKET: usize = 8;
 
 /// A child on the packet's stack: its node or block, its reference count (0 for a node), the
-/// lanes that reach it and the t at which each enters it.
+/// lanes that reach it and the t at which the first of them enters it. A lane whose best hit is
+/// nearer than that is past it; one that is not may still be (each lane's own entry t would say),
+/// and then only tests its children's boxes, or the leaf, for nothing: the same hits.
 #[derive(Clone, Copy)]
 struct Entry<R: Real> {
     first: u32,
     count: u32,
     lanes: u32,
-    near: [R; PACKET],
+    near: R,
 }
 
 /// The lanes set in `mask`, lowest first.
@@ -76,18 +78,18 @@ impl<R: Real> WideBvh<R> {
         loop {
             let n = &self.nodes[node as usize];
             let mut reaching = [0u32; WIDTH];
-            let mut near = [[R::INF; PACKET]; WIDTH];
+            // Per child the t at which its first lane enters it: the lanes' own entry t are not
+            // kept (a store per lane and child; docs/cpu-speed.md).
+            let mut nearest = [R::INF; WIDTH];
             for l in lanes_of(live) {
                 let (reached, entry) = slab[l].reach::<SIMD>(n, t_min[l], t_max[l]);
                 for c in 0..WIDTH {
-                    near[c][l] = entry[c];
-                    reaching[c] |= (reached >> c & 1) << l;
+                    let r = reached >> c & 1;
+                    reaching[c] |= r << l;
+                    let e = if r != 0 { entry[c] } else { R::INF };
+                    nearest[c] = if e < nearest[c] { e } else { nearest[c] };
                 }
             }
-            // Sorting only orders the visits: any value serves, NaN included.
-            let nearest: [R; WIDTH] = std::array::from_fn(|c| {
-                lanes_of(reaching[c]).fold(R::INF, |m, l| if near[c][l] < m { near[c][l] } else { m })
-            });
             // The reached children, the one some lane enters first on top.
             let mut order = [0usize; WIDTH];
             let mut hits = 0;
@@ -105,7 +107,7 @@ impl<R: Real> WideBvh<R> {
             }
             assert!(top + hits <= STACK, "the wide BVH is deeper than its traversal's stack");
             for &c in order[..hits].iter().rev() {
-                stack[top].write(Entry { first: n.first[c], count: n.count[c], lanes: reaching[c], near: near[c] });
+                stack[top].write(Entry { first: n.first[c], count: n.count[c], lanes: reaching[c], near: nearest[c] });
                 top += 1;
             }
             // The next node some lane still reaches before its best hit; leaves as they come.
@@ -116,8 +118,9 @@ impl<R: Real> WideBvh<R> {
                 let e = unsafe { stack[top].assume_init_ref() };
                 let mut keep = 0;
                 for l in lanes_of(e.lanes & !done) {
-                    // As the single ray's pop (`t > widen(t_max)` skips): a NaN entry is kept.
-                    let beyond = e.near[l] > slab[l].widen(t_max[l]);
+                    // As the single ray's pop (`t > widen(t_max)` skips), on the lanes' nearest
+                    // entry: never NaN (a box is reached only at a t that compares).
+                    let beyond = e.near > slab[l].widen(t_max[l]);
                     keep |= u32::from(!beyond) << l;
                 }
                 if keep == 0 {

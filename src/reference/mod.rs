@@ -58,10 +58,10 @@ pub fn render_outputs<R: Real>(scene: &SceneData<R>, outputs: Outputs) -> Frame 
 }
 
 /// The next `rows` rows (at most the rest) of `frame`, a frame of the scene's size and `outputs`
-/// being built top to bottom. Rows go into the frame in bands, so a huge frame is held once, not
-/// twice; a band is cut into strips of TILE rows rendered in parallel, each tile by tile (TILE x
-/// TILE pixels), so that neighbouring rays, which meet the same nodes and primitives, run one
-/// after another, or with `CpuPath::Packet` eight at a time (src/reference/packet.rs).
+/// being built top to bottom. Rows go into the frame in bands, each cut into strips of TILE rows
+/// rendered in parallel straight into the frame, each tile by tile (TILE x TILE pixels), so that
+/// neighbouring rays, which meet the same nodes and primitives, run one after another, or with
+/// `CpuPath::Packet` eight at a time (src/reference/packet.rs).
 pub fn render_rows<R: Real>(scene: &SceneData<R>, outputs: Outputs, frame: &mut Frame, rows: u32) {
     const TILE: u32 = 8;
     let (w, h) = (scene.width, scene.height);
@@ -73,13 +73,11 @@ pub fn render_rows<R: Real>(scene: &SceneData<R>, outputs: Outputs, frame: &mut 
     let band_rows = busy.max(((1u32 << 21) / w.max(1)).next_multiple_of(TILE));
     for band in (frame.height..end).step_by(band_rows as usize) {
         let band_end = (band + band_rows).min(end);
-        let strips: Vec<Frame> = (band..band_end)
-            .step_by(TILE as usize)
-            .collect::<Vec<u32>>()
-            .into_par_iter()
-            .map(|y0| {
+        // Strips render straight into the frame's new rows: no strip is allocated or copied.
+        let strips = frame.grow_strips(band_end - band, TILE, outputs);
+        strips.into_par_iter().zip((band..band_end).into_par_iter().step_by(TILE as usize)).for_each(
+            |(mut strip, y0)| {
                 let y1 = (y0 + TILE).min(band_end);
-                let mut strip = Frame::empty(w, y1 - y0, outputs);
                 for x0 in (0..w).step_by(TILE as usize) {
                     let x1 = (x0 + TILE).min(w);
                     if packets {
@@ -93,11 +91,7 @@ pub fn render_rows<R: Real>(scene: &SceneData<R>, outputs: Outputs, frame: &mut 
                         }
                     }
                 }
-                strip
-            })
-            .collect();
-        for strip in strips {
-            frame.append(strip);
-        }
+            },
+        );
     }
 }
