@@ -115,7 +115,7 @@ impl Frame {
         self.normal.resize(some(outputs.normal), [0.0; 3]);
         self.height += rows;
         let per_strip = self.width as usize * strip.max(1) as usize;
-        let mut rest = self.rows_mut().from(start);
+        let mut rest = self.rows_mut().split_at(start).1;
         let mut strips = vec![];
         while !rest.rgba8.is_empty() {
             let (head, tail) = rest.split_at(per_strip);
@@ -180,11 +180,6 @@ impl<'a> RowsMut<'a> {
         if let Some(n) = self.normal.get_mut(i) {
             *n = p.normal;
         }
-    }
-
-    /// The pixels from `start` on.
-    fn from(self, start: usize) -> Self {
-        self.split_at(start).1
     }
 
     /// The first `n` pixels (at most all) and the rest.

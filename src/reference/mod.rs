@@ -75,23 +75,22 @@ pub fn render_rows<R: Real>(scene: &SceneData<R>, outputs: Outputs, frame: &mut 
         let band_end = (band + band_rows).min(end);
         // Strips render straight into the frame's new rows: no strip is allocated or copied.
         let strips = frame.grow_strips(band_end - band, TILE, outputs);
-        strips.into_par_iter().zip((band..band_end).into_par_iter().step_by(TILE as usize)).for_each(
-            |(mut strip, y0)| {
-                let y1 = (y0 + TILE).min(band_end);
-                for x0 in (0..w).step_by(TILE as usize) {
-                    let x1 = (x0 + TILE).min(w);
-                    if packets {
-                        let tile = (y0..y1).flat_map(|y| (x0..x1).map(move |x| (x, y)));
-                        packet::render_tile(scene, tile, |x, y, p| strip.set(((y - y0) * w + x) as usize, p));
-                        continue;
-                    }
-                    for y in y0..y1 {
-                        for x in x0..x1 {
-                            strip.set(((y - y0) * w + x) as usize, &render_pixel(scene, x, y));
-                        }
+        strips.into_par_iter().enumerate().for_each(|(i, mut strip)| {
+            let y0 = band + i as u32 * TILE;
+            let y1 = (y0 + TILE).min(band_end);
+            for x0 in (0..w).step_by(TILE as usize) {
+                let x1 = (x0 + TILE).min(w);
+                if packets {
+                    let tile = (y0..y1).flat_map(|y| (x0..x1).map(move |x| (x, y)));
+                    packet::render_tile(scene, tile, |x, y, p| strip.set(((y - y0) * w + x) as usize, p));
+                    continue;
+                }
+                for y in y0..y1 {
+                    for x in x0..x1 {
+                        strip.set(((y - y0) * w + x) as usize, &render_pixel(scene, x, y));
                     }
                 }
-            },
-        );
+            }
+        });
     }
 }
