@@ -106,8 +106,11 @@ choice! {
 choice! {
     /// How the CPU backend finds a ray's hits; the image is the same to the bit on each.
     pub enum CpuPath {
-        /// The four-wide tree with the SIMD tests, eight paths of a tile at once (packets).
+        /// The four-wide tree with the SIMD tests, eight paths of a tile at once (packets); each
+        /// node and plane tested against all eight rays at once where the CPU has AVX2.
         Packet = "packet",
+        /// Packets with each ray's node and plane tests in turn: what a CPU without AVX2 runs.
+        PacketSse = "packet-sse",
         /// The four-wide tree, its node and triangle tests four lanes at once (SSE on x86-64),
         /// one ray at a time.
         Simd = "simd",

@@ -77,6 +77,12 @@ pub trait Real:
     fn algebraic_candidates(_corners: &[[[Self; 4]; 3]; 3], _origin: [Self; 3], _dir: [Self; 3]) -> u32 {
         0b1111
     }
+    /// These values as f32s where this precision is f32 (the packet's eight-lane node test,
+    /// src/flat/packet_reach.rs, takes f32 only); None for every other precision.
+    #[inline(always)]
+    fn as_f32s(_values: &[Self]) -> Option<&[f32]> {
+        None
+    }
     /// GLSL has no double sin/cos, so every kernel evaluates trigonometry in f32; so does this.
     fn sin_f32(self) -> Self {
         Self::from_f64(transcendental((self.to_f64() as f32).sin()) as f64)
@@ -209,6 +215,10 @@ impl_real!(
     f32,
     Vec3A,
     "f32",
+    #[inline(always)]
+    fn as_f32s(values: &[f32]) -> Option<&[f32]> {
+        Some(values)
+    },
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn slab4(lo: &[f32; 4], hi: &[f32; 4], o: f32, inv: f32, near: &mut [f32; 4], far: &mut [f32; 4]) {

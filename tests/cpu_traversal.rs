@@ -2,8 +2,9 @@
 //! blocks' four-lane triangle tests or without them) against the reference's binary one
 //! (`traverse_bvh`, the kernel's twin): the same hits for random rays and the same frames, bit
 //! for bit, on every shipped and COS 426 scene in f32 and f64, with soft shadows, several samples
-//! a pixel and animation frames. `CpuPath::Plain` is what a machine without SSE gets, so the
-//! comparison covers both machines on this one.
+//! a pixel and animation frames. `CpuPath::Plain` is what a machine without SSE gets and
+//! `CpuPath::PacketSse` what one without AVX2 gets, so the comparison covers those machines on
+//! this one.
 
 mod common;
 
@@ -116,20 +117,53 @@ fn the_wide_tree_finds_the_binary_trees_hit_for_random_rays() {
     assert!(hits > 4_000, "{hits} of 2 × 20,000 rays hit: the rays must meet the mesh");
 }
 
-/// Random rays into the bunny in packets (`reference::packet::find_hits`, every lane count from
-/// 1 to 8, closest and any hit mixed within a packet, some lanes' t_max cut short): each lane gets
-/// the binary tree's closest hit to the bit, and for an any-hit query a hit exactly when the
-/// binary tree finds one.
+/// Rays at the bunny's floor (y = 0) where its test has edges: along it (a zero denominator),
+/// from on it and just off it (t at t_min), from below, and nearly parallel.
+fn floor_rays(eps: f32) -> Vec<Ray<f32>> {
+    let mut rays = vec![];
+    for (i, y) in [0.0f32, -0.0, eps, -eps, 2.0 * eps, 1e-30, 3.0, -3.0].into_iter().enumerate() {
+        for (j, dy) in [0.0f32, -0.0, -1e-7, 1e-7, -0.3, 0.3, -1.0, f32::MIN_POSITIVE].into_iter().enumerate() {
+            let origin = glam::Vec3A::new(i as f32 - 4.0, y, j as f32 * 0.7 - 2.0);
+            rays.push(Ray { origin, dir: glam::Vec3A::new(0.6, dy, -0.8).normalize() });
+        }
+    }
+    rays
+}
+
+/// Random rays into the bunny and rays at its floor in packets (`reference::packet::find_hits`,
+/// every lane count from 1 to 8, closest and any hit mixed within a packet, some lanes' t_max
+/// cut short), with the node and plane tests eight lanes at once (where this CPU has AVX2) and
+/// lane by lane: each lane gets the binary tree's closest hit to the bit, and for an any-hit
+/// query a hit exactly when the binary tree finds one.
 #[test]
 fn packets_find_each_rays_hit() {
     let scene = common::scene_at(&common::project().join("scenes/bunny.json"), 8, 8);
-    let binary = scene_data::<f32>(&scene, 0);
-    let packets = binary.clone().with_cpu_tree(CpuPath::Packet);
-    assert!(packets.wide.as_ref().is_some_and(|w| w.packets && w.simd));
-    let rays: Vec<Ray<f32>> = common::random_rays(&binary, 16_000, 5)
+    let level = scene_data::<f32>(&scene, 0);
+    // The floor's normal is an axis, which hides the order of a dot product's terms (two are 0):
+    // the same scene with it tilted and a second, steeper plane too.
+    let mut tilted = level.clone();
+    let floor = tilted.prims.planes[0];
+    tilted.prims.planes[0].geom.normal = glam::Vec3A::new(0.13, 0.97, -0.21).normalize();
+    tilted.prims.planes[0].geom.dist = 0.37;
+    tilted.prims.planes.push(floor);
+    tilted.prims.planes[1].geom.normal = glam::Vec3A::new(-0.71, 0.45, 0.3).normalize();
+    tilted.prims.planes[1].geom.dist = -1.3;
+    for binary in [&level, &tilted] {
+        for path in [CpuPath::Packet, CpuPath::PacketSse] {
+            let packets = binary.clone().with_cpu_tree(path);
+            let eight = path == CpuPath::Packet && vkray::flat::packet_reach::available();
+            assert!(packets.wide.as_ref().is_some_and(|w| w.packets && w.simd && w.lanes8 == eight));
+            packets_match_single_rays(binary, &packets);
+        }
+    }
+}
+
+fn packets_match_single_rays(binary: &SceneData<f32>, packets: &SceneData<f32>) {
+    let mut rays: Vec<Ray<f32>> = common::random_rays(binary, 16_000, 5)
         .into_iter()
         .map(|r| Ray { origin: r.origin.into(), dir: glam::Vec3A::from(r.dir).normalize() })
         .collect();
+    rays.extend(floor_rays(binary.eps));
     let (mut hits, mut any_hits, mut checked) = (0, 0, 0);
     for (k, chunk) in rays.chunks(PACKET).enumerate() {
         let lanes =
@@ -142,10 +176,10 @@ fn packets_find_each_rays_hit() {
         });
         let lanes = lanes & ((1u32 << chunk.len()) - 1);
         let mut got = [no_hit(0.0f32); PACKET];
-        find_hits(&packets, &queries, lanes, &mut got);
+        find_hits(packets, &queries, lanes, &mut got);
         for l in (0..PACKET).filter(|l| lanes >> l & 1 != 0) {
             let q = &queries[l];
-            let want = find_hit(&binary, &q.ray, q.t_min, q.t_max, q.any);
+            let want = find_hit(binary, &q.ray, q.t_min, q.t_max, q.any);
             let g = &got[l];
             if q.any {
                 assert_eq!(g.object == NO_OBJECT, want.object == NO_OBJECT, "lane {l} of {lanes:#b}: any hit {q:?}");
@@ -193,21 +227,22 @@ fn axis_aligned_rays_on_box_faces_find_the_same_hit() {
         }
     }
     assert!(hits > 0, "some face rays must hit");
-    // The same rays eight a packet.
-    let packets = binary.clone().with_cpu_tree(CpuPath::Packet);
-    for chunk in rays.chunks(PACKET) {
-        let queries: [Query<f32>; PACKET] = std::array::from_fn(|l| {
-            let ray = chunk.get(l).map_or(chunk[0].0, |c| c.0);
-            Query { ray, t_min: binary.eps, t_max: f32::INFINITY, any: false }
-        });
-        let mut got = [no_hit(0.0f32); PACKET];
-        find_hits(&packets, &queries, (1u32 << chunk.len()) - 1, &mut got);
-        for (g, (ray, a)) in got.iter().zip(chunk) {
-            assert_eq!(
-                (a.t.to_bits(), a.object, a.primitive),
-                (g.t.to_bits(), g.object, g.primitive),
-                "packet: {ray:?}"
-            );
+    // The same rays eight a packet, both ways.
+    for packets in [CpuPath::Packet, CpuPath::PacketSse].map(|p| binary.clone().with_cpu_tree(p)) {
+        for chunk in rays.chunks(PACKET) {
+            let queries: [Query<f32>; PACKET] = std::array::from_fn(|l| {
+                let ray = chunk.get(l).map_or(chunk[0].0, |c| c.0);
+                Query { ray, t_min: binary.eps, t_max: f32::INFINITY, any: false }
+            });
+            let mut got = [no_hit(0.0f32); PACKET];
+            find_hits(&packets, &queries, (1u32 << chunk.len()) - 1, &mut got);
+            for (g, (ray, a)) in got.iter().zip(chunk) {
+                assert_eq!(
+                    (a.t.to_bits(), a.object, a.primitive),
+                    (g.t.to_bits(), g.object, g.primitive),
+                    "packet: {ray:?}"
+                );
+            }
         }
     }
 }

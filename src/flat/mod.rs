@@ -4,6 +4,7 @@
 pub mod bvh;
 pub mod invariants;
 pub mod leaf_block;
+pub mod packet_reach;
 pub mod scene_data;
 pub mod wide_bvh;
 pub mod wide_packet;

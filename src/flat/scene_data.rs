@@ -245,8 +245,9 @@ impl<R: Real> SceneData<R> {
                 let mut data = self.with_wide_tree();
                 if let Some(wide) = &mut data.wide {
                     use crate::choices::CpuPath;
-                    wide.simd = matches!(path, CpuPath::Simd | CpuPath::Packet);
-                    wide.packets = path == CpuPath::Packet;
+                    wide.simd = matches!(path, CpuPath::Simd | CpuPath::Packet | CpuPath::PacketSse);
+                    wide.packets = matches!(path, CpuPath::Packet | CpuPath::PacketSse);
+                    wide.lanes8 = path == CpuPath::Packet && crate::flat::packet_reach::available();
                 }
                 data
             }

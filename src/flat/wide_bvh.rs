@@ -57,6 +57,9 @@ pub struct WideBvh<R: Real> {
     /// Whether the CPU backend traces eight paths at once through it (`CpuPath::Packet`,
     /// src/flat/wide_packet.rs) rather than one at a time: the same hits.
     pub packets: bool,
+    /// Whether the packet's node test takes its eight lanes at once (AVX2, f32:
+    /// src/flat/packet_reach.rs) rather than lane by lane: the same hits.
+    pub lanes8: bool,
 }
 
 fn area(n: &GpuBvhNode) -> f32 {
@@ -73,7 +76,7 @@ impl<R: Real> WideBvh<R> {
         refs: &[u32],
         corners: impl Fn(usize) -> ([R::V; 3], u32, u32) + Sync,
     ) -> Self {
-        let mut wide = WideBvh { nodes: vec![], blocks: vec![], depth: 0, simd: true, packets: false };
+        let mut wide = WideBvh { nodes: vec![], blocks: vec![], depth: 0, simd: true, packets: false, lanes8: false };
         if nodes.is_empty() {
             return wide;
         }
@@ -244,12 +247,12 @@ pub(crate) const STACK: usize = (WIDTH - 1) * 64 + WIDTH;
 /// A ray as the slab test wants it: per axis its origin, the reciprocal of its direction, and
 /// which corner it meets first.
 pub(crate) struct SlabRay<R: Real> {
-    origin: [R; 3],
-    inv: [R; 3],
+    pub(crate) origin: [R; 3],
+    pub(crate) inv: [R; 3],
     near_corner: [usize; 3],
     /// 1 + 2γ₃ (pbrt-v4's widening, Ize 2013): covers the reciprocal's rounding against the binary
     /// test's true division.
-    widening: R,
+    pub(crate) widening: R,
 }
 
 impl<R: Real> SlabRay<R> {

@@ -7,6 +7,7 @@
 //! (tests/cpu_traversal.rs holds the frames to the binary tree's bit for bit).
 
 use crate::flat::leaf_block::LeafBlock;
+use crate::flat::packet_reach::{self, LaneRows};
 use crate::flat::wide_bvh::{SlabRay, WideBvh, EMPTY, STACK, WIDTH};
 use crate::real::Real;
 
@@ -50,13 +51,36 @@ impl<R: Real> WideBvh<R> {
         t_max: &mut [R; PACKET],
         leaf: impl FnMut(&LeafBlock<R>, usize, usize) -> Option<R>,
     ) {
-        if self.simd {
+        if self.lanes8 {
+            // SAFETY: `lanes8` is set only where packet_reach::available() found AVX2 (never off
+            // x86-64).
+            #[cfg(target_arch = "x86_64")]
+            unsafe {
+                self.packet_avx2(rays, lanes, t_min, t_max, leaf)
+            }
+        } else if self.simd {
             self.packet_lanes::<true>(rays, lanes, t_min, t_max, leaf)
         } else {
             self.packet_lanes::<false>(rays, lanes, t_min, t_max, leaf)
         }
     }
 
+    /// The traversal compiled for AVX2 as a whole, so that the eight-lane node test is inlined
+    /// into it: called per node instead, it cost as much as it saved (docs/cpu-speed.md).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn packet_avx2(
+        &self,
+        rays: &[(R::V, R::V); PACKET],
+        lanes: u32,
+        t_min: &[R; PACKET],
+        t_max: &mut [R; PACKET],
+        leaf: impl FnMut(&LeafBlock<R>, usize, usize) -> Option<R>,
+    ) {
+        self.packet_lanes::<true>(rays, lanes, t_min, t_max, leaf)
+    }
+
+    #[inline(always)]
     fn packet_lanes<const SIMD: bool>(
         &self,
         rays: &[(R::V, R::V); PACKET],
@@ -69,6 +93,17 @@ impl<R: Real> WideBvh<R> {
             return;
         }
         let slab: [SlabRay<R>; PACKET] = std::array::from_fn(|l| SlabRay::new(rays[l].0, rays[l].1));
+        let rows: LaneRows<R> = std::array::from_fn(|r| {
+            std::array::from_fn(|l| match r {
+                0..3 => slab[l].origin[r],
+                3..6 => slab[l].inv[r - 3],
+                _ => t_min[l],
+            })
+        });
+        // The eight-lane node test where this tree takes it and R is f32.
+        let rows8 = if self.lanes8 { R::as_f32s(rows.as_flattened()) } else { None };
+        let widening8 = R::as_f32s(std::slice::from_ref(&slab[0].widening)).map_or(0.0, |w| w[0]);
+        let inf8 = R::as_f32s(std::slice::from_ref(&R::INF)).map_or(0.0, |i| i[0]);
         // Left uninitialised, as the single ray's stack is (zeroing it costs a memset a packet).
         let mut stack = [std::mem::MaybeUninit::<Entry<R>>::uninit(); STACK];
         let mut top = 0usize;
@@ -81,13 +116,22 @@ impl<R: Real> WideBvh<R> {
             // Per child the t at which its first lane enters it: the lanes' own entry t are not
             // kept (a store per lane and child; docs/cpu-speed.md).
             let mut nearest = [R::INF; WIDTH];
-            for l in lanes_of(live) {
-                let (reached, entry) = slab[l].reach::<SIMD>(n, t_min[l], t_max[l]);
-                for c in 0..WIDTH {
-                    let r = reached >> c & 1;
-                    reaching[c] |= r << l;
-                    let e = if r != 0 { entry[c] } else { R::INF };
-                    nearest[c] = if e < nearest[c] { e } else { nearest[c] };
+            match (rows8, R::as_f32s(t_max)) {
+                (Some(rows8), Some(t_max8)) => {
+                    let (r, e) = packet_reach::reach(n, rows8, t_max8, widening8, live, inf8);
+                    reaching = r;
+                    nearest = e.map(|t| R::from_f64(t as f64));
+                }
+                _ => {
+                    for l in lanes_of(live) {
+                        let (reached, entry) = slab[l].reach::<SIMD>(n, t_min[l], t_max[l]);
+                        for c in 0..WIDTH {
+                            let r = reached >> c & 1;
+                            reaching[c] |= r << l;
+                            let e = if r != 0 { entry[c] } else { R::INF };
+                            nearest[c] = if e < nearest[c] { e } else { nearest[c] };
+                        }
+                    }
                 }
             }
             // The reached children, the one some lane enters first on top.

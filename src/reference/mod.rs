@@ -6,6 +6,7 @@ pub mod animation;
 pub mod optics;
 pub mod output;
 pub mod packet;
+pub mod packet_planes;
 pub mod pixel;
 pub mod random;
 pub mod scene_hit;

@@ -5,6 +5,7 @@
 //! the tile's next pixel, in the same turn, so the lanes stay busy until the tile's last pixels.
 //! No twin in glsl/: the kernel's lanes are the device's (docs/cpu-speed.md).
 
+use super::packet_planes;
 use super::pixel::finish_pixel;
 use super::scene_hit::{find_hit, hit_block, hit_unbounded, no_hit, traverse_wide, Hit, Query};
 use super::trace::{self, Camera, PathState, Primary};
@@ -33,11 +34,18 @@ pub fn find_hits<R: Real>(scene: &SceneData<R>, queries: &[Query<R>; PACKET], la
         }
     };
     let mut todo = 0u32;
-    for l in lanes_of(lanes) {
-        let q = &queries[l];
-        hits[l] = no_hit(q.t_max);
-        if !hit_unbounded(scene, &q.ray, q.t_min, q.any, &mut hits[l]) {
-            todo |= 1 << l;
+    if packet_planes::applies(scene) {
+        for l in lanes_of(lanes) {
+            hits[l] = no_hit(queries[l].t_max);
+        }
+        todo = lanes & !packet_planes::hit_planes(scene, queries, lanes, hits);
+    } else {
+        for l in lanes_of(lanes) {
+            let q = &queries[l];
+            hits[l] = no_hit(q.t_max);
+            if !hit_unbounded(scene, &q.ray, q.t_min, q.any, &mut hits[l]) {
+                todo |= 1 << l;
+            }
         }
     }
     if todo.count_ones() < MIN_LANES {
@@ -91,22 +99,13 @@ pub fn render_tile<R: Real>(
         *q = Query { ray, t_min: scene.eps, t_max: R::INF, any: false };
         lane.more = scene.max_depth > 0;
     };
-    let start_pixel = |(x, y): (u32, u32), q: &mut Query<R>| {
-        let zero = R::V::splat(R::ZERO);
-        let mut lane = Lane {
-            x,
-            y,
-            index: y * w + x,
-            s: 0,
-            color: zero,
-            first: Primary::none(),
-            primary: Primary::none(),
-            // start_sample starts the path.
-            path: trace::path_start(q.ray),
-            more: false,
-        };
-        start_sample(&mut lane, q);
-        lane
+    // In place: a Lane is a few hundred bytes, and a new one moved into its slot per pixel was a
+    // tenth of the tile loop (docs/cpu-speed.md).
+    let start_pixel = |lane: &mut Lane<R>, (x, y): (u32, u32), q: &mut Query<R>| {
+        (lane.x, lane.y, lane.index, lane.s) = (x, y, y * w + x, 0);
+        lane.color = R::V::splat(R::ZERO);
+        lane.first = Primary::none();
+        start_sample(lane, q);
     };
     let placeholder = Query {
         ray: super::shapes::Ray { origin: R::V::splat(R::ZERO), dir: R::V::splat(R::ZERO) },
@@ -117,8 +116,23 @@ pub fn render_tile<R: Real>(
     let mut queries = [placeholder; PACKET];
     let mut hits = [no_hit(R::ZERO); PACKET];
     let mut lanes: [Option<Lane<R>>; PACKET] = [None; PACKET];
-    for (l, lane) in lanes.iter_mut().enumerate() {
-        *lane = pixels.next().map(|p| start_pixel(p, &mut queries[l]));
+    for (l, slot) in lanes.iter_mut().enumerate() {
+        *slot = pixels.next().map(|p| {
+            let zero = R::V::splat(R::ZERO);
+            let mut lane = Lane {
+                x: 0,
+                y: 0,
+                index: 0,
+                s: 0,
+                color: zero,
+                first: Primary::none(),
+                primary: Primary::none(),
+                path: trace::path_start(placeholder.ray),
+                more: false,
+            };
+            start_pixel(&mut lane, p, &mut queries[l]);
+            lane
+        });
     }
     loop {
         // Lanes whose path ended finish its sample and start the next one, or the next pixel.
@@ -139,7 +153,10 @@ pub fn render_tile<R: Real>(
                     continue;
                 }
                 put(lane.x, lane.y, &finish_pixel(lane.color, spp, &lane.first));
-                *slot = pixels.next().map(|p| start_pixel(p, &mut queries[l]));
+                match pixels.next() {
+                    Some(p) => start_pixel(lane, p, &mut queries[l]),
+                    None => *slot = None,
+                }
             }
         }
         if active == 0 {

@@ -272,6 +272,18 @@ pub fn traverse_wide<R: Real>(scene: &SceneData<R>, ray: &Ray<R>, t_min: R, any:
     });
 }
 
+/// Asks the CPU to bring `x`'s first cache line in (x86-64; nothing elsewhere).
+#[inline(always)]
+fn prefetch<T>(x: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch reads nothing the program sees and cannot fault.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(x as *const T as *const i8)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = x;
+}
+
 /// A leaf block's `count` references considered for `best` (traverse_wide's leaves, and the
 /// packets' of src/reference/packet.rs); with `filter`, through the algebraic test's reject steps
 /// four lanes at once first. The t to go on with, or None once an any-hit query has its hit.
@@ -305,6 +317,11 @@ pub fn hit_block<R: Real>(
             let geom = crate::shapes::triangle::Triangle::<R> { v0: v(0), v1: v(1), v2: v(2) };
             if let Some(h) = geom.hit(scene, ray, t_min) {
                 consider_hit(best, h, block.objects[lane], i as u32, block.materials[lane], kind);
+                if !any && best.primitive == i as u32 && best.shape == ShapeKind::Triangle {
+                    // The hit's spawn error reads the triangle itself (hit_magnitude), after the
+                    // traversal: fetched now, its cache miss overlaps the rest of the traversal.
+                    prefetch(&scene.prims.triangles[i]);
+                }
             }
         } else {
             hit_kind(scene, kind, ray, t_min, i, best);
