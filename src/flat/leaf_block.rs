@@ -14,9 +14,10 @@ use crate::shape_kind::ShapeKind;
 /// Primitives a leaf holds at most (src/flat/bvh.rs makes every leaf of at most this many).
 pub const LANES: usize = 4;
 
-/// One leaf: 192 bytes for f32 (three cache lines), aligned for 16-byte loads.
+/// One leaf: 192 bytes for f32, aligned to a cache line so that it spans three, not four (a
+/// large allocation starts 16 bytes into a page).
 #[derive(Clone, Copy, Debug)]
-#[repr(C, align(16))]
+#[repr(C, align(64))]
 pub struct LeafBlock<R: Real> {
     /// `corners[vertex][axis][lane]`. A lane that holds another kind is NaN, which passes every
     /// reject step (a NaN compares false), so it always reaches its own test; an empty lane is
