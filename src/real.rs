@@ -77,8 +77,9 @@ pub trait Real:
     fn algebraic_candidates(_corners: &[[[Self; 4]; 3]; 3], _origin: [Self; 3], _dir: [Self; 3]) -> u32 {
         0b1111
     }
-    /// These values as f32s where this precision is f32 (the packet's eight-lane node test,
-    /// src/flat/packet_reach.rs, takes f32 only); None for every other precision.
+    /// These values as f32s where this precision is f32 (the packets' eight-lane node and plane
+    /// tests, src/flat/packet_reach.rs and src/reference/packet_planes.rs, take f32 only); None for
+    /// every other precision.
     #[inline(always)]
     fn as_f32s(_values: &[Self]) -> Option<&[f32]> {
         None

@@ -405,8 +405,8 @@ fn bench_writes_table_csv_and_plot() {
     let md = std::fs::read_to_string(out.join("bench.md")).unwrap();
     assert!(md.contains("24×18") && md.contains("commit ") && md.contains("CPU backend threads"), "{md}");
     // GPU where there is one; CPU on one thread and on all, and on all with each other CPU path.
-    let backends = if gpu.is_some() { 6 } else { 5 };
-    for way in ["--cpu-path simd", "--cpu-path plain", "--cpu-path binary"] {
+    let backends = if gpu.is_some() { 7 } else { 6 };
+    for way in ["--cpu-path packet-sse", "--cpu-path simd", "--cpu-path plain", "--cpu-path binary"] {
         assert_eq!(md.lines().filter(|l| l.contains(way)).count(), 1, "a row for {way}: {md}");
     }
     let time_rows = md.lines().filter(|l| l.starts_with("| scenes/primitives.json | ")).count();
@@ -460,7 +460,7 @@ fn bench_backends_only_writes_times_alone() {
     assert!(o.status.success(), "{}", text(&o));
     let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
     // GPU where there is one; CPU on one thread and on all, and on all with each other CPU path.
-    assert_eq!(csv.matches(",time,").count(), if gpu.is_some() { 6 } else { 5 }, "{csv}");
+    assert_eq!(csv.matches(",time,").count(), if gpu.is_some() { 7 } else { 6 }, "{csv}");
     assert_eq!(csv.matches(",trade,").count(), 0, "{csv}");
     let md = std::fs::read_to_string(out.join("bench.md")).unwrap();
     assert!(!md.contains("Speed against error") && !md.contains("bench.png"), "{md}");

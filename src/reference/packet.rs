@@ -99,8 +99,8 @@ pub fn render_tile<R: Real>(
         *q = Query { ray, t_min: scene.eps, t_max: R::INF, any: false };
         lane.more = scene.max_depth > 0;
     };
-    // In place: a Lane is a few hundred bytes, and a new one moved into its slot per pixel was a
-    // tenth of the tile loop (docs/cpu-speed.md).
+    // In place: a Lane is a few hundred bytes, and building a new one to move into its slot for
+    // each pixel was a copy too many (docs/cpu-speed.md).
     let start_pixel = |lane: &mut Lane<R>, (x, y): (u32, u32), q: &mut Query<R>| {
         (lane.x, lane.y, lane.index, lane.s) = (x, y, y * w + x, 0);
         lane.color = R::V::splat(R::ZERO);
