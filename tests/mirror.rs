@@ -46,6 +46,11 @@ const RUST_ONLY: &[(&str, &str, &str)] = &[
         "hit_unbounded",
         "find_hit's loop over the planes, which the GLSL writes inline; the packets run it lane by lane",
     ),
+    (
+        "src/reference/scene_hit.rs",
+        "prefetch",
+        "hit_block's cache hint for the CPU: the closest hit's triangle fetched while the traversal goes on",
+    ),
     ("src/reference/types.rs", "none", "Primary::none, what GLSL writes as Primary(NO_OBJECT, INF, vec3r(0.0))"),
     (
         "src/reference/trace.rs",

@@ -6,7 +6,9 @@
 //! Chosen at run time where the CPU has AVX2; elsewhere the packet tests lane by lane.
 
 use crate::flat::wide_bvh::{WideNode, WIDTH};
-use crate::flat::wide_packet::PACKET;
+
+/// Rays a packet holds at most (src/flat/wide_packet.rs): the lanes of one 256-bit step.
+pub const PACKET: usize = 8;
 
 /// The packet's rays as the eight-lane test loads them: per axis the lanes' origins, then per
 /// axis their reciprocal directions, then their t_min (`[row][lane]`).

@@ -7,12 +7,10 @@
 //! (tests/cpu_traversal.rs holds the frames to the binary tree's bit for bit).
 
 use crate::flat::leaf_block::LeafBlock;
+pub use crate::flat::packet_reach::PACKET;
 use crate::flat::packet_reach::{self, LaneRows};
 use crate::flat::wide_bvh::{SlabRay, WideBvh, EMPTY, STACK, WIDTH};
 use crate::real::Real;
-
-/// Rays a packet holds at most.
-pub const PACKET: usize = 8;
 
 /// A child on the packet's stack: its node or block, its reference count (0 for a node), the
 /// lanes that reach it and the t at which the first of them enters it. A lane whose best hit is

@@ -3,7 +3,7 @@
 //! Each lane's steps are intersect_plane's (src/reference/shapes/plane.rs), the same IEEE
 //! operations in the same order (a dot product ((x·x') + (y·y')) + (z·z'), as the Vector trait
 //! forms it), and each hit goes through consider_hit as there, so every lane keeps the hit
-//! hit_unbounded keeps.
+//! hit_unbounded keeps. No twin in glsl/: the kernel's lanes are the device's.
 
 use super::scene_hit::{consider_hit, Hit, Query, ShapeKind, NO_OBJECT};
 use super::types::SurfaceHit;
