@@ -239,7 +239,7 @@ pub fn run(o: &BenchOptions) -> Result<Bench> {
         backends.push((format!("CPU, {threads} threads"), "cpu", None, cpu(None, Precision::F32, CpuPath::Packet)));
         // The CPU backend's other ways to find hits, the same image each (docs/cpu-speed.md).
         for (way, what) in [
-            (CpuPath::PacketSse, "packets, each ray's node test in turn"),
+            (CpuPath::PacketSse, "packets, each ray's node and plane tests in turn"),
             (CpuPath::Simd, "one ray at a time"),
             (CpuPath::Plain, "the wide tree a lane at a time"),
             (CpuPath::Binary, "the binary tree"),
