@@ -6,13 +6,27 @@
 //! Chosen at run time where the CPU has AVX2; elsewhere the packet tests lane by lane.
 
 use crate::flat::wide_bvh::{WideNode, WIDTH};
+use crate::real::Real;
 
 /// Rays a packet holds at most (src/flat/wide_packet.rs): the lanes of one 256-bit step.
 pub const PACKET: usize = 8;
 
-/// The packet's rays as the eight-lane test loads them: per axis the lanes' origins, then per
-/// axis their reciprocal directions, then their t_min (`[row][lane]`).
+/// The packet's rays as the eight-lane tests load them, `[row][lane]`: per axis the lanes'
+/// origins, then per axis their directions (the node test: their reciprocals), then their t_min.
 pub type LaneRows<R> = [[R; PACKET]; 7];
+
+/// The rows of lanes whose rays `lane(l)` gives as (origin, direction, t_min).
+#[inline(always)]
+pub fn lane_rows<R: Real>(lane: impl Fn(usize) -> ([R; 3], [R; 3], R)) -> LaneRows<R> {
+    let lanes: [_; PACKET] = std::array::from_fn(lane);
+    std::array::from_fn(|r| {
+        std::array::from_fn(|l| match r {
+            0..3 => lanes[l].0[r],
+            3..6 => lanes[l].1[r - 3],
+            _ => lanes[l].2,
+        })
+    })
+}
 
 /// Whether this CPU runs `reach` (x86-64 with AVX2).
 pub fn available() -> bool {
@@ -28,27 +42,20 @@ pub fn available() -> bool {
 
 /// For each child of `node`: the lanes of `live` whose ray (`rows`, flattened `LaneRows<f32>`)
 /// reaches its box within [t_min, t_max] (bit l for lane l), and the least t at which one of
-/// them enters it (INF when none does). Callers check `available()` first.
+/// them enters it (the kernel's INF when none does). Callers check `available()` first.
 #[inline(always)]
-pub fn reach(
-    node: &WideNode,
-    rows: &[f32],
-    t_max: &[f32],
-    widening: f32,
-    live: u32,
-    inf: f32,
-) -> ([u32; WIDTH], [f32; WIDTH]) {
+pub fn reach(node: &WideNode, rows: &[f32], t_max: &[f32], widening: f32, live: u32) -> ([u32; WIDTH], [f32; WIDTH]) {
     assert!(rows.len() == 7 * PACKET && t_max.len() == PACKET);
     #[cfg(target_arch = "x86_64")]
     {
         debug_assert!(available());
         // SAFETY: callers take this test only where `available()` found AVX2; the slices' lengths
         // are checked above.
-        unsafe { reach_avx2(node, rows, t_max, widening, live, inf) }
+        unsafe { reach_avx2(node, rows, t_max, widening, live) }
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        let _ = (node, widening, live, inf);
+        let _ = (node, widening, live);
         unreachable!("the eight-lane node test is x86-64's")
     }
 }
@@ -62,7 +69,6 @@ unsafe fn reach_avx2(
     t_max: &[f32],
     widening: f32,
     live: u32,
-    inf: f32,
 ) -> ([u32; WIDTH], [f32; WIDTH]) {
     use std::arch::x86_64::*;
     // SAFETY (the loads): `rows` holds 7 rows of PACKET lanes and `t_max` one (checked by
@@ -81,6 +87,7 @@ unsafe fn reach_avx2(
         _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(live as i32), lane_bits), lane_bits));
     let widening = _mm256_set1_ps(widening);
     let mut reaching = [0u32; WIDTH];
+    let inf = <f32 as Real>::INF;
     let mut nearest = [inf; WIDTH];
     for c in 0..WIDTH {
         let (mut near, mut far) = (t_min, t_max);

@@ -7,8 +7,8 @@
 //! (tests/cpu_traversal.rs holds the frames to the binary tree's bit for bit).
 
 use crate::flat::leaf_block::LeafBlock;
+use crate::flat::packet_reach;
 pub use crate::flat::packet_reach::PACKET;
-use crate::flat::packet_reach::{self, LaneRows};
 use crate::flat::wide_bvh::{SlabRay, WideBvh, EMPTY, STACK, WIDTH};
 use crate::real::Real;
 
@@ -91,17 +91,10 @@ impl<R: Real> WideBvh<R> {
             return;
         }
         let slab: [SlabRay<R>; PACKET] = std::array::from_fn(|l| SlabRay::new(rays[l].0, rays[l].1));
-        let rows: LaneRows<R> = std::array::from_fn(|r| {
-            std::array::from_fn(|l| match r {
-                0..3 => slab[l].origin[r],
-                3..6 => slab[l].inv[r - 3],
-                _ => t_min[l],
-            })
-        });
         // The eight-lane node test where this tree takes it and R is f32.
-        let rows8 = if self.lanes8 { R::as_f32s(rows.as_flattened()) } else { None };
+        let rows = self.lanes8.then(|| packet_reach::lane_rows(|l| (slab[l].origin, slab[l].inv, t_min[l])));
+        let rows8 = rows.as_ref().and_then(|rows| R::as_f32s(rows.as_flattened()));
         let widening8 = R::as_f32s(std::slice::from_ref(&slab[0].widening)).map_or(0.0, |w| w[0]);
-        let inf8 = R::as_f32s(std::slice::from_ref(&R::INF)).map_or(0.0, |i| i[0]);
         // Left uninitialised, as the single ray's stack is (zeroing it costs a memset a packet).
         let mut stack = [std::mem::MaybeUninit::<Entry<R>>::uninit(); STACK];
         let mut top = 0usize;
@@ -116,7 +109,7 @@ impl<R: Real> WideBvh<R> {
             let mut nearest = [R::INF; WIDTH];
             match (rows8, R::as_f32s(t_max)) {
                 (Some(rows8), Some(t_max8)) => {
-                    let (r, e) = packet_reach::reach(n, rows8, t_max8, widening8, live, inf8);
+                    let (r, e) = packet_reach::reach(n, rows8, t_max8, widening8, live);
                     reaching = r;
                     nearest = e.map(|t| R::from_f64(t as f64));
                 }

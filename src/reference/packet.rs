@@ -33,21 +33,18 @@ pub fn find_hits<R: Real>(scene: &SceneData<R>, queries: &[Query<R>; PACKET], la
             return;
         }
     };
-    let mut todo = 0u32;
-    if packet_planes::applies(scene) {
-        for l in lanes_of(lanes) {
-            hits[l] = no_hit(queries[l].t_max);
-        }
-        todo = lanes & !packet_planes::hit_planes(scene, queries, lanes, hits);
-    } else {
-        for l in lanes_of(lanes) {
-            let q = &queries[l];
-            hits[l] = no_hit(q.t_max);
-            if !hit_unbounded(scene, &q.ray, q.t_min, q.any, &mut hits[l]) {
-                todo |= 1 << l;
-            }
-        }
+    for l in lanes_of(lanes) {
+        hits[l] = no_hit(queries[l].t_max);
     }
+    let todo = if packet_planes::applies(scene) {
+        lanes & !packet_planes::hit_planes(scene, queries, lanes, hits)
+    } else {
+        lanes_of(lanes).fold(0u32, |todo, l| {
+            let q = &queries[l];
+            let answered = hit_unbounded(scene, &q.ray, q.t_min, q.any, &mut hits[l]);
+            todo | u32::from(!answered) << l
+        })
+    };
     if todo.count_ones() < MIN_LANES {
         for l in lanes_of(todo) {
             let q = &queries[l];

@@ -27,16 +27,10 @@ pub fn hit_planes<R: Real>(
     lanes: u32,
     hits: &mut [Hit<R>; PACKET],
 ) -> u32 {
-    let row = |f: &dyn Fn(&Query<R>) -> R| -> [R; PACKET] { std::array::from_fn(|l| f(&queries[l])) };
-    let rows: [[R; PACKET]; 7] = [
-        row(&|q| q.ray.origin.get(0)),
-        row(&|q| q.ray.origin.get(1)),
-        row(&|q| q.ray.origin.get(2)),
-        row(&|q| q.ray.dir.get(0)),
-        row(&|q| q.ray.dir.get(1)),
-        row(&|q| q.ray.dir.get(2)),
-        row(&|q| q.t_min),
-    ];
+    let rows = packet_reach::lane_rows(|l| {
+        let q = &queries[l];
+        ([0, 1, 2].map(|a| q.ray.origin.get(a)), [0, 1, 2].map(|a| q.ray.dir.get(a)), q.t_min)
+    });
     let rows = R::as_f32s(rows.as_flattened()).expect("hit_planes takes f32");
     let mut answered = 0u32;
     for (i, plane) in scene.prims.planes.iter().enumerate() {
